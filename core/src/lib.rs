@@ -1,0 +1,17 @@
+//! Geometry core of Lamella: the web model, its import from OBJ and `web.json`, the residuals of
+//! the discrete asymptotic/geodesic constraints, family detection and exact generators.
+//!
+//! Units: metres for every position and length; degrees only in user-facing options.
+
+pub mod detect;
+pub mod error;
+pub mod gridify;
+pub mod load;
+pub mod obj;
+pub mod residual;
+pub mod rotational;
+pub mod web;
+pub mod webjson;
+
+pub use error::WebError;
+pub use web::{Closure, Crop, CropPlane, Families, Family, Role, Vec3, Web, WebType, node_id};

@@ -1,0 +1,183 @@
+//! Wavefront OBJ reading: vertices and quad faces, nothing else, with errors that name the line.
+//!
+//! The grid itself is recovered from the faces by [`crate::gridify`].
+
+use crate::error::WebError;
+use crate::web::Vec3;
+
+/// A parsed OBJ mesh: positions (metres, as written) and quad faces as 0-based vertex indices.
+#[derive(Debug, Clone, Default)]
+pub struct ObjMesh {
+    /// Vertex positions in file order.
+    pub positions: Vec<Vec3>,
+    /// 1-based file line of each vertex, for messages.
+    pub vertex_lines: Vec<usize>,
+    /// Quad faces (0-based vertex indices) in file order.
+    pub faces: Vec<[usize; 4]>,
+    /// 1-based file line of each face, for messages.
+    pub face_lines: Vec<usize>,
+}
+
+impl ObjMesh {
+    /// Human name of a vertex for messages: its 1-based OBJ index and line.
+    pub fn vertex_name(&self, v: usize) -> String {
+        match self.vertex_lines.get(v) {
+            Some(line) => format!("vertex {} (line {line})", v + 1),
+            None => format!("vertex {}", v + 1),
+        }
+    }
+
+    /// Human name of a face for messages: its line.
+    pub fn face_name(&self, f: usize) -> String {
+        match self.face_lines.get(f) {
+            Some(line) => format!("face at line {line}"),
+            None => format!("face {}", f + 1),
+        }
+    }
+}
+
+/// Parses OBJ text. Accepts `v` (3 coordinates, optionally a weight or an RGB colour), `f` with
+/// `a`, `a/b`, `a//c`, `a/b/c` references (negative = relative), and ignores normals, texture
+/// coordinates, groups, objects, smoothing and materials. Everything else is an error: a web
+/// file with lines or free-form curves in it is not what the user meant to send.
+pub fn parse_obj(text: &str) -> Result<ObjMesh, WebError> {
+    let mut mesh = ObjMesh::default();
+    for (k, raw) in text.lines().enumerate() {
+        let line = k + 1;
+        let content = raw.split('#').next().unwrap_or("").trim();
+        if content.is_empty() {
+            continue;
+        }
+        let mut tokens = content.split_whitespace();
+        let Some(keyword) = tokens.next() else {
+            continue;
+        };
+        let rest: Vec<&str> = tokens.collect();
+        match keyword {
+            "v" => {
+                if !matches!(rest.len(), 3 | 4 | 6 | 7) {
+                    return Err(syntax(
+                        line,
+                        format!("vertex has {} numbers, expected 3 coordinates", rest.len()),
+                    ));
+                }
+                let mut c = [0.0; 3];
+                for (slot, tok) in c.iter_mut().zip(&rest) {
+                    *slot = tok
+                        .parse::<f64>()
+                        .map_err(|_| syntax(line, format!("`{tok}` is not a number")))?;
+                }
+                if c.iter().any(|x| !x.is_finite()) {
+                    return Err(WebError::NonFinite(format!(
+                        "vertex {} (line {line})",
+                        mesh.positions.len() + 1
+                    )));
+                }
+                mesh.positions.push(Vec3::new(c[0], c[1], c[2]));
+                mesh.vertex_lines.push(line);
+            }
+            "f" => {
+                let n = mesh.positions.len();
+                let refs = rest
+                    .iter()
+                    .map(|tok| vertex_ref(tok, n, line))
+                    .collect::<Result<Vec<_>, _>>()?;
+                let face: [usize; 4] = match refs.len() {
+                    4 => [refs[0], refs[1], refs[2], refs[3]],
+                    3 => return Err(syntax(line, "triangle face; a web is made of quads only")),
+                    m if m < 3 => {
+                        return Err(syntax(line, format!("face with {m} vertices")));
+                    }
+                    m => {
+                        return Err(syntax(
+                            line,
+                            format!("{m}-gon face; a web is made of quads only"),
+                        ));
+                    }
+                };
+                mesh.faces.push(face);
+                mesh.face_lines.push(line);
+            }
+            "vn" | "vt" | "vp" | "o" | "g" | "s" | "usemtl" | "mtllib" => {}
+            "l" | "p" | "curv" | "curv2" | "surf" | "cstype" => {
+                return Err(syntax(
+                    line,
+                    format!("`{keyword}` elements are not supported in a web mesh"),
+                ));
+            }
+            other => {
+                return Err(syntax(line, format!("unknown OBJ keyword `{other}`")));
+            }
+        }
+    }
+    // Positive references may point forward in some writers; check them all at the end.
+    let n = mesh.positions.len();
+    for (f, face) in mesh.faces.iter().enumerate() {
+        if let Some(&bad) = face.iter().find(|&&v| v >= n) {
+            return Err(syntax(
+                mesh.face_lines[f],
+                format!(
+                    "face refers to vertex {} but the file has {n} vertices",
+                    bad + 1
+                ),
+            ));
+        }
+    }
+    if mesh.faces.is_empty() {
+        return Err(WebError::ObjTopology("the file has no faces".into()));
+    }
+    Ok(mesh)
+}
+
+fn syntax(line: usize, message: impl Into<String>) -> WebError {
+    WebError::ObjSyntax {
+        line,
+        message: message.into(),
+    }
+}
+
+/// Resolves one face reference (`a`, `a/b`, `a//c`, `a/b/c`) to a 0-based vertex index.
+/// `defined` is the number of vertices read so far (for negative, relative references).
+fn vertex_ref(tok: &str, defined: usize, line: usize) -> Result<usize, WebError> {
+    let first = tok.split('/').next().unwrap_or("");
+    let idx: i64 = first
+        .parse()
+        .map_err(|_| syntax(line, format!("`{tok}` is not a vertex reference")))?;
+    if idx > 0 {
+        Ok((idx - 1) as usize)
+    } else if idx < 0 {
+        let back = idx.unsigned_abs() as usize;
+        defined.checked_sub(back).ok_or_else(|| {
+            syntax(
+                line,
+                format!("relative reference {idx} reaches before the first vertex"),
+            )
+        })
+    } else {
+        Err(syntax(line, "vertex reference 0 (OBJ indices start at 1)"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_references_of_every_form() {
+        let m =
+            parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0 1.0\nvn 0 0 1\nf 1/1/1 2//1 -2 4/2\n")
+                .expect("valid");
+        assert_eq!(m.faces, vec![[0, 1, 2, 3]]);
+        assert_eq!(m.face_lines, vec![6]);
+    }
+
+    #[test]
+    fn names_the_line_of_bad_input() {
+        let e = parse_obj("v 0 0 0\nv 1 0 x\n").expect_err("bad number");
+        assert!(e.to_string().contains("line 2"), "{e}");
+        let e = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3\n").expect_err("triangle");
+        assert!(e.to_string().contains("line 4"), "{e}");
+        let e = parse_obj("v nan 0 0\n").expect_err("nan");
+        assert!(e.to_string().contains("line 1"), "{e}");
+    }
+}

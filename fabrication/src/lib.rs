@@ -1,0 +1,44 @@
+//! Fabrication layer of Lamella: parts, unrolling, features, numbering, schedules and nesting.
+//!
+//! The part model lands with the strips and cut-sheet issues; for now this crate fixes the
+//! conventions every fabrication output shares, so the exporters and the CLI agree on them.
+
+use lamella_core::{Web, WebError, WebType};
+use thiserror::Error;
+
+/// Errors of the fabrication layer.
+#[derive(Debug, Error)]
+pub enum FabricationError {
+    /// The web cannot be fabricated (wrong type, bad geometry).
+    #[error(transparent)]
+    Web(#[from] WebError),
+}
+
+/// Refuses webs Lamella does not turn into slats, with the reason in words.
+pub fn ensure_fabricable(web: &Web) -> Result<WebType, FabricationError> {
+    let Some(t) = web.web_type() else {
+        return Err(WebError::NotFabricable {
+            web_type: "untyped".into(),
+            reason: "no family roles are assigned; run `lamella check` to detect them".into(),
+        }
+        .into());
+    };
+    if t.is_fabricable() {
+        return Ok(t);
+    }
+    let reason = match t {
+        WebType::Ggg => {
+            "a GGG web has only lying (geodesic) slats: nothing stands up to carry bending, and \
+             Lamella fabricates AAG, AGG and AGAG webs"
+        }
+        WebType::ANet | WebType::GNet => {
+            "a net of two families is not triangulated; add a diagonal family (AAG, AGG or AGAG)"
+        }
+        _ => "unsupported web type",
+    };
+    Err(WebError::NotFabricable {
+        web_type: t.name().into(),
+        reason: reason.into(),
+    }
+    .into())
+}

@@ -1,0 +1,35 @@
+//! Errors of the command line and their exit codes.
+
+use thiserror::Error;
+
+/// What a command can end with besides success.
+#[derive(Debug, Error)]
+pub enum CliError {
+    /// Bad input or usage: exit code 2.
+    #[error("{0}")]
+    Input(String),
+    /// The input was read but a check threshold failed: exit code 1.
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::Input(_) => 2,
+            CliError::Failed(_) => 1,
+        }
+    }
+}
+
+impl From<lamella_core::WebError> for CliError {
+    fn from(e: lamella_core::WebError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}
+
+impl From<lamella_fabrication::FabricationError> for CliError {
+    fn from(e: lamella_fabrication::FabricationError) -> Self {
+        CliError::Input(e.to_string())
+    }
+}

@@ -1,0 +1,10 @@
+//! The `lamella` pipeline: scenario templates, the commands behind the CLI, and safe output.
+//!
+//! The binary in `main.rs` is a thin argument parser over these modules, so integration tests
+//! can drive the same code.
+
+pub mod check;
+pub mod error;
+pub mod output;
+pub mod scenario;
+pub mod template;

@@ -1,0 +1,208 @@
+//! `lamella`: from asymptotic–geodesic gridshell webs to everything a workshop needs.
+//!
+//! Exit codes: 0 success, 1 a check threshold failed, 2 bad input or usage.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+use lamella::error::CliError;
+use lamella::{check, output, scenario};
+use lamella_core::load::{TypeRequest, load_web, parse_families};
+use lamella_core::{WebType, webjson};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "lamella",
+    version,
+    about = "Asymptotic-geodesic gridshell webs to strips, cut sheets and assembly models",
+    long_about = "Lamella reads and generates AAG, AGG and AGAG gridshell webs, measures their \
+                  constraint residuals and turns them into fabrication data.\n\nExit codes: 0 ok, \
+                  1 a check threshold failed, 2 bad input or usage."
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Measure a web: grid, detected families, residuals of every constraint, turning angles.
+    Check(CheckArgs),
+    /// Convert an OBJ mesh (or web.json) to web.json with its families settled.
+    Import(ImportArgs),
+    /// Generate the web of a scenario (built-in name or template file) as web.json.
+    Web(WebArgs),
+}
+
+#[derive(Args, Debug)]
+struct TypeArgs {
+    /// Web type: `auto` detects the families from residuals; AAG, AGG, AGAG (or GGG, A-net,
+    /// G-net) picks the best-fitting assignment of that type.
+    #[arg(
+        long = "type",
+        default_value = "auto",
+        value_name = "auto|AAG|AGG|AGAG"
+    )]
+    web_type: String,
+    /// Explicit family roles, e.g. `u=A,diag=A,v=G` (families u, v, diag, anti).
+    #[arg(long, value_name = "ASSIGNMENT")]
+    families: Option<String>,
+}
+
+impl TypeArgs {
+    fn request(&self) -> Result<TypeRequest, CliError> {
+        let wanted = if self.web_type.eq_ignore_ascii_case("auto") {
+            None
+        } else {
+            Some(WebType::parse(&self.web_type).ok_or_else(|| {
+                CliError::Input(format!(
+                    "unknown web type `{}` (expected auto, AAG, AGG, AGAG, GGG, A-net, G-net)",
+                    self.web_type
+                ))
+            })?)
+        };
+        match (&self.families, wanted) {
+            (Some(text), t) => {
+                let f = parse_families(text)?;
+                if let (Some(t), Some(ft)) = (t, f.web_type()) {
+                    if t != ft {
+                        return Err(CliError::Input(format!(
+                            "--families {text} makes a {} web, not {}",
+                            ft.name(),
+                            t.name()
+                        )));
+                    }
+                }
+                Ok(TypeRequest::Explicit(f))
+            }
+            (None, Some(t)) => Ok(TypeRequest::Type(t)),
+            (None, None) => Ok(TypeRequest::Auto),
+        }
+    }
+}
+
+#[derive(Args, Debug)]
+struct CheckArgs {
+    /// The web: an OBJ quad mesh or a web.json file.
+    web: PathBuf,
+    #[command(flatten)]
+    types: TypeArgs,
+    /// Print one JSON object instead of a text report.
+    #[arg(long)]
+    json: bool,
+    /// Fail (exit 1) when any residual maximum exceeds this value (relative to the mean edge).
+    #[arg(long, value_name = "X")]
+    max_residual: Option<f64>,
+}
+
+#[derive(Args, Debug)]
+struct ImportArgs {
+    /// The mesh: an OBJ quad mesh (or a web.json file).
+    web: PathBuf,
+    #[command(flatten)]
+    types: TypeArgs,
+    /// Where to write web.json.
+    #[arg(short, long, value_name = "web.json")]
+    output: PathBuf,
+}
+
+#[derive(Args, Debug)]
+struct WebArgs {
+    /// A built-in scenario (`bamboo-roof`, `steel-glass-facade`) or a template .toml file.
+    scenario: String,
+    /// Where to write web.json.
+    #[arg(short, long, value_name = "web.json")]
+    output: PathBuf,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(a) => run_check(a),
+        Command::Import(a) => run_import(a),
+        Command::Web(a) => run_web(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("lamella: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+fn run_check(a: CheckArgs) -> Result<(), CliError> {
+    if let Some(x) = a.max_residual {
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(CliError::Input(format!(
+                "--max-residual {x} must be a non-negative number"
+            )));
+        }
+    }
+    let request = a.types.request()?;
+    let loaded = load_web(&a.web, request)?;
+    let outcome = check::check(&loaded, a.max_residual)?;
+    if a.json {
+        println!("{}", outcome.json);
+    } else {
+        print!("{}", outcome.text);
+    }
+    match outcome.failures.is_empty() {
+        true => Ok(()),
+        false => Err(CliError::Failed(outcome.failures.join("; "))),
+    }
+}
+
+fn run_import(a: ImportArgs) -> Result<(), CliError> {
+    let request = a.types.request()?;
+    let loaded = load_web(&a.web, request)?;
+    for w in &loaded.warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(d) = &loaded.detection {
+        if !d.confident {
+            return Err(CliError::Failed(format!(
+                "no web type fits {} (best: {} with residual RMS {:.3e}); give --type or \
+                 --families",
+                a.web.display(),
+                d.families.describe(),
+                d.score
+            )));
+        }
+    }
+    output::write_atomic(&a.output, webjson::to_json(&loaded.web).as_bytes())?;
+    let t = loaded.web.web_type().map_or("untyped", |t| t.name());
+    println!(
+        "{}: {} vertices, {} x {} grid, {} ({}) -> {}",
+        a.web.display(),
+        loaded.web.vertex_count(),
+        loaded.web.rows(),
+        loaded.web.cols(),
+        t,
+        loaded.web.families().describe(),
+        a.output.display()
+    );
+    Ok(())
+}
+
+fn run_web(a: WebArgs) -> Result<(), CliError> {
+    let template = scenario::load_template(&a.scenario)?;
+    let web = scenario::web_from_template(&template)?;
+    output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
+    let fam_count = |f| web.polylines(f).iter().filter(|l| l.len() >= 2).count();
+    println!(
+        "{}: {} vertices on a {} x {} grid, lamellas u {} / v {} / anti {}, mean edge {:.3} m -> {}",
+        template.scenario.name,
+        web.vertex_count(),
+        web.rows(),
+        web.cols(),
+        fam_count(lamella_core::Family::U),
+        fam_count(lamella_core::Family::V),
+        fam_count(lamella_core::Family::Anti),
+        web.mean_edge_length(),
+        a.output.display()
+    );
+    Ok(())
+}

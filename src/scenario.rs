@@ -1,0 +1,84 @@
+//! Built-in scenarios and the step from a template to its web.
+
+use std::path::Path;
+
+use lamella_core::rotational::{RotationalOptions, rotational_aag, square_polygon};
+use lamella_core::{Crop, CropPlane, Web};
+
+use crate::error::CliError;
+use crate::template::{Template, WebSpec};
+
+/// The scenario files shipped inside the binary, by name.
+pub const BUILTIN: [(&str, &str); 2] = [
+    ("bamboo-roof", include_str!("../templates/bamboo-roof.toml")),
+    (
+        "steel-glass-facade",
+        include_str!("../templates/steel-glass-facade.toml"),
+    ),
+];
+
+/// Template text and where it came from, for `SCENARIO` names or `FILE.toml` paths.
+pub fn template_text(arg: &str) -> Result<(String, String), CliError> {
+    if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == arg) {
+        return Ok((text.to_string(), format!("built-in scenario `{name}`")));
+    }
+    let path = Path::new(arg);
+    if path.extension().and_then(|e| e.to_str()) == Some("toml") {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+        return Ok((text, path.display().to_string()));
+    }
+    Err(CliError::Input(format!(
+        "`{arg}` is neither a built-in scenario ({}) nor a .toml file",
+        BUILTIN
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>()
+            .join(", ")
+    )))
+}
+
+/// Reads and validates a template.
+pub fn load_template(arg: &str) -> Result<Template, CliError> {
+    let (text, origin) = template_text(arg)?;
+    let t = Template::from_toml(&text).map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
+    t.validate()
+        .map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
+    Ok(t)
+}
+
+/// Generates the web a template describes.
+pub fn web_from_template(t: &Template) -> Result<Web, CliError> {
+    let WebSpec::Rotational {
+        profile,
+        angle_step_deg,
+        angle_range_deg,
+        z_range_m,
+        first_step_m,
+        crop,
+    } = &t.web;
+    let mut c = Crop::default();
+    if let Some(spec) = crop {
+        if let Some(sq) = &spec.square {
+            c.polygon_xy = square_polygon(sq.min_xy_m, sq.size_m);
+        }
+        for p in &spec.planes {
+            let len = p.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+            c.planes.push(CropPlane {
+                point: p.point_m,
+                normal: p.normal.map(|x| x / len),
+                label: p.label.clone(),
+            });
+        }
+    }
+    let opts = RotationalOptions {
+        profile: *profile,
+        angle_step_deg: *angle_step_deg,
+        angle_range_deg: *angle_range_deg,
+        z_range_m: *z_range_m,
+        first_step_m: *first_step_m,
+        crop: c,
+    };
+    rotational_aag(&opts)
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))
+}
