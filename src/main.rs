@@ -9,8 +9,8 @@ use clap::{Args, Parser, Subcommand};
 
 use lamella::error::CliError;
 use lamella::{check, output, scenario};
-use lamella_core::load::{TypeRequest, load_web, parse_families};
-use lamella_core::{WebType, webjson};
+use lamella_core::load::{LoadedWeb, TypeRequest, load_web, parse_families};
+use lamella_core::{WebError, WebType, webjson};
 
 #[derive(Parser, Debug)]
 #[command(
@@ -133,6 +133,14 @@ fn main() -> ExitCode {
     }
 }
 
+/// Loads a web file; errors name the file.
+fn load(path: &std::path::Path, request: TypeRequest) -> Result<LoadedWeb, CliError> {
+    load_web(path, request).map_err(|e| match e {
+        WebError::Io { .. } => CliError::Input(e.to_string()),
+        e => CliError::Input(format!("{}: {e}", path.display())),
+    })
+}
+
 fn run_check(a: CheckArgs) -> Result<(), CliError> {
     if let Some(x) = a.max_residual {
         if !(x.is_finite() && x >= 0.0) {
@@ -142,7 +150,7 @@ fn run_check(a: CheckArgs) -> Result<(), CliError> {
         }
     }
     let request = a.types.request()?;
-    let loaded = load_web(&a.web, request)?;
+    let loaded = load(&a.web, request)?;
     let outcome = check::check(&loaded, a.max_residual)?;
     if a.json {
         println!("{}", outcome.json);
@@ -157,7 +165,7 @@ fn run_check(a: CheckArgs) -> Result<(), CliError> {
 
 fn run_import(a: ImportArgs) -> Result<(), CliError> {
     let request = a.types.request()?;
-    let loaded = load_web(&a.web, request)?;
+    let loaded = load(&a.web, request)?;
     for w in &loaded.warnings {
         eprintln!("warning: {w}");
     }

@@ -2,8 +2,10 @@
 //!
 //! The grid itself is recovered from the faces by [`crate::gridify`].
 
+use std::fmt::Write as _;
+
 use crate::error::WebError;
-use crate::web::Vec3;
+use crate::web::{Vec3, Web};
 
 /// A parsed OBJ mesh: positions (metres, as written) and quad faces as 0-based vertex indices.
 #[derive(Debug, Clone, Default)]
@@ -156,6 +158,37 @@ fn vertex_ref(tok: &str, defined: usize, line: usize) -> Result<usize, WebError>
     } else {
         Err(syntax(line, "vertex reference 0 (OBJ indices start at 1)"))
     }
+}
+
+/// Writes a web as OBJ (metres): present vertices in row-major order, one quad per complete
+/// grid cell, wound counter-clockwise in (i, j). Numbers use the shortest exact representation.
+pub fn to_obj(web: &Web) -> String {
+    let mut index = vec![0usize; web.rows() * web.cols()];
+    let mut out = format!(
+        "# lamella web: {} x {} grid, {} vertices, families {}\n",
+        web.rows(),
+        web.cols(),
+        web.vertex_count(),
+        web.families().describe()
+    );
+    for (k, (i, j, p)) in web.vertices().enumerate() {
+        index[i * web.cols() + j] = k + 1;
+        let _ = writeln!(out, "v {:?} {:?} {:?}", p.x, p.y, p.z);
+    }
+    for i in 0..web.rows() {
+        for j in 0..web.cols() {
+            if web.quad(i, j).is_none() {
+                continue;
+            }
+            let ids: Vec<usize> = [(0, 0), (1, 0), (1, 1), (0, 1)]
+                .into_iter()
+                .filter_map(|(di, dj)| web.offset(i, j, di, dj))
+                .map(|(a, b)| index[a * web.cols() + b])
+                .collect();
+            let _ = writeln!(out, "f {} {} {} {}", ids[0], ids[1], ids[2], ids[3]);
+        }
+    }
+    out
 }
 
 #[cfg(test)]

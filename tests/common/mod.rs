@@ -1,0 +1,55 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// Runs the `lamella` binary built for this test run.
+pub fn lamella(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_lamella"))
+        .args(args)
+        .output()
+        .expect("lamella runs")
+}
+
+pub fn code(o: &Output) -> i32 {
+    o.status.code().unwrap_or(-1)
+}
+
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// The folder of the real webs: `LAMELLA_WEBS_DIR`, default `../shared/webs` beside the
+/// repository. `None` (with a note on stderr) when it is missing, unless
+/// `LAMELLA_REQUIRE_WEBS=1`, as CI sets, turns that into a failure.
+pub fn webs_dir() -> Option<PathBuf> {
+    let dir = std::env::var_os("LAMELLA_WEBS_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/webs"));
+    if dir.join("propagation-aag-42x36.obj").is_file() {
+        return Some(dir);
+    }
+    if std::env::var("LAMELLA_REQUIRE_WEBS").as_deref() == Ok("1") {
+        panic!(
+            "LAMELLA_REQUIRE_WEBS=1 but the real webs are missing from {}",
+            dir.display()
+        );
+    }
+    eprintln!(
+        "note: real webs not found in {} (set LAMELLA_WEBS_DIR); this test checks nothing",
+        dir.display()
+    );
+    None
+}
+
+/// The malformed-input corpus.
+pub fn malformed(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/malformed")
+        .join(name)
+}
