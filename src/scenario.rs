@@ -6,7 +6,7 @@ use lamella_core::rotational::{RotationalOptions, rotational_aag, square_polygon
 use lamella_core::{Crop, CropPlane, Web};
 
 use crate::error::CliError;
-use crate::template::{Template, WebSpec};
+use crate::template::{Template, WebKind, WebSpec};
 
 /// The scenario files shipped inside the binary, by name.
 pub const BUILTIN: [(&str, &str); 2] = [
@@ -49,7 +49,8 @@ pub fn load_template(arg: &str) -> Result<Template, CliError> {
 
 /// Generates the web a template describes.
 pub fn web_from_template(t: &Template) -> Result<Web, CliError> {
-    let WebSpec::Rotational {
+    let WebSpec {
+        kind: WebKind::Rotational,
         profile,
         angle_step_deg,
         angle_range_deg,

@@ -43,25 +43,33 @@ pub struct ScenarioInfo {
     pub description: String,
 }
 
-/// How the web is made.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum WebSpec {
+/// The generators a template can use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WebKind {
     /// An exact rotational AAG web.
-    Rotational {
-        profile: Profile,
-        /// Angular step between a node and its A-neighbours (degrees).
-        angle_step_deg: f64,
-        /// First and last meridian angle (degrees, counter-clockwise from +x).
-        angle_range_deg: [f64; 2],
-        /// Lowest and highest level height (metres).
-        z_range_m: [f64; 2],
-        /// Height of the first level step; omitted = the smooth asymptotic slope.
-        #[serde(default)]
-        first_step_m: Option<f64>,
-        #[serde(default)]
-        crop: Option<CropSpec>,
-    },
+    Rotational,
+}
+
+/// How the web is made. A plain table (not an internally tagged enum) so that parse errors
+/// keep the key and line they belong to.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WebSpec {
+    pub kind: WebKind,
+    /// Meridian profile, one sub-table: `[web.profile.funnel]`, `.catenoid` or `.hyperboloid`.
+    pub profile: Profile,
+    /// Angular step between a node and its A-neighbours (degrees).
+    pub angle_step_deg: f64,
+    /// First and last meridian angle (degrees, counter-clockwise from +x).
+    pub angle_range_deg: [f64; 2],
+    /// Lowest and highest level height (metres).
+    pub z_range_m: [f64; 2],
+    /// Height of the first level step; omitted = the smooth asymptotic slope.
+    #[serde(default)]
+    pub first_step_m: Option<f64>,
+    #[serde(default)]
+    pub crop: Option<CropSpec>,
 }
 
 /// A crop of the generated web.
@@ -468,7 +476,7 @@ impl Template {
             positive("panels.max_bending_stress_mpa", p.max_bending_stress_mpa)?;
             non_negative("panels.edge_clearance_mm", p.edge_clearance_mm)?;
         }
-        let WebSpec::Rotational {
+        let WebSpec {
             angle_step_deg,
             crop,
             ..

@@ -16,7 +16,7 @@ use crate::web::{Closure, Crop, CropPlane, Families, Family, Role, Vec3, Web};
 /// A meridian profile `ρ(z)` (metres). Only the negatively curved part (`ρ'' > 0`) carries
 /// real asymptotic directions.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Profile {
     /// `ρ = r_min + c·|z − z_waist|^p` with `p > 1`; `p = 2` is the quadratic funnel. With
     /// `p > 2` the surface turns cylindrical towards the waist and the A-lines turn vertical.
@@ -261,6 +261,12 @@ pub fn rotational_aag(opts: &RotationalOptions) -> Result<Web, WebError> {
         }
     }
     let verts = keep_on_quads(rows, cols, verts);
+    // Trim the grid to the nodes the crop kept, so no empty rows or columns remain.
+    let i0 = verts.iter().map(|v| v.0).min().unwrap_or(0);
+    let j0 = verts.iter().map(|v| v.1).min().unwrap_or(0);
+    let rows = verts.iter().map(|v| v.0 + 1 - i0).max().unwrap_or(0);
+    let cols = verts.iter().map(|v| v.1 + 1 - j0).max().unwrap_or(0);
+    let verts = verts.into_iter().map(|(i, j, p)| (i - i0, j - j0, p));
     let mut crop = opts.crop.clone();
     crop.boundaries.extend(range_planes(opts, &z));
     let web = Web::try_new(rows, cols, Closure::None, verts)?;
