@@ -53,3 +53,28 @@ pub fn malformed(name: &str) -> PathBuf {
         .join("tests/data/malformed")
         .join(name)
 }
+
+/// The Python of the validator venv (`LAMELLA_PYTHON`, set by `scripts/test.sh`). `None` with a
+/// note when it is not set, unless `LAMELLA_REQUIRE_VALIDATORS=1` makes that a failure.
+pub fn validator_python() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("LAMELLA_PYTHON") {
+        return Some(PathBuf::from(p));
+    }
+    if std::env::var("LAMELLA_REQUIRE_VALIDATORS").as_deref() == Ok("1") {
+        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but LAMELLA_PYTHON is not set");
+    }
+    eprintln!("note: LAMELLA_PYTHON not set (run scripts/test.sh); this test checks nothing");
+    None
+}
+
+/// The `node_modules` folder holding `gltf-validator` (`LAMELLA_NODE_MODULES`).
+pub fn validator_node_modules() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("LAMELLA_NODE_MODULES") {
+        return Some(PathBuf::from(p));
+    }
+    if std::env::var("LAMELLA_REQUIRE_VALIDATORS").as_deref() == Ok("1") {
+        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but LAMELLA_NODE_MODULES is not set");
+    }
+    eprintln!("note: LAMELLA_NODE_MODULES not set (run scripts/test.sh); this test checks nothing");
+    None
+}

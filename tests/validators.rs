@@ -1,0 +1,61 @@
+//! The third-party readers of the harness are installed, at the pinned versions, and work.
+//! The exporter tests rely on them; this test fails rather than let them skip silently.
+
+mod common;
+use common::*;
+
+use std::process::Command;
+
+#[test]
+fn python_readers_are_the_pinned_versions() {
+    let Some(py) = validator_python() else { return };
+    let script = "import cadquery, ezdxf, numpy, shapely, OCP\n\
+                  from importlib.metadata import version\n\
+                  print(cadquery.__version__, ezdxf.__version__, version('cadquery-ocp'))\n\
+                  doc = ezdxf.new('R2000'); doc.modelspace().add_circle((0, 0), 4.5)\n\
+                  assert len(doc.audit().errors) == 0\n\
+                  box = cadquery.Workplane().box(10, 20, 30).val()\n\
+                  assert box.isValid() and abs(box.Volume() - 6000.0) < 1e-6\n";
+    let o = Command::new(&py)
+        .args(["-c", script])
+        .output()
+        .expect("python runs");
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Vec<&str> = out.split_whitespace().collect();
+    assert_eq!(v.first().copied(), Some("2.8.0"), "cadquery version: {out}");
+    assert_eq!(v.get(1).copied(), Some("1.4.5"), "ezdxf version: {out}");
+    assert!(
+        v.get(2).is_some_and(|s| s.starts_with("7.9.3")),
+        "OCCT version: {out}"
+    );
+}
+
+#[test]
+fn gltf_validator_loads() {
+    let Some(nm) = validator_node_modules() else {
+        return;
+    };
+    let o = Command::new("node")
+        .current_dir(nm.parent().expect("npm folder"))
+        .args(["-e", "console.log(require('gltf-validator').version())"])
+        .output()
+        .expect("node runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("2.0.0"));
+}
+
+#[test]
+fn document_tools_run() {
+    if validator_python().is_none() {
+        return;
+    }
+    for (tool, arg) in [
+        ("qpdf", "--version"),
+        ("pdftoppm", "-v"),
+        ("rsvg-convert", "--version"),
+    ] {
+        let o = Command::new(tool).arg(arg).output();
+        assert!(o.is_ok_and(|o| o.status.success()), "{tool} does not run");
+    }
+}
