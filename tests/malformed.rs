@@ -68,6 +68,11 @@ const CORPUS: &[(&str, &str)] = &[
     ("json-unknown-role.json", "unknown variant `X`"),
     ("json-not-a-web-type.json", "u=A is not a known web type"),
     ("json-truncated.json", "EOF while parsing"),
+    (
+        "json-coincident-vertices.json",
+        "vertices N001-000 and N001-001 coincide",
+    ),
+    ("json-huge-grid.json", "larger than the supported"),
 ];
 
 #[test]

@@ -356,6 +356,7 @@ impl Web {
             crop: Crop::default(),
         };
         web.validate_connectivity()?;
+        web.validate_edges()?;
         Ok(web)
     }
 
@@ -509,6 +510,29 @@ impl Web {
         out
     }
 
+    /// Grid edges must have length: coincident neighbours make every angle and normal
+    /// undefined.
+    fn validate_edges(&self) -> Result<(), WebError> {
+        for (i, j, p) in self.vertices() {
+            for fam in [Family::U, Family::V] {
+                let (di, dj) = fam.step();
+                let Some((ni, nj)) = self.offset(i, j, di, dj) else {
+                    continue;
+                };
+                if let Some(q) = self.position(ni, nj) {
+                    if (q - p).norm() <= MIN_EDGE_M {
+                        return Err(WebError::Grid(format!(
+                            "vertices {} and {} coincide (edge shorter than {MIN_EDGE_M} m)",
+                            node_id(i, j),
+                            node_id(ni, nj)
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
     fn validate_connectivity(&self) -> Result<(), WebError> {
         let n = self.positions.len();
         let mut on_quad = vec![false; n];
@@ -569,8 +593,12 @@ impl Web {
     }
 }
 
-/// Largest grid (rows × cols) accepted: protects against absurd sizes in hand-written files.
-pub const MAX_GRID_CELLS: usize = 50_000_000;
+/// Largest grid (rows × cols) accepted, about 2000 × 2000: protects against absurd sizes in
+/// hand-written files (the presence mask is allocated for the whole grid).
+pub const MAX_GRID_CELLS: usize = 4_000_000;
+
+/// Shortest grid edge accepted (metres): a nanometre, far below any printed coordinate.
+pub const MIN_EDGE_M: f64 = 1e-9;
 
 /// The node ID used in every file: `N<row>-<col>`, three digits at least.
 pub fn node_id(i: usize, j: usize) -> String {
