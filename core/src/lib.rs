@@ -8,6 +8,7 @@ pub mod error;
 pub mod gridify;
 pub mod load;
 pub mod obj;
+pub mod optimize;
 pub mod residual;
 pub mod rotational;
 pub mod web;

@@ -372,6 +372,34 @@ impl Web {
         self
     }
 
+    /// The same web with new positions for its present vertices, given in row-major order
+    /// (the order of [`Web::vertices`]).
+    pub fn with_vertex_positions(&self, positions: &[Vec3]) -> Result<Web, WebError> {
+        if positions.len() != self.vertex_count() {
+            return Err(WebError::Grid(format!(
+                "{} positions given for {} vertices",
+                positions.len(),
+                self.vertex_count()
+            )));
+        }
+        let mut out = self.clone();
+        let mut it = positions.iter();
+        for (k, slot) in out.positions.iter_mut().enumerate() {
+            if slot.is_some() {
+                let p = *it.next().unwrap_or(&Vec3::zeros());
+                if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                    return Err(WebError::NonFinite(format!(
+                        "vertex {}",
+                        node_id(k / self.cols, k % self.cols)
+                    )));
+                }
+                *slot = Some(p);
+            }
+        }
+        out.validate_edges()?;
+        Ok(out)
+    }
+
     pub fn rows(&self) -> usize {
         self.rows
     }

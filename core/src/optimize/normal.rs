@@ -1,0 +1,128 @@
+//! Normal equations on a fixed sparsity pattern, factorized by faer's sparse Cholesky.
+//!
+//! Every row of the least-squares system touches a handful of scalar variables, so
+//! `H = Σ w gᵀg + diag` is assembled directly: each row knows, once, where each of its variable
+//! pairs lands in the lower triangle, and each iteration only accumulates numbers. The symbolic
+//! analysis (ordering, elimination tree) is done once per pattern and reused for every
+//! numeric factorization.
+
+use faer::Side;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+
+use crate::error::WebError;
+
+/// A lower-triangular CSC pattern and the value slot of every (row-variable pair).
+#[derive(Debug)]
+pub(crate) struct NormalSystem {
+    n: usize,
+    pattern: SymbolicSparseColMat<usize>,
+    symbolic: SymbolicLlt<usize>,
+    /// Value slot of the diagonal entry of each variable.
+    diag_slot: Vec<usize>,
+    /// For each row, the slot of each variable pair (p ≥ q in local order), flattened, with a
+    /// factor 2 where one variable stands twice in a row (both orders land on the diagonal).
+    pair_slots: Vec<(usize, f64)>,
+    /// Start of each row's pairs in `pair_slots`.
+    pair_start: Vec<usize>,
+    values: Vec<f64>,
+}
+
+impl NormalSystem {
+    /// Builds the pattern of `n` variables for rows given by their variable lists.
+    pub(crate) fn new(n: usize, row_vars: &[&[u32]]) -> Result<Self, WebError> {
+        let mut entries: Vec<(usize, usize)> = (0..n).map(|k| (k, k)).collect();
+        for vars in row_vars {
+            for (p, &a) in vars.iter().enumerate() {
+                for &b in &vars[..=p] {
+                    let (a, b) = (a as usize, b as usize);
+                    // (column, row) with row ≥ column: the lower triangle.
+                    entries.push((a.min(b), a.max(b)));
+                }
+            }
+        }
+        entries.sort_unstable();
+        entries.dedup();
+        let mut col_ptr = vec![0usize; n + 1];
+        for &(c, _) in &entries {
+            col_ptr[c + 1] += 1;
+        }
+        for c in 0..n {
+            col_ptr[c + 1] += col_ptr[c];
+        }
+        let row_idx: Vec<usize> = entries.iter().map(|&(_, r)| r).collect();
+        let slot = |c: usize, r: usize| -> usize {
+            let rows = &row_idx[col_ptr[c]..col_ptr[c + 1]];
+            // Every pair was inserted above, so the search always succeeds.
+            col_ptr[c] + rows.binary_search(&r).unwrap_or(0)
+        };
+        let diag_slot = (0..n).map(|k| slot(k, k)).collect();
+        let mut pair_slots = Vec::new();
+        let mut pair_start = Vec::with_capacity(row_vars.len() + 1);
+        for vars in row_vars {
+            pair_start.push(pair_slots.len());
+            for (p, &a) in vars.iter().enumerate() {
+                for (q, &b) in vars[..=p].iter().enumerate() {
+                    let (a, b) = (a as usize, b as usize);
+                    let factor = if a == b && p != q { 2.0 } else { 1.0 };
+                    pair_slots.push((slot(a.min(b), a.max(b)), factor));
+                }
+            }
+        }
+        pair_start.push(pair_slots.len());
+        let nnz = row_idx.len();
+        let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower)
+            .map_err(|e| WebError::Generator(format!("symbolic factorization failed: {e:?}")))?;
+        Ok(NormalSystem {
+            n,
+            pattern,
+            symbolic,
+            diag_slot,
+            pair_slots,
+            pair_start,
+            values: vec![0.0; nnz],
+        })
+    }
+
+    /// Stored entries of the lower triangle of `H`.
+    pub(crate) fn nonzeros(&self) -> usize {
+        self.values.len()
+    }
+
+    /// Clears `H` and sets its diagonal to `diag[k]`.
+    pub(crate) fn reset(&mut self, diag: &[f64]) {
+        debug_assert_eq!(diag.len(), self.n);
+        self.values.fill(0.0);
+        for (k, &d) in diag.iter().enumerate() {
+            self.values[self.diag_slot[k]] = d;
+        }
+    }
+
+    /// Adds `w · g gᵀ` of row `row` (gradient `g` in the row's local variable order).
+    #[inline]
+    pub(crate) fn add_row(&mut self, row: usize, w: f64, g: &[f64]) {
+        let slots = &self.pair_slots[self.pair_start[row]..self.pair_start[row + 1]];
+        let mut k = 0;
+        for p in 0..g.len() {
+            let wp = w * g[p];
+            for &gq in &g[..=p] {
+                let (slot, factor) = slots[k];
+                self.values[slot] += factor * wp * gq;
+                k += 1;
+            }
+        }
+        debug_assert_eq!(k, slots.len());
+    }
+
+    /// Factorizes `H` (numeric phase only) and solves `H x = rhs` in place.
+    pub(crate) fn solve(&self, rhs: &mut [f64]) -> Result<(), WebError> {
+        let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
+        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), mat, Side::Lower)
+            .map_err(|e| WebError::Generator(format!("normal equations not positive: {e:?}")))?;
+        let col = faer::ColMut::from_slice_mut(rhs);
+        llt.solve_in_place(col.as_mat_mut());
+        Ok(())
+    }
+}

@@ -1,0 +1,411 @@
+//! The optimization problem of a web: variables (vertices and the auxiliaries of Table 1),
+//! rows (constraints, fairness, edits), and the fold guard.
+
+use crate::error::WebError;
+use crate::residual::star_normal;
+use crate::web::{Family, Role, Vec3, Web, node_id};
+
+use super::rows::{Class, Kind, Row};
+
+/// A vertex pulled towards a target (metres), gradually over the first iterations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Handle {
+    pub node: (usize, usize),
+    pub target_m: Vec3,
+    /// Weight relative to the hard constraints (1 = as strong).
+    pub weight: f64,
+}
+
+/// Vertices that must stay on a plane (hard constraint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaneGlide {
+    pub nodes: Vec<(usize, usize)>,
+    pub point_m: Vec3,
+    pub normal: Vec3,
+    /// What the plane is (`"bottom slab"`), for reports.
+    pub label: String,
+}
+
+/// Design edits: soft handles and hard planes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Edits {
+    pub handles: Vec<Handle>,
+    pub planes: Vec<PlaneGlide>,
+}
+
+impl Edits {
+    /// Whether there is anything that pulls the web (planes alone only constrain it).
+    pub fn is_empty(&self) -> bool {
+        self.handles.is_empty()
+    }
+}
+
+/// Variables and rows of one optimization.
+#[derive(Debug)]
+pub(crate) struct Problem {
+    pub x: Vec<f64>,
+    pub rows: Vec<Row>,
+    /// Scalar variables that are vertex coordinates: `0..vertex_vars`.
+    pub vertex_vars: usize,
+    /// Mean edge length (metres): positions are `x · scale`.
+    scale: f64,
+    rows_cols: (usize, usize),
+    /// Vertex index of each grid cell.
+    vid: Vec<Option<u32>>,
+    /// Handle rows: (row index, start, target) in scaled coordinates, per coordinate.
+    handle_rows: Vec<(usize, f64, f64)>,
+    /// Quads (vertex bases) and their normals before the last step, for the flip test.
+    quads: Vec<[u32; 4]>,
+    /// Polylines of the web's families, as vertex bases, for the turning-angle test.
+    lines: Vec<Vec<u32>>,
+}
+
+impl Problem {
+    pub(crate) fn build(web: &Web, edits: &Edits) -> Result<Problem, WebError> {
+        let families = web.families();
+        let Some(t) = families.web_type() else {
+            return Err(WebError::Families(
+                "the web has no family roles to optimize".into(),
+            ));
+        };
+        let a = families.with_role(Role::A);
+        let g = families.with_role(Role::G);
+        if a.len() < 2 && g.len() < 2 || (a.is_empty() && g.len() == 3) {
+            return Err(WebError::Families(format!(
+                "{} webs are not optimized (AAG, AGG, AGAG, A-net and G-net are)",
+                t.name()
+            )));
+        }
+        let scale = web.mean_edge_length();
+        let (rows, cols) = (web.rows(), web.cols());
+        let mut vid = vec![None; rows * cols];
+        let mut x = Vec::new();
+        for (k, (i, j, p)) in web.vertices().enumerate() {
+            vid[i * cols + j] = Some((3 * k) as u32);
+            x.extend([p.x / scale, p.y / scale, p.z / scale]);
+        }
+        let vertex_vars = x.len();
+        let base = |i: usize, j: usize| vid[i * cols + j];
+        let nb = |i: usize, j: usize, f: Family, d: i64| -> Option<u32> {
+            let (di, dj) = f.step();
+            let (a, b) = web.offset(i, j, di * d, dj * d)?;
+            base(a, b)
+        };
+        let star = |i: usize, j: usize, f1: Family, f2: Family| -> Option<[u32; 4]> {
+            Some([
+                nb(i, j, f1, 1)?,
+                nb(i, j, f2, 1)?,
+                nb(i, j, f1, -1)?,
+                nb(i, j, f2, -1)?,
+            ])
+        };
+        let pos = |b: u32, x: &[f64]| {
+            let b = b as usize;
+            Vec3::new(x[b], x[b + 1], x[b + 2])
+        };
+        let mut out = Vec::new();
+        for (i, j, _) in web.vertices() {
+            let Some(v) = base(i, j) else { continue };
+            let mut normal = None;
+            if a.len() >= 2 {
+                if let Some(s) = star(i, j, a[0], a[1]) {
+                    let e = s.map(|q| pos(q, &x) - pos(v, &x));
+                    let n0 = star_normal(&e);
+                    let n = x.len() as u32;
+                    x.extend([n0.x, n0.y, n0.z]);
+                    for w in s {
+                        out.push(Row::new(Kind::StarEdge { n, v, w }, Class::Hard, 1.0));
+                    }
+                    out.push(Row::new(Kind::Unit { n }, Class::Hard, 1.0));
+                    normal = Some(n);
+                }
+            }
+            if g.len() >= 2 {
+                if let Some(s) = star(i, j, g[0], g[1]) {
+                    let len = edge_lengths(&x, v, &s);
+                    for swap in [false, true] {
+                        out.push(Row::new(
+                            Kind::EqualAngle { v, p: s, len, swap },
+                            Class::Hard,
+                            1.0,
+                        ));
+                    }
+                    if a.len() < 2 {
+                        // AGG: the normal is the bisector sum; A families asymptotic to it.
+                        let e = s.map(|q| pos(q, &x) - pos(v, &x));
+                        let b1 = e[0] / len[0] + e[2] / len[2];
+                        let b2 = e[1] / len[1] + e[3] / len[3];
+                        let sign = if b1.dot(&b2) < 0.0 { -1.0 } else { 1.0 };
+                        for &fam in &a {
+                            for d in [1, -1] {
+                                if let Some(p) = nb(i, j, fam, d) {
+                                    out.push(Row::new(
+                                        Kind::AsymptoticG {
+                                            v,
+                                            p: s,
+                                            len,
+                                            sign,
+                                            a: p,
+                                        },
+                                        Class::Hard,
+                                        1.0,
+                                    ));
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+            if let Some(n) = normal {
+                // G families against the A-star normal, with a binormal auxiliary each.
+                for &fam in &g {
+                    let (Some(pa), Some(pc)) = (nb(i, j, fam, 1), nb(i, j, fam, -1)) else {
+                        continue;
+                    };
+                    let m0 = (pos(pa, &x) - pos(v, &x)).cross(&(pos(pc, &x) - pos(v, &x)));
+                    let m = x.len() as u32;
+                    x.extend([m0.x, m0.y, m0.z]);
+                    for k in 0..3u8 {
+                        out.push(Row::new(
+                            Kind::Cross {
+                                m,
+                                k,
+                                v,
+                                a: pa,
+                                c: pc,
+                            },
+                            Class::Hard,
+                            1.0,
+                        ));
+                    }
+                    out.push(Row::new(Kind::Dot { n, m }, Class::Hard, 1.0));
+                }
+            }
+        }
+        // Fairness: second differences along every polyline of the web's families.
+        let mut lines = Vec::new();
+        for (fam, _) in families.assigned() {
+            for line in web.polylines(fam) {
+                let ids: Vec<u32> = line.iter().filter_map(|&(i, j)| base(i, j)).collect();
+                for w in ids.windows(3) {
+                    for k in 0..3u8 {
+                        out.push(Row::new(
+                            Kind::SecondDiff {
+                                a: w[0],
+                                b: w[1],
+                                c: w[2],
+                                k,
+                            },
+                            Class::Fair,
+                            1.0,
+                        ));
+                    }
+                }
+                if ids.len() >= 3 {
+                    lines.push(ids);
+                }
+            }
+        }
+        let mut handle_rows = Vec::new();
+        for h in &edits.handles {
+            let Some(v) = base_checked(web, &vid, h.node)? else {
+                continue;
+            };
+            if !(h.weight.is_finite() && h.weight > 0.0) {
+                return Err(WebError::Generator(format!(
+                    "handle {}: weight {} must be positive",
+                    node_id(h.node.0, h.node.1),
+                    h.weight
+                )));
+            }
+            let t = h.target_m / scale;
+            for k in 0..3 {
+                let s = v + k as u32;
+                handle_rows.push((out.len(), x[s as usize], t[k]));
+                out.push(Row::new(
+                    Kind::Target {
+                        s,
+                        target: x[s as usize],
+                    },
+                    Class::Edit,
+                    h.weight,
+                ));
+            }
+        }
+        for pl in &edits.planes {
+            let len = pl.normal.norm();
+            if !(len > 0.0 && len.is_finite()) {
+                return Err(WebError::Generator(format!(
+                    "plane `{}` has no normal",
+                    pl.label
+                )));
+            }
+            let nrm = pl.normal / len;
+            let offset = nrm.dot(&pl.point_m) / scale;
+            for &node in &pl.nodes {
+                let Some(v) = base_checked(web, &vid, node)? else {
+                    continue;
+                };
+                out.push(Row::new(
+                    Kind::Plane {
+                        v,
+                        normal: [nrm.x, nrm.y, nrm.z],
+                        offset,
+                    },
+                    Class::Hard,
+                    1.0,
+                ));
+            }
+        }
+        let mut quads = Vec::new();
+        for i in 0..rows {
+            for j in 0..cols {
+                let c: Option<Vec<u32>> = [(0, 0), (1, 0), (1, 1), (0, 1)]
+                    .into_iter()
+                    .map(|(di, dj)| web.offset(i, j, di, dj).and_then(|(a, b)| base(a, b)))
+                    .collect();
+                if let Some(c) = c {
+                    quads.push([c[0], c[1], c[2], c[3]]);
+                }
+            }
+        }
+        Ok(Problem {
+            x,
+            rows: out,
+            vertex_vars,
+            scale,
+            rows_cols: (rows, cols),
+            vid,
+            handle_rows,
+            quads,
+            lines,
+        })
+    }
+
+    /// Moves every handle target to `start + ramp · (target − start)`.
+    pub(crate) fn set_handle_ramp(&mut self, ramp: f64) {
+        for &(r, start, target) in &self.handle_rows {
+            if let Kind::Target { s, .. } = self.rows[r].kind {
+                self.rows[r].kind = Kind::Target {
+                    s,
+                    target: start + ramp * (target - start),
+                };
+            }
+        }
+    }
+
+    /// Largest absolute value of the hard rows at the current variables.
+    pub(crate) fn constraint_max(&self) -> f64 {
+        let mut g = [0.0; 32];
+        self.rows
+            .iter()
+            .filter(|r| r.class == Class::Hard)
+            .map(|r| r.eval(&self.x, &mut g[..r.vars.len()]).abs())
+            .fold(0.0, f64::max)
+    }
+
+    /// Applies `delta` unless it folds a polyline beyond `limit_deg` or flips a quad; returns
+    /// what it would have folded otherwise (and leaves `x` unchanged).
+    pub(crate) fn try_step(&mut self, delta: &[f64], limit_deg: f64) -> Option<String> {
+        let new: Vec<f64> = self.x.iter().zip(delta).map(|(a, d)| a + d).collect();
+        if new.iter().any(|v| !v.is_finite()) {
+            return Some("non-finite step".into());
+        }
+        let p = |x: &[f64], b: u32| {
+            let b = b as usize;
+            Vec3::new(x[b], x[b + 1], x[b + 2])
+        };
+        let limit = limit_deg.to_radians().cos();
+        for line in &self.lines {
+            for w in line.windows(3) {
+                let (a, b) = (p(&new, w[1]) - p(&new, w[0]), p(&new, w[2]) - p(&new, w[1]));
+                let c = a.dot(&b) / (a.norm() * b.norm());
+                if c < limit {
+                    let was = {
+                        let (a0, b0) = (
+                            p(&self.x, w[1]) - p(&self.x, w[0]),
+                            p(&self.x, w[2]) - p(&self.x, w[1]),
+                        );
+                        a0.dot(&b0) / (a0.norm() * b0.norm())
+                    };
+                    // A fold the input already had is not the step's doing.
+                    if was >= limit {
+                        return Some(format!(
+                            "turning angle {:.1} deg at {}",
+                            c.clamp(-1.0, 1.0).acos().to_degrees(),
+                            self.name(w[1])
+                        ));
+                    }
+                }
+            }
+        }
+        for q in &self.quads {
+            let n_old =
+                (p(&self.x, q[2]) - p(&self.x, q[0])).cross(&(p(&self.x, q[3]) - p(&self.x, q[1])));
+            let n_new = (p(&new, q[2]) - p(&new, q[0])).cross(&(p(&new, q[3]) - p(&new, q[1])));
+            if n_old.dot(&n_new) <= 0.0 {
+                return Some(format!("face flip at quad of {}", self.name(q[0])));
+            }
+        }
+        self.x = new;
+        None
+    }
+
+    /// Refreshes the lagged edge lengths of the equal-angle and G-normal rows.
+    pub(crate) fn update_lagged(&mut self) {
+        for r in &mut self.rows {
+            match &mut r.kind {
+                Kind::EqualAngle { v, p, len, .. } | Kind::AsymptoticG { v, p, len, .. } => {
+                    *len = edge_lengths(&self.x, *v, p);
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// The web at the current variables (metres).
+    pub(crate) fn web_from_x(&self, web: &Web) -> Result<Web, WebError> {
+        let s = self.scale;
+        let moved: Vec<Vec3> = (0..self.vertex_vars / 3)
+            .map(|k| {
+                Vec3::new(
+                    self.x[3 * k] * s,
+                    self.x[3 * k + 1] * s,
+                    self.x[3 * k + 2] * s,
+                )
+            })
+            .collect();
+        web.with_vertex_positions(&moved)
+    }
+
+    fn name(&self, b: u32) -> String {
+        let cols = self.rows_cols.1;
+        match self.vid.iter().position(|&v| v == Some(b)) {
+            Some(k) => node_id(k / cols, k % cols),
+            None => format!("variable {b}"),
+        }
+    }
+}
+
+fn base_checked(
+    web: &Web,
+    vid: &[Option<u32>],
+    node: (usize, usize),
+) -> Result<Option<u32>, WebError> {
+    let (i, j) = node;
+    if i >= web.rows() || j >= web.cols() || vid[i * web.cols() + j].is_none() {
+        return Err(WebError::Generator(format!(
+            "edit names vertex {} which the web does not have",
+            node_id(i, j)
+        )));
+    }
+    Ok(vid[i * web.cols() + j])
+}
+
+fn edge_lengths(x: &[f64], v: u32, p: &[u32; 4]) -> [f64; 4] {
+    let q = |b: u32| {
+        let b = b as usize;
+        Vec3::new(x[b], x[b + 1], x[b + 2])
+    };
+    p.map(|b| (q(b) - q(v)).norm().max(1e-12))
+}

@@ -1,0 +1,319 @@
+//! The rows of the least-squares system: each a scalar function of a few variables, with its
+//! gradient. Hard constraints (Table 1 of the paper) and soft terms share this form; only their
+//! weight differs.
+//!
+//! Variables are scalars in one vector `x`; a 3-vector (vertex, normal, binormal) occupies
+//! three consecutive slots starting at its base index. Positions are scaled by the mean edge
+//! length, so every row is of order one.
+
+/// What a row measures. Indices are base indices of 3-vectors unless said otherwise.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Kind {
+    /// `n · (x_w − x_v)`: planar vertex star (eq. 6).
+    StarEdge { n: u32, v: u32, w: u32 },
+    /// `n · n − 1` (eq. 7).
+    Unit { n: u32 },
+    /// `m_k − ((x_a − x_v) × (x_c − x_v))_k`: the binormal of a geodesic polyline (eq. 13).
+    Cross {
+        m: u32,
+        k: u8,
+        v: u32,
+        a: u32,
+        c: u32,
+    },
+    /// `n · m`: the osculating plane contains the normal (eq. 13).
+    Dot { n: u32, m: u32 },
+    /// Equal opposite angles (eq. 9) with edge lengths of the previous iteration:
+    /// `e₁·e₂/(l₁l₂) − e₃·e₄/(l₃l₄)` (`swap` = the second equation, `e₂·e₃ − e₄·e₁`).
+    EqualAngle {
+        v: u32,
+        p: [u32; 4],
+        len: [f64; 4],
+        swap: bool,
+    },
+    /// `n̄ · (x_a − x_v)` with `n̄ = g₁ + g₃ ± (g₂ + g₄)` from lagged lengths: the tangent
+    /// osculating plane of an asymptotic diagonal in a G-net (eqs. 10, 12).
+    AsymptoticG {
+        v: u32,
+        p: [u32; 4],
+        len: [f64; 4],
+        sign: f64,
+        a: u32,
+    },
+    /// `x_a − 2 x_b + x_c` in coordinate `k`: fairness of a polyline.
+    SecondDiff { a: u32, b: u32, c: u32, k: u8 },
+    /// `x_s − target`: one scalar variable pulled to a value (handles, fixed points).
+    Target { s: u32, target: f64 },
+    /// `normal · x_v − offset`: a vertex gliding on a plane (normal of unit length).
+    Plane {
+        v: u32,
+        normal: [f64; 3],
+        offset: f64,
+    },
+}
+
+/// A row: what it measures, how it is weighted, and its variables in local order.
+#[derive(Debug, Clone)]
+pub(crate) struct Row {
+    pub kind: Kind,
+    pub class: Class,
+    /// Weight factor within the class (1 for hard constraints).
+    pub weight: f64,
+    pub vars: Vec<u32>,
+}
+
+/// Weight classes, scheduled by the optimizer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Class {
+    /// The web constraints and gliding: always weight 1.
+    Hard,
+    /// Fairness (ω₁).
+    Fair,
+    /// Design edits with their own weight (handles, fixed points), switched off for polishing.
+    Edit,
+}
+
+fn vec3(base: u32) -> [u32; 3] {
+    [base, base + 1, base + 2]
+}
+
+impl Row {
+    pub(crate) fn new(kind: Kind, class: Class, weight: f64) -> Row {
+        let mut vars = Vec::with_capacity(18);
+        match kind {
+            Kind::StarEdge { n, v, w } => {
+                vars.extend(vec3(n));
+                vars.extend(vec3(w));
+                vars.extend(vec3(v));
+            }
+            Kind::Unit { n } => vars.extend(vec3(n)),
+            Kind::Cross { m, k, v, a, c } => {
+                vars.push(m + k as u32);
+                vars.extend(vec3(a));
+                vars.extend(vec3(c));
+                vars.extend(vec3(v));
+            }
+            Kind::Dot { n, m } => {
+                vars.extend(vec3(n));
+                vars.extend(vec3(m));
+            }
+            Kind::EqualAngle { v, p, .. } => {
+                vars.extend(vec3(v));
+                for q in p {
+                    vars.extend(vec3(q));
+                }
+            }
+            Kind::AsymptoticG { v, p, a, .. } => {
+                vars.extend(vec3(v));
+                for q in p {
+                    vars.extend(vec3(q));
+                }
+                vars.extend(vec3(a));
+            }
+            Kind::SecondDiff { a, b, c, k } => {
+                vars.extend([a + k as u32, b + k as u32, c + k as u32]);
+            }
+            Kind::Target { s, .. } => vars.push(s),
+            Kind::Plane { v, .. } => vars.extend(vec3(v)),
+        }
+        Row {
+            kind,
+            class,
+            weight,
+            vars,
+        }
+    }
+
+    /// Value of the row at `x`, and its gradient in local variable order into `g`.
+    pub(crate) fn eval(&self, x: &[f64], g: &mut [f64]) -> f64 {
+        let p3 = |b: u32| {
+            let b = b as usize;
+            [x[b], x[b + 1], x[b + 2]]
+        };
+        let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        match self.kind {
+            Kind::StarEdge { n, v, w } => {
+                let (nn, e) = (p3(n), sub(p3(w), p3(v)));
+                for k in 0..3 {
+                    g[k] = e[k];
+                    g[3 + k] = nn[k];
+                    g[6 + k] = -nn[k];
+                }
+                dot(nn, e)
+            }
+            Kind::Unit { n } => {
+                let nn = p3(n);
+                for k in 0..3 {
+                    g[k] = 2.0 * nn[k];
+                }
+                dot(nn, nn) - 1.0
+            }
+            Kind::Cross { m, k, v, a, c } => {
+                let (ea, ec) = (sub(p3(a), p3(v)), sub(p3(c), p3(v)));
+                let k = k as usize;
+                let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+                // f_k = ea_i ec_j − ea_j ec_i
+                let f = ea[i] * ec[j] - ea[j] * ec[i];
+                g[0] = 1.0;
+                g[1..10].fill(0.0);
+                // ∂f/∂ea, ∂f/∂ec; the row is m_k − f, and x_v enters with −(∂ea + ∂ec).
+                g[1 + i] = -ec[j];
+                g[1 + j] = ec[i];
+                g[4 + j] = -ea[i];
+                g[4 + i] = ea[j];
+                for q in 0..3 {
+                    g[7 + q] = -(g[1 + q] + g[4 + q]);
+                }
+                x[m as usize + k] - f
+            }
+            Kind::Dot { n, m } => {
+                let (nn, mm) = (p3(n), p3(m));
+                g[..3].copy_from_slice(&mm);
+                g[3..6].copy_from_slice(&nn);
+                dot(nn, mm)
+            }
+            Kind::EqualAngle { v, p, len, swap } => {
+                let xv = p3(v);
+                let e: [[f64; 3]; 4] = p.map(|q| sub(p3(q), xv));
+                // (a, b) − (c, d): pairs of edge indices in the two products.
+                let ((a, b), (c, d)) = if swap {
+                    ((1, 2), (3, 0))
+                } else {
+                    ((0, 1), (2, 3))
+                };
+                let s1 = 1.0 / (len[a] * len[b]);
+                let s2 = 1.0 / (len[c] * len[d]);
+                g.fill(0.0);
+                for k in 0..3 {
+                    g[3 + 3 * a + k] += s1 * e[b][k];
+                    g[3 + 3 * b + k] += s1 * e[a][k];
+                    g[3 + 3 * c + k] -= s2 * e[d][k];
+                    g[3 + 3 * d + k] -= s2 * e[c][k];
+                }
+                for k in 0..3 {
+                    g[k] = -(g[3 + k] + g[6 + k] + g[9 + k] + g[12 + k]);
+                }
+                s1 * dot(e[a], e[b]) - s2 * dot(e[c], e[d])
+            }
+            Kind::AsymptoticG { v, p, len, sign, a } => {
+                let xv = p3(v);
+                let e: [[f64; 3]; 4] = p.map(|q| sub(p3(q), xv));
+                let coef = [1.0 / len[0], sign / len[1], 1.0 / len[2], sign / len[3]];
+                let mut nb = [0.0; 3];
+                for (q, ek) in e.iter().enumerate() {
+                    for k in 0..3 {
+                        nb[k] += coef[q] * ek[k];
+                    }
+                }
+                let ea = sub(p3(a), xv);
+                g.fill(0.0);
+                for q in 0..4 {
+                    for k in 0..3 {
+                        g[3 + 3 * q + k] = coef[q] * ea[k];
+                    }
+                }
+                for k in 0..3 {
+                    g[15 + k] = nb[k];
+                    // x_v enters every edge and ea with a minus sign.
+                    g[k] = -(g[3 + k] + g[6 + k] + g[9 + k] + g[12 + k]) - nb[k];
+                }
+                dot(nb, ea)
+            }
+            Kind::SecondDiff { a, b, c, k } => {
+                g[0] = 1.0;
+                g[1] = -2.0;
+                g[2] = 1.0;
+                let k = k as usize;
+                x[a as usize + k] - 2.0 * x[b as usize + k] + x[c as usize + k]
+            }
+            Kind::Target { s, target } => {
+                g[0] = 1.0;
+                x[s as usize] - target
+            }
+            Kind::Plane { v, normal, offset } => {
+                g[..3].copy_from_slice(&normal);
+                dot(normal, p3(v)) - offset
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every row's analytic gradient against central differences.
+    #[test]
+    fn gradients_match_finite_differences() {
+        let x: Vec<f64> = (0..30)
+            .map(|k| ((k * 7919 % 97) as f64 / 97.0) - 0.5 + 0.3 * (k % 3) as f64)
+            .collect();
+        let rows = [
+            Row::new(Kind::StarEdge { n: 0, v: 3, w: 6 }, Class::Hard, 1.0),
+            Row::new(Kind::Unit { n: 9 }, Class::Hard, 1.0),
+            Row::new(
+                Kind::Cross {
+                    m: 12,
+                    k: 1,
+                    v: 15,
+                    a: 18,
+                    c: 21,
+                },
+                Class::Hard,
+                1.0,
+            ),
+            Row::new(Kind::Dot { n: 0, m: 12 }, Class::Hard, 1.0),
+            Row::new(
+                Kind::EqualAngle {
+                    v: 0,
+                    p: [3, 6, 9, 12],
+                    len: [1.1, 0.9, 1.3, 0.7],
+                    swap: true,
+                },
+                Class::Hard,
+                1.0,
+            ),
+            Row::new(
+                Kind::AsymptoticG {
+                    v: 0,
+                    p: [3, 6, 9, 12],
+                    len: [1.1, 0.9, 1.3, 0.7],
+                    sign: -1.0,
+                    a: 15,
+                },
+                Class::Hard,
+                1.0,
+            ),
+            Row::new(
+                Kind::Plane {
+                    v: 3,
+                    normal: [0.6, 0.0, 0.8],
+                    offset: 0.2,
+                },
+                Class::Hard,
+                1.0,
+            ),
+        ];
+        for row in &rows {
+            let mut g = vec![0.0; row.vars.len()];
+            row.eval(&x, &mut g);
+            let mut scratch = vec![0.0; row.vars.len()];
+            for (p, &var) in row.vars.iter().enumerate() {
+                let h = 1e-6;
+                let mut xp = x.clone();
+                xp[var as usize] += h;
+                let fp = row.eval(&xp, &mut scratch);
+                xp[var as usize] -= 2.0 * h;
+                let fm = row.eval(&xp, &mut scratch);
+                let fd = (fp - fm) / (2.0 * h);
+                assert!(
+                    (fd - g[p]).abs() < 1e-7,
+                    "{:?} var {p}: {fd} vs {}",
+                    row.kind,
+                    g[p]
+                );
+            }
+        }
+    }
+}
