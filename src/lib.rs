@@ -4,6 +4,7 @@
 //! can drive the same code.
 
 pub mod check;
+pub mod edit;
 pub mod error;
 pub mod output;
 pub mod scenario;

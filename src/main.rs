@@ -34,6 +34,31 @@ enum Command {
     Import(ImportArgs),
     /// Generate the web of a scenario (built-in name or template file) as web.json.
     Web(WebArgs),
+    /// Project a web onto its constraints by guided projection, with optional design edits.
+    Optimize(OptimizeArgs),
+}
+
+#[derive(Args, Debug)]
+struct OptimizeArgs {
+    /// The web: an OBJ quad mesh or a web.json file.
+    web: PathBuf,
+    #[command(flatten)]
+    types: TypeArgs,
+    /// Iterations at most.
+    #[arg(long, default_value_t = 50)]
+    iterations: usize,
+    /// Design edits (TOML: handles, gliding planes); see the README.
+    #[arg(long, value_name = "FILE")]
+    edit: Option<PathBuf>,
+    /// Where to write the optimized web.json.
+    #[arg(short, long, value_name = "web.json")]
+    output: PathBuf,
+    /// Print one JSON summary instead of the per-iteration table.
+    #[arg(long)]
+    json: bool,
+    /// Fail (exit 1) when the final residual exceeds this value (relative to the mean edge).
+    #[arg(long, value_name = "X")]
+    max_residual: Option<f64>,
 }
 
 #[derive(Args, Debug)]
@@ -123,6 +148,7 @@ fn main() -> ExitCode {
         Command::Check(a) => run_check(a),
         Command::Import(a) => run_import(a),
         Command::Web(a) => run_web(a),
+        Command::Optimize(a) => run_optimize(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -197,7 +223,24 @@ fn run_import(a: ImportArgs) -> Result<(), CliError> {
 
 fn run_web(a: WebArgs) -> Result<(), CliError> {
     let template = scenario::load_template(&a.scenario)?;
-    let web = scenario::web_from_template(&template)?;
+    let made = scenario::web_from_template(&template)?;
+    let web = made.web;
+    if let Some((edits, rep)) = &made.optimized {
+        let pts: Vec<_> = web.vertices().map(|(_, _, p)| p).collect();
+        let fit = lamella_core::revolution::fit_revolution(&pts);
+        println!(
+            "optimized with {} handles and {} gliding planes: {} iterations, residual {:.2e} -> \
+             {:.2e}, largest move {:.3} m, deviation from the nearest surface of revolution \
+             {:.3} m",
+            edits.handles.len(),
+            edits.planes.len(),
+            rep.iterations,
+            rep.residual_initial,
+            rep.residual_final,
+            rep.max_move_m,
+            fit.max_deviation_m
+        );
+    }
     output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
     let fam_count = |f| web.polylines(f).iter().filter(|l| l.len() >= 2).count();
     println!(
@@ -213,4 +256,83 @@ fn run_web(a: WebArgs) -> Result<(), CliError> {
         a.output.display()
     );
     Ok(())
+}
+
+fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
+    use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
+    if a.iterations == 0 {
+        return Err(CliError::Input("--iterations must be at least 1".into()));
+    }
+    let request = a.types.request()?;
+    let loaded = load(&a.web, request)?;
+    let edits = match &a.edit {
+        None => Edits::default(),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            lamella::edit::EditSpec::from_toml(&text, &path.display().to_string())?
+                .resolve(&loaded.web)?
+        }
+    };
+    let opts = OptimizeOptions {
+        max_iterations: a.iterations,
+        ..OptimizeOptions::default()
+    };
+    let (web, rep) = optimize(&loaded.web, &edits, &opts)
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.web.display())))?;
+    output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
+    if a.json {
+        let summary = serde_json::json!({
+            "iterations": rep.iterations,
+            "residual_initial": rep.residual_initial,
+            "residual_final": rep.residual_final,
+            "seconds_per_iteration": rep.seconds_per_iteration,
+            "seconds_total": rep.seconds_total,
+            "variables": rep.variables,
+            "nonzeros": rep.nonzeros,
+            "max_turning_angle_deg": rep.max_turning_angle_deg,
+            "max_move_m": rep.max_move_m,
+            "web_type": web.web_type().map(|t| t.name()),
+            "history": rep.history.iter().map(|h| serde_json::json!({
+                "constraint_max": h.constraint_max,
+                "seconds": h.seconds,
+                "fairness": h.fairness,
+                "edits": h.edits,
+                "rejected_steps": h.rejected,
+            })).collect::<Vec<_>>(),
+        });
+        println!("{summary}");
+    } else {
+        println!("iter  constraint max  fairness  rejected  time");
+        for (k, h) in rep.history.iter().enumerate() {
+            println!(
+                "{:>4}  {:>14.3e}  {:>8.1e}  {:>8}  {:.2} ms",
+                k + 1,
+                h.constraint_max,
+                h.fairness,
+                h.rejected,
+                h.seconds * 1e3
+            );
+        }
+        println!(
+            "{} variables, {} nonzeros; residual {:.3e} -> {:.3e} in {} iterations ({:.2} ms \
+             per iteration); largest move {:.4} m; max turning angle {:.1} deg -> {}",
+            rep.variables,
+            rep.nonzeros,
+            rep.residual_initial,
+            rep.residual_final,
+            rep.iterations,
+            rep.seconds_per_iteration * 1e3,
+            rep.max_move_m,
+            rep.max_turning_angle_deg,
+            a.output.display()
+        );
+    }
+    match a.max_residual {
+        Some(x) if !(rep.residual_final <= x) => Err(CliError::Failed(format!(
+            "final residual {:.3e} exceeds --max-residual {x:.3e}",
+            rep.residual_final
+        ))),
+        _ => Ok(()),
+    }
 }

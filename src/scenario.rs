@@ -2,6 +2,7 @@
 
 use std::path::Path;
 
+use lamella_core::optimize::{Edits, OptimizeOptions, OptimizeReport, optimize};
 use lamella_core::rotational::{RotationalOptions, rotational_aag, square_polygon};
 use lamella_core::{Crop, CropPlane, Web};
 
@@ -47,8 +48,9 @@ pub fn load_template(arg: &str) -> Result<Template, CliError> {
     Ok(t)
 }
 
-/// Generates the web a template describes.
-pub fn web_from_template(t: &Template) -> Result<Web, CliError> {
+/// Generates the web a template describes: the rotational web, optimized with the template's
+/// edit when it has one.
+pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
     let WebSpec {
         kind: WebKind::Rotational,
         profile,
@@ -57,6 +59,7 @@ pub fn web_from_template(t: &Template) -> Result<Web, CliError> {
         z_range_m,
         first_step_m,
         crop,
+        edit,
     } = &t.web;
     let mut c = Crop::default();
     if let Some(spec) = crop {
@@ -80,6 +83,27 @@ pub fn web_from_template(t: &Template) -> Result<Web, CliError> {
         first_step_m: *first_step_m,
         crop: c,
     };
-    rotational_aag(&opts)
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))
+    let web = rotational_aag(&opts)
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let Some(edit) = edit else {
+        return Ok(ScenarioWeb {
+            web,
+            optimized: None,
+        });
+    };
+    let edits = edit.resolve(&web)?;
+    let (out, report) = optimize(&web, &edits, &OptimizeOptions::default()).map_err(|e| {
+        CliError::Input(format!("scenario `{}`: optimization: {e}", t.scenario.name))
+    })?;
+    Ok(ScenarioWeb {
+        web: out,
+        optimized: Some((edits, report)),
+    })
+}
+
+/// A scenario's web, with the optimization that made it when the template has an edit.
+#[derive(Debug, Clone)]
+pub struct ScenarioWeb {
+    pub web: Web,
+    pub optimized: Option<(Edits, OptimizeReport)>,
 }

@@ -70,6 +70,9 @@ pub struct WebSpec {
     pub first_step_m: Option<f64>,
     #[serde(default)]
     pub crop: Option<CropSpec>,
+    /// A design edit: the generated web is then optimized with it (handles, gliding planes).
+    #[serde(default)]
+    pub edit: Option<crate::edit::EditSpec>,
 }
 
 /// A crop of the generated web.

@@ -6,7 +6,7 @@ use common::*;
 use lamella_core::detect::{DETECT_RMS_TOL, assignments};
 use lamella_core::load::{TypeRequest, load_web};
 use lamella_core::residual::{ResidualKind, residuals};
-use lamella_core::{Closure, Family, Role, WebType};
+use lamella_core::{Closure, Family, Role, Vec3, WebType};
 
 #[test]
 fn propagation_aag_is_an_aag_web_with_geodesic_rows() {
@@ -142,4 +142,55 @@ fn import_writes_a_web_json_that_checks_the_same() {
     ] {
         assert_eq!(ja[key], jb[key], "{key} differs after the round trip");
     }
+}
+
+#[test]
+fn propagation_aag_polishes_to_1e_10() {
+    use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
+    let Some(dir) = webs_dir() else { return };
+    let loaded =
+        load_web(&dir.join("propagation-aag-42x36.obj"), TypeRequest::Auto).expect("imports");
+    let web = &loaded.web;
+    let (out, rep) =
+        optimize(web, &Edits::default(), &OptimizeOptions::default()).expect("polishes");
+    let after = residuals(&out, &out.families()).expect("report");
+    assert!(
+        after.max_residual() <= 1e-10,
+        "residual {:e}",
+        after.max_residual()
+    );
+    assert!(rep.iterations <= 20, "{} iterations", rep.iterations);
+    assert!(after.max_turning_deg() < 120.0);
+    // Movement against the bounding-box diagonal. Two rings inside the boundary the polish
+    // stays below 1e-3 of the diagonal; the outer rings of the published file are less exact
+    // (a corner u-line turns 72 degrees) and move up to ~2e-3 (see the optimizer issue).
+    let (mut lo, mut hi) = (Vec3::repeat(f64::MAX), Vec3::repeat(f64::MIN));
+    for (_, _, p) in web.vertices() {
+        lo = lo.inf(&p);
+        hi = hi.sup(&p);
+    }
+    let diag = (hi - lo).norm();
+    let (mut inner, mut all) = (0.0f64, 0.0f64);
+    for (i, j, p) in web.vertices() {
+        let d = (out.position(i, j).expect("kept") - p).norm();
+        all = all.max(d);
+        if i >= 2 && j >= 2 && i + 2 < web.rows() && j + 2 < web.cols() {
+            inner = inner.max(d);
+        }
+    }
+    eprintln!(
+        "moves: inner {:.2e}, all {:.2e} of the diagonal",
+        inner / diag,
+        all / diag
+    );
+    assert!(
+        inner <= 1e-3 * diag,
+        "inner move {:.2e} of the diagonal",
+        inner / diag
+    );
+    assert!(
+        all <= 2.5e-3 * diag,
+        "boundary move {:.2e} of the diagonal",
+        all / diag
+    );
 }

@@ -10,6 +10,7 @@ pub mod load;
 pub mod obj;
 pub mod optimize;
 pub mod residual;
+pub mod revolution;
 pub mod rotational;
 pub mod web;
 pub mod webjson;

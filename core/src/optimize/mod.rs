@@ -52,6 +52,10 @@ pub struct OptimizeOptions {
     /// iteration (measured on a noisy rotational web); near the manifold the steps are tiny,
     /// so the smaller ε costs no stability and gives Gauss–Newton convergence.
     pub polish_epsilon: f64,
+    /// Without edits, a web whose hard constraints are all below this value at the start is
+    /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
+    /// webs printed with six digits sit at 1e-4…1e-3).
+    pub polish_only_below: f64,
     /// Iterations over which a handle moves from its start to its target (default 10).
     pub handle_ramp_iterations: usize,
     /// Turning angle that counts as a fold (degrees, default 120).
@@ -71,6 +75,7 @@ impl Default for OptimizeOptions {
             settle_iterations: 2,
             tolerance: 1e-12,
             polish_epsilon: 1e-6,
+            polish_only_below: 2e-3,
             handle_ramp_iterations: 10,
             fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
         }
@@ -122,6 +127,7 @@ pub fn optimize(
     let row_vars: Vec<&[u32]> = problem.rows.iter().map(|r| r.vars.as_slice()).collect();
     let mut system = NormalSystem::new(problem.x.len(), &row_vars)?;
     let n = problem.x.len();
+
     let mut rhs = vec![0.0; n];
     let mut diag = vec![0.0; n];
     let mut grad = vec![0.0; 32];
@@ -131,6 +137,9 @@ pub fn optimize(
     // 0 = design, 1 = settle (edits off), 2 = polish (all soft terms off).
     let mut phase = 0u8;
     let mut last = problem.constraint_max();
+    if !has_edits && last <= opts.polish_only_below {
+        phase = 2;
+    }
     let mut prev = f64::INFINITY;
     for it in 0..opts.max_iterations {
         let t0 = Instant::now();

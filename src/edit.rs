@@ -1,0 +1,190 @@
+//! Design edits as written in an edit file (`lamella optimize --edit FILE`) or in a template's
+//! `[web.edit]` table, and their resolution against a web.
+//!
+//! ```toml
+//! [[handle]]            # a node pulled to a target (soft, weight relative to the constraints)
+//! near_m = [7.0, 0.0, 6.0]      # the node nearest this point ... or: node = "N005-007"
+//! offset_m = [0.8, 0.0, 0.0]    # target = node + offset ... or: target_m = [x, y, z]
+//! weight = 1.0
+//!
+//! [[plane]]             # nodes that glide on a plane (hard)
+//! label = "bottom slab"
+//! normal = [0.0, 0.0, -1.0]
+//! select = "outermost"          # through the lowest node, with the nodes on it
+//! # or: point_m = [0, 0, 0] with select = "on_plane" and/or nodes = ["N000-003", ...]
+//! ```
+
+use serde::Deserialize;
+
+use lamella_core::optimize::{Edits, Handle, PlaneGlide};
+use lamella_core::{Vec3, Web, node_id};
+
+use crate::error::CliError;
+
+/// Distance (metres) within which a node counts as lying on a plane for `select = "on_plane"`.
+pub const ON_PLANE_TOL_M: f64 = 1e-6;
+
+#[derive(Debug, Clone, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EditSpec {
+    #[serde(default)]
+    pub handle: Vec<HandleSpec>,
+    #[serde(default)]
+    pub plane: Vec<PlaneSpec>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandleSpec {
+    #[serde(default)]
+    pub node: Option<String>,
+    #[serde(default)]
+    pub near_m: Option<[f64; 3]>,
+    #[serde(default)]
+    pub target_m: Option<[f64; 3]>,
+    #[serde(default)]
+    pub offset_m: Option<[f64; 3]>,
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Select {
+    /// The nodes lying on the plane (within [`ON_PLANE_TOL_M`]) before the optimization.
+    OnPlane,
+    /// The plane with the given normal through the node farthest along it (`point_m` is not
+    /// given): the bottom level for a downward normal, a boundary meridian for a side normal.
+    Outermost,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneSpec {
+    #[serde(default)]
+    pub label: String,
+    #[serde(default)]
+    pub point_m: Option<[f64; 3]>,
+    pub normal: [f64; 3],
+    #[serde(default)]
+    pub select: Option<Select>,
+    #[serde(default)]
+    pub nodes: Vec<String>,
+}
+
+impl EditSpec {
+    /// Parses an edit file.
+    pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, CliError> {
+        toml::from_str(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))
+    }
+
+    /// Resolves node names and selections against `web`.
+    pub fn resolve(&self, web: &Web) -> Result<Edits, CliError> {
+        let mut edits = Edits::default();
+        for (k, h) in self.handle.iter().enumerate() {
+            let key = format!("handle[{k}]");
+            let node = match (&h.node, h.near_m) {
+                (Some(name), None) => parse_node(web, name, &key)?,
+                (None, Some(p)) => nearest(web, Vec3::from(p)),
+                _ => {
+                    return Err(CliError::Input(format!(
+                        "{key}: give exactly one of `node` and `near_m`"
+                    )));
+                }
+            };
+            let p = web.position(node.0, node.1).unwrap_or_else(Vec3::zeros);
+            let target = match (h.target_m, h.offset_m) {
+                (Some(t), None) => Vec3::from(t),
+                (None, Some(d)) => p + Vec3::from(d),
+                _ => {
+                    return Err(CliError::Input(format!(
+                        "{key}: give exactly one of `target_m` and `offset_m`"
+                    )));
+                }
+            };
+            if !(h.weight.is_finite() && h.weight > 0.0) || !target.iter().all(|v| v.is_finite()) {
+                return Err(CliError::Input(format!(
+                    "{key}: weight and target must be finite, weight positive"
+                )));
+            }
+            edits.handles.push(Handle {
+                node,
+                target_m: target,
+                weight: h.weight,
+            });
+        }
+        for (k, pl) in self.plane.iter().enumerate() {
+            let key = format!("plane[{k}] `{}`", pl.label);
+            let n = Vec3::from(pl.normal);
+            if !(n.norm() > 0.0 && n.norm().is_finite()) {
+                return Err(CliError::Input(format!("{key}: needs a non-zero normal")));
+            }
+            let unit = n.normalize();
+            let point = match (pl.point_m, pl.select) {
+                (None, Some(Select::Outermost)) => web
+                    .vertices()
+                    .map(|(_, _, p)| p)
+                    .max_by(|a, b| unit.dot(a).total_cmp(&unit.dot(b)))
+                    .unwrap_or_else(Vec3::zeros),
+                (Some(p), Some(Select::OnPlane) | None) => Vec3::from(p),
+                _ => {
+                    return Err(CliError::Input(format!(
+                        "{key}: give `point_m` (with select = \"on_plane\" or nodes), or \
+                         select = \"outermost\" without it"
+                    )));
+                }
+            };
+            if !point.iter().all(|v| v.is_finite()) {
+                return Err(CliError::Input(format!("{key}: point is not finite")));
+            }
+            let mut nodes = Vec::new();
+            if pl.select.is_some() {
+                nodes.extend(
+                    web.vertices()
+                        .filter(|(_, _, p)| (unit.dot(&(p - point))).abs() <= ON_PLANE_TOL_M)
+                        .map(|(i, j, _)| (i, j)),
+                );
+            }
+            for name in &pl.nodes {
+                nodes.push(parse_node(web, name, &key)?);
+            }
+            if nodes.is_empty() {
+                return Err(CliError::Input(format!(
+                    "{key}: selects no node (no node lies on it within {ON_PLANE_TOL_M} m)"
+                )));
+            }
+            edits.planes.push(PlaneGlide {
+                nodes,
+                point_m: point,
+                normal: unit,
+                label: pl.label.clone(),
+            });
+        }
+        Ok(edits)
+    }
+}
+
+fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
+    web.vertices()
+        .min_by(|a, b| (a.2 - p).norm().total_cmp(&(b.2 - p).norm()))
+        .map_or((0, 0), |(i, j, _)| (i, j))
+}
+
+/// Parses `N005-007` and checks the web has that node.
+fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), CliError> {
+    let bad = || CliError::Input(format!("{key}: `{name}` is not a node ID like N005-007"));
+    let rest = name.strip_prefix('N').ok_or_else(bad)?;
+    let (a, b) = rest.split_once('-').ok_or_else(bad)?;
+    let (i, j): (usize, usize) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+    if web.position(i, j).is_none() {
+        return Err(CliError::Input(format!(
+            "{key}: the web has no node {}",
+            node_id(i, j)
+        )));
+    }
+    Ok((i, j))
+}
