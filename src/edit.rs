@@ -106,7 +106,7 @@ impl EditSpec {
                     )));
                 }
             };
-            if !(h.weight.is_finite() && h.weight > 0.0) || !target.iter().all(|v| v.is_finite()) {
+            if !(h.weight.is_finite() && h.weight > 0.0 && target.iter().all(|v| v.is_finite())) {
                 return Err(CliError::Input(format!(
                     "{key}: weight and target must be finite, weight positive"
                 )));
