@@ -3,6 +3,7 @@
 //! The binary in `main.rs` is a thin argument parser over these modules, so integration tests
 //! can drive the same code.
 
+pub mod bench;
 pub mod check;
 pub mod edit;
 pub mod error;

@@ -36,6 +36,18 @@ enum Command {
     Web(WebArgs),
     /// Project a web onto its constraints by guided projection, with optional design edits.
     Optimize(OptimizeArgs),
+    /// Measure the optimizer on reference webs (seconds per iteration, iterations, total).
+    Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BenchArgs {
+    /// Folder of the real webs (default: $LAMELLA_WEBS_DIR or ../shared/webs).
+    #[arg(long, value_name = "DIR")]
+    webs: Option<PathBuf>,
+    /// Repetitions of each case; the fastest is reported.
+    #[arg(long, default_value_t = 3)]
+    repeat: usize,
 }
 
 #[derive(Args, Debug)]
@@ -149,6 +161,7 @@ fn main() -> ExitCode {
         Command::Import(a) => run_import(a),
         Command::Web(a) => run_web(a),
         Command::Optimize(a) => run_optimize(a),
+        Command::Bench(a) => lamella::bench::run(a.webs, a.repeat),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,115 @@
+//! `lamella bench`: the optimizer on reference webs, measured (not a test).
+//!
+//! Cases: the published propagation AAG web (polish from its printed 6 digits), and exact
+//! rotational webs of about 800 and 4000 vertices with 1 % seeded noise. Each case reports
+//! vertices, variables, nonzeros of the normal matrix, iterations to the tolerance (1e-12),
+//! seconds per iteration and in total; the fastest of `repeat` runs counts.
+
+use std::path::PathBuf;
+
+use lamella_core::load::{TypeRequest, load_web};
+use lamella_core::optimize::{Edits, OptimizeOptions, OptimizeReport, optimize};
+use lamella_core::rotational::{Profile, RotationalOptions, rotational_aag};
+use lamella_core::{Crop, Vec3, Web};
+
+use crate::error::CliError;
+
+/// Deterministic noise of `fraction` of the mean edge on every vertex.
+fn noisy(web: &Web, fraction: f64) -> Result<Web, CliError> {
+    let amp = fraction * web.mean_edge_length();
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+    };
+    let moved: Vec<Vec3> = web
+        .vertices()
+        .map(|(_, _, p)| p + Vec3::new(next(), next(), next()) * (amp / 3f64.sqrt()))
+        .collect();
+    Ok(web.with_vertex_positions(&moved)?)
+}
+
+fn rotational(step_deg: f64, z_top: f64) -> Result<Web, CliError> {
+    Ok(rotational_aag(&RotationalOptions {
+        profile: Profile::Hyperboloid {
+            waist_radius_m: 5.0,
+            z_waist_m: 0.5 * z_top,
+            c_m: 6.0,
+        },
+        angle_step_deg: step_deg,
+        angle_range_deg: [0.0, 360.0 - step_deg],
+        z_range_m: [0.0, z_top],
+        first_step_m: None,
+        crop: Crop::default(),
+    })?)
+}
+
+fn measure(name: &str, web: &Web, repeat: usize) -> Result<OptimizeReport, CliError> {
+    let mut best: Option<OptimizeReport> = None;
+    for _ in 0..repeat.max(1) {
+        let (_, rep) = optimize(web, &Edits::default(), &OptimizeOptions::default())
+            .map_err(|e| CliError::Input(format!("{name}: {e}")))?;
+        if best
+            .as_ref()
+            .is_none_or(|b| rep.seconds_total < b.seconds_total)
+        {
+            best = Some(rep);
+        }
+    }
+    best.ok_or_else(|| CliError::Input("no run".into()))
+}
+
+/// Runs the benchmark and prints one row per case.
+pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
+    let dir = webs
+        .or_else(|| std::env::var_os("LAMELLA_WEBS_DIR").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from("../shared/webs"));
+    let mut cases: Vec<(String, Web)> = Vec::new();
+    let aag = dir.join("propagation-aag-42x36.obj");
+    if aag.is_file() {
+        cases.push((
+            "propagation-aag (6-digit file)".into(),
+            load_web(&aag, TypeRequest::Auto)?.web,
+        ));
+    } else {
+        println!("note: {} not found, skipping that case", aag.display());
+    }
+    cases.push((
+        "rotational ~800, 1 % noise".into(),
+        noisy(&rotational(4.0, 9.0)?, 0.01)?,
+    ));
+    cases.push((
+        "rotational ~4000, 1 % noise".into(),
+        noisy(&rotational(2.0, 11.0)?, 0.01)?,
+    ));
+    println!(
+        "{:<30} {:>8} {:>9} {:>9} {:>5} {:>11} {:>11} {:>9} {:>9}",
+        "case",
+        "vertices",
+        "variables",
+        "nonzeros",
+        "iter",
+        "ms/iter",
+        "total ms",
+        "initial",
+        "final"
+    );
+    for (name, web) in &cases {
+        let r = measure(name, web, repeat)?;
+        println!(
+            "{:<30} {:>8} {:>9} {:>9} {:>5} {:>11.2} {:>11.1} {:>9.2e} {:>9.2e}",
+            name,
+            web.vertex_count(),
+            r.variables,
+            r.nonzeros,
+            r.iterations,
+            r.seconds_per_iteration * 1e3,
+            r.seconds_total * 1e3,
+            r.residual_initial,
+            r.residual_final
+        );
+    }
+    Ok(())
+}
