@@ -130,6 +130,7 @@ pub fn check(loaded: &LoadedWeb, max_residual: Option<f64>) -> Result<CheckOutco
         "turning_angle_deg": Value::Object(turning),
         "mean_edge_m": report.mean_edge_m,
         "fabricable": fabricable.is_ok(),
+        "refinement": web.refinement().map(|r| json!({"shifted_geodesics": r.shifted_geodesics})),
         "detection": detection,
         "warnings": loaded.warnings,
         "failures": failures,

@@ -36,8 +36,25 @@ enum Command {
     Web(WebArgs),
     /// Project a web onto its constraints by guided projection, with optional design edits.
     Optimize(OptimizeArgs),
+    /// Refine a web 2 x 2 and optimize it: shifted geodesics through A-edge midpoints (default)
+    /// or geodesics through the nodes (`--through-nodes`).
+    Refine(RefineArgs),
     /// Measure the optimizer on reference webs (seconds per iteration, iterations, total).
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct RefineArgs {
+    /// The web (web.json, OBJ) or a scenario name / template whose web is refined.
+    web: String,
+    #[command(flatten)]
+    types: TypeArgs,
+    /// Keep the geodesics on the lines through the nodes instead of shifting them.
+    #[arg(long)]
+    through_nodes: bool,
+    /// Where to write the refined web.json.
+    #[arg(short, long, value_name = "web.json")]
+    output: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -162,6 +179,7 @@ fn main() -> ExitCode {
         Command::Web(a) => run_web(a),
         Command::Optimize(a) => run_optimize(a),
         Command::Bench(a) => lamella::bench::run(a.webs, a.repeat),
+        Command::Refine(a) => run_refine(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -348,4 +366,37 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
         ))),
         _ => Ok(()),
     }
+}
+
+fn run_refine(a: RefineArgs) -> Result<(), CliError> {
+    use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
+    let path = std::path::Path::new(&a.web);
+    let web = if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
+        load(path, a.types.request()?)?.web
+    } else {
+        scenario::web_from_template(&scenario::load_template(&a.web)?)?.web
+    };
+    let refined = lamella_core::refine::subdivide(&web, !a.through_nodes)
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
+    let (out, rep) = optimize(&refined, &Edits::default(), &OptimizeOptions::default())
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
+    output::write_atomic(&a.output, webjson::to_json(&out).as_bytes())?;
+    println!(
+        "{}: {} -> {} vertices (geodesics {}), residual {:.3e} -> {:.3e} in {} iterations, \
+         largest move {:.4} m -> {}",
+        a.web,
+        web.vertex_count(),
+        out.vertex_count(),
+        if a.through_nodes {
+            "through the nodes"
+        } else {
+            "shifted to the A-edge midpoints"
+        },
+        rep.residual_initial,
+        rep.residual_final,
+        rep.iterations,
+        rep.max_move_m,
+        a.output.display()
+    );
+    Ok(())
 }

@@ -9,6 +9,7 @@ pub mod gridify;
 pub mod load;
 pub mod obj;
 pub mod optimize;
+pub mod refine;
 pub mod residual;
 pub mod revolution;
 pub mod rotational;
@@ -16,4 +17,7 @@ pub mod web;
 pub mod webjson;
 
 pub use error::WebError;
-pub use web::{Closure, Crop, CropPlane, Families, Family, Role, Vec3, Web, WebType, node_id};
+pub use web::{
+    Closure, Crop, CropPlane, Families, Family, Refinement, Role, Vec3, VertexTag, Web, WebType,
+    node_id,
+};

@@ -295,6 +295,9 @@ pub fn residuals(web: &Web, families: &Families) -> Result<ResidualReport, WebEr
         let Some(e) = star(web, i, j, normal_pair.0, normal_pair.1) else {
             continue;
         };
+        if from_a && !web.star_required(i, j) {
+            continue;
+        }
         let n = if from_a {
             let n = star_normal(&e);
             for ek in &e {
@@ -305,6 +308,9 @@ pub fn residuals(web: &Web, families: &Families) -> Result<ResidualReport, WebEr
             bisector_normal(&e)
         };
         for (k, &(fam, role)) in others.iter().enumerate() {
+            if role == Role::G && !web.geodesic_required(i, j) {
+                continue;
+            }
             let (Some(pa), Some(pc)) = (web.neighbour(i, j, fam, 1), web.neighbour(i, j, fam, -1))
             else {
                 continue;

@@ -306,6 +306,10 @@ pub struct Web {
     positions: Vec<Option<Vec3>>,
     families: Families,
     crop: Crop,
+    /// Set on a refined web: which refined vertices carry which constraints.
+    refinement: Option<Refinement>,
+    /// Per grid cell, what a refined vertex was made from (empty when not refined).
+    tags: Vec<Option<VertexTag>>,
 }
 
 impl Web {
@@ -354,6 +358,8 @@ impl Web {
             positions,
             families: Families::none(),
             crop: Crop::default(),
+            refinement: None,
+            tags: Vec::new(),
         };
         web.validate_connectivity()?;
         web.validate_edges()?;
@@ -414,6 +420,68 @@ impl Web {
 
     pub fn families(&self) -> Families {
         self.families
+    }
+
+    /// How the web was refined, if it was.
+    pub fn refinement(&self) -> Option<Refinement> {
+        self.refinement
+    }
+
+    /// What refined vertex `(i, j)` was made from (`None` on an unrefined web).
+    pub fn tag(&self, i: usize, j: usize) -> Option<VertexTag> {
+        if i < self.rows && j < self.cols {
+            self.tags.get(i * self.cols + j).copied().flatten()
+        } else {
+            None
+        }
+    }
+
+    /// Returns the web marked as refined, with one tag per grid cell (row-major).
+    pub fn with_refinement(
+        mut self,
+        refinement: Refinement,
+        tags: Vec<Option<VertexTag>>,
+    ) -> Result<Self, WebError> {
+        if tags.len() != self.rows * self.cols {
+            return Err(WebError::Grid(format!(
+                "{} vertex tags for a {} x {} grid",
+                tags.len(),
+                self.rows,
+                self.cols
+            )));
+        }
+        for (k, t) in tags.iter().enumerate() {
+            if t.is_some() != self.positions[k].is_some() {
+                return Err(WebError::Grid(format!(
+                    "vertex {} has a tag but no position, or a position but no tag",
+                    node_id(k / self.cols, k % self.cols)
+                )));
+            }
+        }
+        self.refinement = Some(refinement);
+        self.tags = tags;
+        Ok(self)
+    }
+
+    /// Whether the planar-star constraint applies at `(i, j)`: everywhere on an unrefined web;
+    /// on a refined web not at face centres, which lie on no original lamella.
+    pub fn star_required(&self, i: usize, j: usize) -> bool {
+        !matches!(self.tag(i, j), Some(VertexTag::Face { .. }))
+    }
+
+    /// Whether the G family's constraint applies at `(i, j)`: everywhere on an unrefined web;
+    /// on a refined web only along the geodesic lamellas (through A-edge midpoints when the
+    /// geodesics are shifted, through the nodes otherwise).
+    pub fn geodesic_required(&self, i: usize, j: usize) -> bool {
+        match (self.refinement, self.tag(i, j)) {
+            (None, _) => true,
+            (Some(r), Some(t)) => match t {
+                VertexTag::MidU { .. } | VertexTag::MidV { .. } => r.shifted_geodesics,
+                VertexTag::Node { .. } => !r.shifted_geodesics,
+                VertexTag::Face { .. } => false,
+            },
+            (Some(_), None) => false,
+        }
     }
 
     pub fn crop(&self) -> &Crop {
@@ -618,6 +686,61 @@ impl Web {
             }
         }
         Ok(())
+    }
+}
+
+/// How a web was refined by 2 × 2 subdivision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Refinement {
+    /// The geodesic lamellas run through the midpoints of A edges (the bamboo roof) instead of
+    /// through the nodes.
+    pub shifted_geodesics: bool,
+}
+
+/// What a refined vertex was made from; `(i, j)` are indices of the unrefined web.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum VertexTag {
+    /// Original node `(i, j)`.
+    Node { i: usize, j: usize },
+    /// Midpoint of the u-edge from `(i, j)` to `(i + 1, j)`.
+    MidU { i: usize, j: usize },
+    /// Midpoint of the v-edge from `(i, j)` to `(i, j + 1)`.
+    MidV { i: usize, j: usize },
+    /// Centre of the quad with lower corner `(i, j)`.
+    Face { i: usize, j: usize },
+}
+
+impl VertexTag {
+    /// The name used in web.json.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            VertexTag::Node { .. } => "node",
+            VertexTag::MidU { .. } => "mid_u",
+            VertexTag::MidV { .. } => "mid_v",
+            VertexTag::Face { .. } => "face",
+        }
+    }
+
+    /// The original node the tag refers to (`N<i>-<j>`).
+    pub fn source(&self) -> (usize, usize) {
+        match *self {
+            VertexTag::Node { i, j }
+            | VertexTag::MidU { i, j }
+            | VertexTag::MidV { i, j }
+            | VertexTag::Face { i, j } => (i, j),
+        }
+    }
+
+    /// Parses a web.json tag.
+    pub fn parse(kind: &str, i: usize, j: usize) -> Option<VertexTag> {
+        Some(match kind {
+            "node" => VertexTag::Node { i, j },
+            "mid_u" => VertexTag::MidU { i, j },
+            "mid_v" => VertexTag::MidV { i, j },
+            "face" => VertexTag::Face { i, j },
+            _ => return None,
+        })
     }
 }
 

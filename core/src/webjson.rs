@@ -16,7 +16,9 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::WebError;
-use crate::web::{Closure, Crop, Families, Family, Role, Vec3, Web};
+use crate::web::{
+    Closure, Crop, Families, Family, Refinement, Role, Vec3, VertexTag, Web, node_id,
+};
 
 /// The `format` tag of a web file.
 pub const FORMAT: &str = "lamella-web";
@@ -48,6 +50,11 @@ struct VertexJson {
     i: i64,
     j: i64,
     p: [f64; 3],
+    /// Refined webs: `node`, `mid_u`, `mid_v` or `face`, and the original node it comes from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    tag: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    source: Option<String>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -62,6 +69,8 @@ struct WebJson {
     grid: Option<GridJson>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     crop: Option<Crop>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    refinement: Option<Refinement>,
     vertices: Vec<VertexJson>,
 }
 
@@ -85,12 +94,18 @@ pub fn to_json(web: &Web) -> String {
             closure: web.closure(),
         }),
         crop: (!web.crop().is_empty()).then(|| web.crop().clone()),
+        refinement: web.refinement(),
         vertices: web
             .vertices()
-            .map(|(i, j, p)| VertexJson {
-                i: i as i64,
-                j: j as i64,
-                p: [p.x, p.y, p.z],
+            .map(|(i, j, p)| {
+                let tag = web.tag(i, j);
+                VertexJson {
+                    i: i as i64,
+                    j: j as i64,
+                    p: [p.x, p.y, p.z],
+                    tag: tag.map(|t| t.kind().to_string()),
+                    source: tag.map(|t| node_id(t.source().0, t.source().1)),
+                }
             })
             .collect(),
     };
@@ -174,10 +189,35 @@ pub fn from_json(text: &str) -> Result<Web, WebError> {
         )));
     }
     let web = Web::try_new(rows, cols, closure, verts)?.with_families(families);
-    Ok(match doc.crop {
+    let web = match doc.crop {
         Some(c) => web.with_crop(c),
         None => web,
-    })
+    };
+    let Some(refinement) = doc.refinement else {
+        return Ok(web);
+    };
+    let mut tags = vec![None; rows * cols];
+    for (k, v) in doc.vertices.iter().enumerate() {
+        let (Some(kind), Some(src)) = (&v.tag, &v.source) else {
+            return Err(WebError::Json(format!(
+                "vertices[{k}]: a refined web needs `tag` and `source` on every vertex"
+            )));
+        };
+        let parsed = parse_node_id(src).and_then(|(i, j)| VertexTag::parse(kind, i, j));
+        let Some(tag) = parsed else {
+            return Err(WebError::Json(format!(
+                "vertices[{k}]: tag `{kind}` / source `{src}` not understood"
+            )));
+        };
+        tags[v.i as usize * cols + v.j as usize] = Some(tag);
+    }
+    web.with_refinement(refinement, tags)
+}
+
+/// Parses `N017-042` into `(17, 42)`.
+pub fn parse_node_id(s: &str) -> Option<(usize, usize)> {
+    let (a, b) = s.strip_prefix('N')?.split_once('-')?;
+    Some((a.parse().ok()?, b.parse().ok()?))
 }
 
 #[cfg(test)]
@@ -199,7 +239,12 @@ mod tests {
 
     #[test]
     fn round_trips_exactly() {
-        let web = square();
+        // Digits that the default (fast) float parser of serde_json gets wrong by one ulp.
+        let moved: Vec<Vec3> = square()
+            .vertices()
+            .map(|(_, _, p)| p * 1.1516032254756465 + Vec3::repeat(0.026037803814081526))
+            .collect();
+        let web = square().with_vertex_positions(&moved).expect("moved");
         let text = to_json(&web);
         let back = from_json(&text).expect("reads back");
         assert_eq!(back, web);

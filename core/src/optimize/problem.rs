@@ -107,7 +107,7 @@ impl Problem {
         for (i, j, _) in web.vertices() {
             let Some(v) = base(i, j) else { continue };
             let mut normal = None;
-            if a.len() >= 2 {
+            if a.len() >= 2 && web.star_required(i, j) {
                 if let Some(s) = star(i, j, a[0], a[1]) {
                     let e = s.map(|q| pos(q, &x) - pos(v, &x));
                     let n0 = star_normal(&e);
@@ -156,7 +156,7 @@ impl Problem {
                     }
                 }
             }
-            if let Some(n) = normal {
+            if let Some(n) = normal.filter(|_| web.geodesic_required(i, j)) {
                 // G families against the A-star normal, with a binormal auxiliary each.
                 for &fam in &g {
                     let (Some(pa), Some(pc)) = (nb(i, j, fam, 1), nb(i, j, fam, -1)) else {
