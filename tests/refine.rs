@@ -1,8 +1,5 @@
 //! The refined roof web: shifted geodesics through the A-edge midpoints made exact.
 
-mod common;
-use common::*;
-
 use lamella::scenario::{load_template, web_from_template};
 use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
 use lamella_core::refine::subdivide;
