@@ -3,6 +3,7 @@
 //!
 //! Units: metres for every position and length; degrees only in user-facing options.
 
+pub mod cylinder;
 pub mod detect;
 pub mod error;
 pub mod gridify;

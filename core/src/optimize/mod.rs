@@ -47,10 +47,11 @@ pub struct OptimizeOptions {
     pub settle_iterations: usize,
     /// Residual (relative to the mean edge) at which polishing stops (default 1e-12).
     pub tolerance: f64,
-    /// Regularisation of the polishing phase (default 1e-6): ε shrinks tenfold per polishing
+    /// Regularisation of the polishing phase (default 1e-9): ε shrinks tenfold per polishing
     /// iteration down to this value. With ε = 1e-3 the last digits come at ~17 % per
-    /// iteration (measured on a noisy rotational web); near the manifold the steps are tiny,
-    /// so the smaller ε costs no stability and gives Gauss–Newton convergence.
+    /// iteration (measured on a noisy rotational web), and the nearly square AGG system stalls
+    /// near 1e-6 with ε = 1e-6; near the manifold the steps are tiny, so the smaller ε costs no
+    /// stability and gives Gauss–Newton convergence.
     pub polish_epsilon: f64,
     /// Without edits, a web whose hard constraints are all below this value at the start is
     /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
@@ -74,7 +75,7 @@ impl Default for OptimizeOptions {
             design_iterations: 25,
             settle_iterations: 2,
             tolerance: 1e-12,
-            polish_epsilon: 1e-6,
+            polish_epsilon: 1e-9,
             polish_only_below: 2e-3,
             handle_ramp_iterations: 10,
             fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
@@ -213,7 +214,6 @@ pub fn optimize(
                 }
             }
         }
-        problem.update_lagged();
         prev = last;
         last = problem.constraint_max();
         phase_it += 1;

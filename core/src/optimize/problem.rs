@@ -122,31 +122,20 @@ impl Problem {
             }
             if g.len() >= 2 {
                 if let Some(s) = star(i, j, g[0], g[1]) {
-                    let len = edge_lengths(&x, v, &s);
                     for swap in [false, true] {
                         out.push(Row::new(
-                            Kind::EqualAngle { v, p: s, len, swap },
+                            Kind::EqualAngle { v, p: s, swap },
                             Class::Hard,
                             1.0,
                         ));
                     }
                     if a.len() < 2 {
                         // AGG: the normal is the bisector sum; A families asymptotic to it.
-                        let e = s.map(|q| pos(q, &x) - pos(v, &x));
-                        let b1 = e[0] / len[0] + e[2] / len[2];
-                        let b2 = e[1] / len[1] + e[3] / len[3];
-                        let sign = if b1.dot(&b2) < 0.0 { -1.0 } else { 1.0 };
                         for &fam in &a {
                             for d in [1, -1] {
                                 if let Some(p) = nb(i, j, fam, d) {
                                     out.push(Row::new(
-                                        Kind::AsymptoticG {
-                                            v,
-                                            p: s,
-                                            len,
-                                            sign,
-                                            a: p,
-                                        },
+                                        Kind::AsymptoticG { v, p: s, a: p },
                                         Class::Hard,
                                         1.0,
                                     ));
@@ -351,18 +340,6 @@ impl Problem {
         None
     }
 
-    /// Refreshes the lagged edge lengths of the equal-angle and G-normal rows.
-    pub(crate) fn update_lagged(&mut self) {
-        for r in &mut self.rows {
-            match &mut r.kind {
-                Kind::EqualAngle { v, p, len, .. } | Kind::AsymptoticG { v, p, len, .. } => {
-                    *len = edge_lengths(&self.x, *v, p);
-                }
-                _ => {}
-            }
-        }
-    }
-
     /// The web at the current variables (metres).
     pub(crate) fn web_from_x(&self, web: &Web) -> Result<Web, WebError> {
         let s = self.scale;
@@ -400,12 +377,4 @@ fn base_checked(
         )));
     }
     Ok(vid[i * web.cols() + j])
-}
-
-fn edge_lengths(x: &[f64], v: u32, p: &[u32; 4]) -> [f64; 4] {
-    let q = |b: u32| {
-        let b = b as usize;
-        Vec3::new(x[b], x[b + 1], x[b + 2])
-    };
-    p.map(|b| (q(b) - q(v)).norm().max(1e-12))
 }

@@ -23,23 +23,18 @@ pub(crate) enum Kind {
     },
     /// `n · m`: the osculating plane contains the normal (eq. 13).
     Dot { n: u32, m: u32 },
-    /// Equal opposite angles (eq. 9) with edge lengths of the previous iteration:
-    /// `e₁·e₂/(l₁l₂) − e₃·e₄/(l₃l₄)` (`swap` = the second equation, `e₂·e₃ − e₄·e₁`).
-    EqualAngle {
-        v: u32,
-        p: [u32; 4],
-        len: [f64; 4],
-        swap: bool,
-    },
-    /// `n̄ · (x_a − x_v)` with `n̄ = g₁ + g₃ ± (g₂ + g₄)` from lagged lengths: the tangent
-    /// osculating plane of an asymptotic diagonal in a G-net (eqs. 10, 12).
-    AsymptoticG {
-        v: u32,
-        p: [u32; 4],
-        len: [f64; 4],
-        sign: f64,
-        a: u32,
-    },
+    /// Equal opposite angles (eq. 9) on unit edge vectors `gₖ = eₖ/|eₖ|`:
+    /// `g₁·g₂ − g₃·g₄` (`swap` = the second equation, `g₂·g₃ − g₄·g₁`).
+    ///
+    /// The paper lags the norms (quadratic rows); here they are differentiated at the current
+    /// iterate, because with lagged norms a noisy cylindrical AGG web stalled at 1e-3 (measured),
+    /// while exact Gauss–Newton converges.
+    EqualAngle { v: u32, p: [u32; 4], swap: bool },
+    /// `n̄ · (x_a − x_v)` with `n̄ = g₁ + g₃ ± (g₂ + g₄)`: the tangent osculating plane of an
+    /// asymptotic diagonal in a G-net (eqs. 10, 12), norms differentiated as above. The sign
+    /// makes the two bisectors add up; it is taken at each evaluation (and held fixed for the
+    /// derivative), since noise can turn a bisector of a slightly curved polyline around.
+    AsymptoticG { v: u32, p: [u32; 4], a: u32 },
     /// `x_a − 2 x_b + x_c` in coordinate `k`: fairness of a polyline.
     SecondDiff { a: u32, b: u32, c: u32, k: u8 },
     /// `x_s − target`: one scalar variable pulled to a value (handles, fixed points).
@@ -173,44 +168,55 @@ impl Row {
                 g[3..6].copy_from_slice(&nn);
                 dot(nn, mm)
             }
-            Kind::EqualAngle { v, p, len, swap } => {
+            Kind::EqualAngle { v, p, swap } => {
                 let xv = p3(v);
                 let e: [[f64; 3]; 4] = p.map(|q| sub(p3(q), xv));
+                let l = e.map(|x| dot(x, x).sqrt().max(1e-300));
+                let u: [[f64; 3]; 4] = [0, 1, 2, 3].map(|q| e[q].map(|c| c / l[q]));
                 // (a, b) − (c, d): pairs of edge indices in the two products.
                 let ((a, b), (c, d)) = if swap {
                     ((1, 2), (3, 0))
                 } else {
                     ((0, 1), (2, 3))
                 };
-                let s1 = 1.0 / (len[a] * len[b]);
-                let s2 = 1.0 / (len[c] * len[d]);
                 g.fill(0.0);
-                for k in 0..3 {
-                    g[3 + 3 * a + k] += s1 * e[b][k];
-                    g[3 + 3 * b + k] += s1 * e[a][k];
-                    g[3 + 3 * c + k] -= s2 * e[d][k];
-                    g[3 + 3 * d + k] -= s2 * e[c][k];
-                }
+                // ∂(g_q·g_o)/∂e_q = (g_o − (g_q·g_o) g_q)/l_q.
+                let add = |q: usize, other: usize, s: f64, g: &mut [f64]| {
+                    let cq = dot(u[q], u[other]);
+                    for k in 0..3 {
+                        g[3 + 3 * q + k] += s * (u[other][k] - cq * u[q][k]) / l[q];
+                    }
+                };
+                add(a, b, 1.0, g);
+                add(b, a, 1.0, g);
+                add(c, d, -1.0, g);
+                add(d, c, -1.0, g);
                 for k in 0..3 {
                     g[k] = -(g[3 + k] + g[6 + k] + g[9 + k] + g[12 + k]);
                 }
-                s1 * dot(e[a], e[b]) - s2 * dot(e[c], e[d])
+                dot(u[a], u[b]) - dot(u[c], u[d])
             }
-            Kind::AsymptoticG { v, p, len, sign, a } => {
+            Kind::AsymptoticG { v, p, a } => {
                 let xv = p3(v);
                 let e: [[f64; 3]; 4] = p.map(|q| sub(p3(q), xv));
-                let coef = [1.0 / len[0], sign / len[1], 1.0 / len[2], sign / len[3]];
+                let l = e.map(|x| dot(x, x).sqrt().max(1e-300));
+                let u: [[f64; 3]; 4] = [0, 1, 2, 3].map(|q| e[q].map(|c| c / l[q]));
+                let b1 = [0, 1, 2].map(|k| u[0][k] + u[2][k]);
+                let b2 = [0, 1, 2].map(|k| u[1][k] + u[3][k]);
+                let sign = if dot(b1, b2) < 0.0 { -1.0 } else { 1.0 };
+                let coef = [1.0, sign, 1.0, sign];
                 let mut nb = [0.0; 3];
-                for (q, ek) in e.iter().enumerate() {
+                for q in 0..4 {
                     for k in 0..3 {
-                        nb[k] += coef[q] * ek[k];
+                        nb[k] += coef[q] * u[q][k];
                     }
                 }
                 let ea = sub(p3(a), xv);
                 g.fill(0.0);
                 for q in 0..4 {
+                    let cq = dot(u[q], ea);
                     for k in 0..3 {
-                        g[3 + 3 * q + k] = coef[q] * ea[k];
+                        g[3 + 3 * q + k] = coef[q] * (ea[k] - cq * u[q][k]) / l[q];
                     }
                 }
                 for k in 0..3 {
@@ -268,7 +274,6 @@ mod tests {
                 Kind::EqualAngle {
                     v: 0,
                     p: [3, 6, 9, 12],
-                    len: [1.1, 0.9, 1.3, 0.7],
                     swap: true,
                 },
                 Class::Hard,
@@ -278,8 +283,6 @@ mod tests {
                 Kind::AsymptoticG {
                     v: 0,
                     p: [3, 6, 9, 12],
-                    len: [1.1, 0.9, 1.3, 0.7],
-                    sign: -1.0,
                     a: 15,
                 },
                 Class::Hard,

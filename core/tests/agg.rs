@@ -1,0 +1,84 @@
+//! AGG webs from a cylinder (paper Fig. 9): exact by construction, and edited so the rulings
+//! curve while the web stays AGG.
+
+use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
+use lamella_core::optimize::{Edits, Handle, OptimizeOptions, optimize};
+use lamella_core::residual::{ResidualKind, residuals};
+use lamella_core::{Family, Vec3, Web};
+
+fn cylinder() -> Web {
+    cylinder_agg(&CylinderAggOptions {
+        radius_m: 3.0,
+        arc_step_m: 0.25,
+        height_step_m: 0.3,
+        rows: 12,
+        cols: 12,
+    })
+    .expect("web")
+}
+
+/// Largest distance of a ruling's inner vertices from the chord of its ends, over its length.
+fn ruling_bow(web: &Web) -> f64 {
+    let mut worst: f64 = 0.0;
+    for line in web.polylines(Family::Diag) {
+        if line.len() < 5 {
+            continue;
+        }
+        let p: Vec<Vec3> = line
+            .iter()
+            .filter_map(|&(i, j)| web.position(i, j))
+            .collect();
+        let (a, b) = (p[0], p[p.len() - 1]);
+        let d = (b - a).normalize();
+        for q in &p {
+            let off = (q - a) - d * (q - a).dot(&d);
+            worst = worst.max(off.norm() / (b - a).norm());
+        }
+    }
+    worst
+}
+
+#[test]
+fn cylindrical_agg_web_is_exact() {
+    let web = cylinder();
+    let r = residuals(&web, &web.families()).expect("report");
+    let e = r.kind(ResidualKind::EqualAngles).expect("G-net");
+    let a = r.kind(ResidualKind::Asymptotic).expect("rulings");
+    assert!(e.max <= 1e-12 && a.max <= 1e-12, "{:e} {:e}", e.max, a.max);
+    assert!(e.count > 100 && a.count > 100);
+    assert!(ruling_bow(&web) < 1e-12, "rulings are straight");
+}
+
+#[test]
+fn edited_cylinder_curves_its_rulings_and_stays_agg() {
+    let web = cylinder();
+    let (i, j) = (6, 6);
+    let p = web.position(i, j).expect("centre");
+    let outward = Vec3::new(p.x, p.y, 0.0).normalize();
+    let edits = Edits {
+        handles: vec![Handle {
+            node: (i, j),
+            target_m: p + outward * 0.15,
+            weight: 1.0,
+        }],
+        planes: Vec::new(),
+    };
+    // AGG converges linearly here (about 0.9 per polishing iteration: the AGG system is nearly
+    // square, 4 conditions per vertex for 3 unknowns), so it gets more iterations.
+    let opts = OptimizeOptions {
+        max_iterations: 150,
+        ..OptimizeOptions::default()
+    };
+    let (out, rep) = optimize(&web, &edits, &opts).expect("optimizes");
+    let r = residuals(&out, &out.families()).expect("report");
+    eprintln!(
+        "edited cylinder: {} iterations, residual {:.2e}, ruling bow {:.3e}, move {:.3} m",
+        rep.iterations,
+        r.max_residual(),
+        ruling_bow(&out),
+        rep.max_move_m
+    );
+    assert!(r.max_residual() <= 1e-8, "residual {:e}", r.max_residual());
+    assert!(r.max_turning_deg() < 120.0);
+    assert!(ruling_bow(&out) > 1e-3, "the rulings stayed straight");
+}
