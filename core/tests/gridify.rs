@@ -3,22 +3,13 @@
 
 use std::collections::BTreeSet;
 
+mod common;
+use common::Lcg;
+
 use lamella_core::gridify::grid_from_mesh;
 use lamella_core::obj::{parse_obj, to_obj};
 use lamella_core::rotational::{Profile, RotationalOptions, rotational_aag, square_polygon};
 use lamella_core::{Closure, Crop, Family, Vec3, Web};
-
-/// A small deterministic generator, so the shuffles are reproducible without a dependency.
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> usize {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (self.0 >> 33) as usize
-    }
-}
 
 /// The cropped roof-like web: its boundary is a staircase.
 fn staircase_web() -> Web {
@@ -68,7 +59,7 @@ fn scramble(obj: &str, seed: u64) -> String {
         .map(|f| f.split_whitespace().skip(1).collect())
         .collect();
     for k in (1..faces.len()).rev() {
-        faces.swap(k, rng.next() % (k + 1));
+        faces.swap(k, rng.index() % (k + 1));
     }
     let mut out = verts.join("\n");
     out.push('\n');
@@ -76,7 +67,7 @@ fn scramble(obj: &str, seed: u64) -> String {
         if k % 2 == 1 {
             f.reverse();
         }
-        f.rotate_left(rng.next() % 4);
+        f.rotate_left(rng.index() % 4);
         out.push_str(&format!("f {}\n", f.join(" ")));
     }
     out

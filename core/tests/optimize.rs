@@ -2,94 +2,12 @@
 
 use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
 use lamella_core::residual::residuals;
-use lamella_core::rotational::{Profile, RotationalOptions, rotational_aag};
-use lamella_core::{Crop, Vec3, Web};
-
-struct Lcg(u64);
-impl Lcg {
-    /// Uniform in [−1, 1).
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
-/// Moves every vertex by a seeded random vector of length ≤ `fraction` of the mean edge.
-fn with_noise(web: &Web, fraction: f64, seed: u64) -> Web {
-    let mut rng = Lcg(seed);
-    let amp = fraction * web.mean_edge_length();
-    let moved: Vec<Vec3> = web
-        .vertices()
-        .map(|(_, _, p)| {
-            let d = Vec3::new(rng.next(), rng.next(), rng.next());
-            p + d * (amp / 3f64.sqrt())
-        })
-        .collect();
-    web.with_vertex_positions(&moved).expect("noisy web")
-}
-
-fn rotational(profile: Profile, step: f64, range: [f64; 2], z: [f64; 2]) -> Web {
-    rotational_aag(&RotationalOptions {
-        profile,
-        angle_step_deg: step,
-        angle_range_deg: range,
-        z_range_m: z,
-        first_step_m: None,
-        crop: Crop::default(),
-    })
-    .expect("web")
-}
-
-fn profiles() -> Vec<(&'static str, Web)> {
-    vec![
-        (
-            "quadratic funnel",
-            rotational(
-                Profile::Funnel {
-                    radius_min_m: 1.0,
-                    z_waist_m: 0.0,
-                    coefficient: 0.5,
-                    exponent: 2.0,
-                },
-                8.0,
-                [0.0, 120.0],
-                [0.0, 3.0],
-            ),
-        ),
-        (
-            "catenoid",
-            rotational(
-                Profile::Catenoid {
-                    waist_radius_m: 2.0,
-                    z_waist_m: 1.0,
-                },
-                10.0,
-                [0.0, 180.0],
-                [-1.0, 3.0],
-            ),
-        ),
-        (
-            "hyperboloid",
-            rotational(
-                Profile::Hyperboloid {
-                    waist_radius_m: 5.0,
-                    z_waist_m: 4.0,
-                    c_m: 6.0,
-                },
-                6.0,
-                [-120.0, 120.0],
-                [0.0, 8.0],
-            ),
-        ),
-    ]
-}
+mod common;
+use common::{profile_webs, with_noise};
 
 #[test]
 fn noisy_rotational_webs_converge_back() {
-    for (name, exact) in profiles() {
+    for (name, exact) in profile_webs() {
         let noisy = with_noise(&exact, 0.01, 42);
         let before = residuals(&noisy, &noisy.families()).expect("report");
         assert!(
@@ -122,7 +40,7 @@ fn noisy_rotational_webs_converge_back() {
 
 #[test]
 fn a_handle_that_would_fold_the_web_is_stopped() {
-    let (_, web) = profiles().remove(0);
+    let (_, web) = profile_webs().remove(0);
     // Drag an interior node four edges across its own u-line: the line would fold back.
     let (i, j) = web
         .vertices()

@@ -3,80 +3,14 @@
 //! planes, crop containment).
 
 use lamella_core::residual::{ResidualKind, residuals};
+mod common;
+use common::profiles;
+
 use lamella_core::rotational::{Profile, RotationalOptions, rotational_aag, square_polygon};
 use lamella_core::{Crop, Family, Vec3, Web};
 
 /// Tolerance of the exact webs: double-precision rounding, far below any fabrication concern.
 const EXACT_TOL: f64 = 1e-12;
-
-fn options(profile: Profile, step: f64, range: [f64; 2], z: [f64; 2]) -> RotationalOptions {
-    RotationalOptions {
-        profile,
-        angle_step_deg: step,
-        angle_range_deg: range,
-        z_range_m: z,
-        first_step_m: None,
-        crop: Crop::default(),
-    }
-}
-
-fn profiles() -> Vec<(&'static str, RotationalOptions)> {
-    vec![
-        (
-            "quadratic funnel",
-            options(
-                Profile::Funnel {
-                    radius_min_m: 1.0,
-                    z_waist_m: 0.0,
-                    coefficient: 0.5,
-                    exponent: 2.0,
-                },
-                8.0,
-                [0.0, 120.0],
-                [0.0, 3.0],
-            ),
-        ),
-        (
-            "cubic funnel",
-            options(
-                Profile::Funnel {
-                    radius_min_m: 1.2,
-                    z_waist_m: -0.3,
-                    coefficient: 0.2,
-                    exponent: 3.0,
-                },
-                6.0,
-                [10.0, 100.0],
-                [0.0, 2.5],
-            ),
-        ),
-        (
-            "catenoid",
-            options(
-                Profile::Catenoid {
-                    waist_radius_m: 2.0,
-                    z_waist_m: 1.0,
-                },
-                10.0,
-                [0.0, 180.0],
-                [-1.0, 3.0],
-            ),
-        ),
-        (
-            "hyperboloid",
-            options(
-                Profile::Hyperboloid {
-                    waist_radius_m: 5.0,
-                    z_waist_m: 4.0,
-                    c_m: 6.0,
-                },
-                5.0,
-                [-120.0, 120.0],
-                [0.0, 8.0],
-            ),
-        ),
-    ]
-}
 
 /// Smallest singular value of the centred 5-point star over its size: 0 for coplanar points.
 fn star_flatness(web: &Web, i: usize, j: usize) -> Option<f64> {
