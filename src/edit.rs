@@ -12,12 +12,31 @@
 //! normal = [0.0, 0.0, -1.0]
 //! select = "outermost"          # through the lowest node, with the nodes on it
 //! # or: point_m = [0, 0, 0] with select = "on_plane" and/or nodes = ["N000-003", ...]
+//!
+//! [[curve]]             # nodes gliding on a polyline (hard)
+//! nodes = ["N000-004", "N000-005"]
+//! points_m = [[1, 0, 0], [1, 1, 0], [0, 2, 0]]
+//!
+//! [[surface]]           # nodes kept near a reference mesh (proximity, 0.1 then off)
+//! obj = "reference.obj"
+//!
+//! [[keep_length]]       # the polyline of `family` through `node` keeps its length
+//! family = "u"
+//! node = "N004-006"
+//!
+//! [node_angle]          # the A-net's node angle (soft)
+//! degrees = 90.0
+//! weight = 0.1
 //! ```
 
 use serde::Deserialize;
 
-use lamella_core::optimize::{Edits, Handle, PlaneGlide};
-use lamella_core::{Vec3, Web, node_id};
+use std::path::Path;
+
+use lamella_core::optimize::{
+    CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity,
+};
+use lamella_core::{Family, Vec3, Web, node_id};
 
 use crate::error::CliError;
 
@@ -31,6 +50,58 @@ pub struct EditSpec {
     pub handle: Vec<HandleSpec>,
     #[serde(default)]
     pub plane: Vec<PlaneSpec>,
+    #[serde(default)]
+    pub curve: Vec<CurveSpec>,
+    #[serde(default)]
+    pub surface: Vec<SurfaceSpec>,
+    #[serde(default)]
+    pub keep_length: Vec<KeepLengthSpec>,
+    #[serde(default)]
+    pub node_angle: Option<NodeAngleSpec>,
+}
+
+/// Nodes gliding on a polyline (hard, closest point recomputed every iteration).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurveSpec {
+    pub nodes: Vec<String>,
+    pub points_m: Vec<[f64; 3]>,
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+/// Nodes kept near a reference surface given as an OBJ triangle or quad mesh (metres), path
+/// relative to the edit file; proximity weight 0.1 while designing, off for polishing.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceSpec {
+    pub obj: String,
+    /// The nodes concerned; omitted = every vertex.
+    #[serde(default)]
+    pub nodes: Vec<String>,
+}
+
+/// The polyline of a family through a node keeps its total length.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KeepLengthSpec {
+    pub family: String,
+    pub node: String,
+    #[serde(default = "one")]
+    pub weight: f64,
+}
+
+/// The angle between the two A polylines at every node (soft, e.g. 90° with weight 0.1).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NodeAngleSpec {
+    pub degrees: f64,
+    #[serde(default = "tenth")]
+    pub weight: f64,
+}
+
+fn tenth() -> f64 {
+    0.1
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -82,8 +153,9 @@ impl EditSpec {
         toml::from_str(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))
     }
 
-    /// Resolves node names and selections against `web`.
-    pub fn resolve(&self, web: &Web) -> Result<Edits, CliError> {
+    /// Resolves node names and selections against `web`; surface files are read relative to
+    /// `base` (the edit file's folder).
+    pub fn resolve(&self, web: &Web, base: &Path) -> Result<Edits, CliError> {
         let mut edits = Edits::default();
         for (k, h) in self.handle.iter().enumerate() {
             let key = format!("handle[{k}]");
@@ -164,8 +236,101 @@ impl EditSpec {
                 label: pl.label.clone(),
             });
         }
+        for (k, c) in self.curve.iter().enumerate() {
+            let key = format!("curve[{k}]");
+            let nodes = c
+                .nodes
+                .iter()
+                .map(|n| parse_node(web, n, &key))
+                .collect::<Result<Vec<_>, _>>()?;
+            let pts: Vec<Vec3> = c.points_m.iter().map(|p| Vec3::from(*p)).collect();
+            if pts.len() < 2 || pts.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
+                return Err(CliError::Input(format!(
+                    "{key}: needs at least two finite points"
+                )));
+            }
+            edits.curves.push(CurveGlide {
+                nodes,
+                points_m: pts,
+                weight: c.weight,
+            });
+        }
+        for (k, sf) in self.surface.iter().enumerate() {
+            let key = format!("surface[{k}]");
+            let path = base.join(&sf.obj);
+            let text = std::fs::read_to_string(&path)
+                .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
+            let triangles = obj_triangles(&text)
+                .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
+            let nodes = sf
+                .nodes
+                .iter()
+                .map(|n| parse_node(web, n, &key))
+                .collect::<Result<Vec<_>, _>>()?;
+            edits.surfaces.push(SurfaceProximity { nodes, triangles });
+        }
+        for (k, kl) in self.keep_length.iter().enumerate() {
+            let key = format!("keep_length[{k}]");
+            let family = Family::parse(&kl.family).ok_or_else(|| {
+                CliError::Input(format!(
+                    "{key}: unknown family `{}` (u, v, diag, anti)",
+                    kl.family
+                ))
+            })?;
+            edits.lengths.push(KeepLength {
+                family,
+                node: parse_node(web, &kl.node, &key)?,
+                weight: kl.weight,
+            });
+        }
+        if let Some(na) = &self.node_angle {
+            if !(na.degrees > 0.0 && na.degrees < 180.0 && na.weight > 0.0) {
+                return Err(CliError::Input(
+                    "node_angle: degrees in (0, 180) and a positive weight".into(),
+                ));
+            }
+            edits.node_angle = Some(NodeAngle {
+                degrees: na.degrees,
+                weight: na.weight,
+            });
+        }
         Ok(edits)
     }
+}
+
+/// Triangles of an OBJ mesh (faces fanned), for reference surfaces.
+fn obj_triangles(text: &str) -> Result<Vec<[Vec3; 3]>, String> {
+    let mut v: Vec<Vec3> = Vec::new();
+    let mut out = Vec::new();
+    for (k, line) in text.lines().enumerate() {
+        let mut t = line.split_whitespace();
+        match t.next() {
+            Some("v") => {
+                let c: Vec<f64> = t.take(3).filter_map(|x| x.parse().ok()).collect();
+                if c.len() != 3 || c.iter().any(|x| !x.is_finite()) {
+                    return Err(format!("line {}: bad vertex", k + 1));
+                }
+                v.push(Vec3::new(c[0], c[1], c[2]));
+            }
+            Some("f") => {
+                let idx: Vec<usize> = t
+                    .map(|x| x.split('/').next().unwrap_or("").parse::<usize>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("line {}: bad face", k + 1))?;
+                if idx.len() < 3 || idx.iter().any(|&i| i == 0 || i > v.len()) {
+                    return Err(format!("line {}: bad face", k + 1));
+                }
+                for w in 1..idx.len() - 1 {
+                    out.push([v[idx[0] - 1], v[idx[w] - 1], v[idx[w + 1] - 1]]);
+                }
+            }
+            _ => {}
+        }
+    }
+    if out.is_empty() {
+        return Err("no faces".into());
+    }
+    Ok(out)
 }
 
 fn nearest(web: &Web, p: Vec3) -> (usize, usize) {

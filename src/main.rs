@@ -301,8 +301,9 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let base = path.parent().unwrap_or(std::path::Path::new("."));
             lamella::edit::EditSpec::from_toml(&text, &path.display().to_string())?
-                .resolve(&loaded.web)?
+                .resolve(&loaded.web, base)?
         }
     };
     let opts = OptimizeOptions {

@@ -91,7 +91,7 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
             optimized: None,
         });
     };
-    let edits = edit.resolve(&web)?;
+    let edits = edit.resolve(&web, std::path::Path::new("."))?;
     let (out, report) = optimize(&web, &edits, &OptimizeOptions::default()).map_err(|e| {
         CliError::Input(format!("scenario `{}`: optimization: {e}", t.scenario.name))
     })?;

@@ -61,7 +61,7 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
             target_m: p + outward * 0.15,
             weight: 1.0,
         }],
-        planes: Vec::new(),
+        ..Edits::default()
     };
     // AGG converges linearly here (about 0.9 per polishing iteration: the AGG system is nearly
     // square, 4 conditions per vertex for 3 unknowns), so it gets more iterations.

@@ -58,7 +58,7 @@ fn a_handle_that_would_fold_the_web_is_stopped() {
             target_m: target,
             weight: 50.0,
         }],
-        planes: Vec::new(),
+        ..Edits::default()
     };
     match optimize(&web, &edits, &OptimizeOptions::default()) {
         Err(e) => assert!(e.to_string().contains("folds"), "{e}"),

@@ -21,7 +21,7 @@ use normal::NormalSystem;
 use problem::Problem;
 use rows::Class;
 
-pub use problem::{Edits, Handle, PlaneGlide};
+pub use problem::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
 
 /// Options of the optimizer. The defaults follow §3.3 of the paper.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,6 +37,8 @@ pub struct OptimizeOptions {
     pub fairness_with_edits: f64,
     /// Self-closeness weight ω₂ on vertices while edits are active (default 0.01).
     pub closeness: f64,
+    /// Proximity weight ω₃ to reference surfaces, off for polishing (default 0.1).
+    pub proximity: f64,
     /// Largest hard-constraint value (relative) below which the design phase ends and soft
     /// terms are switched off (default 1e-6).
     pub switch_residual: f64,
@@ -71,6 +73,7 @@ impl Default for OptimizeOptions {
             fairness: 5e-4,
             fairness_with_edits: 5e-3,
             closeness: 0.01,
+            proximity: 0.1,
             switch_residual: 1e-6,
             design_iterations: 25,
             settle_iterations: 2,
@@ -131,7 +134,7 @@ pub fn optimize(
 
     let mut rhs = vec![0.0; n];
     let mut diag = vec![0.0; n];
-    let mut grad = vec![0.0; 32];
+    let mut grad = vec![0.0; problem.rows.iter().map(|r| r.vars.len()).max().unwrap_or(0)];
     let mut history = Vec::new();
     let has_edits = !edits.is_empty();
     let mut phase_it = 0usize;
@@ -167,6 +170,7 @@ pub fn optimize(
         };
         let ramp = ((it + 1) as f64 / opts.handle_ramp_iterations.max(1) as f64).min(1.0);
         problem.set_handle_ramp(ramp);
+        problem.update_targets();
         let mut eps = if phase == 2 {
             (opts.epsilon * 0.1f64.powi(phase_it as i32 + 1)).max(opts.polish_epsilon)
         } else {
@@ -187,6 +191,8 @@ pub fn optimize(
                         Class::Fair => fair,
                         Class::Edit if edit_on => 1.0,
                         Class::Edit => 0.0,
+                        Class::Prox if phase < 2 => opts.proximity,
+                        Class::Prox => 0.0,
                     };
                 if w == 0.0 {
                     continue;

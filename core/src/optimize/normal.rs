@@ -6,19 +6,25 @@
 //! analysis (ordering, elimination tree) is done once per pattern and reused for every
 //! numeric factorization.
 
-use faer::Side;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::SupernodalThreshold;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, Par, Side};
 
 use crate::error::WebError;
 
 /// A lower-triangular CSC pattern and the value slot of every (row-variable pair).
-#[derive(Debug)]
 pub(crate) struct NormalSystem {
     n: usize,
     pattern: SymbolicSparseColMat<usize>,
-    symbolic: SymbolicLlt<usize>,
+    symbolic: SymbolicCholesky<usize>,
+    /// Values of the factor, reused every iteration.
+    factor: Vec<f64>,
+    /// Workspace of the numeric factorization and the solve, allocated once.
+    work: MemBuffer,
     /// Value slot of the diagonal entry of each variable.
     diag_slot: Vec<usize>,
     /// For each row, the slot of each variable pair (p ≥ q in local order), flattened, with a
@@ -73,12 +79,34 @@ impl NormalSystem {
         pair_start.push(pair_slots.len());
         let nnz = row_idx.len();
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let symbolic = SymbolicLlt::try_new(pattern.as_ref(), Side::Lower)
-            .map_err(|e| WebError::Generator(format!("symbolic factorization failed: {e:?}")))?;
+        let threshold: f64 = std::env::var("LAMELLA_SN")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(1.0);
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold(threshold),
+            ..Default::default()
+        };
+        let symbolic = factorize_symbolic_cholesky(
+            pattern.as_ref(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            params,
+        )
+        .map_err(|e| WebError::Generator(format!("symbolic factorization failed: {e:?}")))?;
+        let factor = vec![0.0; symbolic.len_val()];
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let work = MemBuffer::try_new(req)
+            .map_err(|_| WebError::Generator("out of memory for the factorization".into()))?;
         Ok(NormalSystem {
             n,
             pattern,
             symbolic,
+            factor,
+            work,
             diag_slot,
             pair_slots,
             pair_start,
@@ -117,12 +145,38 @@ impl NormalSystem {
     }
 
     /// Factorizes `H` (numeric phase only) and solves `H x = rhs` in place.
-    pub(crate) fn solve(&self, rhs: &mut [f64]) -> Result<(), WebError> {
+    pub(crate) fn solve(&mut self, rhs: &mut [f64]) -> Result<(), WebError> {
         let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
-        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), mat, Side::Lower)
+        let stack = MemStack::new(&mut self.work);
+        let llt = self
+            .symbolic
+            .factorize_numeric_llt(
+                &mut self.factor,
+                mat,
+                Side::Lower,
+                Default::default(),
+                Par::Seq,
+                stack,
+                Default::default(),
+            )
             .map_err(|e| WebError::Generator(format!("normal equations not positive: {e:?}")))?;
         let col = faer::ColMut::from_slice_mut(rhs);
-        llt.solve_in_place(col.as_mat_mut());
+        llt.solve_in_place_with_conj(
+            Conj::No,
+            col.as_mat_mut(),
+            Par::Seq,
+            MemStack::new(&mut self.work),
+        );
         Ok(())
+    }
+}
+
+impl std::fmt::Debug for NormalSystem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("NormalSystem")
+            .field("n", &self.n)
+            .field("nonzeros", &self.values.len())
+            .field("factor", &self.factor.len())
+            .finish()
     }
 }

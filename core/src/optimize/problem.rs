@@ -26,18 +26,66 @@ pub struct PlaneGlide {
     pub label: String,
 }
 
-/// Design edits: soft handles and hard planes.
+/// Vertices that glide on a polyline (metres): each is held to its closest point, found anew
+/// every iteration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveGlide {
+    pub nodes: Vec<(usize, usize)>,
+    pub points_m: Vec<Vec3>,
+    pub weight: f64,
+}
+
+/// Vertices kept near a triangle mesh (metres): each is held to the tangent plane at its closest
+/// point, found anew every iteration, with the proximity weight ω₃ (off for polishing).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SurfaceProximity {
+    /// The nodes concerned; empty = every vertex.
+    pub nodes: Vec<(usize, usize)>,
+    pub triangles: Vec<[Vec3; 3]>,
+}
+
+/// The polyline of `family` through `node` keeps its total length (lamellas slide in their
+/// joints but do not stretch).
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeepLength {
+    pub family: Family,
+    pub node: (usize, usize),
+    pub weight: f64,
+}
+
+/// The angle between the two A polylines at every node (paper Fig. 16), soft.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeAngle {
+    pub degrees: f64,
+    pub weight: f64,
+}
+
+/// Design edits: soft handles and node angles, hard planes, curves and lengths, proximity.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Edits {
     pub handles: Vec<Handle>,
     pub planes: Vec<PlaneGlide>,
+    pub curves: Vec<CurveGlide>,
+    pub surfaces: Vec<SurfaceProximity>,
+    pub lengths: Vec<KeepLength>,
+    pub node_angle: Option<NodeAngle>,
 }
 
 impl Edits {
-    /// Whether there is anything that pulls the web (planes alone only constrain it).
+    /// Whether there is anything that pulls the web (planes, curves and lengths alone only
+    /// constrain it).
     pub fn is_empty(&self) -> bool {
-        self.handles.is_empty()
+        self.handles.is_empty() && self.surfaces.is_empty() && self.node_angle.is_none()
     }
+}
+
+/// A row whose target moves with the web: curve gliding or surface proximity.
+#[derive(Debug, Clone)]
+enum Moving {
+    /// Rows `row..row + 3` hold the vertex at base `v` to its closest point on curve `curve`.
+    Curve { row: usize, v: u32, curve: usize },
+    /// Row `row` holds the vertex to the tangent plane of surface `surface`.
+    Surface { row: usize, v: u32, surface: usize },
 }
 
 /// Variables and rows of one optimization.
@@ -54,6 +102,10 @@ pub(crate) struct Problem {
     vid: Vec<Option<u32>>,
     /// Handle rows: (row index, start, target) in scaled coordinates, per coordinate.
     handle_rows: Vec<(usize, f64, f64)>,
+    /// Rows whose targets follow the web, and the geometry they follow (scaled).
+    moving: Vec<Moving>,
+    curves: Vec<Vec<Vec3>>,
+    surfaces: Vec<Vec<[Vec3; 3]>>,
     /// Quads (vertex bases) and their normals before the last step, for the flip test.
     quads: Vec<[u32; 4]>,
     /// Polylines of the web's families, as vertex bases, for the turning-angle test.
@@ -246,6 +298,112 @@ impl Problem {
                 ));
             }
         }
+        let mut moving = Vec::new();
+        let mut curves = Vec::new();
+        for (ci, c) in edits.curves.iter().enumerate() {
+            if c.points_m.len() < 2 || !(c.weight.is_finite() && c.weight > 0.0) {
+                return Err(WebError::Generator(format!(
+                    "curve {ci}: needs at least two points and a positive weight"
+                )));
+            }
+            curves.push(c.points_m.iter().map(|p| p / scale).collect());
+            for &node in &c.nodes {
+                let Some(v) = base_checked(web, &vid, node)? else {
+                    continue;
+                };
+                moving.push(Moving::Curve {
+                    row: out.len(),
+                    v,
+                    curve: ci,
+                });
+                for k in 0..3 {
+                    out.push(Row::new(
+                        Kind::Target {
+                            s: v + k,
+                            target: x[(v + k) as usize],
+                        },
+                        Class::Hard,
+                        c.weight,
+                    ));
+                }
+            }
+        }
+        let mut surfaces = Vec::new();
+        for (si, sf) in edits.surfaces.iter().enumerate() {
+            if sf.triangles.is_empty() {
+                return Err(WebError::Generator(format!(
+                    "surface {si} has no triangles"
+                )));
+            }
+            surfaces.push(sf.triangles.iter().map(|t| t.map(|p| p / scale)).collect());
+            let nodes: Vec<(usize, usize)> = if sf.nodes.is_empty() {
+                web.vertices().map(|(i, j, _)| (i, j)).collect()
+            } else {
+                sf.nodes.clone()
+            };
+            for node in nodes {
+                let Some(v) = base_checked(web, &vid, node)? else {
+                    continue;
+                };
+                moving.push(Moving::Surface {
+                    row: out.len(),
+                    v,
+                    surface: si,
+                });
+                out.push(Row::new(
+                    Kind::Plane {
+                        v,
+                        normal: [0.0, 0.0, 1.0],
+                        offset: x[v as usize + 2],
+                    },
+                    Class::Prox,
+                    1.0,
+                ));
+            }
+        }
+        for kl in &edits.lengths {
+            let Some(line) = web
+                .polylines(kl.family)
+                .into_iter()
+                .find(|l| l.contains(&kl.node))
+            else {
+                return Err(WebError::Generator(format!(
+                    "keep-length: no {} polyline through {}",
+                    kl.family.name(),
+                    node_id(kl.node.0, kl.node.1)
+                )));
+            };
+            let ids: Vec<u32> = line.iter().filter_map(|&(i, j)| base(i, j)).collect();
+            if ids.len() < 2 || !(kl.weight.is_finite() && kl.weight > 0.0) {
+                return Err(WebError::Generator(format!(
+                    "keep-length through {}: the polyline is a single vertex or the weight is \
+                     not positive",
+                    node_id(kl.node.0, kl.node.1)
+                )));
+            }
+            let mut row = Row::length(&ids, 0.0, kl.weight);
+            let mut g = vec![0.0; row.vars.len()];
+            let now = row.eval(&x, &mut g);
+            row.kind = Kind::Length { target: now };
+            out.push(row);
+        }
+        if let Some(na) = edits.node_angle {
+            if a.len() < 2 || !(na.weight.is_finite() && na.weight > 0.0) {
+                return Err(WebError::Generator(
+                    "a node angle needs two A families and a positive weight".into(),
+                ));
+            }
+            let cos_target = na.degrees.to_radians().cos();
+            for (i, j, _) in web.vertices() {
+                if let Some(p) = star(i, j, a[0], a[1]) {
+                    out.push(Row::new(
+                        Kind::NodeAngle { p, cos_target },
+                        Class::Edit,
+                        na.weight,
+                    ));
+                }
+            }
+        }
         let mut quads = Vec::new();
         for i in 0..rows {
             for j in 0..cols {
@@ -266,6 +424,9 @@ impl Problem {
             rows_cols: (rows, cols),
             vid,
             handle_rows,
+            moving,
+            curves,
+            surfaces,
             quads,
             lines,
         })
@@ -283,9 +444,41 @@ impl Problem {
         }
     }
 
+    /// Moves the targets of curve and surface rows to the closest points of the current web.
+    pub(crate) fn update_targets(&mut self) {
+        for m in &self.moving {
+            match *m {
+                Moving::Curve { row, v, curve } => {
+                    let p = self.vec_at(v);
+                    let q = closest_on_polyline(&self.curves[curve], &p);
+                    for k in 0..3 {
+                        self.rows[row + k].kind = Kind::Target {
+                            s: v + k as u32,
+                            target: q[k],
+                        };
+                    }
+                }
+                Moving::Surface { row, v, surface } => {
+                    let p = self.vec_at(v);
+                    let (q, n) = closest_on_triangles(&self.surfaces[surface], &p);
+                    self.rows[row].kind = Kind::Plane {
+                        v,
+                        normal: [n.x, n.y, n.z],
+                        offset: n.dot(&q),
+                    };
+                }
+            }
+        }
+    }
+
+    fn vec_at(&self, b: u32) -> Vec3 {
+        let b = b as usize;
+        Vec3::new(self.x[b], self.x[b + 1], self.x[b + 2])
+    }
+
     /// Largest absolute value of the hard rows at the current variables.
     pub(crate) fn constraint_max(&self) -> f64 {
-        let mut g = [0.0; 32];
+        let mut g = vec![0.0; self.rows.iter().map(|r| r.vars.len()).max().unwrap_or(0)];
         self.rows
             .iter()
             .filter(|r| r.class == Class::Hard)
@@ -377,4 +570,56 @@ fn base_checked(
         )));
     }
     Ok(vid[i * web.cols() + j])
+}
+
+/// Closest point of a polyline to `p`.
+fn closest_on_polyline(pts: &[Vec3], p: &Vec3) -> Vec3 {
+    let mut best = pts[0];
+    let mut best_d = f64::INFINITY;
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let ab = b - a;
+        let t = ((p - a).dot(&ab) / ab.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+        let q = a + ab * t;
+        let d = (q - p).norm_squared();
+        if d < best_d {
+            best_d = d;
+            best = q;
+        }
+    }
+    best
+}
+
+/// Closest point of a triangle mesh to `p`, with the unit normal of that triangle.
+fn closest_on_triangles(tris: &[[Vec3; 3]], p: &Vec3) -> (Vec3, Vec3) {
+    let mut best = (tris[0][0], Vec3::z());
+    let mut best_d = f64::INFINITY;
+    for t in tris {
+        let q = closest_on_triangle(t, p);
+        let d = (q - p).norm_squared();
+        if d < best_d {
+            let n = (t[1] - t[0]).cross(&(t[2] - t[0]));
+            best_d = d;
+            best = (q, n / n.norm().max(1e-300));
+        }
+    }
+    best
+}
+
+/// Closest point of one triangle: the projection if it falls inside, else the nearest edge
+/// point.
+fn closest_on_triangle(t: &[Vec3; 3], p: &Vec3) -> Vec3 {
+    let (a, b, c) = (t[0], t[1], t[2]);
+    let n = (b - a).cross(&(c - a));
+    let nn = n.norm_squared();
+    if nn > 0.0 {
+        let q = p - n * ((p - a).dot(&n) / nn);
+        let inside = [(a, b), (b, c), (c, a)]
+            .iter()
+            .all(|(u, v)| (v - u).cross(&(q - u)).dot(&n) >= 0.0);
+        if inside {
+            return q;
+        }
+    }
+    closest_on_polyline(&[a, b, c, a], p)
 }

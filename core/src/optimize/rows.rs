@@ -39,12 +39,19 @@ pub(crate) enum Kind {
     SecondDiff { a: u32, b: u32, c: u32, k: u8 },
     /// `x_s − target`: one scalar variable pulled to a value (handles, fixed points).
     Target { s: u32, target: f64 },
-    /// `normal · x_v − offset`: a vertex gliding on a plane (normal of unit length).
+    /// `normal · x_v − offset`: a vertex gliding on a plane (normal of unit length). Also the
+    /// tangent plane at the closest point of a reference surface, refreshed every iteration.
     Plane {
         v: u32,
         normal: [f64; 3],
         offset: f64,
     },
+    /// `Σ |x_{k+1} − x_k| − target`: total length of a polyline, whose vertices are the row's
+    /// variables in triples.
+    Length { target: f64 },
+    /// `t₁·t₂ − cos α` with `t₁, t₂` the unit central differences of the two A polylines at
+    /// `v` (neighbours `p` in the order F1+, F2+, F1−, F2−): the node angle of the A-net.
+    NodeAngle { p: [u32; 4], cos_target: f64 },
 }
 
 /// A row: what it measures, how it is weighted, and its variables in local order.
@@ -64,8 +71,10 @@ pub(crate) enum Class {
     Hard,
     /// Fairness (ω₁).
     Fair,
-    /// Design edits with their own weight (handles, fixed points), switched off for polishing.
+    /// Design edits with their own weight (handles, node angles), switched off for polishing.
     Edit,
+    /// Proximity to a reference surface (ω₃), switched off for polishing.
+    Prox,
 }
 
 fn vec3(base: u32) -> [u32; 3] {
@@ -110,6 +119,13 @@ impl Row {
             }
             Kind::Target { s, .. } => vars.push(s),
             Kind::Plane { v, .. } => vars.extend(vec3(v)),
+            // The polyline's vertices are added by `Row::length`.
+            Kind::Length { .. } => {}
+            Kind::NodeAngle { p, .. } => {
+                for q in p {
+                    vars.extend(vec3(q));
+                }
+            }
         }
         Row {
             kind,
@@ -117,6 +133,15 @@ impl Row {
             weight,
             vars,
         }
+    }
+
+    /// A total-length row over the polyline with vertex bases `line`.
+    pub(crate) fn length(line: &[u32], target: f64, weight: f64) -> Row {
+        let mut row = Row::new(Kind::Length { target }, Class::Hard, weight);
+        for &b in line {
+            row.vars.extend(vec3(b));
+        }
+        row
     }
 
     /// Value of the row at `x`, and its gradient in local variable order into `g`.
@@ -241,6 +266,41 @@ impl Row {
                 g[..3].copy_from_slice(&normal);
                 dot(normal, p3(v)) - offset
             }
+            Kind::Length { target } => {
+                g.fill(0.0);
+                let n = self.vars.len() / 3;
+                let mut total = 0.0;
+                for k in 0..n.saturating_sub(1) {
+                    let (a, b) = (p3(self.vars[3 * k]), p3(self.vars[3 * k + 3]));
+                    let e = sub(b, a);
+                    let l = dot(e, e).sqrt().max(1e-300);
+                    total += l;
+                    for c in 0..3 {
+                        g[3 * k + c] -= e[c] / l;
+                        g[3 * k + 3 + c] += e[c] / l;
+                    }
+                }
+                total - target
+            }
+            Kind::NodeAngle { p, cos_target } => {
+                let d1 = sub(p3(p[0]), p3(p[2]));
+                let d2 = sub(p3(p[1]), p3(p[3]));
+                let (l1, l2) = (
+                    dot(d1, d1).sqrt().max(1e-300),
+                    dot(d2, d2).sqrt().max(1e-300),
+                );
+                let (t1, t2) = (d1.map(|c| c / l1), d2.map(|c| c / l2));
+                let c12 = dot(t1, t2);
+                for k in 0..3 {
+                    let a = (t2[k] - c12 * t1[k]) / l1;
+                    let b = (t1[k] - c12 * t2[k]) / l2;
+                    g[k] = a;
+                    g[6 + k] = -a;
+                    g[3 + k] = b;
+                    g[9 + k] = -b;
+                }
+                c12 - cos_target
+            }
         }
     }
 }
@@ -295,6 +355,15 @@ mod tests {
                     offset: 0.2,
                 },
                 Class::Hard,
+                1.0,
+            ),
+            Row::length(&[0, 3, 6, 9], 2.0, 1.0),
+            Row::new(
+                Kind::NodeAngle {
+                    p: [3, 6, 9, 12],
+                    cos_target: 0.1,
+                },
+                Class::Edit,
                 1.0,
             ),
         ];
