@@ -3,8 +3,8 @@
 //! Every row of the least-squares system touches a handful of scalar variables, so
 //! `H = Σ w gᵀg + diag` is assembled directly: each row knows, once, where each of its variable
 //! pairs lands in the lower triangle, and each iteration only accumulates numbers. The symbolic
-//! analysis (ordering, elimination tree) is done once per pattern and reused for every
-//! numeric factorization.
+//! analysis (AMD ordering, elimination tree) is done once per pattern and reused for every
+//! numeric factorization, into a factor buffer and workspace allocated once.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::SupernodalThreshold;
