@@ -3,6 +3,7 @@
 //!
 //! Units: metres for every position and length; degrees only in user-facing options.
 
+pub mod bspline;
 pub mod cylinder;
 pub mod detect;
 pub mod error;
@@ -14,6 +15,7 @@ pub mod refine;
 pub mod residual;
 pub mod revolution;
 pub mod rotational;
+pub mod strip_curve;
 pub mod web;
 pub mod webjson;
 
