@@ -85,12 +85,13 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         noisy(&rotational(2.0, 11.0)?, 0.01)?,
     ));
     println!(
-        "{:<30} {:>8} {:>9} {:>9} {:>5} {:>11} {:>11} {:>9} {:>9}",
+        "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9} {:>10} {:>9} {:>9}",
         "case",
         "vertices",
         "variables",
         "nonzeros",
         "iter",
+        "chol",
         "ms/iter",
         "total ms",
         "initial",
@@ -99,12 +100,13 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
     for (name, web) in &cases {
         let r = measure(name, web, repeat)?;
         println!(
-            "{:<30} {:>8} {:>9} {:>9} {:>5} {:>11.2} {:>11.1} {:>9.2e} {:>9.2e}",
+            "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9.2} {:>10.1} {:>9.2e} {:>9.2e}",
             name,
             web.vertex_count(),
             r.variables,
             r.nonzeros,
             r.iterations,
+            r.factorizations,
             r.seconds_per_iteration * 1e3,
             r.seconds_total * 1e3,
             r.residual_initial,

@@ -322,6 +322,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
             "seconds_total": rep.seconds_total,
             "variables": rep.variables,
             "nonzeros": rep.nonzeros,
+            "factorizations": rep.factorizations,
             "max_turning_angle_deg": rep.max_turning_angle_deg,
             "max_move_m": rep.max_move_m,
             "web_type": web.web_type().map(|t| t.name()),

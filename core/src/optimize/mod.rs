@@ -59,6 +59,9 @@ pub struct OptimizeOptions {
     /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
     /// webs printed with six digits sit at 1e-4…1e-3).
     pub polish_only_below: f64,
+    /// Reuse the last factorization on every other polishing step while the residual falls
+    /// at least twofold per step (default true).
+    pub reuse_factorization: bool,
     /// Iterations over which a handle moves from its start to its target (default 10).
     pub handle_ramp_iterations: usize,
     /// Turning angle that counts as a fold (degrees, default 120).
@@ -80,6 +83,7 @@ impl Default for OptimizeOptions {
             tolerance: 1e-12,
             polish_epsilon: 1e-9,
             polish_only_below: 2e-3,
+            reuse_factorization: true,
             handle_ramp_iterations: 10,
             fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
         }
@@ -98,6 +102,8 @@ pub struct IterationInfo {
     pub edits: bool,
     /// Steps rejected by the fold guard before this one was accepted.
     pub rejected: usize,
+    /// Whether the normal matrix was factorized (false: the previous factor was reused).
+    pub refactored: bool,
 }
 
 /// What an optimization did.
@@ -115,6 +121,8 @@ pub struct OptimizeReport {
     pub max_turning_angle_deg: f64,
     /// Largest vertex displacement (metres).
     pub max_move_m: f64,
+    /// Numeric factorizations done (fewer than iterations when factors were reused).
+    pub factorizations: usize,
     pub history: Vec<IterationInfo>,
 }
 
@@ -145,6 +153,8 @@ pub fn optimize(
         phase = 2;
     }
     let mut prev = f64::INFINITY;
+    let mut factorizations = 0usize;
+    let mut refactor_at: Option<usize> = None;
     for it in 0..opts.max_iterations {
         let t0 = Instant::now();
         let ramp_done = !has_edits || it >= opts.handle_ramp_iterations;
@@ -177,7 +187,35 @@ pub fn optimize(
             opts.epsilon
         };
         let mut rejected = 0usize;
+        // While polishing converges fast, every other step reuses the last factorization
+        // (a chord step): only the right-hand side is assembled and one solve is done.
+        let mut reuse = opts.reuse_factorization
+            && phase == 2
+            && refactor_at.is_some_and(|k| it == k + 1)
+            && last < 0.5 * prev;
         loop {
+            if reuse {
+                rhs.fill(0.0);
+                for row in problem.rows.iter().filter(|r| r.class == Class::Hard) {
+                    let g = &mut grad[..row.vars.len()];
+                    let c = row.eval(&problem.x, g);
+                    for (k, &v) in row.vars.iter().enumerate() {
+                        rhs[v as usize] -= row.weight * c * g[k];
+                    }
+                }
+                system.solve(&mut rhs);
+                let before = problem.x.clone();
+                // Keep a chord step only if it at least halves the constraints; else redo the
+                // iteration with a fresh factorization.
+                if problem.try_step(&rhs, opts.fold_limit_deg).is_none()
+                    && problem.constraint_max() <= 0.5 * last
+                {
+                    break;
+                }
+                problem.x = before;
+                reuse = false;
+                continue;
+            }
             diag.fill(eps);
             for d in &mut diag[..problem.vertex_vars] {
                 *d += close;
@@ -204,7 +242,10 @@ pub fn optimize(
                     rhs[v as usize] -= w * c * g[k];
                 }
             }
-            system.solve(&mut rhs)?;
+            system.factorize()?;
+            factorizations += 1;
+            refactor_at = Some(it);
+            system.solve(&mut rhs);
             let fold = problem.try_step(&rhs, opts.fold_limit_deg);
             match fold {
                 None => break,
@@ -229,6 +270,7 @@ pub fn optimize(
             fairness: fair,
             edits: edit_on,
             rejected,
+            refactored: refactor_at == Some(it),
         });
     }
     let out = problem.web_from_x(web)?;
@@ -253,6 +295,7 @@ pub fn optimize(
         nonzeros: system.nonzeros(),
         max_turning_angle_deg: fin.max_turning_deg(),
         max_move_m,
+        factorizations,
         history,
     };
     Ok((out, report))

@@ -9,7 +9,8 @@
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
 use faer::{Conj, Par, Side};
@@ -144,12 +145,11 @@ impl NormalSystem {
         debug_assert_eq!(k, slots.len());
     }
 
-    /// Factorizes `H` (numeric phase only) and solves `H x = rhs` in place.
-    pub(crate) fn solve(&mut self, rhs: &mut [f64]) -> Result<(), WebError> {
+    /// Factorizes `H` (numeric phase only) into the reused factor buffer.
+    pub(crate) fn factorize(&mut self) -> Result<(), WebError> {
         let mat = SparseColMatRef::new(self.pattern.as_ref(), &self.values);
         let stack = MemStack::new(&mut self.work);
-        let llt = self
-            .symbolic
+        self.symbolic
             .factorize_numeric_llt(
                 &mut self.factor,
                 mat,
@@ -160,6 +160,12 @@ impl NormalSystem {
                 Default::default(),
             )
             .map_err(|e| WebError::Generator(format!("normal equations not positive: {e:?}")))?;
+        Ok(())
+    }
+
+    /// Solves `H x = rhs` in place with the last factorization.
+    pub(crate) fn solve(&mut self, rhs: &mut [f64]) {
+        let llt = LltRef::new(&self.symbolic, &self.factor);
         let col = faer::ColMut::from_slice_mut(rhs);
         llt.solve_in_place_with_conj(
             Conj::No,
@@ -167,7 +173,6 @@ impl NormalSystem {
             Par::Seq,
             MemStack::new(&mut self.work),
         );
-        Ok(())
     }
 }
 
