@@ -74,7 +74,7 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
             load_web(&aag, TypeRequest::Auto)?.web,
         ));
     } else {
-        println!("note: {} not found, skipping that case", aag.display());
+        crate::outln!("note: {} not found, skipping that case", aag.display());
     }
     cases.push((
         "rotational ~800, 1 % noise".into(),
@@ -84,7 +84,7 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         "rotational ~4000, 1 % noise".into(),
         noisy(&rotational(2.0, 11.0)?, 0.01)?,
     ));
-    println!(
+    crate::outln!(
         "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9} {:>10} {:>9} {:>9}",
         "case",
         "vertices",
@@ -99,7 +99,7 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
     );
     for (name, web) in &cases {
         let r = measure(name, web, repeat)?;
-        println!(
+        crate::outln!(
             "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9.2} {:>10.1} {:>9.2e} {:>9.2e}",
             name,
             web.vertex_count(),

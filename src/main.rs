@@ -210,9 +210,9 @@ fn run_check(a: CheckArgs) -> Result<(), CliError> {
     let loaded = load(&a.web, request)?;
     let outcome = check::check(&loaded, a.max_residual)?;
     if a.json {
-        println!("{}", outcome.json);
+        lamella::outln!("{}", outcome.json);
     } else {
-        print!("{}", outcome.text);
+        lamella::output::emit_raw(&outcome.text);
     }
     match outcome.failures.is_empty() {
         true => Ok(()),
@@ -239,7 +239,7 @@ fn run_import(a: ImportArgs) -> Result<(), CliError> {
     }
     output::write_atomic(&a.output, webjson::to_json(&loaded.web).as_bytes())?;
     let t = loaded.web.web_type().map_or("untyped", |t| t.name());
-    println!(
+    lamella::outln!(
         "{}: {} vertices, {} x {} grid, {} ({}) -> {}",
         a.web.display(),
         loaded.web.vertex_count(),
@@ -259,7 +259,7 @@ fn run_web(a: WebArgs) -> Result<(), CliError> {
     if let Some((edits, rep)) = &made.optimized {
         let pts: Vec<_> = web.vertices().map(|(_, _, p)| p).collect();
         let fit = lamella_core::revolution::fit_revolution(&pts);
-        println!(
+        lamella::outln!(
             "optimized with {} handles and {} gliding planes: {} iterations, residual {:.2e} -> \
              {:.2e}, largest move {:.3} m, deviation from the nearest surface of revolution \
              {:.3} m",
@@ -274,7 +274,7 @@ fn run_web(a: WebArgs) -> Result<(), CliError> {
     }
     output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
     let fam_count = |f| web.polylines(f).iter().filter(|l| l.len() >= 2).count();
-    println!(
+    lamella::outln!(
         "{}: {} vertices on a {} x {} grid, lamellas u {} / v {} / anti {}, mean edge {:.3} m -> {}",
         template.scenario.name,
         web.vertex_count(),
@@ -334,11 +334,11 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
                 "rejected_steps": h.rejected,
             })).collect::<Vec<_>>(),
         });
-        println!("{summary}");
+        lamella::outln!("{summary}");
     } else {
-        println!("iter  constraint max  fairness  rejected  time");
+        lamella::outln!("iter  constraint max  fairness  rejected  time");
         for (k, h) in rep.history.iter().enumerate() {
-            println!(
+            lamella::outln!(
                 "{:>4}  {:>14.3e}  {:>8.1e}  {:>8}  {:.2} ms",
                 k + 1,
                 h.constraint_max,
@@ -347,7 +347,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
                 h.seconds * 1e3
             );
         }
-        println!(
+        lamella::outln!(
             "{} variables, {} nonzeros; residual {:.3e} -> {:.3e} in {} iterations ({:.2} ms \
              per iteration); largest move {:.4} m; max turning angle {:.1} deg -> {}",
             rep.variables,
@@ -383,7 +383,7 @@ fn run_refine(a: RefineArgs) -> Result<(), CliError> {
     let (out, rep) = optimize(&refined, &Edits::default(), &OptimizeOptions::default())
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
     output::write_atomic(&a.output, webjson::to_json(&out).as_bytes())?;
-    println!(
+    lamella::outln!(
         "{}: {} -> {} vertices (geodesics {}), residual {:.3e} -> {:.3e} in {} iterations, \
          largest move {:.4} m -> {}",
         a.web,
