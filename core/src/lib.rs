@@ -4,9 +4,11 @@
 //! Units: metres for every position and length; degrees only in user-facing options.
 
 pub mod bspline;
+pub mod crop;
 pub mod cylinder;
 pub mod detect;
 pub mod error;
+pub mod families;
 pub mod gridify;
 pub mod load;
 pub mod obj;
@@ -16,6 +18,7 @@ pub mod residual;
 pub mod revolution;
 pub mod rotational;
 pub mod strip_curve;
+pub mod tags;
 pub mod web;
 pub mod webjson;
 

@@ -7,6 +7,7 @@
 //! symbolic Cholesky analysis is done once. Positions are scaled by the mean edge length, so
 //! weights and tolerances are relative to it.
 
+mod edits;
 mod normal;
 mod problem;
 mod rows;
@@ -21,7 +22,7 @@ use normal::NormalSystem;
 use problem::Problem;
 use rows::Class;
 
-pub use problem::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
+pub use edits::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
 
 /// Options of the optimizer. The defaults follow §3.3 of the paper.
 #[derive(Debug, Clone, PartialEq)]
