@@ -221,9 +221,7 @@ impl EditSpec {
                         .map(|(i, j, _)| (i, j)),
                 );
             }
-            for name in &pl.nodes {
-                nodes.push(parse_node(web, name, &key)?);
-            }
+            nodes.extend(parse_nodes(web, &pl.nodes, &key)?);
             if nodes.is_empty() {
                 return Err(CliError::Input(format!(
                     "{key}: selects no node (no node lies on it within {ON_PLANE_TOL_M} m)"
@@ -238,11 +236,7 @@ impl EditSpec {
         }
         for (k, c) in self.curve.iter().enumerate() {
             let key = format!("curve[{k}]");
-            let nodes = c
-                .nodes
-                .iter()
-                .map(|n| parse_node(web, n, &key))
-                .collect::<Result<Vec<_>, _>>()?;
+            let nodes = parse_nodes(web, &c.nodes, &key)?;
             let pts: Vec<Vec3> = c.points_m.iter().map(|p| Vec3::from(*p)).collect();
             if pts.len() < 2 || pts.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
                 return Err(CliError::Input(format!(
@@ -262,11 +256,7 @@ impl EditSpec {
                 .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
             let triangles = obj_triangles(&text)
                 .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
-            let nodes = sf
-                .nodes
-                .iter()
-                .map(|n| parse_node(web, n, &key))
-                .collect::<Result<Vec<_>, _>>()?;
+            let nodes = parse_nodes(web, &sf.nodes, &key)?;
             edits.surfaces.push(SurfaceProximity { nodes, triangles });
         }
         for (k, kl) in self.keep_length.iter().enumerate() {
@@ -339,12 +329,16 @@ fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
         .map_or((0, 0), |(i, j, _)| (i, j))
 }
 
+/// Parses a list of node IDs.
+fn parse_nodes(web: &Web, names: &[String], key: &str) -> Result<Vec<(usize, usize)>, CliError> {
+    names.iter().map(|n| parse_node(web, n, key)).collect()
+}
+
 /// Parses `N005-007` and checks the web has that node.
 fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), CliError> {
-    let bad = || CliError::Input(format!("{key}: `{name}` is not a node ID like N005-007"));
-    let rest = name.strip_prefix('N').ok_or_else(bad)?;
-    let (a, b) = rest.split_once('-').ok_or_else(bad)?;
-    let (i, j): (usize, usize) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+    let (i, j) = lamella_core::webjson::parse_node_id(name).ok_or_else(|| {
+        CliError::Input(format!("{key}: `{name}` is not a node ID like N005-007"))
+    })?;
     if web.position(i, j).is_none() {
         return Err(CliError::Input(format!(
             "{key}: the web has no node {}",

@@ -115,6 +115,29 @@ fn star_normals(web: &Web, line: &[(usize, usize)]) -> Option<Vec<Vec3>> {
         .collect()
 }
 
+/// The inner parts of a family's polylines (every node with a full star), as nodes and
+/// star normals, for lines of at least four nodes.
+fn inner_lines(web: &Web, family: Family) -> Vec<(Vec<Vec3>, Vec<Vec3>)> {
+    let mut out = Vec::new();
+    for line in web.polylines(family) {
+        let inner: Vec<(usize, usize)> = line
+            .iter()
+            .copied()
+            .filter(|&(i, j)| star_normals(web, &[(i, j)]).is_some())
+            .collect();
+        if inner.len() < 4 {
+            continue;
+        }
+        let nodes = inner
+            .iter()
+            .filter_map(|&(i, j)| web.position(i, j))
+            .collect();
+        let normals = star_normals(web, &inner).expect("stars");
+        out.push((nodes, normals));
+    }
+    out
+}
+
 #[test]
 fn meridians_are_planar_with_the_binormal_as_ruling() {
     let (_, web) = profile_webs().remove(1);
