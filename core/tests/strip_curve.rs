@@ -142,21 +142,7 @@ fn inner_lines(web: &Web, family: Family) -> Vec<(Vec<Vec3>, Vec<Vec3>)> {
 fn meridians_are_planar_with_the_binormal_as_ruling() {
     let (_, web) = profile_webs().remove(1);
     let mut tested = 0;
-    for line in web.polylines(Family::Anti) {
-        // Inner part of the meridian, where every node has a full star.
-        let inner: Vec<(usize, usize)> = line
-            .iter()
-            .copied()
-            .filter(|&(i, j)| star_normals(&web, &[(i, j)]).is_some())
-            .collect();
-        if inner.len() < 4 {
-            continue;
-        }
-        let nodes: Vec<Vec3> = inner
-            .iter()
-            .filter_map(|&(i, j)| web.position(i, j))
-            .collect();
-        let normals = star_normals(&web, &inner).expect("stars");
+    for (nodes, normals) in inner_lines(&web, Family::Anti) {
         let c = fit_strip_curve(
             &nodes,
             &normals,
@@ -195,20 +181,7 @@ fn meridians_are_planar_with_the_binormal_as_ruling() {
 fn asymptotic_lines_have_tangent_osculating_planes() {
     let (_, web) = profile_webs().remove(0);
     let mut tested = 0;
-    for line in web.polylines(Family::U) {
-        let inner: Vec<(usize, usize)> = line
-            .iter()
-            .copied()
-            .filter(|&(i, j)| star_normals(&web, &[(i, j)]).is_some())
-            .collect();
-        if inner.len() < 4 {
-            continue;
-        }
-        let nodes: Vec<Vec3> = inner
-            .iter()
-            .filter_map(|&(i, j)| web.position(i, j))
-            .collect();
-        let normals = star_normals(&web, &inner).expect("stars");
+    for (nodes, normals) in inner_lines(&web, Family::U) {
         let c = fit_strip_curve(
             &nodes,
             &normals,
