@@ -80,14 +80,14 @@ impl NormalSystem {
         pair_start.push(pair_slots.len());
         let nnz = row_idx.len();
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        let threshold: f64 = std::env::var("LAMELLA_SN")
-            .ok()
-            .and_then(|v| v.parse().ok())
-            .unwrap_or(1.0);
+        // faer's own choice between simplicial and supernodal factorization (threshold 1):
+        // forcing supernodal measured faster on some webs and slower on others here.
         let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold(threshold),
+            supernodal_flop_ratio_threshold: SupernodalThreshold(1.0),
             ..Default::default()
         };
+        // AMD: a grid nested dissection (two-line separators, halves recursively) measured
+        // 4-8x slower here.
         let symbolic = factorize_symbolic_cholesky(
             pattern.as_ref(),
             Side::Lower,
