@@ -253,14 +253,11 @@ fn bad_templates_are_refused_with_the_key() {
         let t = dir.path().join("t.toml");
         std::fs::write(&t, text).expect("write");
         let out = dir.path().join("o/web.json");
-        let o = lamella(&["web", path_str(&t), "-o", path_str(&out)]);
-        assert_eq!(code(&o), 2, "{fragment}: {}", stderr(&o));
-        assert!(
-            stderr(&o).contains(fragment),
-            "{fragment} not in {}",
-            stderr(&o)
+        assert_refused(
+            &["web", path_str(&t), "-o", path_str(&out)],
+            dir.path(),
+            fragment,
         );
-        assert!(!dir.path().join("o").exists());
     }
 }
 

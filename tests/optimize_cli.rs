@@ -162,21 +162,18 @@ fn bad_edits_are_refused() {
         let edit = dir.path().join("edit.toml");
         std::fs::write(&edit, text).expect("write");
         let out = dir.path().join("o/web.json");
-        let o = lamella(&[
-            "optimize",
-            start.to_str().expect("utf-8"),
-            "--edit",
-            edit.to_str().expect("utf-8"),
-            "-o",
-            out.to_str().expect("utf-8"),
-        ]);
-        assert_eq!(code(&o), 2, "{fragment}: {}", stderr(&o));
-        assert!(
-            stderr(&o).contains(fragment),
-            "{fragment} not in {}",
-            stderr(&o)
+        assert_refused(
+            &[
+                "optimize",
+                start.to_str().expect("utf-8"),
+                "--edit",
+                edit.to_str().expect("utf-8"),
+                "-o",
+                out.to_str().expect("utf-8"),
+            ],
+            dir.path(),
+            fragment,
         );
-        assert!(!dir.path().join("o").exists());
     }
 }
 

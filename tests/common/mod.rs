@@ -78,3 +78,21 @@ pub fn validator_node_modules() -> Option<PathBuf> {
     eprintln!("note: LAMELLA_NODE_MODULES not set (run scripts/test.sh); this test checks nothing");
     None
 }
+
+/// Runs `lamella` with `args` (whose output goes under `dir/o/`) and asserts a clean refusal:
+/// exit code 2, `fragment` in the message, and no `dir/o` folder written.
+pub fn assert_refused(args: &[&str], dir: &Path, fragment: &str) {
+    let o = lamella(args);
+    assert_eq!(code(&o), 2, "{fragment}: {}", stderr(&o));
+    assert!(
+        stderr(&o).contains(fragment),
+        "{fragment} not in {}",
+        stderr(&o)
+    );
+    assert!(
+        !stderr(&o).contains("panicked"),
+        "{fragment}: panic: {}",
+        stderr(&o)
+    );
+    assert!(!dir.join("o").exists(), "{fragment}: something was written");
+}
