@@ -58,15 +58,16 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
     let edits = Edits {
         handles: vec![Handle {
             node: (i, j),
-            target_m: p + outward * 0.15,
+            target_m: p + outward * 0.3,
             weight: 1.0,
         }],
         ..Edits::default()
     };
-    // AGG converges linearly here (about 0.9 per polishing iteration: the AGG system is nearly
-    // square, 4 conditions per vertex for 3 unknowns), so it gets more iterations.
+    // AGG converges only linearly here (the AGG system is nearly square: 4 conditions per
+    // vertex for 3 unknowns); measured 6e-9 after 200 iterations for this 0.3 m pull (8e-9
+    // after 150), so it gets more iterations and a looser bound than AAG.
     let opts = OptimizeOptions {
-        max_iterations: 150,
+        max_iterations: 200,
         ..OptimizeOptions::default()
     };
     let (out, rep) = optimize(&web, &edits, &opts).expect("optimizes");

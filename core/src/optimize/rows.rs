@@ -237,19 +237,26 @@ impl Row {
                     }
                 }
                 let ea = sub(p3(a), xv);
+                // The unit normal n̂ = n̄/|n̄|: rows of the same size whether the G polylines
+                // are strongly or slightly curved.
+                let ln = dot(nb, nb).sqrt().max(1e-300);
+                let nh = nb.map(|c| c / ln);
+                let val = dot(nh, ea);
+                // ∂(n̂·ea)/∂n̄ = (ea − (n̂·ea) n̂)/|n̄|.
+                let w = [0, 1, 2].map(|k| (ea[k] - val * nh[k]) / ln);
                 g.fill(0.0);
                 for q in 0..4 {
-                    let cq = dot(u[q], ea);
+                    let cq = dot(u[q], w);
                     for k in 0..3 {
-                        g[3 + 3 * q + k] = coef[q] * (ea[k] - cq * u[q][k]) / l[q];
+                        g[3 + 3 * q + k] = coef[q] * (w[k] - cq * u[q][k]) / l[q];
                     }
                 }
                 for k in 0..3 {
-                    g[15 + k] = nb[k];
+                    g[15 + k] = nh[k];
                     // x_v enters every edge and ea with a minus sign.
-                    g[k] = -(g[3 + k] + g[6 + k] + g[9 + k] + g[12 + k]) - nb[k];
+                    g[k] = -(g[3 + k] + g[6 + k] + g[9 + k] + g[12 + k]) - nh[k];
                 }
-                dot(nb, ea)
+                val
             }
             Kind::SecondDiff { a, b, c, k } => {
                 g[0] = 1.0;
