@@ -85,3 +85,29 @@ fn refined_roof_has_exact_shifted_geodesics() {
         assert_eq!(back.tag(i, j), out.tag(i, j));
     }
 }
+
+#[test]
+fn refine_command_writes_a_web_that_checks_exact() {
+    let dir = tempfile::tempdir().expect("temp");
+    let out = dir.path().join("refined.json");
+    let bin = env!("CARGO_BIN_EXE_lamella");
+    let o = std::process::Command::new(bin)
+        .args(["refine", "bamboo-roof", "-o", out.to_str().expect("utf-8")])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = std::process::Command::new(bin)
+        .args([
+            "check",
+            out.to_str().expect("utf-8"),
+            "--json",
+            "--max-residual",
+            "1e-10",
+        ])
+        .output()
+        .expect("runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    assert_eq!(j["refinement"]["shifted_geodesics"], true);
+    assert_eq!(j["web_type"], "AAG");
+}
