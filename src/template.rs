@@ -386,41 +386,13 @@ impl Template {
                 positive(&format!("materials.{name}.youngs_modulus_gpa"), e)?;
             }
         }
-        let material = |key: &str, name: &str| {
-            if self.materials.contains_key(name) {
-                Ok(())
-            } else {
-                Err(issue(
-                    key,
-                    format!(
-                        "unknown material `{name}` (defined: {})",
-                        self.materials
-                            .keys()
-                            .cloned()
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ))
-            }
-        };
+        let material = |key: &str, name: &str| known(key, name, "material", &self.materials);
         for (name, s) in &self.sections {
             material(&format!("sections.{name}.material"), &s.material)?;
             positive(&format!("sections.{name}.width_mm"), s.width_mm)?;
             positive(&format!("sections.{name}.thickness_mm"), s.thickness_mm)?;
         }
-        let section = |key: &str, name: &str| {
-            if self.sections.contains_key(name) {
-                Ok(())
-            } else {
-                Err(issue(
-                    key,
-                    format!(
-                        "unknown section `{name}` (defined: {})",
-                        self.sections.keys().cloned().collect::<Vec<_>>().join(", ")
-                    ),
-                ))
-            }
-        };
+        let section = |key: &str, name: &str| known(key, name, "section", &self.sections);
         let a = &self.lamellas.a;
         section("lamellas.a.section", &a.section)?;
         non_negative("lamellas.a.twin_gap_mm", a.twin_gap_mm)?;
@@ -499,4 +471,23 @@ impl Template {
         }
         Ok(())
     }
+}
+
+/// `Ok` if `name` is a key of `defined`, else an issue at `key` listing what is defined.
+fn known<T>(
+    key: &str,
+    name: &str,
+    what: &str,
+    defined: &BTreeMap<String, T>,
+) -> Result<(), TemplateIssue> {
+    if defined.contains_key(name) {
+        return Ok(());
+    }
+    Err(TemplateIssue {
+        key: key.to_string(),
+        message: format!(
+            "unknown {what} `{name}` (defined: {})",
+            defined.keys().cloned().collect::<Vec<_>>().join(", ")
+        ),
+    })
 }

@@ -177,14 +177,10 @@ pub fn to_obj(web: &Web) -> String {
     }
     for i in 0..web.rows() {
         for j in 0..web.cols() {
-            if web.quad(i, j).is_none() {
+            let Some(c) = web.quad_corners(i, j) else {
                 continue;
-            }
-            let ids: Vec<usize> = [(0, 0), (1, 0), (1, 1), (0, 1)]
-                .into_iter()
-                .filter_map(|(di, dj)| web.offset(i, j, di, dj))
-                .map(|(a, b)| index[a * web.cols() + b])
-                .collect();
+            };
+            let ids = c.map(|(a, b)| index[a * web.cols() + b]);
             let _ = writeln!(out, "f {} {} {} {}", ids[0], ids[1], ids[2], ids[3]);
         }
     }

@@ -272,15 +272,22 @@ impl Web {
         self.position(ni, nj)
     }
 
-    /// The four corners of the quad whose lower-left corner is `(i, j)`, if all are present.
-    pub fn quad(&self, i: usize, j: usize) -> Option<[Vec3; 4]> {
-        let c = [(0, 0), (1, 0), (1, 1), (0, 1)];
-        let mut out = [Vec3::zeros(); 4];
-        for (k, (di, dj)) in c.into_iter().enumerate() {
+    /// Grid indices of the corners of the quad whose lower-left corner is `(i, j)`, counter-
+    /// clockwise in (i, j) and wrapping along a closed direction, if all four are present.
+    pub fn quad_corners(&self, i: usize, j: usize) -> Option<[(usize, usize); 4]> {
+        let mut out = [(0, 0); 4];
+        for (k, (di, dj)) in [(0, 0), (1, 0), (1, 1), (0, 1)].into_iter().enumerate() {
             let (a, b) = self.offset(i, j, di, dj)?;
-            out[k] = self.position(a, b)?;
+            self.position(a, b)?;
+            out[k] = (a, b);
         }
         Some(out)
+    }
+
+    /// The four corners of the quad whose lower-left corner is `(i, j)`, if all are present.
+    pub fn quad(&self, i: usize, j: usize) -> Option<[Vec3; 4]> {
+        let c = self.quad_corners(i, j)?;
+        Some(c.map(|(a, b)| self.positions[a * self.cols + b].unwrap_or_else(Vec3::zeros)))
     }
 
     /// Mean length of the grid edges (u and v directions) in metres.
@@ -375,15 +382,11 @@ impl Web {
         let mut quads = 0usize;
         for i in 0..self.rows {
             for j in 0..self.cols {
-                if self.quad(i, j).is_none() {
+                let Some(c) = self.quad_corners(i, j) else {
                     continue;
-                }
+                };
                 quads += 1;
-                let ids: Vec<usize> = [(0, 0), (1, 0), (1, 1), (0, 1)]
-                    .into_iter()
-                    .filter_map(|(di, dj)| self.offset(i, j, di, dj))
-                    .map(|(a, b)| a * self.cols + b)
-                    .collect();
+                let ids = c.map(|(a, b)| a * self.cols + b);
                 for &k in &ids {
                     on_quad[k] = true;
                     let (ra, rb) = (find(&mut parent, ids[0]), find(&mut parent, k));

@@ -54,29 +54,28 @@ pub fn malformed(name: &str) -> PathBuf {
         .join(name)
 }
 
-/// The Python of the validator venv (`LAMELLA_PYTHON`, set by `scripts/test.sh`). `None` with a
-/// note when it is not set, unless `LAMELLA_REQUIRE_VALIDATORS=1` makes that a failure.
-pub fn validator_python() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("LAMELLA_PYTHON") {
+/// A validator location from the environment variable `var` (set by `scripts/test.sh`).
+/// `None` with a note when it is not set, unless `LAMELLA_REQUIRE_VALIDATORS=1` makes that a
+/// failure.
+fn validator_env(var: &str) -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os(var) {
         return Some(PathBuf::from(p));
     }
     if std::env::var("LAMELLA_REQUIRE_VALIDATORS").as_deref() == Ok("1") {
-        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but LAMELLA_PYTHON is not set");
+        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but {var} is not set");
     }
-    eprintln!("note: LAMELLA_PYTHON not set (run scripts/test.sh); this test checks nothing");
+    eprintln!("note: {var} not set (run scripts/test.sh); this test checks nothing");
     None
+}
+
+/// The Python of the validator venv (`LAMELLA_PYTHON`).
+pub fn validator_python() -> Option<PathBuf> {
+    validator_env("LAMELLA_PYTHON")
 }
 
 /// The `node_modules` folder holding `gltf-validator` (`LAMELLA_NODE_MODULES`).
 pub fn validator_node_modules() -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os("LAMELLA_NODE_MODULES") {
-        return Some(PathBuf::from(p));
-    }
-    if std::env::var("LAMELLA_REQUIRE_VALIDATORS").as_deref() == Ok("1") {
-        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but LAMELLA_NODE_MODULES is not set");
-    }
-    eprintln!("note: LAMELLA_NODE_MODULES not set (run scripts/test.sh); this test checks nothing");
-    None
+    validator_env("LAMELLA_NODE_MODULES")
 }
 
 /// Runs `lamella` with `args` (whose output goes under `dir/o/`) and asserts a clean refusal:

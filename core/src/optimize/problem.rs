@@ -336,12 +336,9 @@ impl Problem {
         let mut quads = Vec::new();
         for i in 0..rows {
             for j in 0..cols {
-                let c: Option<Vec<u32>> = [(0, 0), (1, 0), (1, 1), (0, 1)]
-                    .into_iter()
-                    .map(|(di, dj)| web.offset(i, j, di, dj).and_then(|(a, b)| base(a, b)))
-                    .collect();
-                if let Some(c) = c {
-                    quads.push([c[0], c[1], c[2], c[3]]);
+                if let Some(c) = web.quad_corners(i, j) {
+                    // Every corner is present, so each has a vertex base.
+                    quads.push(c.map(|(a, b)| base(a, b).unwrap_or(0)));
                 }
             }
         }
