@@ -3,11 +3,12 @@
 //! contains the web normal (G), and that follows the refined polyline in the least-squares sense
 //! with a fairness term.
 //!
-//! The spline is a degree-5 B-spline with double interior knots at the nodes (exactly the
-//! quintic Bézier segments joined C3), parameterised by chord length in metres. All conditions
-//! are linear in the control points except the G condition `det(c′, c″, n) = 0`; it is solved
-//! as `(n × t)·c″ = 0` with the tangent `t` of the previous pass, which converges in a few
-//! passes (t then is the tangent of the result, and the condition is exact).
+//! The spline is a degree-5 B-spline with double interior knots (quintic Bézier pieces joined
+//! C3): at every node and, by default, at the in-between point of every node span (see
+//! [`StripCurveOptions::split_spans`]). It is parameterised by chord length in metres through
+//! the refined polyline. The node condition is imposed about the tangent (see
+//! [`normal_across`]): `c″ · d = 0` with `d` built from the normal and the tangent of the
+//! previous pass, which converges in a few passes to the exact condition.
 
 // Numeric kernels here index several arrays in step; index loops read better than zips.
 #![allow(clippy::needless_range_loop)]
@@ -16,6 +17,8 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 
 use crate::bspline::{BSpline, gauss_legendre};
+
+const FAIR_ORDER: usize = 3;
 use crate::error::WebError;
 use crate::web::{Role, Vec3};
 
@@ -23,21 +26,30 @@ use crate::web::{Role, Vec3};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StripCurveOptions {
     /// Weight of `∫|c‴|²` against the squared distances to the in-between points, scaled by
-    /// the mean node spacing to the fifth so it does not depend on units (default 1e-4).
+    /// the mean knot spacing to the fifth so it does not depend on units (default 1e-3).
     pub fairness: f64,
     /// Largest angle (degrees) between the osculating plane at a node and its target plane
     /// (default 0.001°: the contract asks 0.01°).
     pub osculating_tol_deg: f64,
     /// Passes of the G tangent update at most (default 12).
     pub max_passes: usize,
+    /// Put a double knot inside every node span as well (default true). With knots at the
+    /// nodes only, the C3 conditions leave about one free scalar per node once the nodes and
+    /// both osculating conditions are imposed, and the normal part of the third derivative
+    /// on either side of a node is then fixed by positions and normals alone: discrete normals
+    /// (off the smooth ones by ~0.1°) make the fit ring, with torsion oscillating by several
+    /// 1/m. The extra knot gives each span its own normal freedom and removes the ringing; the
+    /// nodes stay segment ends and the spline stays a degree-5 B-spline with double knots.
+    pub split_spans: bool,
 }
 
 impl Default for StripCurveOptions {
     fn default() -> Self {
         StripCurveOptions {
-            fairness: 1e-4,
+            fairness: 1e-3,
             osculating_tol_deg: 1e-3,
             max_passes: 12,
+            split_spans: true,
         }
     }
 }
@@ -48,13 +60,44 @@ pub struct StripCurve {
     pub spline: BSpline,
     /// Parameter of every node (the interior knots and the ends).
     pub node_params: Vec<f64>,
+    /// Parameter of the in-between point of every node span (the middle of the span where a
+    /// span has none): where mid-grid features sit.
+    pub mid_params: Vec<f64>,
     pub role: Role,
     /// Largest osculating-plane error at the nodes (degrees).
     pub osculating_error_deg: f64,
 }
 
-/// Angle (degrees) between the osculating plane at parameter `u` and its target: tangent to
-/// the web (A) or containing the normal (G). 0 where the curve is straight (no plane).
+/// The web normal made perpendicular to the curve tangent `t`.
+///
+/// A discrete web normal is the normal of a plane through neighbouring nodes; for a smooth
+/// curve through those nodes that chord plane is rotated against the osculating plane about
+/// the principal normal by about κτh²/6 (h the node spacing), so it does not contain the
+/// curve's tangent: ~0.2° on the roof. No curve can then have the discrete normal as binormal,
+/// and insisting on it makes the fit ring. The osculating-plane condition is therefore the
+/// roll about the tangent: for A the binormal is this projected normal, for G the osculating
+/// plane contains it (for G both forms are the same condition, since the binormal is
+/// perpendicular to the tangent).
+pub fn normal_across(normal: &Vec3, t: &Vec3) -> Vec3 {
+    let n = normal.normalize();
+    let t = t.normalize();
+    (n - t * n.dot(&t)).normalize()
+}
+
+/// The direction `d` of the linear node condition `c″ · d = 0` for a tangent estimate `t`:
+/// the projected normal (A: the principal normal lies in the tangent plane) or `n × t` (G: the
+/// principal normal lies in the plane of the normal and the tangent).
+fn plane_row_direction(normal: &Vec3, t: &Vec3, role: Role) -> Vec3 {
+    let np = normal_across(normal, t);
+    match role {
+        Role::A => np,
+        Role::G => np.cross(&t.normalize()),
+    }
+}
+
+/// Angle (degrees) between the osculating plane at parameter `u` and its target, about the
+/// tangent (see [`normal_across`]): tangent to the web (A) or containing the normal (G).
+/// 0 where the curve is straight (no osculating plane).
 pub fn osculating_error_deg(spline: &BSpline, u: f64, normal: &Vec3, role: Role) -> f64 {
     let d = spline.derivs(u, false);
     let b = d[1].cross(&d[2]);
@@ -63,12 +106,46 @@ pub fn osculating_error_deg(spline: &BSpline, u: f64, normal: &Vec3, role: Role)
         return 0.0;
     }
     let b = b / bn;
-    let n = normal.normalize();
+    let n = normal_across(normal, &d[1]);
     let s = match role {
         Role::A => b.cross(&n).norm(),
         Role::G => b.dot(&n).abs(),
     };
     s.clamp(0.0, 1.0).asin().to_degrees()
+}
+
+/// Angle (degrees) between the curve's tangent at `u` and the tangent plane of the discrete
+/// `normal`: the discrepancy between the discrete web and any smooth curve through its nodes
+/// (reported, not constrained).
+pub fn tangent_tilt_deg(spline: &BSpline, u: f64, normal: &Vec3) -> f64 {
+    let t = spline.derivs(u, false)[1].normalize();
+    t.dot(&normal.normalize())
+        .abs()
+        .clamp(0.0, 1.0)
+        .asin()
+        .to_degrees()
+}
+
+/// A vertex of the refined polyline between two nodes, fitted in the least-squares sense.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InBetween {
+    /// The node span it lies in: between nodes `span` and `span + 1`.
+    pub span: usize,
+    /// Position (metres).
+    pub point: Vec3,
+    /// The web normal there, if known (a refined web's star normal).
+    pub normal: Option<Vec3>,
+}
+
+/// Coefficient row of `d · c⁽ᵏ⁾(u)` from a basis row of the k-th derivative.
+fn dir_row(first: usize, basis: &[f64], d: &Vec3) -> Vec<(usize, f64)> {
+    let mut out = Vec::with_capacity(3 * basis.len());
+    for (a, &c) in basis.iter().enumerate() {
+        for k in 0..3 {
+            out.push((3 * (first + a) + k, c * d[k]));
+        }
+    }
+    out
 }
 
 /// Fits the strip curve through `nodes` (metres) with unit web `normals` at them. `between`
@@ -78,7 +155,7 @@ pub fn fit_strip_curve(
     nodes: &[Vec3],
     normals: &[Vec3],
     role: Role,
-    between: &[(usize, Vec3)],
+    between: &[InBetween],
     opts: &StripCurveOptions,
 ) -> Result<StripCurve, WebError> {
     let n_seg = nodes.len().saturating_sub(1);
@@ -89,48 +166,71 @@ pub fn fit_strip_curve(
             normals.len()
         )));
     }
-    let mut u = vec![0.0];
-    for w in nodes.windows(2) {
-        let h = (w[1] - w[0]).norm();
-        if !(h > 1e-9) {
-            return Err(WebError::Generator("two consecutive nodes coincide".into()));
+    // Node parameters by chord length through the in-between points (the refined polyline),
+    // and one extra double knot inside every node span (see `StripCurveOptions::split_spans`).
+    let mut mid_pt: Vec<Option<Vec3>> = vec![None; n_seg];
+    let mut mid_normal: Vec<Option<Vec3>> = vec![None; n_seg];
+    for b in between {
+        if b.span >= n_seg {
+            return Err(WebError::Generator(format!(
+                "in-between point of span {} on a curve of {n_seg} spans",
+                b.span
+            )));
         }
-        u.push(u[u.len() - 1] + h);
+        mid_pt[b.span] = Some(b.point);
+        mid_normal[b.span] = b.normal.map(|n| n.normalize());
+    }
+    let mut u = vec![0.0];
+    let mut u_mid = Vec::with_capacity(n_seg);
+    for k in 0..n_seg {
+        let (a, b) = (nodes[k], nodes[k + 1]);
+        let (h1, h2) = match mid_pt[k] {
+            Some(m) => ((m - a).norm(), (b - m).norm()),
+            None => {
+                let h = 0.5 * (b - a).norm();
+                (h, h)
+            }
+        };
+        if !(h1 > 1e-9 && h2 > 1e-9) {
+            return Err(WebError::Generator(format!(
+                "nodes {k} and {} of the strip curve coincide with each other or with their in-between point",
+                k + 1
+            )));
+        }
+        let u0 = u[k];
+        u_mid.push(u0 + h1);
+        u.push(u0 + h1 + h2);
     }
     let p = 5;
     let mut knots = vec![0.0; p + 1];
-    for &uk in &u[1..n_seg] {
-        knots.extend([uk, uk]);
+    for k in 0..n_seg {
+        if opts.split_spans {
+            knots.extend([u_mid[k], u_mid[k]]);
+        }
+        if k + 1 < n_seg {
+            knots.extend([u[k + 1], u[k + 1]]);
+        }
     }
     knots.extend(vec![u[n_seg]; p + 1]);
     let m = knots.len() - p - 1;
     let normals: Vec<Vec3> = normals.iter().map(|v| v.normalize()).collect();
-    // Tangent estimates for the G condition: the polygon, projected into the tangent plane.
+    // Tangent estimates for the node conditions (chords to the neighbours, then the tangent of
+    // the previous pass).
     let mut tangents: Vec<Vec3> = (0..nodes.len())
-        .map(|k| {
-            let a = nodes[k.saturating_sub(1)];
-            let b = nodes[(k + 1).min(n_seg)];
-            let t = b - a;
-            (t - normals[k] * t.dot(&normals[k])).normalize()
-        })
+        .map(|k| (nodes[(k + 1).min(n_seg)] - nodes[k.saturating_sub(1)]).normalize())
         .collect();
     // A template spline to evaluate basis rows (control points are irrelevant for the basis).
     let basis =
         BSpline::try_new(p, knots.clone(), vec![Vec3::zeros(); m]).map_err(WebError::Generator)?;
-    let hbar = u[n_seg] / n_seg as f64;
-    let lambda = opts.fairness * hbar.powi(5);
+    let hbar = u[n_seg] / (n_seg * if opts.split_spans { 2 } else { 1 }) as f64;
+    let lambda = opts.fairness * hbar.powi(2 * FAIR_ORDER as i32 - 1);
     // Quadratic objective in the 3m unknowns (x, y, z per control point are coupled by
     // the normal conditions; the objective itself is separable per coordinate).
     let nx = 3 * m;
     let mut q = Mat::<f64>::zeros(nx, nx);
     let mut rhs = vec![0.0; nx];
-    for &(k, pt) in between {
-        if k >= n_seg {
-            return Err(WebError::Generator(format!(
-                "in-between point of segment {k} on a curve of {n_seg} segments"
-            )));
-        }
-        let um = 0.5 * (u[k] + u[k + 1]);
+    for b in between {
+        let (um, pt) = (u_mid[b.span], b.point);
         let (first, row) = basis.basis_row(um, 0, false);
         for (a, &ba) in row.iter().enumerate() {
             for (b, &bb) in row.iter().enumerate() {
@@ -143,16 +243,16 @@ pub fn fit_strip_curve(
             }
         }
     }
-    for w in u.windows(2) {
+    for w in basis.breakpoints().windows(2) {
         // ∫ over the span of |c‴|², by Gauss–Legendre on the (polynomial) integrand's rows.
         let (a0, a1) = (w[0], w[1]);
         let mid = 0.5 * (a0 + a1);
-        let (first, _) = basis.basis_row(mid, 3, false);
+        let (first, _) = basis.basis_row(mid, FAIR_ORDER, false);
         let mut block = vec![vec![0.0; p + 1]; p + 1];
         for a in 0..=p {
             for b in 0..=p {
                 block[a][b] = gauss_legendre(a0, a1, |t| {
-                    let (f, r) = basis.basis_row(t, 3, false);
+                    let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
                     debug_assert_eq!(f, first);
                     r[a] * r[b]
                 });
@@ -169,7 +269,7 @@ pub fn fit_strip_curve(
     let mut result = None;
     let mut err = f64::INFINITY;
     for _pass in 0..opts.max_passes.max(1) {
-        // Constraint rows: interpolation (3 per node) and two plane conditions per node.
+        // Constraint rows: interpolation (3 per node) and the plane condition per node.
         let mut crow: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
         for (k, &uk) in u.iter().enumerate() {
             let left = k == n_seg;
@@ -183,24 +283,9 @@ pub fn fit_strip_curve(
                     nodes[k][d],
                 ));
             }
-            let nrm = normals[k];
-            let (f1, r1) = basis.basis_row(uk, 1, left);
             let (f2, r2) = basis.basis_row(uk, 2, left);
-            let dir = |f: usize, r: &[f64], v: Vec3| -> Vec<(usize, f64)> {
-                let mut out = Vec::new();
-                for (a, &c) in r.iter().enumerate() {
-                    for d in 0..3 {
-                        out.push((3 * (f + a) + d, c * v[d]));
-                    }
-                }
-                out
-            };
-            crow.push((dir(f1, &r1, nrm), 0.0));
-            let second = match role {
-                Role::A => nrm,
-                Role::G => nrm.cross(&tangents[k]),
-            };
-            crow.push((dir(f2, &r2, second), 0.0));
+            let target = plane_row_direction(&normals[k], &tangents[k], role);
+            crow.push((dir_row(f2, &r2, &target), 0.0));
         }
         let nc = crow.len();
         let size = nx + nc;
@@ -238,13 +323,12 @@ pub fn fit_strip_curve(
             .fold(0.0, f64::max);
         for (k, &uk) in u.iter().enumerate() {
             let d1 = spline.derivs(uk, k == n_seg)[1];
-            let t = d1 - normals[k] * d1.dot(&normals[k]);
-            if t.norm() > 0.0 {
-                tangents[k] = t.normalize();
+            if d1.norm() > 0.0 {
+                tangents[k] = d1.normalize();
             }
         }
         result = Some(spline);
-        if role == Role::A || err <= opts.osculating_tol_deg {
+        if err <= opts.osculating_tol_deg {
             break;
         }
     }
@@ -252,6 +336,7 @@ pub fn fit_strip_curve(
     Ok(StripCurve {
         spline,
         node_params: u,
+        mid_params: u_mid,
         role,
         osculating_error_deg: err,
     })

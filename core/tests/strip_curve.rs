@@ -6,7 +6,7 @@ use common::profile_webs;
 
 use lamella_core::residual::star_normal;
 use lamella_core::strip_curve::{
-    StripCurve, StripCurveOptions, fit_strip_curve, frame, osculating_error_deg,
+    InBetween, StripCurve, StripCurveOptions, fit_strip_curve, frame, osculating_error_deg,
 };
 use lamella_core::{Family, Role, Vec3, Web};
 
@@ -49,12 +49,16 @@ fn helix_on_a_cylinder_is_a_geodesic_with_known_curvatures() {
         .map(|&t| Vec3::new(t.cos(), t.sin(), 0.0))
         .collect();
     // The refined polyline gives a point between every two nodes, as a 2 x 2 refinement does.
-    let between: Vec<(usize, Vec3)> = ts
+    let between: Vec<InBetween> = ts
         .windows(2)
         .enumerate()
         .map(|(k, w)| {
             let t = 0.5 * (w[0] + w[1]);
-            (k, Vec3::new(r * t.cos(), r * t.sin(), h * t))
+            InBetween {
+                span: k,
+                point: Vec3::new(r * t.cos(), r * t.sin(), h * t),
+                normal: Some(Vec3::new(t.cos(), t.sin(), 0.0)),
+            }
         })
         .collect();
     let c = fit_strip_curve(
@@ -88,10 +92,10 @@ fn helix_on_a_cylinder_is_a_geodesic_with_known_curvatures() {
         "helix: kappa {worst_k:.2e} (inner spans {inner_k:.2e}), tau {worst_t:.2e}, ruling \
          {worst_rule:.2e}"
     );
-    // Measured with fairness 1e-4 and one in-between point per span: kappa 5e-3 (1.2e-3 away
-    // from the two end spans), tau 1.4e-2, ruling 4e-3 rad. The fit follows its data, not
+    // Measured with the default options and one in-between point per span: kappa 1.0e-2
+    // (1.8e-3 away from the two end spans), tau 7.2e-3, ruling 3.6e-3 rad. The fit follows its data, not
     // the helix formula: torsion, a third-derivative quantity, is the least determined.
-    assert!(worst_k < 1e-2 && inner_k < 2e-3, "curvature");
+    assert!(worst_k < 1.5e-2 && inner_k < 2.5e-3, "curvature");
     assert!(worst_t < 2e-2, "torsion");
     assert!(worst_rule < 1e-2, "ruling direction");
     // Development: the helix unrolls to a straight line of length sqrt(r² + h²)·Δt.
