@@ -8,5 +8,7 @@ pub mod check;
 pub mod edit;
 pub mod error;
 pub mod output;
+pub mod pipeline;
 pub mod scenario;
+pub mod stripjson;
 pub mod template;

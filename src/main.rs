@@ -39,8 +39,22 @@ enum Command {
     /// Refine a web 2 x 2 and optimize it: shifted geodesics through A-edge midpoints (default)
     /// or geodesics through the nodes (`--through-nodes`).
     Refine(RefineArgs),
+    /// Strip curves, strips and unrolled slats of a web or scenario: DIR/strips.json and
+    /// DIR/slats.json.
+    Strips(StripsArgs),
     /// Measure the optimizer on reference webs (seconds per iteration, iterations, total).
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct StripsArgs {
+    /// The web (web.json, OBJ) or a scenario name / template (its sections and levels apply).
+    web: String,
+    #[command(flatten)]
+    types: TypeArgs,
+    /// Output folder for strips.json and slats.json.
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
 }
 
 #[derive(Args, Debug)]
@@ -180,6 +194,7 @@ fn main() -> ExitCode {
         Command::Optimize(a) => run_optimize(a),
         Command::Bench(a) => lamella::bench::run(a.webs, a.repeat),
         Command::Refine(a) => run_refine(a),
+        Command::Strips(a) => run_strips(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -398,6 +413,49 @@ fn run_refine(a: RefineArgs) -> Result<(), CliError> {
         rep.residual_final,
         rep.iterations,
         rep.max_move_m,
+        a.output.display()
+    );
+    Ok(())
+}
+
+fn run_strips(a: StripsArgs) -> Result<(), CliError> {
+    use lamella::pipeline::{strip_web, strips_and_slats};
+    use lamella_core::strips::StripOptions;
+    let start = std::time::Instant::now();
+    let path = std::path::Path::new(&a.web);
+    let (web, template) =
+        if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            (load(path, a.types.request()?)?.web, None)
+        } else {
+            let t = scenario::load_template(&a.web)?;
+            (strip_web(&t)?, Some(t))
+        };
+    let web_s = start.elapsed().as_secs_f64();
+    let t1 = std::time::Instant::now();
+    let set = strips_and_slats(&web, template.as_ref(), &StripOptions::default())
+        .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
+    let strips_s = t1.elapsed().as_secs_f64();
+    let strips_text = lamella::stripjson::strips_json(&set);
+    let slats_text = lamella::stripjson::slats_json(&set);
+    output::write_atomic(&a.output.join("strips.json"), strips_text.as_bytes())?;
+    output::write_atomic(&a.output.join("slats.json"), slats_text.as_bytes())?;
+    let worst_dev = set
+        .strips
+        .iter()
+        .flat_map(|s| s.boundaries.iter().map(|b| b.max_deviation_m))
+        .fold(0.0, f64::max);
+    let warnings: usize = set.strips.iter().map(|s| s.warnings.len()).sum();
+    lamella::outln!(
+        "{}: {} strips, {} slats from {} vertices; worst boundary deviation {:.5} mm; {} \
+         warnings; web {:.2} s, strips and slats {:.3} s -> {}",
+        a.web,
+        set.strips.len(),
+        set.slats.len(),
+        web.vertex_count(),
+        worst_dev * 1e3,
+        warnings,
+        web_s,
+        strips_s,
         a.output.display()
     );
     Ok(())

@@ -259,6 +259,15 @@ impl BSpline {
     }
 }
 
+/// The 16 Gauss–Legendre points of [a, b] with their weights (for integrals assembled from
+/// values computed once per point).
+pub fn gauss_legendre_points(a: f64, b: f64) -> Vec<(f64, f64)> {
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    GL16.iter()
+        .flat_map(|&(x, w)| [(m - h * x, w * h), (m + h * x, w * h)])
+        .collect()
+}
+
 /// 16-point Gauss–Legendre quadrature of `f` over [a, b].
 pub fn gauss_legendre(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
     let (m, h) = (0.5 * (a + b), 0.5 * (b - a));

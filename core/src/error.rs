@@ -30,6 +30,9 @@ pub enum WebError {
     /// Generator parameters that do not describe a valid surface or web.
     #[error("generator: {0}")]
     Generator(String),
+    /// A strip that cannot be built (degenerate ruling, too few nodes), named by its ID.
+    #[error("strip {strip}: {message}")]
+    Strip { strip: String, message: String },
     /// Reading or writing a file.
     #[error("{path}: {source}")]
     Io {

@@ -18,6 +18,7 @@ pub mod residual;
 pub mod revolution;
 pub mod rotational;
 pub mod strip_curve;
+pub mod strips;
 pub mod tags;
 pub mod web;
 pub mod webjson;

@@ -15,8 +15,9 @@
 
 use faer::Mat;
 use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
 
-use crate::bspline::{BSpline, gauss_legendre};
+use crate::bspline::{BSpline, gauss_legendre_points};
 
 const FAIR_ORDER: usize = 3;
 use crate::error::WebError;
@@ -249,13 +250,13 @@ pub fn fit_strip_curve(
         let mid = 0.5 * (a0 + a1);
         let (first, _) = basis.basis_row(mid, FAIR_ORDER, false);
         let mut block = vec![vec![0.0; p + 1]; p + 1];
-        for a in 0..=p {
-            for b in 0..=p {
-                block[a][b] = gauss_legendre(a0, a1, |t| {
-                    let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
-                    debug_assert_eq!(f, first);
-                    r[a] * r[b]
-                });
+        for (t, w) in gauss_legendre_points(a0, a1) {
+            let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
+            debug_assert_eq!(f, first);
+            for a in 0..=p {
+                for b in 0..=p {
+                    block[a][b] += w * r[a] * r[b];
+                }
             }
         }
         for a in 0..=p {
@@ -289,24 +290,35 @@ pub fn fit_strip_curve(
         }
         let nc = crow.len();
         let size = nx + nc;
-        let mut kkt = Mat::<f64>::zeros(size, size);
+        // The KKT system is banded (B-spline support): sparse LU keeps it linear in the curve
+        // length instead of cubic.
+        let mut trips: Vec<Triplet<usize, usize, f64>> = Vec::new();
         let mut b = Mat::<f64>::zeros(size, 1);
         for i in 0..nx {
             for j in 0..nx {
-                kkt[(i, j)] = q[(i, j)];
+                let v = q[(i, j)] + if i == j { 1e-12 } else { 0.0 };
+                if v != 0.0 {
+                    trips.push(Triplet::new(i, j, v));
+                }
             }
-            kkt[(i, i)] += 1e-12;
             b[(i, 0)] = rhs[i];
         }
         for (c, (row, val)) in crow.iter().enumerate() {
             for &(i, v) in row {
-                kkt[(nx + c, i)] += v;
-                kkt[(i, nx + c)] += v;
+                trips.push(Triplet::new(nx + c, i, v));
+                trips.push(Triplet::new(i, nx + c, v));
             }
             b[(nx + c, 0)] = *val;
         }
-        let lu = kkt.full_piv_lu();
-        lu.solve_in_place(&mut b);
+        let singular = || {
+            WebError::Generator(
+                "the strip-curve system is singular (degenerate nodes or normals)".into(),
+            )
+        };
+        let kkt = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &trips)
+            .map_err(|_| singular())?;
+        let lu = kkt.sp_lu().map_err(|_| singular())?;
+        lu.solve_in_place(b.as_mut());
         let ctrl: Vec<Vec3> = (0..m)
             .map(|i| Vec3::new(b[(3 * i, 0)], b[(3 * i + 1, 0)], b[(3 * i + 2, 0)]))
             .collect();

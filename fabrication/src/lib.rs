@@ -1,7 +1,8 @@
 //! Fabrication layer of Lamella: parts, unrolling, features, numbering, schedules and nesting.
 //!
-//! The part model lands with the strips and cut-sheet issues; for now this crate fixes the
-//! conventions every fabrication output shares, so the exporters and the CLI agree on them.
+//! Units: millimetres in every part field named `_mm`, metres where the geometry core is used.
+
+pub mod slats;
 
 use lamella_core::{Web, WebError, WebType};
 use thiserror::Error;
@@ -12,6 +13,9 @@ pub enum FabricationError {
     /// The web cannot be fabricated (wrong type, bad geometry).
     #[error(transparent)]
     Web(#[from] WebError),
+    /// A part that cannot be made as specified, named by its ID.
+    #[error("part {part}: {message}")]
+    Part { part: String, message: String },
 }
 
 /// Refuses webs Lamella does not turn into slats, with the reason in words.

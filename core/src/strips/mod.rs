@@ -1,0 +1,506 @@
+//! Strips (paper §2.2, §3.4): the rectifying developable of every lamella's strip curve, its
+//! rulings, its two long boundaries as B-splines, and quality warnings.
+//!
+//! A strip of width `w` along curve `c` is swept by the rulings `r = τ·e1 + κ·e3`. Scaled so
+//! that its component across the strip is one, `r̂ = e3 + (τ/κ)·e1`, the point `c + λ·r̂` lies
+//! at distance `λ` from `c` in the development. A strip therefore spans `λ ∈ [λ0, λ0 + w]`:
+//! centred (`[−w/2, w/2]`), or on the positive or negative side of the web with a clearance
+//! (a level above or below). The positive side is the web normal for A strips (standing) and
+//! `n × t` for G strips (lying). The Frenet binormal flips at inflections; the sign is taken
+//! from the web normal, so the side is the same along the whole strip.
+
+pub mod boundary;
+pub mod lines;
+
+use crate::bspline::BSpline;
+use crate::error::WebError;
+use crate::families::Role;
+use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame};
+use crate::web::Vec3;
+
+pub use lines::{FeatureKind, LamellaLine, LinePoint, lamella_lines, web_normals};
+
+/// Where a strip lies across its curve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Placement {
+    /// Centred on the curve.
+    Centred,
+    /// On the positive side (towards the web normal for A strips), from the clearance on.
+    Positive,
+    /// On the negative side.
+    Negative,
+}
+
+/// Size and placement of one strip (metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripSpec {
+    pub width_m: f64,
+    pub placement: Placement,
+    /// Distance from the curve to the near edge for a non-centred strip (half the level
+    /// spacer of a two-level structure); ignored when centred.
+    pub clearance_m: f64,
+}
+
+impl StripSpec {
+    /// Offsets `λ` (metres, across the developed strip) of the two long boundaries.
+    pub fn boundary_offsets_m(&self) -> [f64; 2] {
+        let (w, c) = (self.width_m, self.clearance_m);
+        match self.placement {
+            Placement::Centred => [-0.5 * w, 0.5 * w],
+            Placement::Positive => [c, c + w],
+            Placement::Negative => [-c, -c - w],
+        }
+    }
+
+    /// Offset of the strip's mid line.
+    pub fn mid_offset_m(&self) -> f64 {
+        let [a, b] = self.boundary_offsets_m();
+        0.5 * (a + b)
+    }
+}
+
+/// Options of strip building, with their defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StripOptions {
+    pub curve: StripCurveOptions,
+    /// Boundary approximation tolerance (default 1e-5 m = 0.01 mm).
+    pub boundary_tol_m: f64,
+    /// Boundary samples per knot span of the centre curve (default 32; the fit aims at half
+    /// the tolerance so the boundary holds it between the samples too).
+    pub samples_per_span: usize,
+    /// Ruling angle to the binormal above which the slat warps (warning, default 60°).
+    pub warp_warn_deg: f64,
+    /// Ruling angle above which the strip is modelled twisted instead of developable (default
+    /// 75°: the far boundary of the developable would run 3.7 widths along the curve).
+    pub max_ruling_deg: f64,
+    /// Curvature below which the ruling is ill-defined (warning, default 0.02 1/m: radius 50 m).
+    pub flat_curvature_per_m: f64,
+    /// Angle between a G lamella and an asymptotic direction below which its rulings approach
+    /// the tangent (warning, default 20°).
+    pub near_asymptotic_deg: f64,
+}
+
+impl Default for StripOptions {
+    fn default() -> Self {
+        StripOptions {
+            curve: StripCurveOptions::default(),
+            boundary_tol_m: 1e-5,
+            samples_per_span: 32,
+            warp_warn_deg: 60.0,
+            max_ruling_deg: 75.0,
+            flat_curvature_per_m: 0.02,
+            near_asymptotic_deg: 20.0,
+        }
+    }
+}
+
+/// A long boundary of a strip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    /// Offset across the developed strip (metres).
+    pub offset_m: f64,
+    pub spline: BSpline,
+    /// Largest deviation from the exact boundary over the fit samples (metres).
+    pub max_deviation_m: f64,
+    pub within_tolerance: bool,
+}
+
+/// What a warning is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WarningKind {
+    /// Ruling angle to the binormal above the warping limit.
+    Warping,
+    /// Curvature near zero: the ruling is ill-defined.
+    Flat,
+    /// A G strip close to an asymptotic direction.
+    NearAsymptotic,
+    /// A boundary that did not meet its tolerance.
+    Tolerance,
+}
+
+impl WarningKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            WarningKind::Warping => "warping",
+            WarningKind::Flat => "flat",
+            WarningKind::NearAsymptotic => "near_asymptotic",
+            WarningKind::Tolerance => "tolerance",
+        }
+    }
+}
+
+/// A quality warning on a parameter range of a strip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StripWarning {
+    pub kind: WarningKind,
+    pub t_start: f64,
+    pub t_end: f64,
+    /// The worst value in the range (degrees for angles, 1/m for curvature, metres for
+    /// deviations).
+    pub worst: f64,
+    pub message: String,
+}
+
+/// The frame of a strip at one parameter, with signs fixed by the web (see the module doc).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SideFrame {
+    pub point: Vec3,
+    /// Unit tangent.
+    pub t: Vec3,
+    /// Unit normal of the slat's plane (± principal normal).
+    pub across: Vec3,
+    /// Unit direction across the strip (± binormal), towards the positive side.
+    pub width_dir: Vec3,
+    pub kappa: f64,
+    pub tau: f64,
+    /// Ruling scaled to unit component along `width_dir`: `width_dir + (±τ/κ)·t`.
+    pub ruling: Vec3,
+    /// Angle between the ruling and the binormal (degrees).
+    pub ruling_angle_deg: f64,
+}
+
+/// How a strip's surface is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StripModel {
+    /// The rectifying developable: rulings along the Darboux vector.
+    Developable,
+    /// Rulings along the binormal (a slat twisted about its curve, as a slat forced through
+    /// the node axes is): used where the developable's rulings come too close to the tangent.
+    /// Still unrolls to a straight strip; the surface is not exactly developable.
+    Twisted,
+}
+
+impl StripModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            StripModel::Developable => "developable",
+            StripModel::Twisted => "twisted",
+        }
+    }
+}
+
+/// A built strip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Strip {
+    pub id: String,
+    pub line: LamellaLine,
+    pub curve: StripCurve,
+    pub spec: StripSpec,
+    pub model: StripModel,
+    /// Largest angle between the Darboux ruling and the binormal (degrees).
+    pub max_ruling_angle_deg: f64,
+    pub boundaries: Vec<Boundary>,
+    pub warnings: Vec<StripWarning>,
+}
+
+impl Strip {
+    /// The web normal at parameter `t`, interpolated between the nodes' normals.
+    pub fn web_normal(&self, t: f64) -> Vec3 {
+        web_normal_at(&self.curve, &self.line, t)
+    }
+
+    /// The frame of the strip's model at `t` (right limits at knots); `None` only where the
+    /// curve has zero speed.
+    pub fn side_frame(&self, t: f64) -> Option<SideFrame> {
+        side_frame(&self.curve, &self.line, t, self.model)
+    }
+}
+
+fn web_normal_at(curve: &StripCurve, line: &LamellaLine, t: f64) -> Vec3 {
+    let u = &curve.node_params;
+    let k = u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1;
+    let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
+    let n = line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w;
+    n.normalize()
+}
+
+fn side_frame(
+    curve: &StripCurve,
+    line: &LamellaLine,
+    t: f64,
+    model: StripModel,
+) -> Option<SideFrame> {
+    let n = web_normal_at(curve, line, t);
+    let f = frame(&curve.spline, t);
+    if model == StripModel::Twisted || f.is_none() {
+        // A straight piece: no Frenet frame; the web normal fixes the strip's plane.
+        let d1 = curve.spline.derivs(t, false)[1];
+        if !(d1.norm() > 0.0) {
+            return None;
+        }
+        let tt = d1.normalize();
+        let np = (n - tt * n.dot(&tt)).normalize();
+        let width_dir = match line.role {
+            Role::A => np,
+            Role::G => np.cross(&tt),
+        };
+        return Some(SideFrame {
+            point: curve.spline.point(t),
+            t: tt,
+            across: width_dir.cross(&tt),
+            width_dir,
+            kappa: f.map_or(0.0, |f| f.kappa),
+            tau: f.map_or(0.0, |f| f.tau),
+            ruling: width_dir,
+            ruling_angle_deg: f.map_or(90.0, |f| (f.tau / f.kappa).abs().atan().to_degrees()),
+        });
+    }
+    let f = f?;
+    let positive = match line.role {
+        Role::A => n,
+        Role::G => n.cross(&f.t),
+    };
+    let s = if f.b.dot(&positive) < 0.0 { -1.0 } else { 1.0 };
+    let ratio = s * f.tau / f.kappa;
+    Some(SideFrame {
+        point: curve.spline.point(t),
+        t: f.t,
+        across: f.n * s,
+        width_dir: f.b * s,
+        kappa: f.kappa,
+        tau: f.tau,
+        ruling: f.b * s + f.t * ratio,
+        ruling_angle_deg: (f.tau / f.kappa).abs().atan().to_degrees(),
+    })
+}
+
+/// Collects the flagged samples of one kind into a single warning per strip: the flagged
+/// range (first to last flagged sample), the worst value and the flagged share.
+struct RunCollector {
+    kind: WarningKind,
+    first: Option<f64>,
+    last: f64,
+    worst: f64,
+    flagged: usize,
+    total: usize,
+}
+
+impl RunCollector {
+    fn new(kind: WarningKind) -> Self {
+        RunCollector {
+            kind,
+            first: None,
+            last: 0.0,
+            worst: 0.0,
+            flagged: 0,
+            total: 0,
+        }
+    }
+
+    fn push(&mut self, t: f64, flagged: Option<f64>, worse: fn(f64, f64) -> f64) {
+        self.total += 1;
+        let Some(v) = flagged else { return };
+        self.flagged += 1;
+        self.last = t;
+        self.worst = match self.first {
+            None => v,
+            Some(_) => worse(self.worst, v),
+        };
+        self.first.get_or_insert(t);
+    }
+
+    fn finish(self) -> Option<StripWarning> {
+        let first = self.first?;
+        let share = 100.0 * self.flagged as f64 / self.total.max(1) as f64;
+        let v = self.worst;
+        let message = match self.kind {
+            WarningKind::Warping => {
+                format!(
+                    "ruling up to {v:.1}° from the binormal on {share:.0} % of the strip: the slat warps"
+                )
+            }
+            WarningKind::Flat => format!(
+                "curvature down to {v:.4} 1/m on {share:.0} % of the strip: the ruling is ill-defined"
+            ),
+            WarningKind::NearAsymptotic => format!(
+                "down to {v:.1}° from an asymptotic direction at {} node(s): the ruling approaches the tangent",
+                self.flagged
+            ),
+            WarningKind::Tolerance => String::new(),
+        };
+        Some(StripWarning {
+            kind: self.kind,
+            t_start: first,
+            t_end: self.last,
+            worst: v,
+            message,
+        })
+    }
+}
+
+/// Builds the strip of one lamella line.
+pub fn build_strip(
+    id: &str,
+    line: &LamellaLine,
+    spec: &StripSpec,
+    opts: &StripOptions,
+) -> Result<Strip, WebError> {
+    let err = |message: String| WebError::Strip {
+        strip: id.to_string(),
+        message,
+    };
+    if !(spec.width_m > 0.0) || !(spec.clearance_m >= 0.0) {
+        return Err(err(format!(
+            "width {} m and clearance {} m must be positive",
+            spec.width_m, spec.clearance_m
+        )));
+    }
+    let nodes: Vec<Vec3> = line.nodes.iter().map(|p| p.position).collect();
+    let normals: Vec<Vec3> = line.nodes.iter().map(|p| p.normal).collect();
+    let curve = fit_strip_curve(&nodes, &normals, line.role, &line.in_between(), &opts.curve)
+        .map_err(|e| err(e.to_string()))?;
+    let offsets = spec.boundary_offsets_m();
+    let mut frames: Vec<(usize, f64, SideFrame)> = Vec::new();
+    let mut max_angle: f64 = 0.0;
+    let mut warp = RunCollector::new(WarningKind::Warping);
+    let mut flat = RunCollector::new(WarningKind::Flat);
+    let n = opts.samples_per_span.max(8);
+    for (span_index, w) in curve.spline.breakpoints().windows(2).enumerate() {
+        let (a, b) = (w[0], w[1]);
+        for q in 0..=n {
+            // Sample just inside the span at its ends, so the frame is the span's own.
+            let e = 1e-9 * (b - a);
+            let t = (a + (b - a) * q as f64 / n as f64).clamp(a + e, b - e);
+            let Some(f) = side_frame(&curve, line, t, StripModel::Developable) else {
+                return Err(err(format!(
+                    "the curve stops (zero speed) at t = {t:.4} m near node {}",
+                    nearest_node(&curve, line, t)
+                )));
+            };
+            max_angle = max_angle.max(f.ruling_angle_deg);
+            warp.push(
+                t,
+                (f.ruling_angle_deg > opts.warp_warn_deg).then_some(f.ruling_angle_deg),
+                f64::max,
+            );
+            flat.push(
+                t,
+                (f.kappa < opts.flat_curvature_per_m).then_some(f.kappa),
+                f64::min,
+            );
+            frames.push((span_index, a + (b - a) * q as f64 / n as f64, f));
+        }
+    }
+    let model = if max_angle > opts.max_ruling_deg {
+        StripModel::Twisted
+    } else {
+        StripModel::Developable
+    };
+    let breaks = curve.spline.breakpoints();
+    let mut samples: Vec<Vec<boundary::SpanSamples>> = offsets
+        .iter()
+        .map(|_| {
+            breaks
+                .windows(2)
+                .map(|w| boundary::SpanSamples {
+                    a: w[0],
+                    b: w[1],
+                    t: Vec::with_capacity(n + 1),
+                    p: Vec::with_capacity(n + 1),
+                })
+                .collect()
+        })
+        .collect();
+    for (span, t, f) in &frames {
+        let dir = match model {
+            StripModel::Developable => f.ruling,
+            StripModel::Twisted => {
+                let sample_t = t.clamp(breaks[*span] + 1e-9, breaks[*span + 1] - 1e-9);
+                side_frame(&curve, line, sample_t, model).map_or(f.width_dir, |g| g.width_dir)
+            }
+        };
+        for (all, &lam) in samples.iter_mut().zip(&offsets) {
+            all[*span].t.push(*t);
+            all[*span].p.push(f.point + dir * lam);
+        }
+    }
+    let mut warnings: Vec<StripWarning> = [warp.finish(), flat.finish()]
+        .into_iter()
+        .flatten()
+        .collect();
+    if model == StripModel::Twisted {
+        let (a, b) = curve.spline.domain();
+        warnings.push(StripWarning {
+            kind: WarningKind::Warping,
+            t_start: a,
+            t_end: b,
+            worst: max_angle,
+            message: format!(
+                "rulings up to {max_angle:.1}° from the binormal (limit {:.0}°): modelled as a \
+                 twisted slat with rulings along the binormal",
+                opts.max_ruling_deg
+            ),
+        });
+    }
+    if line.role == Role::G {
+        warnings.extend(near_asymptotic(&curve, line, opts.near_asymptotic_deg));
+    }
+    let mut boundaries = Vec::new();
+    for (s, &lam) in samples.iter().zip(&offsets) {
+        let fit = boundary::approximate(s, 0.5 * opts.boundary_tol_m).map_err(err)?;
+        if !fit.within_tolerance {
+            warnings.push(StripWarning {
+                kind: WarningKind::Tolerance,
+                t_start: curve.spline.domain().0,
+                t_end: curve.spline.domain().1,
+                worst: fit.max_deviation_m,
+                message: format!(
+                    "boundary at {:.1} mm deviates {:.4} mm (tolerance {:.4} mm)",
+                    lam * 1e3,
+                    fit.max_deviation_m * 1e3,
+                    opts.boundary_tol_m * 1e3
+                ),
+            });
+        }
+        boundaries.push(Boundary {
+            offset_m: lam,
+            spline: fit.spline,
+            max_deviation_m: fit.max_deviation_m,
+            within_tolerance: fit.within_tolerance,
+        });
+    }
+    Ok(Strip {
+        id: id.to_string(),
+        line: line.clone(),
+        curve,
+        spec: *spec,
+        model,
+        max_ruling_angle_deg: max_angle,
+        boundaries,
+        warnings,
+    })
+}
+
+fn nearest_node(curve: &StripCurve, line: &LamellaLine, t: f64) -> String {
+    let k = curve
+        .node_params
+        .iter()
+        .enumerate()
+        .min_by(|a, b| (a.1 - t).abs().total_cmp(&(b.1 - t).abs()))
+        .map_or(0, |(k, _)| k);
+    line.nodes[k].id.clone()
+}
+
+/// G strips whose tangent at a node comes within `limit_deg` of an asymptotic direction (an A
+/// polyline through the same vertex): there the normal curvature, and with it the ruling's
+/// component across the strip, vanishes.
+fn near_asymptotic(curve: &StripCurve, line: &LamellaLine, limit_deg: f64) -> Option<StripWarning> {
+    let mut col = RunCollector::new(WarningKind::NearAsymptotic);
+    for (k, &t) in curve.node_params.iter().enumerate() {
+        let tangent = curve.spline.derivs(t, k + 1 == curve.node_params.len())[1].normalize();
+        let ang = line.nodes[k]
+            .asymptotic_dirs
+            .iter()
+            .map(|d| {
+                tangent
+                    .dot(&d.normalize())
+                    .abs()
+                    .clamp(0.0, 1.0)
+                    .acos()
+                    .to_degrees()
+            })
+            .fold(f64::INFINITY, f64::min);
+        col.push(t, (ang < limit_deg).then_some(ang), f64::min);
+    }
+    col.finish()
+}

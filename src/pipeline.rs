@@ -1,0 +1,203 @@
+//! From a scenario template (or a plain web) to strips and slats: which web the strips come
+//! from, the strip and slat specifications the template asks for, and the IDs of both.
+//!
+//! IDs (DESIGN §3): strips `<prefix>-<family>-<index>` with family `A1`, `A2` (the A families
+//! in family order) or `G` (`G1`, `G2` when there are two), e.g. `R-A1-017`; slats append the
+//! level (`T` top, `B` bottom, `C` centred) and, for a double lamella, the side (`1` on the
+//! negative side of the slat's plane, `2` on the positive side): `R-A1-017-T2`; segments of a
+//! segmented lamella append `-s03`.
+
+use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
+use lamella_core::strips::{
+    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
+};
+use lamella_core::{Family, Role, Web};
+use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
+
+use crate::error::CliError;
+use crate::scenario;
+use crate::template::{Level, Template};
+
+/// Section used for strips of a plain web (no template): 80 × 8 mm, centred.
+pub const PLAIN_SECTION_MM: (f64, f64) = (80.0, 8.0);
+
+/// Strips and slats of one web.
+#[derive(Debug, Clone)]
+pub struct StripSet {
+    /// The web the strips were taken from (refined when the template asks for shifted
+    /// geodesics).
+    pub web: Web,
+    pub strips: Vec<Strip>,
+    pub slats: Vec<Slat>,
+}
+
+/// The web a template's strips come from: the scenario web, refined 2 × 2 and re-optimized
+/// when its G lamellas are shifted to the A-edge midpoints.
+pub fn strip_web(t: &Template) -> Result<Web, CliError> {
+    let web = scenario::web_from_template(t)?.web;
+    if !t.lamellas.g.shifted {
+        return Ok(web);
+    }
+    let refined = lamella_core::refine::subdivide(&web, true)
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let (out, _) = optimize(&refined, &Edits::default(), &OptimizeOptions::default())
+        .map_err(|e| CliError::Input(format!("scenario `{}`: refinement: {e}", t.scenario.name)))?;
+    Ok(out)
+}
+
+fn family_labels(web: &Web) -> Vec<(Family, String)> {
+    let assigned = web.families().assigned();
+    let mut out = Vec::new();
+    for role in [Role::A, Role::G] {
+        let fams: Vec<Family> = assigned
+            .iter()
+            .filter(|(_, r)| *r == role)
+            .map(|(f, _)| *f)
+            .collect();
+        for (k, f) in fams.iter().enumerate() {
+            let label = if role == Role::G && fams.len() == 1 {
+                "G".to_string()
+            } else {
+                format!("{}{}", role.name(), k + 1)
+            };
+            out.push((*f, label));
+        }
+    }
+    out
+}
+
+/// The strip and slat specifications of one lamella line.
+fn specs(
+    line: &LamellaLine,
+    a_rank: usize,
+    t: Option<&Template>,
+    strip_id: &str,
+) -> Result<(StripSpec, Vec<SlatSpec>), CliError> {
+    let Some(t) = t else {
+        let (w, th) = PLAIN_SECTION_MM;
+        let spec = StripSpec {
+            width_m: w * 1e-3,
+            placement: Placement::Centred,
+            clearance_m: 0.0,
+        };
+        let slat = SlatSpec {
+            id: format!("{strip_id}-C"),
+            level: "C".into(),
+            offset_m: 0.0,
+            width_mm: w,
+            thickness_mm: th,
+            segment_at_nodes: false,
+        };
+        return Ok((spec, vec![slat]));
+    };
+    let section = |name: &str| {
+        t.sections.get(name).ok_or_else(|| {
+            CliError::Input(format!(
+                "scenario `{}`: unknown section `{name}`",
+                t.scenario.name
+            ))
+        })
+    };
+    match line.role {
+        Role::A => {
+            let a = &t.lamellas.a;
+            let sec = section(&a.section)?;
+            let level = a.levels[a_rank.min(1)];
+            let spacer = match &a.level_spacer_section {
+                Some(s) if level != Level::Centred => section(s)?.thickness_mm,
+                _ => 0.0,
+            };
+            let (placement, letter) = match level {
+                Level::Top => (Placement::Positive, "T"),
+                Level::Bottom => (Placement::Negative, "B"),
+                Level::Centred => (Placement::Centred, "C"),
+            };
+            let spec = StripSpec {
+                width_m: sec.width_mm * 1e-3,
+                placement,
+                clearance_m: 0.5 * spacer * 1e-3,
+            };
+            let sides: Vec<(String, f64)> = if a.double {
+                let d = 0.5 * (a.twin_gap_mm + sec.thickness_mm) * 1e-3;
+                vec![(format!("{letter}1"), -d), (format!("{letter}2"), d)]
+            } else {
+                vec![(letter.to_string(), 0.0)]
+            };
+            let slats = sides
+                .into_iter()
+                .map(|(suffix, d)| SlatSpec {
+                    id: format!("{strip_id}-{suffix}"),
+                    level: letter.into(),
+                    offset_m: d,
+                    width_mm: sec.width_mm,
+                    thickness_mm: sec.thickness_mm,
+                    segment_at_nodes: a.segment_at_nodes,
+                })
+                .collect();
+            Ok((spec, slats))
+        }
+        Role::G => {
+            let sec = section(&t.lamellas.g.section)?;
+            let spec = StripSpec {
+                width_m: sec.width_mm * 1e-3,
+                placement: Placement::Centred,
+                clearance_m: 0.0,
+            };
+            let slat = SlatSpec {
+                id: format!("{strip_id}-C"),
+                level: "C".into(),
+                offset_m: 0.0,
+                width_mm: sec.width_mm,
+                thickness_mm: sec.thickness_mm,
+                segment_at_nodes: false,
+            };
+            Ok((spec, vec![slat]))
+        }
+    }
+}
+
+/// Builds every strip and slat of `web`, with the template's sections and levels when given.
+pub fn strips_and_slats(
+    web: &Web,
+    t: Option<&Template>,
+    opts: &StripOptions,
+) -> Result<StripSet, CliError> {
+    lamella_fabrication::ensure_fabricable(web).map_err(|e| CliError::Input(e.to_string()))?;
+    let prefix = t.map_or("W", |t| t.scenario.id_prefix.as_str());
+    let labels = family_labels(web);
+    let planes = crop_planes(web.crop());
+    let reach = 1.5 * web.mean_edge_length() * if web.refinement().is_some() { 2.0 } else { 1.0 };
+    let a_families: Vec<Family> = web.families().with_role(Role::A);
+    let mut strips = Vec::new();
+    let mut slats = Vec::new();
+    for line in lamella_lines(web) {
+        let label = labels
+            .iter()
+            .find(|(f, _)| *f == line.family)
+            .map_or("X", |(_, l)| l.as_str());
+        let id = format!("{prefix}-{label}-{:03}", line.index + 1);
+        let a_rank = a_families
+            .iter()
+            .position(|f| *f == line.family)
+            .unwrap_or(0);
+        let (spec, slat_specs) = specs(&line, a_rank, t, &id)?;
+        let strip =
+            build_strip(&id, &line, &spec, opts).map_err(|e| CliError::Input(e.to_string()))?;
+        for s in &slat_specs {
+            slats.extend(
+                unroll(&strip, s, &planes, reach).map_err(|e| CliError::Input(e.to_string()))?,
+            );
+        }
+        strips.push(strip);
+    }
+    if strips.is_empty() {
+        return Err(CliError::Input(
+            "the web has no lamella line of two or more nodes".into(),
+        ));
+    }
+    Ok(StripSet {
+        web: web.clone(),
+        strips,
+        slats,
+    })
+}
