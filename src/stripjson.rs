@@ -94,6 +94,8 @@ pub fn strips_json(set: &StripSet) -> String {
                 "grid_family": s.line.family.name(),
                 "width_mm": r6(s.spec.width_m * 1e3),
                 "placement": format!("{:?}", s.spec.placement).to_lowercase(),
+                "model": s.model.name(),
+                "max_ruling_angle_deg": r6(s.max_ruling_angle_deg),
                 "centre": spline(&s.curve.spline),
                 "boundaries": boundaries,
                 "nodes": nodes,

@@ -92,6 +92,7 @@ pub fn slat_arc_length(strip: &Strip, d: f64, a: f64, b: f64) -> f64 {
     );
     cuts.push(b);
     cuts.windows(2)
+        .filter(|w| w[1] > w[0])
         .map(|w| gauss_legendre(w[0], w[1], |t| speed(strip, d, t, (w[0], w[1]))))
         .sum()
 }
