@@ -168,9 +168,8 @@ pub fn strips_and_slats(
     let planes = crop_planes(web.crop());
     let reach = 1.5 * web.mean_edge_length() * if web.refinement().is_some() { 2.0 } else { 1.0 };
     let a_families: Vec<Family> = web.families().with_role(Role::A);
-    let mut strips = Vec::new();
-    let mut slats = Vec::new();
-    for line in lamella_lines(web) {
+    let lines = lamella_lines(web);
+    let build = |line: &LamellaLine| -> Result<(Strip, Vec<Slat>), CliError> {
         let label = labels
             .iter()
             .find(|(f, _)| *f == line.family)
@@ -180,15 +179,23 @@ pub fn strips_and_slats(
             .iter()
             .position(|f| *f == line.family)
             .unwrap_or(0);
-        let (spec, slat_specs) = specs(&line, a_rank, t, &id)?;
+        let (spec, slat_specs) = specs(line, a_rank, t, &id)?;
         let strip =
-            build_strip(&id, &line, &spec, opts).map_err(|e| CliError::Input(e.to_string()))?;
+            build_strip(&id, line, &spec, opts).map_err(|e| CliError::Input(e.to_string()))?;
+        let mut slats = Vec::new();
         for s in &slat_specs {
             slats.extend(
                 unroll(&strip, s, &planes, reach).map_err(|e| CliError::Input(e.to_string()))?,
             );
         }
+        Ok((strip, slats))
+    };
+    let mut strips = Vec::new();
+    let mut slats = Vec::new();
+    for r in parallel_map(&lines, build) {
+        let (strip, s) = r?;
         strips.push(strip);
+        slats.extend(s);
     }
     if strips.is_empty() {
         return Err(CliError::Input(
@@ -199,5 +206,29 @@ pub fn strips_and_slats(
         web: web.clone(),
         strips,
         slats,
+    })
+}
+
+/// Maps `f` over `items` on the machine's cores, keeping the order of the results (so output
+/// does not depend on scheduling).
+pub fn parallel_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .clamp(1, 8)
+        .min(items.len().max(1));
+    if threads <= 1 {
+        return items.iter().map(&f).collect();
+    }
+    let chunk = items.len().div_ceil(threads);
+    let f = &f;
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = items
+            .chunks(chunk)
+            .map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
     })
 }

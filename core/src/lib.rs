@@ -3,6 +3,7 @@
 //!
 //! Units: metres for every position and length; degrees only in user-facing options.
 
+pub mod banded;
 pub mod bspline;
 pub mod crop;
 pub mod cylinder;

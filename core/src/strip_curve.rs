@@ -14,8 +14,6 @@
 #![allow(clippy::needless_range_loop)]
 
 use faer::Mat;
-use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
 
 use crate::bspline::{BSpline, gauss_legendre_points};
 
@@ -290,35 +288,46 @@ pub fn fit_strip_curve(
         }
         let nc = crow.len();
         let size = nx + nc;
-        // The KKT system is banded (B-spline support): sparse LU keeps it linear in the curve
-        // length instead of cubic.
-        let mut trips: Vec<Triplet<usize, usize, f64>> = Vec::new();
-        let mut b = Mat::<f64>::zeros(size, 1);
+        // The KKT system is banded once ordered by curve parameter: every multiplier sits
+        // next to the control points its row touches (see `crate::banded`).
+        let mut key: Vec<(f64, usize)> = (0..nx).map(|i| (i as f64, i)).collect();
+        for (c, (row, _)) in crow.iter().enumerate() {
+            let lo = row.iter().map(|&(i, _)| i).min().unwrap_or(0);
+            let hi = row.iter().map(|&(i, _)| i).max().unwrap_or(0);
+            key.push((0.5 * (lo + hi) as f64 + 0.25, nx + c));
+        }
+        key.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut perm = vec![0usize; size];
+        for (pos, &(_, var)) in key.iter().enumerate() {
+            perm[var] = pos;
+        }
+        let mut entries: Vec<(usize, usize, f64)> = Vec::new();
+        let mut rhs_p = vec![0.0; size];
+        // Control points interact only within one basis support: |a − b| ≤ p.
+        let band = 3 * p + 2;
         for i in 0..nx {
-            for j in 0..nx {
+            for j in i.saturating_sub(band)..(i + band + 1).min(nx) {
                 let v = q[(i, j)] + if i == j { 1e-12 } else { 0.0 };
                 if v != 0.0 {
-                    trips.push(Triplet::new(i, j, v));
+                    entries.push((perm[i], perm[j], v));
                 }
             }
-            b[(i, 0)] = rhs[i];
+            rhs_p[perm[i]] = rhs[i];
         }
         for (c, (row, val)) in crow.iter().enumerate() {
+            let r = perm[nx + c];
             for &(i, v) in row {
-                trips.push(Triplet::new(nx + c, i, v));
-                trips.push(Triplet::new(i, nx + c, v));
+                entries.push((r, perm[i], v));
+                entries.push((perm[i], r, v));
             }
-            b[(nx + c, 0)] = *val;
+            rhs_p[r] = *val;
         }
-        let singular = || {
+        let sol = crate::banded::solve_banded(size, &entries, &rhs_p).ok_or_else(|| {
             WebError::Generator(
                 "the strip-curve system is singular (degenerate nodes or normals)".into(),
             )
-        };
-        let kkt = SparseColMat::<usize, f64>::try_new_from_triplets(size, size, &trips)
-            .map_err(|_| singular())?;
-        let lu = kkt.sp_lu().map_err(|_| singular())?;
-        lu.solve_in_place(b.as_mut());
+        })?;
+        let b = Mat::<f64>::from_fn(size, 1, |i, _| sol[perm[i]]);
         let ctrl: Vec<Vec3> = (0..m)
             .map(|i| Vec3::new(b[(3 * i, 0)], b[(3 * i + 1, 0)], b[(3 * i + 2, 0)]))
             .collect();
@@ -357,6 +366,8 @@ pub fn fit_strip_curve(
 /// Frenet frame and curvatures of a curve at one parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
+    /// The curve point (metres).
+    pub point: Vec3,
     /// Unit tangent, principal normal and binormal.
     pub t: Vec3,
     pub n: Vec3,
@@ -394,6 +405,7 @@ pub fn frame(spline: &BSpline, u: f64) -> Option<Frame> {
     let t = d[1] / speed;
     let b = c / cn;
     Some(Frame {
+        point: d[0],
         t,
         n: b.cross(&t),
         b,

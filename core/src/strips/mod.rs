@@ -224,7 +224,8 @@ fn side_frame(
     let f = frame(&curve.spline, t);
     if model == StripModel::Twisted || f.is_none() {
         // A straight piece: no Frenet frame; the web normal fixes the strip's plane.
-        let d1 = curve.spline.derivs(t, false)[1];
+        let d = curve.spline.derivs(t, false);
+        let d1 = d[1];
         if !(d1.norm() > 0.0) {
             return None;
         }
@@ -235,7 +236,7 @@ fn side_frame(
             Role::G => np.cross(&tt),
         };
         return Some(SideFrame {
-            point: curve.spline.point(t),
+            point: d[0],
             t: tt,
             across: width_dir.cross(&tt),
             width_dir,
@@ -253,7 +254,7 @@ fn side_frame(
     let s = if f.b.dot(&positive) < 0.0 { -1.0 } else { 1.0 };
     let ratio = s * f.tau / f.kappa;
     Some(SideFrame {
-        point: curve.spline.point(t),
+        point: f.point,
         t: f.t,
         across: f.n * s,
         width_dir: f.b * s,
@@ -262,6 +263,24 @@ fn side_frame(
         ruling: f.b * s + f.t * ratio,
         ruling_angle_deg: (f.tau / f.kappa).abs().atan().to_degrees(),
     })
+}
+
+/// The width direction of the twisted model from an already computed frame (see
+/// [`side_frame`]): the web normal across the tangent (A) or the web normal × tangent (G).
+fn twisted_width_dir(
+    curve: &StripCurve,
+    line: &LamellaLine,
+    f: &SideFrame,
+    t: f64,
+    span_start: f64,
+) -> Vec3 {
+    // At a span start the web normal is the right limit, as in the frame sampling.
+    let n = web_normal_at(curve, line, t.max(span_start));
+    let np = (n - f.t * n.dot(&f.t)).normalize();
+    match line.role {
+        Role::A => np,
+        Role::G => np.cross(&f.t),
+    }
 }
 
 /// Collects the flagged samples of one kind into a single warning per strip: the flagged
@@ -404,10 +423,7 @@ pub fn build_strip(
     for (span, t, f) in &frames {
         let dir = match model {
             StripModel::Developable => f.ruling,
-            StripModel::Twisted => {
-                let sample_t = t.clamp(breaks[*span] + 1e-9, breaks[*span + 1] - 1e-9);
-                side_frame(&curve, line, sample_t, model).map_or(f.width_dir, |g| g.width_dir)
-            }
+            StripModel::Twisted => twisted_width_dir(&curve, line, f, *t, breaks[*span]),
         };
         for (all, &lam) in samples.iter_mut().zip(&offsets) {
             all[*span].t.push(*t);
