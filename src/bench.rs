@@ -4,6 +4,9 @@
 //! rotational webs of about 800 and 4000 vertices with 1 % seeded noise. Each case reports
 //! vertices, variables, nonzeros of the normal matrix, iterations to the tolerance (1e-12),
 //! seconds per iteration and in total; the fastest of `repeat` runs counts.
+//!
+//! A second table times strips and slats (curves, boundaries, unrolling; files not written) of
+//! the propagation web and of both scenarios' strip webs.
 
 use std::path::PathBuf;
 
@@ -111,6 +114,49 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
             r.seconds_total * 1e3,
             r.residual_initial,
             r.residual_final
+        );
+    }
+    strips_table(&cases, repeat)
+}
+
+fn strips_table(cases: &[(String, Web)], repeat: usize) -> Result<(), CliError> {
+    use crate::pipeline::{strip_web, strips_and_slats};
+    use lamella_core::strips::StripOptions;
+    let mut rows: Vec<(String, Web, Option<crate::template::Template>)> = Vec::new();
+    if let Some((_, w)) = cases.iter().find(|(n, _)| n.starts_with("propagation")) {
+        rows.push(("propagation-aag".into(), w.clone(), None));
+    }
+    for name in ["bamboo-roof", "steel-glass-facade"] {
+        let t = crate::scenario::load_template(name)?;
+        rows.push((name.into(), strip_web(&t)?, Some(t)));
+    }
+    crate::outln!("");
+    crate::outln!(
+        "{:<30} {:>8} {:>7} {:>7} {:>10} {:>12}",
+        "strips and slats",
+        "vertices",
+        "strips",
+        "slats",
+        "total ms",
+        "ms/strip"
+    );
+    for (name, web, t) in &rows {
+        let mut best = f64::INFINITY;
+        let mut counts = (0, 0);
+        for _ in 0..repeat.max(1) {
+            let start = std::time::Instant::now();
+            let set = strips_and_slats(web, t.as_ref(), &StripOptions::default())?;
+            best = best.min(start.elapsed().as_secs_f64());
+            counts = (set.strips.len(), set.slats.len());
+        }
+        crate::outln!(
+            "{:<30} {:>8} {:>7} {:>7} {:>10.1} {:>12.3}",
+            name,
+            web.vertex_count(),
+            counts.0,
+            counts.1,
+            best * 1e3,
+            best * 1e3 / counts.0.max(1) as f64
         );
     }
     Ok(())
