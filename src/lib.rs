@@ -4,11 +4,16 @@
 //! can drive the same code.
 
 pub mod bench;
+pub mod book;
+pub mod build;
 pub mod check;
 pub mod edit;
 pub mod error;
+pub mod fabricate;
 pub mod output;
+pub mod panels;
 pub mod pipeline;
 pub mod scenario;
+pub mod schedules;
 pub mod stripjson;
 pub mod template;

@@ -42,8 +42,30 @@ enum Command {
     /// Strip curves, strips and unrolled slats of a web or scenario: DIR/strips.json and
     /// DIR/slats.json.
     Strips(StripsArgs),
+    /// The whole pipeline of a scenario: strips, parts, schedules, nested cut sheets (DXF,
+    /// SVG), the PDF book and a manifest, in one output folder written atomically.
+    Build(BuildArgs),
     /// Measure the optimizer on reference webs (seconds per iteration, iterations, total).
     Bench(BenchArgs),
+}
+
+#[derive(Args, Debug)]
+struct BuildArgs {
+    /// A built-in scenario name or a template file (.toml).
+    scenario: String,
+    /// Output folder (replaced as a whole when the build succeeds).
+    #[arg(short, long, value_name = "DIR")]
+    output: PathBuf,
+    /// Only these outputs (comma separated): json, csv, dxf, svg, pdf. The manifest is always
+    /// written.
+    #[arg(long, value_delimiter = ',', value_name = "KINDS")]
+    only: Vec<String>,
+    /// Exit with code 1 when the build has warnings (the files are still written).
+    #[arg(long)]
+    deny_warnings: bool,
+    /// No progress lines on standard error.
+    #[arg(long)]
+    quiet: bool,
 }
 
 #[derive(Args, Debug)]
@@ -195,6 +217,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => lamella::bench::run(a.webs, a.repeat),
         Command::Refine(a) => run_refine(a),
         Command::Strips(a) => run_strips(a),
+        Command::Build(a) => run_build(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -458,5 +481,38 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
         strips_s,
         a.output.display()
     );
+    Ok(())
+}
+
+fn run_build(a: BuildArgs) -> Result<(), CliError> {
+    let start = std::time::Instant::now();
+    let built = lamella::build::build(&a.scenario, &a.only, a.quiet)?;
+    lamella::build::write_folder(&a.output, &built.files)?;
+    let r = &built.report;
+    lamella::outln!(
+        "{}: {} strips, {} slats, {} part types ({} pieces), {} sheets at {:.1} % utilization \
+         ({:.1} % of the sheet-count bound), worst boundary deviation {:.4} mm, {} warnings, {} \
+         files in {:.2} s -> {}",
+        a.scenario,
+        r.strips,
+        r.slats,
+        r.part_types,
+        r.parts,
+        r.sheets,
+        100.0 * r.utilization,
+        100.0 * r.lower_bound_ratio,
+        r.worst_boundary_mm,
+        r.warnings.len(),
+        r.files.len(),
+        start.elapsed().as_secs_f64(),
+        a.output.display()
+    );
+    if a.deny_warnings && !r.warnings.is_empty() {
+        return Err(CliError::Failed(format!(
+            "{} warnings (--deny-warnings); the first: {}",
+            r.warnings.len(),
+            r.warnings[0]
+        )));
+    }
     Ok(())
 }

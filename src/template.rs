@@ -115,6 +115,13 @@ pub enum MaterialKind {
     Glass,
 }
 
+impl MaterialKind {
+    /// Whether parts must keep their grain along the board (0°/180° only).
+    pub fn is_grained(self) -> bool {
+        matches!(self, MaterialKind::LaminatedBamboo | MaterialKind::Timber)
+    }
+}
+
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Material {

@@ -4,6 +4,12 @@
 
 use thiserror::Error;
 
+pub mod csv;
+pub mod dxf_out;
+pub mod font;
+pub mod pdf;
+pub mod svg;
+
 /// Errors of the exporters.
 #[derive(Debug, Error)]
 pub enum ExportError {
@@ -14,6 +20,9 @@ pub enum ExportError {
         #[source]
         source: std::io::Error,
     },
+    /// A document that cannot be written as asked.
+    #[error("{0}")]
+    Format(String),
 }
 
 /// The one float formatter for text outputs: fixed decimals, no `-0`, so files diff cleanly.

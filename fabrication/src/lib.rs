@@ -2,6 +2,8 @@
 //!
 //! Units: millimetres in every part field named `_mm`, metres where the geometry core is used.
 
+pub mod nest;
+pub mod parts;
 pub mod slats;
 
 use lamella_core::{Web, WebError, WebType};

@@ -1,0 +1,259 @@
+//! DXF cut files (DESIGN §3): R2000 by default (R12 on request), millimetres (`$INSUNITS` 4),
+//! closed LWPOLYLINE outlines, CIRCLE holes on `DRILL_D<dia>` layers, single-stroke labels as
+//! polylines on `MARK_TEXT`, marks on `MARK_LINE`, the sheet outline on `SHEET`, a plain text
+//! line on `INFO`; holes and marks are written before the outer contours; origin at the
+//! sheet's lower left.
+//!
+//! The `dxf` crate stamps the creation/update times and two random GUIDs into the header; they
+//! are replaced by fixed values after writing so the same input gives the same bytes.
+
+use dxf::entities::{Circle, Entity, EntityType, Line, LwPolyline, Text};
+use dxf::enums::{AcadVersion, DrawingUnits, Units};
+use dxf::tables::Layer;
+use dxf::{Color, Drawing, LwPolylineVertex, Point};
+use lamella_fabrication::nest::{Placed, Sheet};
+use lamella_fabrication::parts::{Mark, Part};
+
+use crate::ExportError;
+use crate::fmt_fixed;
+use crate::font::text_polylines;
+
+/// Which DXF release to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DxfVersion {
+    R12,
+    R2000,
+}
+
+/// The layer of a drill diameter: `DRILL_D9`, `DRILL_D17.5`.
+pub fn drill_layer(d: f64) -> String {
+    let s = fmt_fixed(d, 3);
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    format!("DRILL_D{s}")
+}
+
+struct Writer {
+    d: Drawing,
+    layers: Vec<String>,
+}
+
+impl Writer {
+    fn new(version: DxfVersion) -> Self {
+        let mut d = Drawing::new();
+        d.header.version = match version {
+            DxfVersion::R12 => AcadVersion::R12,
+            DxfVersion::R2000 => AcadVersion::R2000,
+        };
+        d.header.default_drawing_units = Units::Millimeters;
+        d.header.drawing_units = DrawingUnits::Metric;
+        let mut w = Writer {
+            d,
+            layers: Vec::new(),
+        };
+        for (name, color) in [
+            ("CUT_INNER", 1),
+            ("CUT_OUTER", 1),
+            ("MARK_TEXT", 5),
+            ("MARK_LINE", 5),
+            ("SHEET", 8),
+            ("INFO", 3),
+        ] {
+            w.layer(name, color);
+        }
+        w
+    }
+
+    fn layer(&mut self, name: &str, color: u8) {
+        if self.layers.iter().any(|l| l == name) {
+            return;
+        }
+        self.layers.push(name.to_string());
+        self.d.add_layer(Layer {
+            name: name.to_string(),
+            color: Color::from_index(color),
+            ..Default::default()
+        });
+    }
+
+    fn add(&mut self, layer: &str, e: EntityType) {
+        let mut ent = Entity::new(e);
+        ent.common.layer = layer.to_string();
+        self.d.add_entity(ent);
+    }
+
+    fn polyline(&mut self, layer: &str, pts: &[(f64, f64, f64)], closed: bool) {
+        let mut p = LwPolyline {
+            vertices: pts
+                .iter()
+                .map(|&(x, y, bulge)| LwPolylineVertex {
+                    x,
+                    y,
+                    bulge,
+                    ..Default::default()
+                })
+                .collect(),
+            ..Default::default()
+        };
+        p.set_is_closed(closed);
+        self.add(layer, EntityType::LwPolyline(p));
+    }
+
+    fn part(&mut self, part: &Part, place: &dyn Fn(f64, f64) -> (f64, f64), flip: bool) {
+        for h in &part.holes {
+            let layer = drill_layer(h.diameter_mm);
+            self.layer(&layer, 7);
+            let (x, y) = place(h.x_mm, h.y_mm);
+            self.add(
+                &layer,
+                EntityType::Circle(Circle::new(Point::new(x, y, 0.0), 0.5 * h.diameter_mm)),
+            );
+        }
+        for m in &part.marks {
+            match m {
+                Mark::Line { a, b } => {
+                    let (p, q) = (place(a[0], a[1]), place(b[0], b[1]));
+                    self.add(
+                        "MARK_LINE",
+                        EntityType::Line(Line::new(
+                            Point::new(p.0, p.1, 0.0),
+                            Point::new(q.0, q.1, 0.0),
+                        )),
+                    );
+                }
+                Mark::Text {
+                    at,
+                    height_mm,
+                    text,
+                } => {
+                    for stroke in text_polylines(text, at[0], at[1], *height_mm) {
+                        let pts: Vec<(f64, f64, f64)> = stroke
+                            .iter()
+                            .map(|p| {
+                                let (x, y) = place(p[0], p[1]);
+                                (x, y, 0.0)
+                            })
+                            .collect();
+                        self.polyline("MARK_TEXT", &pts, false);
+                    }
+                }
+            }
+        }
+        let pts: Vec<(f64, f64, f64)> = part
+            .outline
+            .iter()
+            .map(|v| {
+                let (x, y) = place(v.x_mm, v.y_mm);
+                (x, y, if flip { -v.bulge } else { v.bulge })
+            })
+            .collect();
+        self.polyline("CUT_OUTER", &pts, true);
+    }
+
+    fn info(&mut self, text: &str, x: f64, y: f64, h: f64) {
+        let t = Text {
+            location: Point::new(x, y, 0.0),
+            text_height: h,
+            value: text.to_string(),
+            ..Default::default()
+        };
+        self.add("INFO", EntityType::Text(t));
+    }
+
+    fn finish(self) -> Result<Vec<u8>, ExportError> {
+        let mut buf = Vec::new();
+        self.d
+            .save(&mut buf)
+            .map_err(|e| ExportError::Format(format!("DXF: {e}")))?;
+        Ok(normalise_header(&buf))
+    }
+}
+
+/// Replaces the time stamps and GUIDs the writer puts in the header by fixed values.
+fn normalise_header(bytes: &[u8]) -> Vec<u8> {
+    let text = String::from_utf8_lossy(bytes);
+    let mut lines: Vec<String> = text.lines().map(|l| l.to_string()).collect();
+    let mut k = 0;
+    while k + 3 < lines.len() {
+        let name = lines[k + 1].trim().to_string();
+        if lines[k].trim() == "9" {
+            let fixed = match name.as_str() {
+                "$TDCREATE" | "$TDUCREATE" | "$TDUPDATE" | "$TDUUPDATE" => {
+                    Some("2451545.0".to_string())
+                }
+                "$FINGERPRINTGUID" | "$VERSIONGUID" => {
+                    Some("{00000000-0000-0000-0000-000000000000}".to_string())
+                }
+                _ => None,
+            };
+            if let Some(v) = fixed {
+                lines[k + 3] = v;
+            }
+        }
+        if name == "ENDSEC" {
+            break;
+        }
+        k += 1;
+    }
+    let mut out = lines.join("\r\n");
+    out.push_str("\r\n");
+    out.into_bytes()
+}
+
+/// The DXF of one nested sheet: its outline on `SHEET`, every placed part, an `INFO` line.
+pub fn sheet_dxf(
+    sheet: &Sheet,
+    parts: &[Part],
+    version: DxfVersion,
+) -> Result<Vec<u8>, ExportError> {
+    let mut w = Writer::new(version);
+    let (l, wd) = (sheet.stock.length_mm, sheet.stock.width_mm);
+    w.polyline(
+        "SHEET",
+        &[(0.0, 0.0, 0.0), (l, 0.0, 0.0), (l, wd, 0.0), (0.0, wd, 0.0)],
+        true,
+    );
+    for p in &sheet.placed {
+        let part = parts.get(p.part).ok_or_else(|| {
+            ExportError::Format(format!("sheet {}: no part {}", sheet.id, p.part))
+        })?;
+        let place = |x: f64, y: f64| Placed::apply(p, x, y);
+        w.part(part, &place, false);
+    }
+    w.info(
+        &format!(
+            "{} {} {} mm {} x {} mm, {} parts, utilization {} %",
+            sheet.id,
+            sheet.stock.material,
+            fmt_fixed(sheet.stock.thickness_mm, 1),
+            fmt_fixed(l, 0),
+            fmt_fixed(wd, 0),
+            sheet.placed.len(),
+            fmt_fixed(100.0 * sheet.utilization, 1)
+        ),
+        0.0,
+        wd + 10.0,
+        8.0,
+    );
+    w.finish()
+}
+
+/// The DXF of one part in its own frame (origin at the blank's lower left).
+pub fn part_dxf(part: &Part, version: DxfVersion) -> Result<Vec<u8>, ExportError> {
+    let mut w = Writer::new(version);
+    w.part(part, &|x, y| (x, y), false);
+    let b = part.bbox();
+    w.info(
+        &format!(
+            "{} {} {} {} mm x{}",
+            part.id,
+            part.kind.name(),
+            part.material,
+            fmt_fixed(part.thickness_mm, 1),
+            part.quantity
+        ),
+        b[0],
+        b[3] + 10.0,
+        5.0,
+    );
+    w.finish()
+}

@@ -1,0 +1,272 @@
+//! Nesting parts on boards and sheets.
+//!
+//! Slats are long strips of one width, so the packing is by shelves: parts sorted by width
+//! (then length), each shelf as high as its first part and filled along the board's length
+//! first-fit; a board of 80 mm slats becomes lanes. Bamboo parts keep their grain along the
+//! board (0° or 180°), other parts may turn by 90°. Parts are placed by their bounding boxes
+//! (end cuts are not interlocked); the gap between parts and the sheet margin are options.
+//! Every board type of the material is tried and the one with the best utilization kept.
+
+use crate::FabricationError;
+use crate::parts::{Grain, Part};
+
+/// A board or sheet that parts are cut from (mm). `length_mm` runs along x (the grain).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SheetType {
+    pub material: String,
+    pub thickness_mm: f64,
+    pub length_mm: f64,
+    pub width_mm: f64,
+}
+
+/// Nesting options (mm). Defaults: 6 mm gap, 10 mm margin, no kerf.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NestOptions {
+    pub part_gap_mm: f64,
+    pub sheet_margin_mm: f64,
+    /// Added to the gap (the outlines stay nominal).
+    pub kerf_mm: f64,
+}
+
+impl Default for NestOptions {
+    fn default() -> Self {
+        NestOptions {
+            part_gap_mm: 6.0,
+            sheet_margin_mm: 10.0,
+            kerf_mm: 0.0,
+        }
+    }
+}
+
+/// One copy of a part on a sheet: rotate the part's outline by `rotation_deg` about its
+/// origin, then translate by `(dx_mm, dy_mm)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placed {
+    pub part: usize,
+    pub copy: u32,
+    pub rotation_deg: u32,
+    pub dx_mm: f64,
+    pub dy_mm: f64,
+}
+
+impl Placed {
+    /// A point of the part frame in the sheet frame.
+    pub fn apply(&self, x: f64, y: f64) -> (f64, f64) {
+        let (xr, yr) = match self.rotation_deg {
+            90 => (-y, x),
+            180 => (-x, -y),
+            270 => (y, -x),
+            _ => (x, y),
+        };
+        (xr + self.dx_mm, yr + self.dy_mm)
+    }
+}
+
+/// A nested sheet.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sheet {
+    pub id: String,
+    pub stock: SheetType,
+    pub placed: Vec<Placed>,
+    /// Σ part area / sheet area.
+    pub utilization: f64,
+}
+
+struct Item {
+    part: usize,
+    copy: u32,
+    l: f64,
+    w: f64,
+    rotation: u32,
+    bbox: [f64; 4],
+}
+
+struct Shelf {
+    y: f64,
+    h: f64,
+    x: f64,
+}
+
+struct Open {
+    shelves: Vec<Shelf>,
+    top: f64,
+    placed: Vec<Placed>,
+}
+
+fn orient(part: &Part, usable_l: f64, usable_w: f64) -> Option<(f64, f64, u32)> {
+    let b = part.bbox();
+    let (l, w) = (b[2] - b[0], b[3] - b[1]);
+    let fits = |l: f64, w: f64| l <= usable_l + 1e-9 && w <= usable_w + 1e-9;
+    if fits(l, w) && (part.grain == Grain::AlongX || l >= w || !fits(w, l)) {
+        return Some((l, w, 0));
+    }
+    if part.grain == Grain::Free && fits(w, l) {
+        return Some((w, l, 90));
+    }
+    None
+}
+
+fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Option<Vec<Open>> {
+    let m = o.sheet_margin_mm;
+    let gap = o.part_gap_mm + o.kerf_mm;
+    let (ul, uw) = (stock.length_mm - 2.0 * m, stock.width_mm - 2.0 * m);
+    let mut items = Vec::new();
+    for &p in idx {
+        let part = &parts[p];
+        let (l, w, rotation) = orient(part, ul, uw)?;
+        for copy in 0..part.quantity {
+            items.push(Item {
+                part: p,
+                copy,
+                l,
+                w,
+                rotation,
+                bbox: part.bbox(),
+            });
+        }
+    }
+    items.sort_by(|a, b| {
+        b.w.total_cmp(&a.w)
+            .then(b.l.total_cmp(&a.l))
+            .then(parts[a.part].id.cmp(&parts[b.part].id))
+            .then(a.copy.cmp(&b.copy))
+    });
+    let mut sheets: Vec<Open> = Vec::new();
+    for it in &items {
+        let mut spot = None;
+        'find: for (si, s) in sheets.iter().enumerate() {
+            for (hi, sh) in s.shelves.iter().enumerate() {
+                if it.w <= sh.h + 1e-9 && sh.x + it.l <= ul + 1e-9 {
+                    spot = Some((si, Some(hi)));
+                    break 'find;
+                }
+            }
+            if s.top + it.w <= uw + 1e-9 {
+                spot = Some((si, None));
+                break 'find;
+            }
+        }
+        let (si, hi) = match spot {
+            Some(s) => s,
+            None => {
+                sheets.push(Open {
+                    shelves: Vec::new(),
+                    top: 0.0,
+                    placed: Vec::new(),
+                });
+                (sheets.len() - 1, None)
+            }
+        };
+        let s = &mut sheets[si];
+        let hi = match hi {
+            Some(h) => h,
+            None => {
+                s.shelves.push(Shelf {
+                    y: s.top,
+                    h: it.w,
+                    x: 0.0,
+                });
+                s.top += it.w + gap;
+                s.shelves.len() - 1
+            }
+        };
+        let sh = &mut s.shelves[hi];
+        // Translate so the rotated bounding box starts at the shelf position.
+        let b = it.bbox;
+        let (minx, miny) = match it.rotation {
+            90 => (-b[3], b[0]),
+            _ => (b[0], b[1]),
+        };
+        s.placed.push(Placed {
+            part: it.part,
+            copy: it.copy,
+            rotation_deg: it.rotation,
+            dx_mm: m + sh.x - minx,
+            dy_mm: m + sh.y - miny,
+        });
+        sh.x += it.l + gap;
+    }
+    Some(sheets)
+}
+
+/// Nests every sheet part of `parts` on the sheet types of its material and thickness.
+/// `prefix` starts the sheet IDs (`R-S01-bamboo`).
+pub fn nest(
+    parts: &[Part],
+    stock: &[SheetType],
+    o: &NestOptions,
+    prefix: &str,
+) -> Result<Vec<Sheet>, FabricationError> {
+    let mut groups: Vec<(String, f64, Vec<usize>)> = Vec::new();
+    for (k, p) in parts.iter().enumerate() {
+        if !p.nested || p.quantity == 0 {
+            continue;
+        }
+        match groups
+            .iter_mut()
+            .find(|g| g.0 == p.material && (g.1 - p.thickness_mm).abs() < 1e-9)
+        {
+            Some(g) => g.2.push(k),
+            None => groups.push((p.material.clone(), p.thickness_mm, vec![k])),
+        }
+    }
+    let mut out = Vec::new();
+    for (material, thickness, idx) in groups {
+        let types: Vec<&SheetType> = stock
+            .iter()
+            .filter(|s| s.material == material && (s.thickness_mm - thickness).abs() < 1e-9)
+            .collect();
+        if types.is_empty() {
+            return Err(FabricationError::Part {
+                part: parts[idx[0]].id.clone(),
+                message: format!("no stock of {material} {thickness} mm thick to cut it from"),
+            });
+        }
+        let area: f64 = idx
+            .iter()
+            .map(|&k| parts[k].area_mm2() * parts[k].quantity as f64)
+            .sum();
+        let mut best: Option<(f64, &SheetType, Vec<Open>)> = None;
+        for st in &types {
+            if let Some(sheets) = pack(parts, &idx, st, o) {
+                let u = area / (sheets.len() as f64 * st.length_mm * st.width_mm);
+                if best.as_ref().is_none_or(|b| u > b.0 + 1e-12) {
+                    best = Some((u, st, sheets));
+                }
+            }
+        }
+        let Some((_, st, sheets)) = best else {
+            // Name the first part that fits no board.
+            let big = idx
+                .iter()
+                .find(|&&k| {
+                    types.iter().all(|st| {
+                        let m = o.sheet_margin_mm;
+                        orient(&parts[k], st.length_mm - 2.0 * m, st.width_mm - 2.0 * m).is_none()
+                    })
+                })
+                .copied()
+                .unwrap_or(idx[0]);
+            let b = parts[big].bbox();
+            return Err(FabricationError::Part {
+                part: parts[big].id.clone(),
+                message: format!(
+                    "{:.1} x {:.1} mm is larger than every {material} board (margin {} mm)",
+                    b[2] - b[0],
+                    b[3] - b[1],
+                    o.sheet_margin_mm
+                ),
+            });
+        };
+        for s in sheets {
+            let used: f64 = s.placed.iter().map(|p| parts[p.part].area_mm2()).sum();
+            out.push(Sheet {
+                id: format!("{prefix}-S{:02}-{material}", out.len() + 1),
+                stock: st.clone(),
+                placed: s.placed,
+                utilization: used / (st.length_mm * st.width_mm),
+            });
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,326 @@
+//! `lamella build`: the whole pipeline a template describes, written as one output folder.
+//!
+//! web → (refine) → strips and slats → parts → nesting → schedules → cut files → book →
+//! manifest. Everything is produced in memory first, written into a temporary folder beside
+//! the target and renamed into place at the end, so an interrupted or failed build leaves no
+//! output folder (and an earlier one untouched until the new one is complete).
+
+use std::collections::BTreeMap;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use lamella_core::strips::StripOptions;
+use lamella_exporters::dxf_out::{DxfVersion, part_dxf, sheet_dxf};
+use lamella_exporters::fmt_fixed;
+use lamella_exporters::svg::sheet_svg;
+use lamella_fabrication::nest::{NestOptions, Sheet, SheetType, nest};
+use serde_json::json;
+use sha2::{Digest, Sha256};
+
+use crate::error::CliError;
+use crate::fabricate::{Fabrication, fabricate};
+use crate::pipeline::{StripSet, strip_web, strips_and_slats};
+use crate::template::{self, Template};
+
+/// Output groups `--only` can select.
+pub const OUTPUT_KINDS: [&str; 5] = ["json", "csv", "dxf", "svg", "pdf"];
+
+/// What a build produced, for the closing summary.
+#[derive(Debug, Clone)]
+pub struct BuildReport {
+    pub files: Vec<(String, usize)>,
+    pub strips: usize,
+    pub slats: usize,
+    pub part_types: usize,
+    pub parts: u32,
+    pub sheets: usize,
+    pub utilization: f64,
+    pub lower_bound_ratio: f64,
+    pub worst_boundary_mm: f64,
+    pub warnings: Vec<String>,
+}
+
+/// Everything of a build, in memory.
+#[derive(Debug)]
+pub struct Built {
+    pub template: Template,
+    pub set: StripSet,
+    pub fab: Fabrication,
+    pub sheets: Vec<Sheet>,
+    pub files: BTreeMap<String, Vec<u8>>,
+    pub report: BuildReport,
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+fn progress(quiet: bool, what: &str) {
+    if !quiet {
+        let mut e = std::io::stderr().lock();
+        let _ = writeln!(e, "lamella build: {what}");
+    }
+}
+
+/// Runs the pipeline for the template `arg` (built-in name or .toml file).
+pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError> {
+    for o in only {
+        if !OUTPUT_KINDS.contains(&o.as_str()) {
+            return Err(CliError::Input(format!(
+                "--only: unknown output `{o}` (expected {})",
+                OUTPUT_KINDS.join(", ")
+            )));
+        }
+    }
+    let want = |k: &str| only.is_empty() || only.iter().any(|o| o == k);
+    let (text, name) = crate::scenario::template_text(arg)?;
+    let t = crate::scenario::load_template(arg)?;
+    progress(quiet, "web");
+    let web = strip_web(&t)?;
+    progress(quiet, "strips and slats");
+    let set = strips_and_slats(&web, Some(&t), &StripOptions::default())
+        .map_err(|e| CliError::Input(format!("{name}: {e}")))?;
+    progress(quiet, "parts");
+    let fab = fabricate(&t, &set)?;
+    progress(quiet, "nesting");
+    let stock: Vec<SheetType> = t
+        .stock
+        .boards
+        .iter()
+        .map(|b| SheetType {
+            material: b.material.clone(),
+            thickness_mm: b.thickness_mm,
+            length_mm: b.length_mm,
+            width_mm: b.width_mm,
+        })
+        .collect();
+    let nest_opts = NestOptions {
+        part_gap_mm: t.nesting.part_gap_mm,
+        sheet_margin_mm: t.nesting.sheet_margin_mm,
+        kerf_mm: t.nesting.kerf_mm,
+    };
+    let sheets = nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?;
+    progress(quiet, "files");
+    let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
+    if want("json") {
+        files.insert(
+            "strips.json".into(),
+            crate::stripjson::strips_json(&set).into_bytes(),
+        );
+        files.insert(
+            "slats.json".into(),
+            crate::stripjson::slats_json(&set).into_bytes(),
+        );
+    }
+    let schedules = crate::schedules::schedules(&t, &fab, &sheets);
+    for (n, b) in &schedules {
+        let is_json = n.ends_with(".json");
+        if (is_json && want("json")) || (!is_json && want("csv")) {
+            files.insert(n.clone(), b.clone());
+        }
+    }
+    let version = match t.output.dxf_version {
+        template::DxfVersion::R12 => DxfVersion::R12,
+        template::DxfVersion::R2000 => DxfVersion::R2000,
+    };
+    let export = |e: lamella_exporters::ExportError| CliError::Failed(e.to_string());
+    for s in &sheets {
+        if want("dxf") {
+            files.insert(
+                format!("sheets/{}.dxf", s.id),
+                sheet_dxf(s, &fab.parts, version).map_err(export)?,
+            );
+        }
+        if want("svg") {
+            files.insert(
+                format!("sheets/{}.svg", s.id),
+                sheet_svg(s, &fab.parts).into_bytes(),
+            );
+        }
+    }
+    if want("dxf") {
+        for p in fab.parts.iter().filter(|p| p.nested) {
+            files.insert(
+                format!("parts/{}.dxf", p.id),
+                part_dxf(p, version).map_err(export)?,
+            );
+        }
+    }
+    let part_area: f64 = fab
+        .parts
+        .iter()
+        .filter(|p| p.nested)
+        .map(|p| p.area_mm2() * p.quantity as f64)
+        .sum();
+    let sheet_area: f64 = sheets
+        .iter()
+        .map(|s| s.stock.length_mm * s.stock.width_mm)
+        .sum();
+    let utilization = part_area / sheet_area.max(1e-9);
+    // Lower bound on the sheet count per stock type: ⌈Σ part area / sheet area⌉.
+    let mut bound_area = 0.0;
+    let mut seen: Vec<String> = Vec::new();
+    for s in &sheets {
+        let key = format!("{}|{}", s.stock.material, s.stock.thickness_mm);
+        if seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        let area: f64 = fab
+            .parts
+            .iter()
+            .filter(|p| {
+                p.nested
+                    && p.material == s.stock.material
+                    && (p.thickness_mm - s.stock.thickness_mm).abs() < 1e-9
+            })
+            .map(|p| p.area_mm2() * p.quantity as f64)
+            .sum();
+        let one = s.stock.length_mm * s.stock.width_mm;
+        bound_area += (area / one).ceil() * one;
+    }
+    let lower_bound_ratio = bound_area / sheet_area.max(1e-9);
+    let mut warnings = fab.warnings.clone();
+    for s in &set.strips {
+        for w in &s.warnings {
+            warnings.push(format!("strip {}: {}", s.id, w.message));
+        }
+    }
+    let worst_boundary_mm = set
+        .strips
+        .iter()
+        .flat_map(|s| s.boundaries.iter().map(|b| b.max_deviation_m * 1e3))
+        .fold(0.0, f64::max);
+    let parts: u32 = fab.parts.iter().map(|p| p.quantity).sum();
+    let summary = vec![
+        format!("Scenario: {} ({})", t.scenario.title, t.scenario.name),
+        format!("Web: {} vertices", set.web.vertex_count()),
+        format!("Strips: {}, slats: {}", set.strips.len(), set.slats.len()),
+        format!(
+            "Nodes: {}, mid-grid connections: {}",
+            fab.node_count, fab.mid_count
+        ),
+        format!("Parts: {} types, {} pieces", fab.parts.len(), parts),
+        format!(
+            "Sheets: {}, utilization {} % (sheet-count lower bound reached to {} %)",
+            sheets.len(),
+            fmt_fixed(100.0 * utilization, 1),
+            fmt_fixed(100.0 * lower_bound_ratio, 1)
+        ),
+        format!(
+            "Worst strip boundary deviation: {} mm",
+            fmt_fixed(worst_boundary_mm, 4)
+        ),
+        format!("Warnings: {}", warnings.len()),
+        String::new(),
+        "Hardware:".into(),
+    ]
+    .into_iter()
+    .chain(fab.hardware.iter().map(|h| {
+        format!(
+            "  {} x {}  (+{} spare)  {}",
+            h.count, h.item, h.spare, h.designation
+        )
+    }))
+    .chain(std::iter::once(String::new()))
+    .chain(warnings.iter().take(40).map(|w| format!("! {w}")))
+    .collect::<Vec<_>>();
+    if want("pdf") {
+        files.insert(
+            "book.pdf".into(),
+            crate::book::book(&t, &fab, &sheets, &schedules, &summary),
+        );
+    }
+    let listed: Vec<serde_json::Value> = files
+        .iter()
+        .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
+        .collect();
+    let manifest = json!({
+        "format": "lamella-manifest",
+        "version": 1,
+        "lamella_version": env!("CARGO_PKG_VERSION"),
+        "scenario": t.scenario.name,
+        "template_sha256": sha256_hex(text.as_bytes()),
+        "units": {"web": "m", "fabrication": "mm"},
+        "counts": {
+            "strips": set.strips.len(),
+            "slats": set.slats.len(),
+            "part_types": fab.parts.len(),
+            "parts": parts,
+            "sheets": sheets.len(),
+            "nodes": fab.node_count,
+            "mid_grid_connections": fab.mid_count,
+        },
+        "utilization": (utilization * 1e6).round() / 1e6,
+        "files": listed,
+    });
+    let mut mtext = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    mtext.push('\n');
+    files.insert("manifest.json".into(), mtext.into_bytes());
+    let report = BuildReport {
+        files: files.iter().map(|(p, b)| (p.clone(), b.len())).collect(),
+        strips: set.strips.len(),
+        slats: set.slats.len(),
+        part_types: fab.parts.len(),
+        parts,
+        sheets: sheets.len(),
+        utilization,
+        lower_bound_ratio,
+        worst_boundary_mm,
+        warnings,
+    };
+    Ok(Built {
+        template: t,
+        set,
+        fab,
+        sheets,
+        files,
+        report,
+    })
+}
+
+/// Writes `files` as the folder `out`: into a temporary sibling first, renamed at the end.
+pub fn write_folder(out: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
+    let fail = |what: &str, p: &Path, e: std::io::Error| {
+        CliError::Input(format!("cannot {what} {}: {e}", p.display()))
+    };
+    let name = out
+        .file_name()
+        .ok_or_else(|| CliError::Input(format!("{} is not a folder path", out.display())))?
+        .to_string_lossy()
+        .to_string();
+    let parent = out
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    std::fs::create_dir_all(&parent).map_err(|e| fail("create", &parent, e))?;
+    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
+    let result = (|| -> Result<(), CliError> {
+        if tmp.exists() {
+            std::fs::remove_dir_all(&tmp).map_err(|e| fail("clear", &tmp, e))?;
+        }
+        for (rel, bytes) in files {
+            let p = tmp.join(rel);
+            if let Some(d) = p.parent() {
+                std::fs::create_dir_all(d).map_err(|e| fail("create", d, e))?;
+            }
+            std::fs::write(&p, bytes).map_err(|e| fail("write", &p, e))?;
+        }
+        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
+        if out.exists() {
+            std::fs::rename(out, &old).map_err(|e| fail("move aside", out, e))?;
+        }
+        std::fs::rename(&tmp, out).map_err(|e| fail("rename into", out, e))?;
+        if old.exists() {
+            let _ = std::fs::remove_dir_all(&old);
+        }
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}

@@ -1,0 +1,579 @@
+//! From strips and slats to the physical parts of a scenario (DESIGN §4), with their hardware.
+//!
+//! Bamboo roof: every A slat (two per double lamella and level) with block and gap marks at
+//! its nodes and mid-grid points; two coupling blocks per double lamella at each of those
+//! joints (60 mm, leaving the bolt gap); one level spacer per node; G slats with clearance
+//! holes at their A crossings; M8 × 200 bolts at the nodes and M8 × 100 at the mid-grid
+//! connections. Slats longer than the longest board are split between features with a splice
+//! plate, or refused when the template forbids splicing.
+//!
+//! Steel–glass facade: the A beams are cut at every node into segments of two strips, each
+//! ending `JOINT_CLEARANCE_MM` short of the node with a joint hole near each end and spacer
+//! holes at the template's interval; three joint plates and a central bolt per node; geodesic
+//! mullions and press strips cut to length node to node (cut list); glass panels between
+//! neighbouring mullions, developed flat (see `panels`).
+
+use lamella_core::strips::FeatureKind;
+use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind, rectangle, slat_blank};
+use lamella_fabrication::slats::Slat;
+
+use crate::error::CliError;
+use crate::panels::{PanelInfo, glass_panels};
+use crate::pipeline::StripSet;
+use crate::template::Template;
+
+/// How far a beam strip stops short of its node on each side, where the joint plates sit (mm).
+pub const JOINT_CLEARANCE_MM: f64 = 120.0;
+/// Joint-hole distance from a beam strip's end (mm).
+pub const JOINT_HOLE_FROM_END_MM: f64 = 50.0;
+/// Length beyond the end features of a G slat (mm): room for the end hole.
+pub const G_OVERHANG_MM: f64 = 40.0;
+/// Side of a square joint plate (mm).
+pub const JOINT_PLATE_MM: f64 = 260.0;
+
+/// A hardware line of the schedule.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HardwareLine {
+    pub item: String,
+    pub designation: String,
+    pub count: u32,
+    pub spare: u32,
+}
+
+/// Everything a scenario is made of.
+#[derive(Debug, Clone)]
+pub struct Fabrication {
+    pub parts: Vec<Part>,
+    pub hardware: Vec<HardwareLine>,
+    pub panels: Vec<PanelInfo>,
+    /// A–A nodes and mid-grid connections, counted from the slats.
+    pub node_count: u32,
+    pub mid_count: u32,
+    pub warnings: Vec<String>,
+}
+
+fn label(part: &mut Part, height: f64) {
+    let b = part.bbox();
+    let h = height.min(0.5 * (b[3] - b[1]));
+    part.marks.push(Mark::Text {
+        at: [
+            b[0] + 0.5 * (b[2] - b[0]).min(3.0 * h).max(h),
+            b[1] + 0.5 * (b[3] - b[1] - h),
+        ],
+        height_mm: h,
+        text: part.id.clone(),
+    });
+}
+
+fn family_of(strip: &str) -> String {
+    strip.split('-').nth(1).unwrap_or("X").to_string()
+}
+
+fn spare(count: u32, percent: f64) -> u32 {
+    (count as f64 * percent / 100.0).ceil() as u32
+}
+
+/// Longest usable board length for a material and thickness (mm).
+fn usable_length(t: &Template, material: &str, thickness: f64) -> Option<f64> {
+    t.stock
+        .boards
+        .iter()
+        .filter(|b| b.material == material && (b.thickness_mm - thickness).abs() < 1e-9)
+        .map(|b| b.length_mm - 2.0 * t.nesting.sheet_margin_mm)
+        .fold(None, |m: Option<f64>, l| Some(m.map_or(l, |m| m.max(l))))
+}
+
+/// A slat part from a flat slat (datum at its first feature).
+#[allow(clippy::too_many_arguments)]
+fn slat_part(
+    id: String,
+    slat: &Slat,
+    material: &str,
+    overhang: f64,
+    length: f64,
+    cuts: [f64; 2],
+    kind: PartKind,
+    grain: Grain,
+) -> Part {
+    let (outline, datum) = slat_blank(length, slat.width_mm, overhang, cuts);
+    Part {
+        id,
+        kind,
+        family: family_of(&slat.strip),
+        level: slat.level.clone(),
+        material: material.to_string(),
+        thickness_mm: slat.thickness_mm,
+        outline,
+        holes: Vec::new(),
+        marks: Vec::new(),
+        grain,
+        quantity: 1,
+        source: slat.id.clone(),
+        datum_x_mm: datum,
+        length_mm: length + 2.0 * overhang,
+        width_mm: slat.width_mm,
+        end_cuts_deg: cuts,
+        nested: true,
+    }
+}
+
+/// Splits a slat of `total` mm (datum to datum plus overhangs) into pieces no longer than
+/// `usable` mm, cutting midway between two features: the positions along the slat (from the
+/// first feature) where it is cut.
+fn split_points(slat: &Slat, overhang: f64, usable: f64, splice: f64) -> Option<Vec<f64>> {
+    let total = slat.length_mm + 2.0 * overhang;
+    if total <= usable {
+        return Some(Vec::new());
+    }
+    let s: Vec<f64> = slat.features.iter().map(|f| f.s_mm).collect();
+    let mut cuts = Vec::new();
+    let mut start = -overhang;
+    loop {
+        if slat.length_mm + overhang - start <= usable {
+            return Some(cuts);
+        }
+        // The last feature gap whose midpoint keeps the piece within the board.
+        let limit = start + usable - 0.5 * splice;
+        let cut = s
+            .windows(2)
+            .map(|w| 0.5 * (w[0] + w[1]))
+            .filter(|&m| m > start + 0.5 * splice && m <= limit)
+            .fold(None, |_, m| Some(m))?;
+        cuts.push(cut);
+        start = cut;
+    }
+}
+
+/// The parts and hardware of `set` as the template describes them.
+pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> {
+    let a = &t.lamellas.a;
+    let sec = |name: &str| {
+        t.sections
+            .get(name)
+            .ok_or_else(|| CliError::Input(format!("unknown section `{name}`")))
+    };
+    let hole_d = t.hardware.hole_diameter_mm;
+    let label_h = t.output.label_height_mm;
+    let prefix = t.scenario.id_prefix.as_str();
+    let a_sec = sec(&a.section)?;
+    let g_sec = sec(&t.lamellas.g.section)?;
+    let grain = |m: &str| {
+        if t.materials.get(m).is_some_and(|m| m.kind.is_grained()) {
+            Grain::AlongX
+        } else {
+            Grain::Free
+        }
+    };
+    let mut parts = Vec::new();
+    let mut warnings = Vec::new();
+    let mut nodes: std::collections::BTreeSet<String> = Default::default();
+    let mut mids: std::collections::BTreeSet<String> = Default::default();
+    let mut spacer_count = 0u32;
+    let mut block_count = 0u32;
+    let mut splice_count = 0u32;
+    for slat in &set.slats {
+        let is_a = slat.strip.contains("-A");
+        for f in &slat.features {
+            match (is_a, f.kind) {
+                (true, FeatureKind::Node) => {
+                    nodes.insert(f.node.clone());
+                }
+                (true, FeatureKind::Mid) | (false, FeatureKind::Crossing)
+                    if t.lamellas.g.shifted =>
+                {
+                    mids.insert(f.node.clone());
+                }
+                _ => {}
+            }
+        }
+        if is_a && a.segment_at_nodes {
+            // Facade beam strip: node to node, short of the joints.
+            let mat = &a_sec.material;
+            let len = slat.length_mm - 2.0 * JOINT_CLEARANCE_MM;
+            if !(len > 2.0 * JOINT_HOLE_FROM_END_MM + hole_d) {
+                return Err(CliError::Input(format!(
+                    "part {}: segment of {:.0} mm leaves no room between its joints",
+                    slat.id, slat.length_mm
+                )));
+            }
+            let mut p = slat_part(
+                slat.id.clone(),
+                slat,
+                mat,
+                0.0,
+                len,
+                [0.0, 0.0],
+                PartKind::BeamStrip,
+                grain(mat),
+            );
+            p.datum_x_mm = -JOINT_CLEARANCE_MM;
+            let y = 0.5 * slat.width_mm;
+            let mut xs = vec![JOINT_HOLE_FROM_END_MM, len - JOINT_HOLE_FROM_END_MM];
+            if a.spacer_interval_mm > 0.0 {
+                let mut x = JOINT_HOLE_FROM_END_MM + a.spacer_interval_mm;
+                while x < len - JOINT_HOLE_FROM_END_MM - 0.5 * a.spacer_interval_mm {
+                    xs.push(x);
+                    x += a.spacer_interval_mm;
+                }
+            }
+            xs.sort_by(f64::total_cmp);
+            // Spacers couple the two strips: count them once per pair (on side 1).
+            if slat.id.contains("C1") || !a.double {
+                spacer_count += xs.len().saturating_sub(2) as u32;
+            }
+            for (k, x) in xs.iter().enumerate() {
+                p.holes.push(Hole {
+                    id: format!("{}-H{:02}", p.id, k + 1),
+                    x_mm: *x,
+                    y_mm: y,
+                    diameter_mm: hole_d,
+                    feature: if k == 0 || k + 1 == xs.len() {
+                        "joint".into()
+                    } else {
+                        "spacer".into()
+                    },
+                });
+            }
+            label(&mut p, label_h);
+            parts.push(p);
+            continue;
+        }
+        let (mat, overhang) = if is_a {
+            (
+                a_sec.material.clone(),
+                a.block_length_mm + 0.5 * a.twin_gap_mm + 10.0,
+            )
+        } else {
+            (g_sec.material.clone(), G_OVERHANG_MM)
+        };
+        if !is_a && a.segment_at_nodes {
+            // Facade mullions and press strips: cut list pieces node to node.
+            for (k, w) in slat.features.windows(2).enumerate() {
+                let len = w[1].s_mm - w[0].s_mm;
+                let id = format!("{}-m{:02}", slat.strip, k + 1);
+                let mut m = slat_part(
+                    id.clone(),
+                    slat,
+                    &g_sec.material,
+                    0.0,
+                    len,
+                    [0.0, 0.0],
+                    PartKind::Mullion,
+                    Grain::Free,
+                );
+                m.nested = false;
+                m.thickness_mm = g_sec.thickness_mm;
+                for (h, (x, f)) in [(0.0, &w[0]), (len, &w[1])].iter().enumerate() {
+                    m.holes.push(Hole {
+                        id: format!("{id}-H{:02}", h + 1),
+                        x_mm: *x,
+                        y_mm: 0.5 * slat.width_mm,
+                        diameter_mm: hole_d,
+                        feature: f.node.clone(),
+                    });
+                }
+                parts.push(m.clone());
+                if let Some(ps) = &t.lamellas.g.press_strip_section {
+                    let ps = sec(ps)?;
+                    let mut p = m;
+                    p.id = format!("{}-p{:02}", slat.strip, k + 1);
+                    p.kind = PartKind::PressStrip;
+                    p.material = ps.material.clone();
+                    p.thickness_mm = ps.thickness_mm;
+                    p.width_mm = ps.width_mm;
+                    p.outline = rectangle(len, ps.width_mm);
+                    p.holes.clear();
+                    parts.push(p);
+                }
+            }
+            continue;
+        }
+        let usable = usable_length(t, &mat, slat.thickness_mm).ok_or_else(|| {
+            CliError::Input(format!(
+                "part {}: no {mat} stock {} mm thick",
+                slat.id, slat.thickness_mm
+            ))
+        })?;
+        let cuts = if t.stock.allow_splice {
+            split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
+                CliError::Input(format!(
+                    "part {}: {:.0} mm cannot be split between its features into pieces of at \
+                     most {usable:.0} mm",
+                    slat.id,
+                    slat.length_mm + 2.0 * overhang
+                ))
+            })?
+        } else if slat.length_mm + 2.0 * overhang > usable {
+            return Err(CliError::Input(format!(
+                "part {}: {:.0} mm is longer than every {mat} board ({usable:.0} mm usable) \
+                 and the template forbids splices",
+                slat.id,
+                slat.length_mm + 2.0 * overhang
+            )));
+        } else {
+            Vec::new()
+        };
+        splice_count += cuts.len() as u32;
+        // Pieces between the cuts: [start, end] along the slat from its first feature.
+        let mut bounds = vec![-overhang];
+        bounds.extend(cuts.iter().copied());
+        bounds.push(slat.length_mm + overhang);
+        let n_pieces = bounds.len() - 1;
+        for k in 0..n_pieces {
+            let (s0, s1) = (bounds[k], bounds[k + 1]);
+            let id = if n_pieces > 1 {
+                format!("{}-p{}", slat.id, k + 1)
+            } else {
+                slat.id.clone()
+            };
+            let end_cuts = [
+                if k == 0 {
+                    slat.end_cuts[0].angle_deg
+                } else {
+                    0.0
+                },
+                if k + 1 == n_pieces {
+                    slat.end_cuts[1].angle_deg
+                } else {
+                    0.0
+                },
+            ];
+            let mut p = slat_part(
+                id,
+                slat,
+                &mat,
+                0.0,
+                s1 - s0,
+                end_cuts,
+                PartKind::Slat,
+                grain(&mat),
+            );
+            // slat_blank puts x = 0 of the piece at its start (axis): the slat datum is at
+            // x = −s0 from there.
+            p.datum_x_mm -= s0;
+            let y = 0.5 * slat.width_mm;
+            let half_gap = 0.5 * a.twin_gap_mm;
+            for f in slat.features.iter().filter(|f| f.s_mm >= s0 && f.s_mm < s1) {
+                let x = p.datum_x_mm + f.s_mm;
+                if is_a {
+                    for dx in [
+                        -half_gap - a.block_length_mm,
+                        -half_gap,
+                        half_gap,
+                        half_gap + a.block_length_mm,
+                    ] {
+                        p.marks.push(Mark::Line {
+                            a: [x + dx, 0.0],
+                            b: [x + dx, slat.width_mm],
+                        });
+                    }
+                } else {
+                    let n = p.holes.len() + 1;
+                    p.holes.push(Hole {
+                        id: format!("{}-H{:02}", p.id, n),
+                        x_mm: x,
+                        y_mm: y,
+                        diameter_mm: hole_d,
+                        feature: f.id.clone(),
+                    });
+                }
+            }
+            label(&mut p, label_h);
+            parts.push(p);
+        }
+        if is_a && a.double && slat.id.ends_with('1') {
+            // Two blocks per joint of the double lamella, counted on side 1.
+            block_count += 2 * slat.features.len() as u32;
+        }
+    }
+    let node_count = nodes.len() as u32;
+    let mid_count = mids.len() as u32;
+    if let Some(bs) = &a.block_section {
+        let bs = sec(bs)?;
+        if block_count > 0 {
+            let mut p = block_part(
+                format!("{prefix}-BLK"),
+                PartKind::Block,
+                &bs.material,
+                bs.thickness_mm,
+                a.block_length_mm,
+                bs.width_mm,
+                block_count,
+                grain(&bs.material),
+            );
+            label(&mut p, label_h);
+            parts.push(p);
+        }
+    }
+    if let Some(ss) = &a.level_spacer_section {
+        let ss = sec(ss)?;
+        let mut p = block_part(
+            format!("{prefix}-SPC"),
+            PartKind::Spacer,
+            &ss.material,
+            ss.thickness_mm,
+            ss.width_mm,
+            ss.width_mm,
+            node_count,
+            grain(&ss.material),
+        );
+        p.holes.push(Hole {
+            id: format!("{}-H01", p.id),
+            x_mm: 0.5 * ss.width_mm,
+            y_mm: 0.5 * ss.width_mm,
+            diameter_mm: hole_d,
+            feature: "node".into(),
+        });
+        label(&mut p, label_h);
+        parts.push(p);
+    }
+    if splice_count > 0 {
+        let mut p = block_part(
+            format!("{prefix}-SPL"),
+            PartKind::SplicePlate,
+            &a_sec.material,
+            a_sec.thickness_mm,
+            t.stock.splice_length_mm,
+            a_sec.width_mm,
+            splice_count,
+            grain(&a_sec.material),
+        );
+        label(&mut p, label_h);
+        parts.push(p);
+    }
+    if a.segment_at_nodes {
+        // Facade: coupling spacers between the strips (bar-cut) and three joint plates per node.
+        if let Some(s) = t.sections.get("spacer") {
+            if spacer_count > 0 {
+                let mut p = block_part(
+                    format!("{prefix}-SPC"),
+                    PartKind::Spacer,
+                    &s.material,
+                    s.thickness_mm,
+                    a.twin_gap_mm,
+                    s.width_mm,
+                    spacer_count,
+                    Grain::Free,
+                );
+                p.nested = false;
+                parts.push(p);
+            }
+        }
+        let mut plate = block_part(
+            format!("{prefix}-JNT"),
+            PartKind::JointPlate,
+            &a_sec.material,
+            a_sec.thickness_mm,
+            JOINT_PLATE_MM,
+            JOINT_PLATE_MM,
+            3 * node_count,
+            Grain::Free,
+        );
+        let c = 0.5 * JOINT_PLATE_MM;
+        for (k, (dx, dy)) in [
+            (0.0, 0.0),
+            (-80.0, 0.0),
+            (80.0, 0.0),
+            (0.0, -80.0),
+            (0.0, 80.0),
+        ]
+        .iter()
+        .enumerate()
+        {
+            plate.holes.push(Hole {
+                id: format!("{}-H{:02}", plate.id, k + 1),
+                x_mm: c + dx,
+                y_mm: c + dy,
+                diameter_mm: hole_d,
+                feature: if k == 0 {
+                    "central bolt".into()
+                } else {
+                    "beam".into()
+                },
+            });
+        }
+        label(&mut plate, label_h);
+        if node_count > 0 {
+            parts.push(plate);
+        }
+    }
+    let mut panels = Vec::new();
+    if let Some(pspec) = &t.panels {
+        let (ps, infos) = glass_panels(t, pspec, set, &mut warnings)?;
+        parts.extend(ps);
+        panels = infos;
+    }
+    // Hardware: bolts at nodes and mid-grid connections, a nut and washers on each.
+    let hw = &t.hardware;
+    let sp = hw.spare_percent;
+    let mut hardware = Vec::new();
+    let mut bolts = 0;
+    for (item, bolt, n) in [
+        ("node bolt", Some(&hw.node_bolt), node_count),
+        ("mid-grid bolt", hw.mid_bolt.as_ref(), mid_count),
+    ] {
+        if let (Some(b), true) = (bolt, n > 0) {
+            hardware.push(HardwareLine {
+                item: item.into(),
+                designation: b.designation(),
+                count: n,
+                spare: spare(n, sp),
+            });
+            bolts += n;
+        }
+    }
+    hardware.push(HardwareLine {
+        item: "nut".into(),
+        designation: format!("Hexagon nut {}", hw.nut),
+        count: bolts,
+        spare: spare(bolts, sp),
+    });
+    let washers = bolts * hw.washers_per_bolt;
+    hardware.push(HardwareLine {
+        item: "washer".into(),
+        designation: format!("Plain washer {}", hw.washer),
+        count: washers,
+        spare: spare(washers, sp),
+    });
+    parts.sort_by(|a, b| a.id.cmp(&b.id));
+    Ok(Fabrication {
+        parts,
+        hardware,
+        panels,
+        node_count,
+        mid_count,
+        warnings,
+    })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn block_part(
+    id: String,
+    kind: PartKind,
+    material: &str,
+    thickness: f64,
+    l: f64,
+    w: f64,
+    quantity: u32,
+    grain: Grain,
+) -> Part {
+    Part {
+        id: id.clone(),
+        kind,
+        family: "hardware".into(),
+        level: String::new(),
+        material: material.to_string(),
+        thickness_mm: thickness,
+        outline: rectangle(l, w),
+        holes: Vec::new(),
+        marks: Vec::new(),
+        grain,
+        quantity,
+        source: id,
+        datum_x_mm: 0.0,
+        length_mm: l,
+        width_mm: w,
+        end_cuts_deg: [0.0, 0.0],
+        nested: true,
+    }
+}

@@ -1,0 +1,334 @@
+//! The schedules a fabricator orders from (DESIGN §3): parts, hardware, blocks and spacers,
+//! panels, cut list and materials, as CSV (UTF-8) and one JSON document.
+
+use lamella_exporters::csv::table;
+use lamella_exporters::fmt_fixed;
+use lamella_fabrication::nest::Sheet;
+use lamella_fabrication::parts::{Part, PartKind};
+use serde_json::{Value, json};
+
+use crate::fabricate::Fabrication;
+use crate::template::Template;
+
+fn f(v: f64, d: usize) -> String {
+    fmt_fixed(v, d)
+}
+
+fn density(t: &Template, material: &str) -> f64 {
+    t.materials.get(material).map_or(0.0, |m| m.density_kg_m3)
+}
+
+/// Bars needed for cut-list pieces of one material and section: first-fit decreasing on the
+/// longest bar of that material (with the part gap as saw allowance).
+fn bars_needed(lengths: &mut [f64], bar: f64, gap: f64) -> usize {
+    lengths.sort_by(|a, b| b.total_cmp(a));
+    let mut bars: Vec<f64> = Vec::new();
+    for &l in lengths.iter() {
+        match bars.iter_mut().find(|r| **r + 1e-9 >= l) {
+            Some(r) => *r -= l + gap,
+            None => bars.push(bar - l - gap),
+        }
+    }
+    bars.len()
+}
+
+/// File name → contents of every schedule.
+pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(String, Vec<u8>)> {
+    let parts = &fab.parts;
+    let part_rows: Vec<Vec<String>> = parts
+        .iter()
+        .filter(|p| p.nested && !matches!(p.kind, PartKind::GlassPanel))
+        .map(|p| {
+            let b = p.bbox();
+            vec![
+                p.id.clone(),
+                p.kind.name().into(),
+                p.family.clone(),
+                p.level.clone(),
+                p.quantity.to_string(),
+                p.material.clone(),
+                f(p.thickness_mm, 1),
+                f(p.width_mm, 1),
+                f(p.length_mm, 1),
+                f(b[2] - b[0], 1),
+                p.holes.len().to_string(),
+                f(p.end_cuts_deg[0], 2),
+                f(p.end_cuts_deg[1], 2),
+                f(p.mass_kg(density(t, &p.material)), 3),
+            ]
+        })
+        .collect();
+    let parts_csv = table(&parts_csv_header(), &part_rows);
+    let hw_rows: Vec<Vec<String>> = fab
+        .hardware
+        .iter()
+        .map(|h| {
+            vec![
+                h.item.clone(),
+                h.designation.clone(),
+                h.count.to_string(),
+                h.spare.to_string(),
+                (h.count + h.spare).to_string(),
+            ]
+        })
+        .collect();
+    let hw_csv = table(
+        &["item", "designation", "count", "spare", "total"],
+        &hw_rows,
+    );
+    let small: Vec<&Part> = parts
+        .iter()
+        .filter(|p| {
+            matches!(
+                p.kind,
+                PartKind::Block | PartKind::Spacer | PartKind::SplicePlate | PartKind::JointPlate
+            )
+        })
+        .collect();
+    let bs_rows: Vec<Vec<String>> = small
+        .iter()
+        .map(|p| {
+            vec![
+                p.id.clone(),
+                p.kind.name().into(),
+                p.quantity.to_string(),
+                p.material.clone(),
+                f(p.length_mm, 1),
+                f(p.width_mm, 1),
+                f(p.thickness_mm, 1),
+            ]
+        })
+        .collect();
+    let bs_csv = table(
+        &[
+            "id",
+            "kind",
+            "quantity",
+            "material",
+            "length_mm",
+            "width_mm",
+            "thickness_mm",
+        ],
+        &bs_rows,
+    );
+    let panel_rows: Vec<Vec<String>> = fab
+        .panels
+        .iter()
+        .map(|p| {
+            vec![
+                p.id.clone(),
+                p.corners.join(" "),
+                f(p.width_mm, 1),
+                f(p.height_mm, 1),
+                f(p.area_m2, 4),
+                f(p.mass_kg, 2),
+                f(p.bend_radius_m, 2),
+                f(p.bend_stress_mpa, 2),
+                if p.bend_ok { "yes" } else { "no" }.into(),
+            ]
+        })
+        .collect();
+    let panels_csv = table(
+        &[
+            "id",
+            "corners",
+            "width_mm",
+            "height_mm",
+            "area_m2",
+            "mass_kg",
+            "bend_radius_m",
+            "bend_stress_mpa",
+            "bend_ok",
+        ],
+        &panel_rows,
+    );
+    let cut: Vec<&Part> = parts.iter().filter(|p| !p.nested).collect();
+    let cut_rows: Vec<Vec<String>> = cut
+        .iter()
+        .map(|p| {
+            vec![
+                p.id.clone(),
+                p.kind.name().into(),
+                p.quantity.to_string(),
+                p.material.clone(),
+                format!("{} x {}", f(p.width_mm, 1), f(p.thickness_mm, 1)),
+                f(p.length_mm, 1),
+                f(p.end_cuts_deg[0], 2),
+                f(p.end_cuts_deg[1], 2),
+                p.holes
+                    .iter()
+                    .map(|h| f(h.x_mm, 1))
+                    .collect::<Vec<_>>()
+                    .join(" "),
+            ]
+        })
+        .collect();
+    let cut_csv = table(
+        &[
+            "id",
+            "kind",
+            "quantity",
+            "material",
+            "section_mm",
+            "length_mm",
+            "end_angle_start_deg",
+            "end_angle_end_deg",
+            "holes_at_mm",
+        ],
+        &cut_rows,
+    );
+    // Materials to buy: sheets per stock type, bars for the cut list.
+    let mut mat_rows: Vec<Vec<String>> = Vec::new();
+    let mut keys: Vec<(String, String, String, String)> = Vec::new();
+    for s in sheets {
+        let k = (
+            s.stock.material.clone(),
+            f(s.stock.thickness_mm, 1),
+            f(s.stock.width_mm, 0),
+            f(s.stock.length_mm, 0),
+        );
+        if !keys.contains(&k) {
+            keys.push(k);
+        }
+    }
+    for k in &keys {
+        let group: Vec<&Sheet> = sheets
+            .iter()
+            .filter(|s| {
+                s.stock.material == k.0
+                    && f(s.stock.thickness_mm, 1) == k.1
+                    && f(s.stock.width_mm, 0) == k.2
+                    && f(s.stock.length_mm, 0) == k.3
+            })
+            .collect();
+        let sheet_area: f64 = group
+            .iter()
+            .map(|s| s.stock.length_mm * s.stock.width_mm)
+            .sum();
+        let used: f64 = group
+            .iter()
+            .map(|s| s.utilization * s.stock.length_mm * s.stock.width_mm)
+            .sum();
+        mat_rows.push(vec![
+            k.0.clone(),
+            "sheet".into(),
+            k.1.clone(),
+            k.2.clone(),
+            k.3.clone(),
+            group.len().to_string(),
+            f(used * 1e-6, 3),
+            f(sheet_area * 1e-6, 3),
+            f(100.0 * used / sheet_area.max(1e-9), 1),
+        ]);
+    }
+    let mut bar_groups: Vec<(String, f64, f64, Vec<f64>)> = Vec::new();
+    for p in &cut {
+        let g = bar_groups
+            .iter_mut()
+            .find(|g| g.0 == p.material && g.1 == p.width_mm && g.2 == p.thickness_mm);
+        let lens = std::iter::repeat_n(p.length_mm, p.quantity as usize);
+        match g {
+            Some(g) => g.3.extend(lens),
+            None => bar_groups.push((
+                p.material.clone(),
+                p.width_mm,
+                p.thickness_mm,
+                lens.collect(),
+            )),
+        }
+    }
+    for (m, w, th, mut lens) in bar_groups {
+        let bar = t
+            .stock
+            .boards
+            .iter()
+            .filter(|b| b.material == m)
+            .map(|b| b.length_mm)
+            .fold(0.0, f64::max);
+        let total: f64 = lens.iter().sum();
+        let n = if bar > 0.0 {
+            bars_needed(&mut lens, bar, t.nesting.part_gap_mm)
+        } else {
+            0
+        };
+        mat_rows.push(vec![
+            m,
+            "bar".into(),
+            f(th, 1),
+            f(w, 0),
+            f(bar, 0),
+            n.to_string(),
+            f(total * 1e-3, 3),
+            f(n as f64 * bar * 1e-3, 3),
+            f(100.0 * total / (n as f64 * bar).max(1e-9), 1),
+        ]);
+    }
+    let mat_csv = table(
+        &[
+            "material",
+            "stock",
+            "thickness_mm",
+            "width_mm",
+            "length_mm",
+            "count",
+            "used_m2_or_m",
+            "bought_m2_or_m",
+            "utilization_pct",
+        ],
+        &mat_rows,
+    );
+    let to_json = |header: &[&str], rows: &[Vec<String>]| -> Value {
+        Value::Array(
+            rows.iter()
+                .map(|r| {
+                    Value::Object(
+                        header
+                            .iter()
+                            .zip(r)
+                            .map(|(h, v)| (h.to_string(), json!(v)))
+                            .collect(),
+                    )
+                })
+                .collect(),
+        )
+    };
+    let doc = json!({
+        "format": "lamella-schedules",
+        "version": 1,
+        "units": "mm",
+        "parts": to_json(&parts_csv_header(), &part_rows),
+        "hardware": to_json(&["item", "designation", "count", "spare", "total"], &hw_rows),
+        "nodes": fab.node_count,
+        "mid_grid_connections": fab.mid_count,
+    });
+    let mut json_text = serde_json::to_string_pretty(&doc).unwrap_or_default();
+    json_text.push('\n');
+    vec![
+        ("schedules/parts.csv".into(), parts_csv.into_bytes()),
+        ("schedules/hardware.csv".into(), hw_csv.into_bytes()),
+        ("schedules/blocks_spacers.csv".into(), bs_csv.into_bytes()),
+        ("schedules/panels.csv".into(), panels_csv.into_bytes()),
+        ("schedules/cutlist.csv".into(), cut_csv.into_bytes()),
+        ("schedules/materials.csv".into(), mat_csv.into_bytes()),
+        ("schedules/schedules.json".into(), json_text.into_bytes()),
+    ]
+}
+
+fn parts_csv_header() -> [&'static str; 14] {
+    [
+        "id",
+        "kind",
+        "family",
+        "level",
+        "quantity",
+        "material",
+        "thickness_mm",
+        "width_mm",
+        "length_mm",
+        "blank_length_mm",
+        "hole_count",
+        "end_cut_start_deg",
+        "end_cut_end_deg",
+        "mass_kg",
+    ]
+}
