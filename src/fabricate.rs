@@ -166,11 +166,11 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
     };
     let mut parts = Vec::new();
     let mut warnings = Vec::new();
+    // Connections first: A–A nodes, and mid-grid points where an A lamella and a G lamella
+    // both pass (a hole or a block anywhere else would join nothing).
     let mut nodes: std::collections::BTreeSet<String> = Default::default();
-    let mut mids: std::collections::BTreeSet<String> = Default::default();
-    let mut spacer_count = 0u32;
-    let mut block_count = 0u32;
-    let mut splice_count = 0u32;
+    let mut a_mids: std::collections::BTreeSet<String> = Default::default();
+    let mut g_points: std::collections::BTreeSet<String> = Default::default();
     for slat in &set.slats {
         let is_a = slat.strip.contains("-A");
         for f in &slat.features {
@@ -178,14 +178,28 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 (true, FeatureKind::Node) => {
                     nodes.insert(f.node.clone());
                 }
-                (true, FeatureKind::Mid) | (false, FeatureKind::Crossing)
-                    if t.lamellas.g.shifted =>
-                {
-                    mids.insert(f.node.clone());
+                (true, FeatureKind::Mid) => {
+                    a_mids.insert(f.node.clone());
+                }
+                (false, _) => {
+                    g_points.insert(f.node.clone());
                 }
                 _ => {}
             }
         }
+    }
+    let mids: std::collections::BTreeSet<String> =
+        a_mids.intersection(&g_points).cloned().collect();
+    // The A points a G slat is bolted to.
+    let g_targets = if t.lamellas.g.shifted { &mids } else { &nodes };
+    let joint = |f: &lamella_fabrication::slats::Feature| {
+        f.kind == FeatureKind::Node || mids.contains(&f.node)
+    };
+    let mut spacer_count = 0u32;
+    let mut block_count = 0u32;
+    let mut splice_count = 0u32;
+    for slat in &set.slats {
+        let is_a = slat.strip.contains("-A");
         if is_a && a.segment_at_nodes {
             // Facade beam strip: node to node, short of the joints.
             let mat = &a_sec.material;
@@ -355,6 +369,9 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             let half_gap = 0.5 * a.twin_gap_mm;
             for f in slat.features.iter().filter(|f| f.s_mm >= s0 && f.s_mm < s1) {
                 let x = p.datum_x_mm + f.s_mm;
+                if is_a && !joint(f) || !is_a && !g_targets.contains(&f.node) {
+                    continue;
+                }
                 if is_a {
                     for dx in [
                         -half_gap - a.block_length_mm,
@@ -383,7 +400,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         }
         if is_a && a.double && slat.id.ends_with('1') {
             // Two blocks per joint of the double lamella, counted on side 1.
-            block_count += 2 * slat.features.len() as u32;
+            block_count += 2 * slat.features.iter().filter(|f| joint(f)).count() as u32;
         }
     }
     let node_count = nodes.len() as u32;

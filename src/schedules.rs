@@ -300,6 +300,19 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         "hardware": to_json(&["item", "designation", "count", "spare", "total"], &hw_rows),
         "nodes": fab.node_count,
         "mid_grid_connections": fab.mid_count,
+        // Geometry of every part in its own frame, for programs that place or check holes.
+        "part_geometry": parts.iter().map(|p| json!({
+            "id": p.id,
+            "kind": p.kind.name(),
+            "source": p.source,
+            "quantity": p.quantity,
+            "nested": p.nested,
+            "datum_x_mm": p.datum_x_mm,
+            "holes": p.holes.iter().map(|h| json!({
+                "id": h.id, "x_mm": h.x_mm, "y_mm": h.y_mm,
+                "diameter_mm": h.diameter_mm, "feature": h.feature,
+            })).collect::<Vec<_>>(),
+        })).collect::<Vec<_>>(),
     });
     let mut json_text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     json_text.push('\n');

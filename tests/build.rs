@@ -1,0 +1,370 @@
+//! `lamella build` for both scenarios, read back by the third-party readers: ezdxf (audit,
+//! units, closed outlines, margins, overlaps with shapely, holes inside parts and at the slat
+//! feature positions), rsvg-convert for every SVG, qpdf and pdftoppm for the book; schedule
+//! counts against counts derived here from the web topology; bad templates refused with
+//! nothing written; byte-identical rebuilds; a killed build leaves no folder.
+
+mod common;
+use common::*;
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+use lamella_core::{Family, VertexTag, Web};
+
+fn build(scenario: &str, out: &Path) {
+    let o = lamella(&[
+        "build",
+        scenario,
+        "-o",
+        out.to_str().expect("utf8"),
+        "--quiet",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+}
+
+fn csv(out: &Path, name: &str) -> Vec<BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(out.join("schedules").join(name)).expect("csv");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    lines
+        .map(|l| {
+            // Designations hold no commas in these schedules; quoted fields are not expected.
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+fn hardware_count(out: &Path, item: &str) -> u32 {
+    csv(out, "hardware.csv")
+        .iter()
+        .find(|r| r["item"] == item)
+        .map_or(0, |r| r["count"].parse().expect("count"))
+}
+
+fn part_quantity(out: &Path, file: &str, pred: impl Fn(&BTreeMap<String, String>) -> bool) -> u32 {
+    csv(out, file)
+        .iter()
+        .filter(|r| pred(r))
+        .map(|r| r["quantity"].parse::<u32>().expect("qty"))
+        .sum()
+}
+
+/// Runs the ezdxf/shapely checks of `tests/validators/check_cutfiles.py`.
+fn check_cut_files(out: &Path, margin_mm: f64) {
+    let Some(py) = validator_python() else { return };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/check_cutfiles.py");
+    let o = Command::new(py)
+        .arg(script)
+        .arg(out)
+        .arg(margin_mm.to_string())
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "cut files rejected: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+}
+
+fn check_documents(out: &Path) {
+    if validator_python().is_none() {
+        return;
+    }
+    let mut svgs = 0;
+    for e in std::fs::read_dir(out.join("sheets")).expect("sheets") {
+        let p = e.expect("entry").path();
+        if p.extension().and_then(|e| e.to_str()) == Some("svg") {
+            let png = out.join("check.png");
+            // A small raster: at its default 90 dpi a 3 m sheet is a 10000-pixel image.
+            let o = Command::new("rsvg-convert")
+                .args(["-w", "600", "--keep-aspect-ratio"])
+                .arg(&p)
+                .arg("-o")
+                .arg(&png)
+                .output()
+                .expect("rsvg-convert runs");
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+            svgs += 1;
+        }
+    }
+    assert!(svgs > 0);
+    let book = out.join("book.pdf");
+    let o = Command::new("qpdf")
+        .arg("--check")
+        .arg(&book)
+        .output()
+        .expect("qpdf runs");
+    assert!(
+        o.status.success(),
+        "qpdf: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let o = Command::new("pdftoppm")
+        .args(["-r", "30", "-png", "-f", "1", "-l", "3"])
+        .arg(&book)
+        .arg(out.join("page"))
+        .output()
+        .expect("pdftoppm runs");
+    assert!(
+        o.status.success(),
+        "pdftoppm: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Runs of present vertices along `family` through `(i, j)` (the vertex included).
+fn run_len(
+    web: &Web,
+    i: usize,
+    j: usize,
+    family: Family,
+    keep: &dyn Fn(usize, usize) -> bool,
+) -> usize {
+    let (di, dj) = family.step();
+    let mut n = 1;
+    for dir in [1i64, -1] {
+        let (mut a, mut b) = (i, j);
+        while let Some((x, y)) = web.offset(a, b, di * dir, dj * dir) {
+            if web.position(x, y).is_none() {
+                break;
+            }
+            if keep(x, y) {
+                n += 1;
+            }
+            (a, b) = (x, y);
+        }
+    }
+    n
+}
+
+/// Nodes and mid-grid connections of the roof, from its refined topology: a node lies on an
+/// A lamella of each family (≥ 3 nodes); a mid-grid connection is an A-edge midpoint on an A
+/// lamella and on a shifted G lamella (≥ 3 vertices).
+fn roof_topology() -> (u32, u32, u32) {
+    let t = lamella::scenario::load_template("bamboo-roof").expect("template");
+    let web = lamella::scenario::web_from_template(&t).expect("web").web;
+    let r = lamella_core::refine::subdivide(&web, true).expect("refined");
+    let is_node = |i: usize, j: usize| matches!(r.tag(i, j), Some(VertexTag::Node { .. }));
+    let any = |_: usize, _: usize| true;
+    let (mut nodes, mut mids, mut a_features) = (0, 0, 0);
+    for (i, j, _) in r.vertices() {
+        match r.tag(i, j) {
+            Some(VertexTag::Node { .. }) => {
+                let u = run_len(&r, i, j, Family::U, &is_node) >= 3;
+                let v = run_len(&r, i, j, Family::V, &is_node) >= 3;
+                if u && v {
+                    nodes += 1;
+                }
+                a_features += u as u32 + v as u32;
+            }
+            Some(VertexTag::MidU { .. } | VertexTag::MidV { .. }) => {
+                let fam = if matches!(r.tag(i, j), Some(VertexTag::MidU { .. })) {
+                    Family::U
+                } else {
+                    Family::V
+                };
+                let on_a = run_len(&r, i, j, fam, &is_node) >= 3 + 1;
+                let on_g = run_len(&r, i, j, Family::Anti, &any) >= 3;
+                if on_a && on_g {
+                    mids += 1;
+                    a_features += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    (nodes, mids, a_features)
+}
+
+#[test]
+fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("roof");
+    build("bamboo-roof", &out);
+    for f in [
+        "strips.json",
+        "slats.json",
+        "book.pdf",
+        "manifest.json",
+        "schedules/parts.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    check_cut_files(&out, 10.0);
+    check_documents(&out);
+    let (nodes, mids, a_features) = roof_topology();
+    eprintln!("topology: {nodes} nodes, {mids} mid-grid connections, {a_features} A joints");
+    assert!(nodes > 50 && mids > 50);
+    assert_eq!(hardware_count(&out, "node bolt"), nodes);
+    assert_eq!(hardware_count(&out, "mid-grid bolt"), mids);
+    assert_eq!(hardware_count(&out, "nut"), nodes + mids);
+    assert_eq!(hardware_count(&out, "washer"), 2 * (nodes + mids));
+    assert_eq!(
+        part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "spacer"),
+        nodes
+    );
+    // Two blocks per joint of a double lamella: every node on each of its two A lamellas and
+    // every mid-grid point on its A lamella.
+    assert_eq!(
+        part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "block"),
+        2 * a_features
+    );
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
+            .expect("json");
+    assert_eq!(m["counts"]["nodes"], nodes);
+    for f in m["files"].as_array().expect("files") {
+        let p = out.join(f["path"].as_str().expect("path"));
+        assert_eq!(
+            std::fs::metadata(&p).expect("listed file").len(),
+            f["bytes"].as_u64().expect("bytes")
+        );
+    }
+    // A second build gives the same bytes.
+    let again = dir.path().join("again");
+    build("bamboo-roof", &again);
+    for f in m["files"].as_array().expect("files") {
+        let rel = f["path"].as_str().expect("path");
+        assert_eq!(
+            std::fs::read(out.join(rel)).expect("a"),
+            std::fs::read(again.join(rel)).expect("b"),
+            "{rel} differs between builds"
+        );
+    }
+}
+
+#[test]
+fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("facade");
+    build("steel-glass-facade", &out);
+    check_cut_files(&out, 15.0);
+    check_documents(&out);
+    let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
+    let web = lamella::pipeline::strip_web(&t).expect("web");
+    let any = |_: usize, _: usize| true;
+    let mut nodes = 0;
+    let mut segments = 0;
+    let mut panels = 0;
+    for (i, j, _) in web.vertices() {
+        let u = run_len(&web, i, j, Family::U, &any) >= 3;
+        let v = run_len(&web, i, j, Family::V, &any) >= 3;
+        nodes += (u && v) as u32;
+        // A segment starts at every vertex of an A lamella that has a successor on it.
+        for (fam, on) in [(Family::U, u), (Family::V, v)] {
+            let (di, dj) = fam.step();
+            if on
+                && web
+                    .offset(i, j, di, dj)
+                    .and_then(|(a, b)| web.position(a, b))
+                    .is_some()
+            {
+                segments += 1;
+            }
+        }
+        let g = web.families().with_role(lamella_core::Role::G)[0];
+        let (gi, gj) = g.step();
+        let corner = |di: i64, dj: i64| {
+            web.offset(i, j, di, dj)
+                .and_then(|(a, b)| web.position(a, b))
+                .is_some()
+        };
+        panels += (corner(gi, gj) && corner(1, 0) && corner(gi + 1, gj)) as u32;
+    }
+    eprintln!("facade topology: {nodes} nodes, {segments} A segments, {panels} panels");
+    assert_eq!(hardware_count(&out, "node bolt"), nodes);
+    assert_eq!(
+        part_quantity(&out, "parts.csv", |r| r["kind"] == "beam strip"),
+        2 * segments
+    );
+    assert_eq!(
+        part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "joint plate"),
+        3 * nodes
+    );
+    assert_eq!(csv(&out, "panels.csv").len() as u32, panels);
+}
+
+#[test]
+fn bad_template_values_are_refused_and_nothing_is_written() {
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
+    )
+    .expect("template");
+    let cases = [
+        (
+            "[sections.slat]\nmaterial = \"bamboo\"\nwidth_mm = 80.0",
+            "[sections.slat]\nmaterial = \"bamboo\"\nwidth_mm = -80.0",
+            "width_mm",
+        ),
+        (
+            "[sections.slat]\nmaterial = \"bamboo\"",
+            "[sections.slat]\nmaterial = \"unobtainium\"",
+            "unobtainium",
+        ),
+        (
+            "length_mm = 4000.0",
+            "length_mm = 1000.0",
+            "longer than every bamboo board",
+        ),
+    ];
+    for (from, to, fragment) in cases {
+        assert!(base.contains(from), "{from}");
+        let mut text = base.replace(from, to);
+        if fragment.starts_with("longer") {
+            text = text
+                .replace("length_mm = 2440.0", "length_mm = 1000.0")
+                .replace("allow_splice = true", "allow_splice = false");
+        }
+        let dir = tempfile::tempdir().expect("tmp");
+        let file = dir.path().join("bad.toml");
+        std::fs::write(&file, text).expect("write");
+        let out = dir.path().join("o");
+        assert_refused(
+            &[
+                "build",
+                file.to_str().expect("utf8"),
+                "-o",
+                out.to_str().expect("utf8"),
+            ],
+            dir.path(),
+            fragment,
+        );
+    }
+}
+
+#[test]
+fn a_killed_build_leaves_no_output_folder() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("o");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_lamella"))
+        .args(["build", "steel-glass-facade", "--quiet", "-o"])
+        .arg(&out)
+        .spawn()
+        .expect("spawns");
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    let finished = child.try_wait().expect("status").is_some();
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(
+        !finished,
+        "the build finished within 150 ms: nothing was interrupted"
+    );
+    assert!(!out.exists(), "an interrupted build left {}", out.display());
+}

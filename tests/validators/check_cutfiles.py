@@ -1,0 +1,115 @@
+"""Reads a `lamella build` folder with third-party readers and checks the cut files.
+
+Usage: check_cutfiles.py <build dir> <sheet margin mm>
+Prints one JSON object with the measured figures; exits non-zero with a message on the first
+failed check.
+"""
+import glob
+import json
+import math
+import os
+import sys
+
+import ezdxf
+from shapely.geometry import Point, Polygon
+
+out, margin = sys.argv[1], float(sys.argv[2])
+report = {"dxf_files": 0, "sheets": 0, "parts_on_sheets": 0, "holes": 0,
+          "max_hole_error_mm": 0.0, "holes_checked": 0}
+
+
+def fail(msg):
+    print(msg, file=sys.stderr)
+    sys.exit(1)
+
+
+def outlines(msp):
+    polys = []
+    for e in msp.query("LWPOLYLINE"):
+        if e.dxf.layer != "CUT_OUTER":
+            continue
+        if not e.closed:
+            fail(f"open outline on CUT_OUTER: {e.dxf.handle}")
+        pts = [(p[0], p[1]) for p in e.get_points("xy")]
+        poly = Polygon(pts)
+        if not poly.is_valid or poly.area <= 0:
+            fail(f"invalid outline {e.dxf.handle}")
+        polys.append(poly)
+    return polys
+
+
+def circles(msp):
+    return [(e.dxf.center.x, e.dxf.center.y, e.dxf.radius, e.dxf.layer)
+            for e in msp.query("CIRCLE")]
+
+
+for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
+                   glob.glob(os.path.join(out, "parts", "*.dxf"))):
+    doc = ezdxf.readfile(path)
+    audit = doc.audit()
+    if audit.errors:
+        fail(f"{path}: {len(audit.errors)} audit errors: {audit.errors[0].message}")
+    if doc.header.get("$INSUNITS") != 4:
+        fail(f"{path}: $INSUNITS is not 4 (mm)")
+    if doc.dxfversion != "AC1015":
+        fail(f"{path}: version {doc.dxfversion}, expected AC1015 (R2000)")
+    report["dxf_files"] += 1
+    msp = doc.modelspace()
+    polys = outlines(msp)
+    holes = circles(msp)
+    for (x, y, r, layer) in holes:
+        want = "DRILL_D" + (f"{2 * r:.3f}".rstrip("0").rstrip("."))
+        if layer != want:
+            fail(f"{path}: hole of diameter {2 * r} on layer {layer}")
+        c = Point(x, y).buffer(r, 64)
+        if not any(p.contains(c) for p in polys):
+            fail(f"{path}: hole at ({x:.3f}, {y:.3f}) is not inside a part")
+    report["holes"] += len(holes)
+    if "/sheets/" in path:
+        report["sheets"] += 1
+        sheet = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "SHEET"]
+        if len(sheet) != 1:
+            fail(f"{path}: {len(sheet)} sheet outlines")
+        sx = [p[0] for p in sheet[0].get_points("xy")]
+        sy = [p[1] for p in sheet[0].get_points("xy")]
+        if min(sx) != 0 or min(sy) != 0:
+            fail(f"{path}: sheet origin is not at the lower left")
+        inner = Polygon([(margin, margin), (max(sx) - margin, margin),
+                         (max(sx) - margin, max(sy) - margin), (margin, max(sy) - margin)])
+        for p in polys:
+            if not inner.buffer(1e-6).contains(p):
+                fail(f"{path}: a part leaves the sheet margin: {p.bounds}")
+        # No two parts overlap (shelf order: sort by x to keep this quick).
+        order = sorted(range(len(polys)), key=lambda k: polys[k].bounds[0])
+        for a in range(len(order)):
+            pa = polys[order[a]]
+            for b in range(a + 1, len(order)):
+                pb = polys[order[b]]
+                if pb.bounds[0] > pa.bounds[2]:
+                    break
+                if pa.intersection(pb).area > 1e-6:
+                    fail(f"{path}: parts overlap near {pa.bounds}")
+        report["parts_on_sheets"] += len(polys)
+
+# Hole centres of every part file against the slat features (via the part datum).
+sched = json.load(open(os.path.join(out, "schedules", "schedules.json")))
+slats = {s["id"]: s for s in json.load(open(os.path.join(out, "slats.json")))["slats"]}
+for g in sched["part_geometry"]:
+    slat = slats.get(g["id"])
+    if slat is None or not g["holes"] or not g["nested"]:
+        continue
+    feats = {f["id"]: f for f in slat["features"]}
+    if not all(h["feature"] in feats for h in g["holes"]):
+        continue  # holes of joints and spacers, not of slat features
+    doc = ezdxf.readfile(os.path.join(out, "parts", g["id"] + ".dxf"))
+    xs = sorted(c[0] for c in circles(doc.modelspace()))
+    want = sorted(g["datum_x_mm"] + feats[h["feature"]]["s_mm"] for h in g["holes"])
+    if len(want) != len(xs):
+        fail(f"{g['id']}: {len(xs)} holes in the DXF, {len(want)} features")
+    for a, b in zip(xs, want):
+        err = abs(a - b)
+        report["max_hole_error_mm"] = max(report["max_hole_error_mm"], err)
+        report["holes_checked"] += 1
+        if err > 1e-3:
+            fail(f"{g['id']}: hole at {a:.6f} mm, feature at {b:.6f} mm")
+print(json.dumps(report))
