@@ -180,7 +180,8 @@ fn roof_topology() -> (u32, u32, u32) {
                 } else {
                     Family::V
                 };
-                let on_a = run_len(&r, i, j, fam, &is_node) >= 3 + 1;
+                // The midpoint itself plus at least three nodes.
+                let on_a = run_len(&r, i, j, fam, &is_node) > 3;
                 let on_g = run_len(&r, i, j, Family::Anti, &any) >= 3;
                 if on_a && on_g {
                     mids += 1;
