@@ -136,18 +136,31 @@ fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) {
     }
 }
 
+/// The smallest standard drawing scale (1:n) at which `len_mm` fits `room_mm`.
+fn standard_scale(len_mm: f64, room_mm: f64) -> f64 {
+    let need = len_mm / room_mm;
+    [1.0, 2.0, 2.5, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0]
+        .into_iter()
+        .find(|&s| s >= need)
+        .unwrap_or(need.ceil())
+}
+
+/// One slat drawn along the page at a standard scale (the width drawn 10 mm high, not to
+/// scale), with the ordinate from the slat start of every hole and of every joint (the middle
+/// of its block marks).
 fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
     let b = part.bbox();
     let len = b[2] - b[0];
-    let scale = (len / 380.0).max(1.0);
-    let (ox, h) = (20.0, (part.width_mm / scale).max(4.0));
-    let y0 = top - 6.0 - h;
+    let scale = standard_scale(len, 380.0);
+    let (ox, h) = (20.0, 10.0);
+    let y0 = top - 8.0 - h;
     pg.text(
         [ox, top],
         3.2,
         Font::Sans,
         &format!(
-            "{}  {} x {} x {} mm, blank {} mm, scale 1:{}  (ordinates in mm from the slat start)",
+            "{}  {} x {} x {} mm, blank {} mm, scale 1:{} along the slat (ordinates in mm from \
+             the slat start)",
             part.id,
             fmt_fixed(part.length_mm, 1),
             fmt_fixed(part.width_mm, 0),
@@ -160,22 +173,38 @@ fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
     pg.pen(RED, 0.2);
     let pts: Vec<[f64; 2]> = part.outline.iter().map(|v| tr(v.x_mm, v.y_mm)).collect();
     pg.polyline(&pts, true);
-    let mut ordinates: Vec<(f64, bool)> = part.holes.iter().map(|hh| (hh.x_mm, true)).collect();
-    for m in &part.marks {
-        if let Mark::Line { a, .. } = m {
-            ordinates.push((a[0], false));
-        }
-    }
-    ordinates.sort_by(|a, b| a.0.total_cmp(&b.0));
-    ordinates.dedup_by(|a, b| (a.0 - b.0).abs() < 0.05);
-    for (k, (x, hole)) in ordinates.iter().enumerate() {
+    let lines: Vec<f64> = part
+        .marks
+        .iter()
+        .filter_map(|m| match m {
+            Mark::Line { a, .. } => Some(a[0]),
+            Mark::Text { .. } => None,
+        })
+        .collect();
+    pg.pen(BLUE, 0.1);
+    for x in &lines {
         let p = tr(*x, 0.0);
-        pg.pen(if *hole { BLACK } else { BLUE }, 0.1);
-        pg.line([p[0], y0 - 1.0], [p[0], y0 + h + 1.0]);
+        pg.line([p[0], y0], [p[0], y0 + h]);
+    }
+    // Block marks come in fours per joint (block, gap, gap, block): the joint is the middle.
+    let mut ordinates: Vec<f64> = lines
+        .chunks(4)
+        .filter(|c| c.len() == 4)
+        .map(|c| 0.5 * (c[1] + c[2]))
+        .collect();
+    pg.pen(BLACK, 0.1);
+    for hole in &part.holes {
+        pg.circle(tr(hole.x_mm, hole.y_mm), 0.6);
+        ordinates.push(hole.x_mm);
+    }
+    ordinates.sort_by(f64::total_cmp);
+    for (k, x) in ordinates.iter().enumerate() {
+        let p = tr(*x, 0.0);
+        pg.line([p[0], y0 - 1.5], [p[0], y0]);
         // Stagger the ordinate texts on three rows so neighbours do not overprint.
         let row = (k % 3) as f64;
         pg.text(
-            [p[0] - 2.0, y0 - 4.0 - 3.0 * row],
+            [p[0] - 2.0, y0 - 4.0 - 2.8 * row],
             2.2,
             Font::Mono,
             &fmt_fixed(*x - b[0], 1),
