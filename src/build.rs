@@ -23,7 +23,7 @@ use crate::pipeline::{StripSet, strip_web, strips_and_slats};
 use crate::template::{self, Template};
 
 /// Output groups `--only` can select.
-pub const OUTPUT_KINDS: [&str; 5] = ["json", "csv", "dxf", "svg", "pdf"];
+pub const OUTPUT_KINDS: [&str; 6] = ["json", "csv", "dxf", "svg", "pdf", "glb"];
 
 /// What a build produced, for the closing summary.
 #[derive(Debug, Clone)]
@@ -232,6 +232,14 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
         files.insert(
             "book.pdf".into(),
             crate::book::book(&t, &fab, &sheets, &schedules, &summary),
+        );
+    }
+    if want("glb") {
+        progress(quiet, "3D model");
+        let groups = crate::model3d::assembly(&t, &set, &fab);
+        files.insert(
+            "model/assembly.glb".into(),
+            lamella_exporters::gltf::glb(&t.scenario.name, &groups),
         );
     }
     let listed: Vec<serde_json::Value> = files

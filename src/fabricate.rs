@@ -49,6 +49,8 @@ pub struct Fabrication {
     /// A–A nodes and mid-grid connections, counted from the slats.
     pub node_count: u32,
     pub mid_count: u32,
+    /// IDs of the mid-grid connections (A-edge midpoints joined to a G lamella).
+    pub mid_points: std::collections::BTreeSet<String>,
     pub warnings: Vec<String>,
 }
 
@@ -113,6 +115,7 @@ fn slat_part(
         length_mm: length + 2.0 * overhang,
         width_mm: slat.width_mm,
         end_cuts_deg: cuts,
+        span_s_mm: None,
         nested: true,
     }
 }
@@ -221,6 +224,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 grain(mat),
             );
             p.datum_x_mm = -JOINT_CLEARANCE_MM;
+            p.span_s_mm = Some([JOINT_CLEARANCE_MM, JOINT_CLEARANCE_MM + len]);
             let y = 0.5 * slat.width_mm;
             let mut xs = vec![JOINT_HOLE_FROM_END_MM, len - JOINT_HOLE_FROM_END_MM];
             if a.spacer_interval_mm > 0.0 {
@@ -277,6 +281,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 );
                 m.nested = false;
                 m.thickness_mm = g_sec.thickness_mm;
+                m.span_s_mm = Some([w[0].s_mm, w[1].s_mm]);
                 for (h, (x, f)) in [(0.0, &w[0]), (len, &w[1])].iter().enumerate() {
                     m.holes.push(Hole {
                         id: format!("{id}-H{:02}", h + 1),
@@ -365,6 +370,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             // slat_blank puts x = 0 of the piece at its start (axis): the slat datum is at
             // x = −s0 from there.
             p.datum_x_mm -= s0;
+            p.span_s_mm = Some([s0, s1]);
             let y = 0.5 * slat.width_mm;
             let half_gap = 0.5 * a.twin_gap_mm;
             for f in slat.features.iter().filter(|f| f.s_mm >= s0 && f.s_mm < s1) {
@@ -559,6 +565,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         panels,
         node_count,
         mid_count,
+        mid_points: mids,
         warnings,
     })
 }
@@ -591,6 +598,7 @@ fn block_part(
         length_mm: l,
         width_mm: w,
         end_cuts_deg: [0.0, 0.0],
+        span_s_mm: None,
         nested: true,
     }
 }

@@ -211,6 +211,7 @@ pub fn glass_panels(
             length_mm: w,
             width_mm: h,
             end_cuts_deg: [0.0, 0.0],
+            span_s_mm: None,
             nested: true,
         };
         let lh = t.output.label_height_mm;

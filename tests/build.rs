@@ -78,6 +78,52 @@ fn check_cut_files(out: &Path, margin_mm: f64) {
     eprintln!("{}", String::from_utf8_lossy(&o.stdout));
 }
 
+/// The Khronos validator on `model/assembly.glb`: no errors, no warnings, and every mesh node
+/// named by a part ID of the schedules (or a bolt `<prefix>-B-<node>`); every slat is there.
+fn check_gltf(out: &Path, prefix: &str) {
+    let Some(nm) = validator_node_modules() else {
+        return;
+    };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/validate_gltf.js");
+    let o = Command::new("node")
+        .env("NODE_PATH", &nm)
+        .arg(script)
+        .arg(out.join("model/assembly.glb"))
+        .output()
+        .expect("node runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).expect("report");
+    assert_eq!(r["errors"], 0, "glTF errors: {}", r["messages"]);
+    assert_eq!(r["warnings"], 0, "glTF warnings: {}", r["messages"]);
+    let mut ids: std::collections::BTreeSet<String> = Default::default();
+    for f in [
+        "parts.csv",
+        "blocks_spacers.csv",
+        "cutlist.csv",
+        "panels.csv",
+    ] {
+        ids.extend(csv(out, f).into_iter().map(|r| r["id"].clone()));
+    }
+    let names: Vec<String> = r["mesh_nodes"]
+        .as_array()
+        .expect("names")
+        .iter()
+        .map(|v| v.as_str().expect("name").to_string())
+        .collect();
+    for n in &names {
+        assert!(
+            ids.contains(n) || n.starts_with(&format!("{prefix}-B-N")),
+            "mesh node {n} is not a part ID"
+        );
+    }
+    for r in csv(out, "parts.csv")
+        .iter()
+        .filter(|r| r["kind"] == "slat" || r["kind"] == "beam strip")
+    {
+        assert!(names.contains(&r["id"]), "{} has no mesh", r["id"]);
+    }
+}
+
 fn check_documents(out: &Path) {
     if validator_python().is_none() {
         return;
@@ -210,6 +256,7 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
     }
     check_cut_files(&out, 10.0);
     check_documents(&out);
+    check_gltf(&out, "R");
     let (nodes, mids, a_features) = roof_topology();
     eprintln!("topology: {nodes} nodes, {mids} mid-grid connections, {a_features} A joints");
     assert!(nodes > 50 && mids > 50);
@@ -258,6 +305,7 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
     build("steel-glass-facade", &out);
     check_cut_files(&out, 15.0);
     check_documents(&out);
+    check_gltf(&out, "F");
     let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
     let web = lamella::pipeline::strip_web(&t).expect("web");
     let any = |_: usize, _: usize| true;

@@ -7,6 +7,7 @@ use thiserror::Error;
 pub mod csv;
 pub mod dxf_out;
 pub mod font;
+pub mod gltf;
 pub mod pdf;
 pub mod svg;
 

@@ -113,6 +113,9 @@ pub struct Part {
     pub width_mm: f64,
     /// End-cut angles (degrees, slats.json convention), 0 for square ends.
     pub end_cuts_deg: [f64; 2],
+    /// The stretch of its slat the part covers, as distances from the slat datum (mm): where
+    /// the 3D model places it. `None` for parts that are not cut along a slat.
+    pub span_s_mm: Option<[f64; 2]>,
     /// Whether the part is nested on boards or sheets (and drawn in cut files); otherwise it
     /// is cut to length from a bar and appears in the cut list.
     pub nested: bool,

@@ -1,0 +1,181 @@
+//! glTF 2.0 binary (GLB) of the assembly: one mesh per part with shared vertices and normals,
+//! node names equal to the part IDs, one material per family (A blue, G red, hardware grey,
+//! glass transparent), metres with Y up (the root node turns the Z-up model), and the part's
+//! schedule fields as `extras`. The hierarchy is project → family → part.
+//!
+//! Written by hand (the format is small): a JSON chunk and one binary buffer; every
+//! bufferView is 4-byte aligned, POSITION accessors carry min/max, colours are linear.
+
+use serde_json::{Value, json};
+
+/// The material class of a mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Finish {
+    AFamily,
+    GFamily,
+    Hardware,
+    Glass,
+}
+
+impl Finish {
+    const ALL: [Finish; 4] = [
+        Finish::AFamily,
+        Finish::GFamily,
+        Finish::Hardware,
+        Finish::Glass,
+    ];
+
+    fn material(self) -> Value {
+        // Linear RGB.
+        let (name, rgba, blend) = match self {
+            Finish::AFamily => ("A lamellas", [0.05, 0.2, 0.8, 1.0], false),
+            Finish::GFamily => ("G lamellas", [0.8, 0.05, 0.05, 1.0], false),
+            Finish::Hardware => ("hardware", [0.35, 0.35, 0.35, 1.0], false),
+            Finish::Glass => ("glass", [0.6, 0.8, 0.9, 0.35], true),
+        };
+        let mut m = json!({
+            "name": name,
+            "pbrMetallicRoughness": {
+                "baseColorFactor": rgba,
+                "metallicFactor": if self == Finish::Hardware { 0.8 } else { 0.0 },
+                "roughnessFactor": 0.6
+            },
+            "doubleSided": blend
+        });
+        if blend {
+            m["alphaMode"] = json!("BLEND");
+        }
+        m
+    }
+}
+
+/// A triangle mesh of one part (metres, Z up as the web; the file turns it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshPart {
+    pub name: String,
+    pub finish: Finish,
+    pub positions: Vec<[f32; 3]>,
+    /// Unit normals, one per position.
+    pub normals: Vec<[f32; 3]>,
+    pub indices: Vec<u32>,
+    pub extras: Value,
+}
+
+/// A group of parts (a family).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Group {
+    pub name: String,
+    pub parts: Vec<MeshPart>,
+}
+
+fn pad4(buf: &mut Vec<u8>, fill: u8) {
+    while buf.len() % 4 != 0 {
+        buf.push(fill);
+    }
+}
+
+/// The GLB bytes of `project` with its groups.
+pub fn glb(project: &str, groups: &[Group]) -> Vec<u8> {
+    let mut bin: Vec<u8> = Vec::new();
+    let mut views = Vec::new();
+    let mut accessors = Vec::new();
+    let mut meshes = Vec::new();
+    let mut nodes = vec![json!({})]; // the root, filled below
+    let mut root_children = Vec::new();
+    let mut view = |bin: &mut Vec<u8>, bytes: &[u8], target: u32| -> usize {
+        pad4(bin, 0);
+        let offset = bin.len();
+        bin.extend_from_slice(bytes);
+        views.push(
+            json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}),
+        );
+        views.len() - 1
+    };
+    for g in groups {
+        let gi = nodes.len();
+        nodes.push(json!({"name": g.name, "children": []}));
+        root_children.push(gi);
+        let mut children = Vec::new();
+        for p in &g.parts {
+            if p.positions.is_empty() || p.indices.is_empty() {
+                continue;
+            }
+            let mut pos = Vec::with_capacity(12 * p.positions.len());
+            let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+            for v in &p.positions {
+                for k in 0..3 {
+                    lo[k] = lo[k].min(v[k]);
+                    hi[k] = hi[k].max(v[k]);
+                    pos.extend_from_slice(&v[k].to_le_bytes());
+                }
+            }
+            let mut nor = Vec::with_capacity(12 * p.normals.len());
+            for v in &p.normals {
+                for x in v {
+                    nor.extend_from_slice(&x.to_le_bytes());
+                }
+            }
+            let mut idx = Vec::with_capacity(4 * p.indices.len());
+            for i in &p.indices {
+                idx.extend_from_slice(&i.to_le_bytes());
+            }
+            let vp = view(&mut bin, &pos, 34962);
+            let vn = view(&mut bin, &nor, 34962);
+            let vi = view(&mut bin, &idx, 34963);
+            let a = accessors.len();
+            accessors.push(json!({"bufferView": vp, "componentType": 5126, "count": p.positions.len(), "type": "VEC3", "min": lo, "max": hi}));
+            accessors.push(json!({"bufferView": vn, "componentType": 5126, "count": p.normals.len(), "type": "VEC3"}));
+            accessors.push(json!({"bufferView": vi, "componentType": 5125, "count": p.indices.len(), "type": "SCALAR"}));
+            let fi = Finish::ALL.iter().position(|f| *f == p.finish).unwrap_or(2);
+            meshes.push(json!({
+                "name": p.name,
+                "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1}, "indices": a + 2, "material": fi}]
+            }));
+            let ni = nodes.len();
+            nodes.push(json!({"name": p.name, "mesh": meshes.len() - 1, "extras": p.extras}));
+            children.push(ni);
+        }
+        nodes[gi]["children"] = json!(children);
+    }
+    // Z up (web) to Y up (glTF): −90° about x.
+    let h = std::f64::consts::FRAC_1_SQRT_2;
+    nodes[0] = json!({"name": project, "rotation": [-h, 0.0, 0.0, h], "children": root_children});
+    let materials: Vec<Value> = Finish::ALL.iter().map(|f| f.material()).collect();
+    // Drop empty groups' children arrays: glTF wants non-empty arrays.
+    for n in &mut nodes {
+        if n.get("children")
+            .and_then(|c| c.as_array())
+            .is_some_and(|c| c.is_empty())
+        {
+            if let Some(o) = n.as_object_mut() {
+                o.remove("children");
+            }
+        }
+    }
+    pad4(&mut bin, 0);
+    let doc = json!({
+        "asset": {"version": "2.0", "generator": concat!("lamella ", env!("CARGO_PKG_VERSION"))},
+        "scene": 0,
+        "scenes": [{"name": project, "nodes": [0]}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "accessors": accessors,
+        "bufferViews": views,
+        "buffers": [{"byteLength": bin.len()}],
+    });
+    let mut js = serde_json::to_vec(&doc).unwrap_or_default();
+    pad4(&mut js, b' ');
+    let total = 12 + 8 + js.len() + 8 + bin.len();
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(js.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&js);
+    out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"BIN\0");
+    out.extend_from_slice(&bin);
+    out
+}

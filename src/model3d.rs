@@ -1,0 +1,434 @@
+//! The assembly in 3D (metres, Z up): every slat swept along its strip, blocks and spacers as
+//! boxes on the strips, bolts as prisms on the node axes, glass panels as thin plates on their
+//! web triangles. The exporters get triangle meshes grouped by family.
+//!
+//! A slat occupies, at centre-curve parameter `t`, the cross-section
+//! `c + λ·r̂ + (d + e)·a` for `λ` across the strip's width range and `e` within ±thickness/2,
+//! with `a` the normal of the slat's plane, `r̂` the strip model's ruling (unit component across
+//! the strip) and `d` the slat's offset. Its stretch along the slat (`span_s_mm`) is mapped to
+//! `t` through the slat's own arc length; beyond the curve's ends (overhangs) the section
+//! continues straight along the end tangent.
+
+use lamella_core::Vec3;
+use lamella_core::strips::{FeatureKind, Strip, StripModel};
+use lamella_exporters::gltf::{Finish, Group, MeshPart};
+use lamella_fabrication::parts::{Part, PartKind};
+use lamella_fabrication::slats::{Slat, slat_arc_length};
+use serde_json::json;
+
+use crate::fabricate::Fabrication;
+use crate::pipeline::StripSet;
+use crate::template::Template;
+
+/// Sweep samples per metre of slat (one every 20 mm: the chord error of a 3 m radius is
+/// below 0.02 mm).
+const SAMPLES_PER_M: f64 = 50.0;
+
+/// Arc length table of a slat: `(t, s_m)` pairs from `t_start`.
+fn arc_table(strip: &Strip, slat: &Slat) -> Vec<(f64, f64)> {
+    // One interval per 5 cm of slat: Gauss–Legendre on each is exact to far below a micrometre.
+    let n = ((slat.length_mm * 1e-3 * 20.0).ceil() as usize).max(8);
+    let d = slat.offset_mm * 1e-3;
+    let mut out = vec![(slat.t_start, 0.0)];
+    let mut s = 0.0;
+    for k in 1..=n {
+        let a = slat.t_start + (slat.t_end - slat.t_start) * (k - 1) as f64 / n as f64;
+        let b = slat.t_start + (slat.t_end - slat.t_start) * k as f64 / n as f64;
+        s += slat_arc_length(strip, d, a, b);
+        out.push((b, s));
+    }
+    out
+}
+
+/// Centre-curve parameter at slat distance `s` (metres), or the end it lies beyond and how far.
+fn t_at(table: &[(f64, f64)], s: f64) -> (f64, f64) {
+    let last = table[table.len() - 1];
+    if s <= 0.0 {
+        return (table[0].0, s);
+    }
+    if s >= last.1 {
+        return (last.0, s - last.1);
+    }
+    let k = table
+        .partition_point(|e| e.1 <= s)
+        .clamp(1, table.len() - 1);
+    let (a, b) = (table[k - 1], table[k]);
+    (a.0 + (b.0 - a.0) * (s - a.1) / (b.1 - a.1), 0.0)
+}
+
+/// Sweeps a box section along `strip` from slat distance `s0` to `s1` (metres).
+#[allow(clippy::too_many_arguments)]
+fn sweep(
+    strip: &Strip,
+    table: &[(f64, f64)],
+    s0: f64,
+    s1: f64,
+    lam: [f64; 2],
+    d: f64,
+    thickness: f64,
+    mesh: &mut MeshPart,
+) {
+    let n = (((s1 - s0) * SAMPLES_PER_M).ceil() as usize).max(1);
+    let mut sections: Vec<([Vec3; 4], Vec3)> = Vec::with_capacity(n + 1);
+    for k in 0..=n {
+        let s = s0 + (s1 - s0) * k as f64 / n as f64;
+        let (t, beyond) = t_at(table, s);
+        let Some(f) = strip.side_frame(t) else {
+            continue;
+        };
+        let dir = match strip.model {
+            StripModel::Developable => f.ruling,
+            StripModel::Twisted => f.width_dir,
+        };
+        let c = f.point + f.t * beyond;
+        let corner = |l: f64, e: f64| c + dir * l + f.across * (d + e);
+        let h = 0.5 * thickness;
+        sections.push((
+            [
+                corner(lam[0], -h),
+                corner(lam[1], -h),
+                corner(lam[1], h),
+                corner(lam[0], h),
+            ],
+            f.t,
+        ));
+    }
+    if sections.len() < 2 {
+        return;
+    }
+    // Four long faces, each with its own vertices (sharp edges), normals from the section.
+    for side in 0..4 {
+        let base = mesh.positions.len() as u32;
+        for (sec, _) in &sections {
+            let (p, q) = (sec[side], sec[(side + 1) % 4]);
+            let centre = (sec[0] + sec[1] + sec[2] + sec[3]) * 0.25;
+            let mid = (p + q) * 0.5;
+            let out = mid - centre;
+            let edge = q - p;
+            let nrm = (out - edge * (out.dot(&edge) / edge.norm_squared().max(1e-30))).normalize();
+            for v in [p, q] {
+                mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+                mesh.normals
+                    .push([nrm.x as f32, nrm.y as f32, nrm.z as f32]);
+            }
+        }
+        for k in 0..sections.len() as u32 - 1 {
+            let (a, b, c, e) = (
+                base + 2 * k,
+                base + 2 * k + 1,
+                base + 2 * k + 3,
+                base + 2 * k + 2,
+            );
+            push_quad(mesh, [a, b, c, e]);
+        }
+    }
+    for (end, sign) in [(0usize, -1.0), (sections.len() - 1, 1.0)] {
+        let (sec, t) = &sections[end];
+        let nrm = *t * sign;
+        let base = mesh.positions.len() as u32;
+        for v in sec {
+            mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+            mesh.normals
+                .push([nrm.x as f32, nrm.y as f32, nrm.z as f32]);
+        }
+        push_quad(mesh, [base, base + 1, base + 2, base + 3]);
+    }
+    orient_outward(mesh);
+}
+
+fn push_quad(mesh: &mut MeshPart, q: [u32; 4]) {
+    mesh.indices
+        .extend_from_slice(&[q[0], q[1], q[2], q[0], q[2], q[3]]);
+}
+
+/// Flips every triangle whose winding disagrees with its vertices' normals.
+fn orient_outward(mesh: &mut MeshPart) {
+    for tri in mesh.indices.chunks_mut(3) {
+        let p = |i: u32| Vec3::from(mesh.positions[i as usize].map(f64::from));
+        let n = Vec3::from(mesh.normals[tri[0] as usize].map(f64::from));
+        let w = (p(tri[1]) - p(tri[0])).cross(&(p(tri[2]) - p(tri[0])));
+        if w.dot(&n) < 0.0 {
+            tri.swap(1, 2);
+        }
+    }
+}
+
+/// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
+fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut MeshPart) {
+    let a = axis.normalize();
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let u = a.cross(&helper).normalize();
+    let v = a.cross(&u);
+    let ring = |k: usize| {
+        let ang = std::f64::consts::TAU * k as f64 / sides as f64;
+        (u * ang.cos() + v * ang.sin(), ang)
+    };
+    let base = mesh.positions.len() as u32;
+    for k in 0..sides {
+        let (r, _) = ring(k);
+        for e in [-0.5, 0.5] {
+            let p = c + r * radius + a * (e * length);
+            mesh.positions.push([p.x as f32, p.y as f32, p.z as f32]);
+            mesh.normals.push([r.x as f32, r.y as f32, r.z as f32]);
+        }
+    }
+    for k in 0..sides as u32 {
+        let j = (k + 1) % sides as u32;
+        push_quad(
+            mesh,
+            [
+                base + 2 * k,
+                base + 2 * j,
+                base + 2 * j + 1,
+                base + 2 * k + 1,
+            ],
+        );
+    }
+    for e in [-0.5f64, 0.5] {
+        let cb = mesh.positions.len() as u32;
+        let n = a * e.signum();
+        for k in 0..sides {
+            let (r, _) = ring(k);
+            let p = c + r * radius + a * (e * length);
+            mesh.positions.push([p.x as f32, p.y as f32, p.z as f32]);
+            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
+        }
+        for k in 1..sides as u32 - 1 {
+            mesh.indices.extend_from_slice(&[cb, cb + k, cb + k + 1]);
+        }
+    }
+    orient_outward(mesh);
+}
+
+fn mesh(name: &str, finish: Finish, extras: serde_json::Value) -> MeshPart {
+    MeshPart {
+        name: name.to_string(),
+        finish,
+        positions: Vec::new(),
+        normals: Vec::new(),
+        indices: Vec::new(),
+        extras,
+    }
+}
+
+fn extras(p: &Part) -> serde_json::Value {
+    json!({
+        "kind": p.kind.name(), "family": p.family, "level": p.level, "material": p.material,
+        "thickness_mm": p.thickness_mm, "width_mm": p.width_mm, "length_mm": p.length_mm,
+        "quantity": p.quantity, "holes": p.holes.len(), "source": p.source,
+    })
+}
+
+fn thread_mm(thread: &str) -> f64 {
+    thread.trim_start_matches(['M', 'm']).parse().unwrap_or(8.0)
+}
+
+/// The assembly as mesh groups (A families, G, hardware, glass).
+pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
+    let mut a_parts = Vec::new();
+    let mut g_parts = Vec::new();
+    let mut hw = Vec::new();
+    let mut glass = Vec::new();
+    let slat_by_id = |id: &str| set.slats.iter().find(|s| s.id == id);
+    let strip_by_id = |id: &str| set.strips.iter().find(|s| s.id == id);
+    let mut tables: std::collections::HashMap<String, Vec<(f64, f64)>> = Default::default();
+    for p in &fab.parts {
+        let (Some(span), Some(slat)) = (p.span_s_mm, slat_by_id(&p.source)) else {
+            continue;
+        };
+        let Some(strip) = strip_by_id(&slat.strip) else {
+            continue;
+        };
+        let table = tables
+            .entry(slat.id.clone())
+            .or_insert_with(|| arc_table(strip, slat));
+        let is_a =
+            matches!(p.kind, PartKind::Slat | PartKind::BeamStrip) && p.family.starts_with('A');
+        let mut m = mesh(
+            &p.id,
+            if is_a {
+                Finish::AFamily
+            } else {
+                Finish::GFamily
+            },
+            extras(p),
+        );
+        let lam = strip.spec.boundary_offsets_m();
+        let (l0, l1) = match p.kind {
+            // A mullion stands on the strip centred, its section across the width.
+            PartKind::Mullion | PartKind::PressStrip => {
+                (-0.5 * p.width_mm * 1e-3, 0.5 * p.width_mm * 1e-3)
+            }
+            _ => (lam[0].min(lam[1]), lam[0].max(lam[1])),
+        };
+        let d = slat.offset_mm * 1e-3
+            + if p.kind == PartKind::PressStrip {
+                0.5 * (t
+                    .sections
+                    .get(&t.lamellas.g.section)
+                    .map_or(0.0, |s| s.thickness_mm)
+                    + p.thickness_mm)
+                    * 1e-3
+            } else {
+                0.0
+            };
+        sweep(
+            strip,
+            table,
+            span[0] * 1e-3,
+            span[1] * 1e-3,
+            [l0, l1],
+            d,
+            p.thickness_mm * 1e-3,
+            &mut m,
+        );
+        if is_a {
+            a_parts.push(m)
+        } else {
+            g_parts.push(m)
+        }
+    }
+    // Blocks between the twins of every double lamella, at each joint marked on side 1.
+    let a = &t.lamellas.a;
+    if let Some(block) = fab.parts.iter().find(|p| p.kind == PartKind::Block) {
+        for slat in set
+            .slats
+            .iter()
+            .filter(|s| s.id.ends_with('1') && s.strip.contains("-A"))
+        {
+            let Some(strip) = strip_by_id(&slat.strip) else {
+                continue;
+            };
+            let table = tables
+                .entry(slat.id.clone())
+                .or_insert_with(|| arc_table(strip, slat));
+            let lam = strip.spec.boundary_offsets_m();
+            for f in slat
+                .features
+                .iter()
+                .filter(|f| f.kind == FeatureKind::Node || fab.mid_points.contains(&f.node))
+            {
+                for side in [-1.0, 1.0] {
+                    let s_a = f.s_mm + side * 0.5 * a.twin_gap_mm;
+                    let s_b = s_a + side * a.block_length_mm;
+                    let mut m = mesh(&block.id, Finish::Hardware, extras(block));
+                    sweep(
+                        strip,
+                        table,
+                        s_a.min(s_b) * 1e-3,
+                        s_a.max(s_b) * 1e-3,
+                        [lam[0].min(lam[1]), lam[0].max(lam[1])],
+                        0.0,
+                        a.twin_gap_mm * 1e-3,
+                        &mut m,
+                    );
+                    hw.push(m);
+                }
+            }
+        }
+    }
+    // Bolts on the node axes (A–A nodes) and at the mid-grid connections.
+    let node_bolt = &t.hardware.node_bolt;
+    let mut seen = std::collections::BTreeSet::new();
+    for strip in set
+        .strips
+        .iter()
+        .filter(|s| s.line.role == lamella_core::Role::A)
+    {
+        for p in &strip.line.nodes {
+            if p.feature == Some(FeatureKind::Node) && seen.insert(p.id.clone()) {
+                let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+                let mut m = mesh(
+                    &name,
+                    Finish::Hardware,
+                    json!({"kind": "bolt", "designation": node_bolt.designation()}),
+                );
+                prism(
+                    p.position,
+                    p.normal,
+                    0.5 * thread_mm(&node_bolt.thread) * 1e-3,
+                    node_bolt.length_mm * 1e-3,
+                    12,
+                    &mut m,
+                );
+                hw.push(m);
+            }
+        }
+    }
+    if let (Some(mid_bolt), true) = (&t.hardware.mid_bolt, fab.mid_count > 0) {
+        for strip in set
+            .strips
+            .iter()
+            .filter(|s| s.line.role == lamella_core::Role::G)
+        {
+            for p in &strip.line.nodes {
+                if seen.insert(p.id.clone()) {
+                    let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+                    let mut m = mesh(
+                        &name,
+                        Finish::Hardware,
+                        json!({"kind": "bolt", "designation": mid_bolt.designation()}),
+                    );
+                    prism(
+                        p.position,
+                        p.normal,
+                        0.5 * thread_mm(&mid_bolt.thread) * 1e-3,
+                        mid_bolt.length_mm * 1e-3,
+                        12,
+                        &mut m,
+                    );
+                    hw.push(m);
+                }
+            }
+        }
+    }
+    // Glass: each panel over its four web corners, as a thin plate along the web normal.
+    for info in &fab.panels {
+        let pts: Vec<Vec3> = info
+            .corners
+            .iter()
+            .filter_map(|id| lamella_core::webjson::parse_node_id(id))
+            .filter_map(|(i, j)| set.web.position(i, j))
+            .collect();
+        if pts.len() != 4 {
+            continue;
+        }
+        let Some(part) = fab.parts.iter().find(|p| p.id == info.id) else {
+            continue;
+        };
+        let mut m = mesh(&info.id, Finish::Glass, extras(part));
+        let n = (pts[2] - pts[0]).cross(&(pts[3] - pts[1])).normalize();
+        let h = 0.5 * part.thickness_mm * 1e-3;
+        for side in [-1.0, 1.0] {
+            let base = m.positions.len() as u32;
+            for p in &pts {
+                let q = p + n * (side * h);
+                m.positions.push([q.x as f32, q.y as f32, q.z as f32]);
+                let nn = n * side;
+                m.normals.push([nn.x as f32, nn.y as f32, nn.z as f32]);
+            }
+            push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
+        }
+        orient_outward(&mut m);
+        glass.push(m);
+    }
+    let mut groups = Vec::new();
+    for (name, parts) in [
+        ("A lamellas", a_parts),
+        ("G lamellas", g_parts),
+        ("hardware", hw),
+        ("glass", glass),
+    ] {
+        if !parts.is_empty() {
+            groups.push(Group {
+                name: name.into(),
+                parts,
+            });
+        }
+    }
+    groups
+}
