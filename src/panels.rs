@@ -142,6 +142,28 @@ pub fn glass_panels(
             ));
             continue;
         };
+        // Glass may turn freely: lay the panel at the edge direction with the smallest
+        // bounding box (for a convex polygon one of its edges gives the minimum).
+        let best = (0..q.len())
+            .map(|k| {
+                let (a, b) = (q[k], q[(k + 1) % q.len()]);
+                let ang = (b[1] - a[1]).atan2(b[0] - a[0]);
+                let (c, s) = (ang.cos(), ang.sin());
+                let r: Vec<[f64; 2]> = q
+                    .iter()
+                    .map(|p| [p[0] * c + p[1] * s, -p[0] * s + p[1] * c])
+                    .collect();
+                let ext = |i: usize| {
+                    let lo = r.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min);
+                    let hi = r.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max);
+                    hi - lo
+                };
+                (ext(0) * ext(1), r)
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((_, r)) = best {
+            q = r;
+        }
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         for p in &mut q {

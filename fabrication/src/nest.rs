@@ -227,11 +227,53 @@ pub fn nest(
             .map(|&k| parts[k].area_mm2() * parts[k].quantity as f64)
             .sum();
         let mut best: Option<(f64, &SheetType, Vec<Open>)> = None;
+        let mut tail_stock: Option<(SheetType, Open)> = None;
         for st in &types {
             if let Some(sheets) = pack(parts, &idx, st, o) {
                 let u = area / (sheets.len() as f64 * st.length_mm * st.width_mm);
                 if best.as_ref().is_none_or(|b| u > b.0 + 1e-12) {
                     best = Some((u, st, sheets));
+                }
+            }
+        }
+        // The last sheet often holds a remainder: move it to a smaller stock type when that
+        // takes it on one sheet.
+        if let Some((_, st, sheets)) = best.as_mut() {
+            if let Some(last) = sheets.last() {
+                let rest: Vec<usize> = last.placed.iter().map(|p| p.part).collect();
+                let mut single: Vec<Part> = Vec::new();
+                let mut counts: Vec<(usize, u32)> = Vec::new();
+                for &k in &rest {
+                    match counts.iter_mut().find(|c| c.0 == k) {
+                        Some(c) => c.1 += 1,
+                        None => counts.push((k, 1)),
+                    }
+                }
+                for &(k, n) in &counts {
+                    let mut p = parts[k].clone();
+                    p.quantity = n;
+                    single.push(p);
+                }
+                let idx_single: Vec<usize> = (0..single.len()).collect();
+                let mut smaller: Vec<&&SheetType> = types
+                    .iter()
+                    .filter(|t| t.length_mm * t.width_mm < st.length_mm * st.width_mm)
+                    .collect();
+                smaller.sort_by(|a, b| {
+                    (a.length_mm * a.width_mm).total_cmp(&(b.length_mm * b.width_mm))
+                });
+                for small in smaller {
+                    if let Some(mut packed) = pack(&single, &idx_single, small, o) {
+                        if packed.len() == 1 {
+                            let mut sheet = packed.remove(0);
+                            for p in &mut sheet.placed {
+                                p.part = counts[p.part].0;
+                            }
+                            sheets.pop();
+                            tail_stock = Some(((*small).clone(), sheet));
+                            break;
+                        }
+                    }
                 }
             }
         }
@@ -265,6 +307,15 @@ pub fn nest(
                 stock: st.clone(),
                 placed: s.placed,
                 utilization: used / (st.length_mm * st.width_mm),
+            });
+        }
+        if let Some((small, s)) = tail_stock {
+            let used: f64 = s.placed.iter().map(|p| parts[p.part].area_mm2()).sum();
+            out.push(Sheet {
+                id: format!("{prefix}-S{:02}-{material}", out.len() + 1),
+                utilization: used / (small.length_mm * small.width_mm),
+                stock: small,
+                placed: s.placed,
             });
         }
     }
