@@ -116,7 +116,59 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
             r.residual_final
         );
     }
-    strips_table(&cases, repeat)
+    strips_table(&cases, repeat)?;
+    build_table(repeat)
+}
+
+/// End-to-end builds (every output, in memory) of both scenarios and of the roof at about two
+/// and four times the node density (angle step divided by √2 and 2).
+fn build_table(repeat: usize) -> Result<(), CliError> {
+    crate::outln!("");
+    crate::outln!(
+        "{:<30} {:>8} {:>7} {:>7} {:>7} {:>10}",
+        "build (all outputs)",
+        "nodes",
+        "strips",
+        "parts",
+        "files",
+        "total ms"
+    );
+    let mut rows: Vec<(String, crate::template::Template, String)> = Vec::new();
+    for name in ["bamboo-roof", "steel-glass-facade"] {
+        let (text, _) = crate::scenario::template_text(name)?;
+        rows.push((name.into(), crate::scenario::load_template(name)?, text));
+    }
+    for (label, f) in [
+        ("bamboo-roof 2x nodes", 2f64.sqrt()),
+        ("bamboo-roof 4x nodes", 2.0),
+    ] {
+        let (text, _) = crate::scenario::template_text("bamboo-roof")?;
+        let mut t = crate::scenario::load_template("bamboo-roof")?;
+        t.web.angle_step_deg /= f;
+        rows.push((label.into(), t, text));
+    }
+    for (label, t, text) in rows {
+        let mut best = f64::INFINITY;
+        let mut last = None;
+        for _ in 0..repeat.max(1) {
+            let start = std::time::Instant::now();
+            let b = crate::build::build_template(&label, &text, t.clone(), &[], true)?;
+            best = best.min(start.elapsed().as_secs_f64());
+            last = Some(b);
+        }
+        if let Some(b) = last {
+            crate::outln!(
+                "{:<30} {:>8} {:>7} {:>7} {:>7} {:>10.0}",
+                label,
+                b.fab.node_count,
+                b.report.strips,
+                b.report.parts,
+                b.report.files.len(),
+                best * 1e3
+            );
+        }
+    }
+    Ok(())
 }
 
 fn strips_table(cases: &[(String, Web)], repeat: usize) -> Result<(), CliError> {

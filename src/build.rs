@@ -75,9 +75,20 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
             )));
         }
     }
-    let want = |k: &str| only.is_empty() || only.iter().any(|o| o == k);
     let (text, name) = crate::scenario::template_text(arg)?;
     let t = crate::scenario::load_template(arg)?;
+    build_template(&name, &text, t, only, quiet)
+}
+
+/// Runs the pipeline for an already loaded template (`text` is hashed into the manifest).
+pub fn build_template(
+    name: &str,
+    text: &str,
+    t: Template,
+    only: &[String],
+    quiet: bool,
+) -> Result<Built, CliError> {
+    let want = |k: &str| only.is_empty() || only.iter().any(|o| o == k);
     progress(quiet, "web");
     let web = strip_web(&t)?;
     progress(quiet, "strips and slats");

@@ -313,6 +313,14 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 slat.id, slat.thickness_mm
             ))
         })?;
+        // End cuts lengthen the blank beyond its axis length by up to width·|tan θ|.
+        let lean = slat.width_mm
+            * slat
+                .end_cuts
+                .iter()
+                .map(|c| c.angle_deg.to_radians().tan().abs())
+                .fold(0.0, f64::max);
+        let usable = usable - lean;
         let cuts = if t.stock.allow_splice {
             split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
                 CliError::Input(format!(
