@@ -417,3 +417,49 @@ fn a_killed_build_leaves_no_output_folder() {
     );
     assert!(!out.exists(), "an interrupted build left {}", out.display());
 }
+
+/// R12 on request: POLYLINE outlines (R12 has no LWPOLYLINE), still audited clean by ezdxf.
+#[test]
+fn r12_cut_files_on_request() {
+    let Some(py) = validator_python() else { return };
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
+    )
+    .expect("template");
+    assert!(base.contains("dxf_version = \"R2000\""));
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = dir.path().join("r12.toml");
+    std::fs::write(
+        &file,
+        base.replace("dxf_version = \"R2000\"", "dxf_version = \"R12\""),
+    )
+    .expect("write");
+    let out = dir.path().join("o");
+    let o = lamella(&[
+        "build",
+        file.to_str().expect("utf8"),
+        "-o",
+        out.to_str().expect("utf8"),
+        "--only",
+        "dxf",
+        "--quiet",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let script = "import ezdxf, glob, sys\n\
+                  files = sorted(glob.glob(sys.argv[1] + '/*/*.dxf'))\n\
+                  assert files\n\
+                  for f in files:\n\
+                  \x20   d = ezdxf.readfile(f)\n\
+                  \x20   assert d.dxfversion == 'AC1009', f\n\
+                  \x20   a = d.audit()\n\
+                  \x20   assert not a.errors, (f, [e.message for e in a.errors[:2]])\n\
+                  \x20   outer = d.modelspace().query('POLYLINE[layer==\"CUT_OUTER\"]')\n\
+                  \x20   assert len(outer) > 0 and all(p.is_closed for p in outer), f\n\
+                  print(len(files))\n";
+    let o = Command::new(py)
+        .args(["-c", script])
+        .arg(&out)
+        .output()
+        .expect("python runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}

@@ -2,7 +2,8 @@
 //! closed LWPOLYLINE outlines, CIRCLE holes on `DRILL_D<dia>` layers, single-stroke labels as
 //! polylines on `MARK_TEXT`, marks on `MARK_LINE`, the sheet outline on `SHEET`, a plain text
 //! line on `INFO`; holes and marks are written before the outer contours; origin at the
-//! sheet's lower left.
+//! sheet's lower left. R12 has neither LWPOLYLINE nor `$INSUNITS`: outlines become POLYLINE
+//! entities and the units are only the convention (millimetres).
 //!
 //! The `dxf` crate stamps the creation/update times and two random GUIDs into the header; they
 //! are replaced by fixed values after writing so the same input gives the same bytes.
@@ -35,6 +36,10 @@ pub fn drill_layer(d: f64) -> String {
 struct Writer {
     d: Drawing,
     layers: Vec<String>,
+    colors: Vec<u8>,
+    version: DxfVersion,
+    /// R12 entities as DXF text (R12 is written directly: see `r12_document`).
+    r12: String,
 }
 
 impl Writer {
@@ -49,6 +54,9 @@ impl Writer {
         let mut w = Writer {
             d,
             layers: Vec::new(),
+            colors: Vec::new(),
+            version,
+            r12: String::new(),
         };
         for (name, color) in [
             ("CUT_INNER", 1),
@@ -68,6 +76,7 @@ impl Writer {
             return;
         }
         self.layers.push(name.to_string());
+        self.colors.push(color);
         self.d.add_layer(Layer {
             name: name.to_string(),
             color: Color::from_index(color),
@@ -76,12 +85,58 @@ impl Writer {
     }
 
     fn add(&mut self, layer: &str, e: EntityType) {
+        if self.version == DxfVersion::R12 {
+            let g = |v: f64| fmt_fixed(v, 6);
+            let body = match &e {
+                EntityType::Circle(c) => format!(
+                    "0\nCIRCLE\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n40\n{}\n",
+                    g(c.center.x),
+                    g(c.center.y),
+                    g(c.radius)
+                ),
+                EntityType::Line(l) => format!(
+                    "0\nLINE\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n11\n{}\n21\n{}\n31\n0.0\n",
+                    g(l.p1.x),
+                    g(l.p1.y),
+                    g(l.p2.x),
+                    g(l.p2.y)
+                ),
+                EntityType::Text(t) => format!(
+                    "0\nTEXT\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n40\n{}\n1\n{}\n",
+                    g(t.location.x),
+                    g(t.location.y),
+                    g(t.text_height),
+                    t.value
+                ),
+                _ => String::new(),
+            };
+            self.r12.push_str(&body);
+            return;
+        }
         let mut ent = Entity::new(e);
         ent.common.layer = layer.to_string();
         self.d.add_entity(ent);
     }
 
     fn polyline(&mut self, layer: &str, pts: &[(f64, f64, f64)], closed: bool) {
+        if self.version == DxfVersion::R12 {
+            // R12 has no LWPOLYLINE: the old POLYLINE with VERTEX entities.
+            let g = |v: f64| fmt_fixed(v, 6);
+            self.r12.push_str(&format!(
+                "0\nPOLYLINE\n8\n{layer}\n66\n1\n10\n0.0\n20\n0.0\n30\n0.0\n70\n{}\n",
+                u8::from(closed)
+            ));
+            for &(x, y, bulge) in pts {
+                self.r12.push_str(&format!(
+                    "0\nVERTEX\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n42\n{}\n",
+                    g(x),
+                    g(y),
+                    g(bulge)
+                ));
+            }
+            self.r12.push_str(&format!("0\nSEQEND\n8\n{layer}\n"));
+            return;
+        }
         let mut p = LwPolyline {
             vertices: pts
                 .iter()
@@ -159,7 +214,36 @@ impl Writer {
         self.add("INFO", EntityType::Text(t));
     }
 
+    /// A complete R12 file: header (version and the drawing's extent), the linetype and layer
+    /// tables, the entities.
+    fn r12_document(&self) -> Vec<u8> {
+        let mut out = String::from(
+            "0\nSECTION\n2\nHEADER\n9\n$ACADVER\n1\nAC1009\n9\n$MEASUREMENT\n70\n1\n0\nENDSEC\n",
+        );
+        out.push_str("0\nSECTION\n2\nTABLES\n");
+        out.push_str(
+            "0\nTABLE\n2\nLTYPE\n70\n1\n0\nLTYPE\n2\nCONTINUOUS\n70\n0\n3\nSolid line\n72\n65\n73\n0\n40\n0.0\n0\nENDTAB\n",
+        );
+        out.push_str(&format!(
+            "0\nTABLE\n2\nLAYER\n70\n{}\n",
+            self.layers.len() + 1
+        ));
+        out.push_str("0\nLAYER\n2\n0\n70\n0\n62\n7\n6\nCONTINUOUS\n");
+        for (name, color) in self.layers.iter().zip(&self.colors) {
+            out.push_str(&format!(
+                "0\nLAYER\n2\n{name}\n70\n0\n62\n{color}\n6\nCONTINUOUS\n"
+            ));
+        }
+        out.push_str("0\nENDTAB\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n");
+        out.push_str(&self.r12);
+        out.push_str("0\nENDSEC\n0\nEOF\n");
+        out.into_bytes()
+    }
+
     fn finish(self) -> Result<Vec<u8>, ExportError> {
+        if self.version == DxfVersion::R12 {
+            return Ok(self.r12_document());
+        }
         let mut buf = Vec::new();
         self.d
             .save(&mut buf)
