@@ -23,7 +23,7 @@ use crate::pipeline::{StripSet, strip_web, strips_and_slats};
 use crate::template::{self, Template};
 
 /// Output groups `--only` can select.
-pub const OUTPUT_KINDS: [&str; 6] = ["json", "csv", "dxf", "svg", "pdf", "glb"];
+pub const OUTPUT_KINDS: [&str; 7] = ["json", "csv", "dxf", "svg", "pdf", "glb", "step"];
 
 /// What a build produced, for the closing summary.
 #[derive(Debug, Clone)]
@@ -245,13 +245,23 @@ pub fn build_template(
             crate::book::book(&t, &fab, &sheets, &schedules, &summary),
         );
     }
-    if want("glb") {
+    let mut model_solids = 0;
+    if want("glb") || want("step") {
         progress(quiet, "3D model");
         let groups = crate::model3d::assembly(&t, &set, &fab);
-        files.insert(
-            "model/assembly.glb".into(),
-            lamella_exporters::gltf::glb(&t.scenario.name, &groups),
-        );
+        model_solids = groups.iter().map(|g| g.parts.len()).sum::<usize>();
+        if want("glb") {
+            files.insert(
+                "model/assembly.glb".into(),
+                lamella_exporters::gltf::glb(&t.scenario.name, &groups),
+            );
+        }
+        if want("step") {
+            files.insert(
+                "model/assembly.step".into(),
+                lamella_exporters::step::step(&t.scenario.name, &groups).into_bytes(),
+            );
+        }
     }
     let listed: Vec<serde_json::Value> = files
         .iter()
@@ -272,6 +282,7 @@ pub fn build_template(
             "sheets": sheets.len(),
             "nodes": fab.node_count,
             "mid_grid_connections": fab.mid_count,
+            "model_solids": model_solids,
         },
         "utilization": (utilization * 1e6).round() / 1e6,
         "files": listed,

@@ -56,7 +56,7 @@ struct BuildArgs {
     /// Output folder (replaced as a whole when the build succeeds).
     #[arg(short, long, value_name = "DIR")]
     output: PathBuf,
-    /// Only these outputs (comma separated): json, csv, dxf, svg, pdf, glb. The manifest is always
+    /// Only these outputs (comma separated): json, csv, dxf, svg, pdf, glb, step. The manifest is always
     /// written.
     #[arg(long, value_delimiter = ',', value_name = "KINDS")]
     only: Vec<String>,

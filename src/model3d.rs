@@ -20,9 +20,13 @@ use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
 use crate::template::Template;
 
-/// Sweep samples per metre of slat (one every 20 mm: the chord error of a 3 m radius is
-/// below 0.02 mm).
-const SAMPLES_PER_M: f64 = 50.0;
+/// Sweep samples per metre of slat (one every 50 mm: the chord error on a 3 m radius is
+/// 0.1 mm, on the 16 m radius of the facade mullions 0.02 mm).
+const SAMPLES_PER_M: f64 = 20.0;
+
+/// Largest corner displacement (mm) of a section relative to the previous kept one beyond a
+/// translation: bounds how far a triangulated twisted face strays from the slat surface.
+const TWIST_STEP_MM: f64 = 1.0;
 
 /// Arc length table of a slat: `(t, s_m)` pairs from `t_start`.
 fn arc_table(strip: &Strip, slat: &Slat) -> Vec<(f64, f64)> {
@@ -53,6 +57,9 @@ fn t_at(table: &[(f64, f64)], s: f64) -> (f64, f64) {
         .partition_point(|e| e.1 <= s)
         .clamp(1, table.len() - 1);
     let (a, b) = (table[k - 1], table[k]);
+    if !(b.1 > a.1) {
+        return (a.0, 0.0);
+    }
     (a.0 + (b.0 - a.0) * (s - a.1) / (b.1 - a.1), 0.0)
 }
 
@@ -68,8 +75,12 @@ fn sweep(
     thickness: f64,
     mesh: &mut MeshPart,
 ) {
-    let n = (((s1 - s0) * SAMPLES_PER_M).ceil() as usize).max(1);
-    let mut sections: Vec<([Vec3; 4], Vec3)> = Vec::with_capacity(n + 1);
+    // Candidate sections every 5 mm; a section is kept when the last kept one is 50 mm
+    // behind or the section has turned by more than `TWIST_STEP_MM` at its widest corner
+    // (a twisted face between two sections is not planar: its triangles stray from the
+    // ruled surface by about a quarter of that).
+    let n = (((s1 - s0) * 200.0).ceil() as usize).max(1);
+    let mut cand: Vec<([Vec3; 4], Vec3)> = Vec::with_capacity(n + 1);
     for k in 0..=n {
         let s = s0 + (s1 - s0) * k as f64 / n as f64;
         let (t, beyond) = t_at(table, s);
@@ -83,7 +94,7 @@ fn sweep(
         let c = f.point + f.t * beyond;
         let corner = |l: f64, e: f64| c + dir * l + f.across * (d + e);
         let h = 0.5 * thickness;
-        sections.push((
+        cand.push((
             [
                 corner(lam[0], -h),
                 corner(lam[1], -h),
@@ -92,6 +103,25 @@ fn sweep(
             ],
             f.t,
         ));
+    }
+    let mut sections: Vec<([Vec3; 4], Vec3)> = Vec::new();
+    let step = 1.0 / SAMPLES_PER_M;
+    for (k, c) in cand.iter().enumerate() {
+        let keep = match sections.last() {
+            None => true,
+            Some(last) => {
+                let along = ((c.0[0] + c.0[2]) - (last.0[0] + last.0[2])).norm() * 0.5;
+                // Turn of the section relative to a pure translation, at its corners.
+                let shift = c.0[0] - last.0[0];
+                let turn = (0..4)
+                    .map(|q| (c.0[q] - last.0[q] - shift).norm())
+                    .fold(0.0, f64::max);
+                k + 1 == cand.len() || along >= step - 1e-9 || turn >= TWIST_STEP_MM * 1e-3
+            }
+        };
+        if keep {
+            sections.push(*c);
+        }
     }
     if sections.len() < 2 {
         return;
@@ -119,7 +149,12 @@ fn sweep(
                 base + 2 * k + 3,
                 base + 2 * k + 2,
             );
-            push_quad(mesh, [a, b, c, e]);
+            // Alternate the diagonal so the triangles' strays from the twisted face cancel.
+            if k % 2 == 0 {
+                push_quad(mesh, [a, b, c, e]);
+            } else {
+                push_quad(mesh, [b, c, e, a]);
+            }
         }
     }
     for (end, sign) in [(0usize, -1.0), (sections.len() - 1, 1.0)] {
@@ -359,6 +394,37 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             }
         }
     }
+    // Level spacers on the node axes, between the two levels (square, turned to the first A
+    // lamella's tangent is not needed for a schedule model: the square's sides follow the
+    // prism construction).
+    if let Some(spacer) = fab
+        .parts
+        .iter()
+        .find(|p| p.kind == PartKind::Spacer && p.nested)
+    {
+        let mut done = std::collections::BTreeSet::new();
+        for strip in set
+            .strips
+            .iter()
+            .filter(|s| s.line.role == lamella_core::Role::A)
+        {
+            for p in &strip.line.nodes {
+                if p.feature == Some(FeatureKind::Node) && done.insert(p.id.clone()) {
+                    let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
+                    let r = 0.5 * spacer.width_mm * std::f64::consts::SQRT_2 * 1e-3;
+                    prism(
+                        p.position,
+                        p.normal,
+                        r,
+                        spacer.thickness_mm * 1e-3,
+                        4,
+                        &mut m,
+                    );
+                    hw.push(m);
+                }
+            }
+        }
+    }
     if let (Some(mid_bolt), true) = (&t.hardware.mid_bolt, fab.mid_count > 0) {
         for strip in set
             .strips
@@ -410,6 +476,17 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 m.positions.push([q.x as f32, q.y as f32, q.z as f32]);
                 let nn = n * side;
                 m.normals.push([nn.x as f32, nn.y as f32, nn.z as f32]);
+            }
+            push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
+        }
+        // Edges of the plate, so it is a closed solid.
+        for k in 0..4 {
+            let (p, q) = (pts[k], pts[(k + 1) % 4]);
+            let out = ((p + q) * 0.5 - (pts[0] + pts[1] + pts[2] + pts[3]) * 0.25).normalize();
+            let base = m.positions.len() as u32;
+            for v in [p - n * h, q - n * h, q + n * h, p + n * h] {
+                m.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+                m.normals.push([out.x as f32, out.y as f32, out.z as f32]);
             }
             push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
         }

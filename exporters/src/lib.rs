@@ -9,6 +9,7 @@ pub mod dxf_out;
 pub mod font;
 pub mod gltf;
 pub mod pdf;
+pub mod step;
 pub mod svg;
 
 /// Errors of the exporters.

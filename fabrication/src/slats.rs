@@ -111,10 +111,15 @@ fn speed(strip: &Strip, d: f64, t: f64, (a, b): (f64, f64)) -> f64 {
         (t - h).max(a + 1e-12 * (b - a)),
         (t + h).min(b - 1e-12 * (b - a)),
     );
+    // A window of a few ulps (a table boundary next to a knot) leaves no room to difference.
+    if !(t1 - t0 > 1e-12 * t.abs().max(1.0)) {
+        return c1.norm();
+    }
     let (Some(f0), Some(f1)) = (strip.side_frame(t0), strip.side_frame(t1)) else {
         return c1.norm();
     };
-    (c1 + (f1.across - f0.across) * (d / (t1 - t0))).norm()
+    let v = (c1 + (f1.across - f0.across) * (d / (t1 - t0))).norm();
+    if v.is_finite() { v } else { c1.norm() }
 }
 
 /// The crop plane an end node lies near (within `reach_m`), if any.

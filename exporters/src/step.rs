@@ -1,0 +1,314 @@
+//! STEP AP214 (ISO 10303-21, `AUTOMOTIVE_DESIGN`) of the assembly: every part a named product
+//! with one faceted B-rep solid (planar triangular faces sharing their edges, a closed shell),
+//! a colour per family, and an assembly tree project → family → part built from
+//! NEXT_ASSEMBLY_USAGE_OCCURRENCE with context-dependent shape representations, so CAD importers
+//! (OCCT's XDE) see names, colours and structure. Millimetres; a fixed header (no time stamp).
+//!
+//! Written directly, not through a modelling kernel: the solids are the same closed triangle
+//! meshes as the glTF model (welded by position), so both files show the same geometry.
+
+use std::collections::HashMap;
+use std::fmt::Write;
+
+use crate::fmt_fixed;
+use crate::gltf::{Finish, Group, MeshPart};
+
+struct Out {
+    text: String,
+    next: usize,
+}
+
+impl Out {
+    fn add(&mut self, entity: &str) -> usize {
+        let id = self.next;
+        self.next += 1;
+        let _ = writeln!(self.text, "#{id}={entity};");
+        id
+    }
+}
+
+fn num(v: f64) -> String {
+    // STEP reals need a decimal point.
+    let s = fmt_fixed(v, 6);
+    if s.contains('.') { s } else { format!("{s}.") }
+}
+
+fn name(s: &str) -> String {
+    s.replace('\'', "''")
+}
+
+fn rgb(f: Finish) -> [f64; 3] {
+    match f {
+        Finish::AFamily => [0.05, 0.2, 0.8],
+        Finish::GFamily => [0.8, 0.05, 0.05],
+        Finish::Hardware => [0.35, 0.35, 0.35],
+        Finish::Glass => [0.6, 0.8, 0.9],
+    }
+}
+
+/// Product entities of one node of the tree: returns (product definition, representation).
+fn product(o: &mut Out, ctx: &Ctx, id: &str, rep_items: &[usize], brep: bool) -> (usize, usize) {
+    let p = o.add(&format!(
+        "PRODUCT('{}','{}','',(#{}))",
+        name(id),
+        name(id),
+        ctx.product_ctx
+    ));
+    o.add(&format!(
+        "PRODUCT_RELATED_PRODUCT_CATEGORY('part',$,(#{p}))"
+    ));
+    let pf = o.add(&format!("PRODUCT_DEFINITION_FORMATION('','',#{p})"));
+    let pd = o.add(&format!(
+        "PRODUCT_DEFINITION('design','',#{pf},#{})",
+        ctx.pd_ctx
+    ));
+    let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{pd})"));
+    let items: Vec<String> = rep_items.iter().map(|i| format!("#{i}")).collect();
+    let kind = if brep {
+        "ADVANCED_BREP_SHAPE_REPRESENTATION"
+    } else {
+        "SHAPE_REPRESENTATION"
+    };
+    let rep = o.add(&format!(
+        "{kind}('{}',({}),#{})",
+        name(id),
+        items.join(","),
+        ctx.geo
+    ));
+    o.add(&format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})"));
+    (pd, rep)
+}
+
+struct Ctx {
+    product_ctx: usize,
+    pd_ctx: usize,
+    geo: usize,
+    origin: usize,
+}
+
+/// Places `child` (identity transform) into `parent`.
+fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), label: &str) {
+    let nauo = o.add(&format!(
+        "NEXT_ASSEMBLY_USAGE_OCCURRENCE('{l}','{l}','',#{},#{},$)",
+        parent.0,
+        child.0,
+        l = name(label)
+    ));
+    let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{nauo})"));
+    let idt = o.add(&format!(
+        "ITEM_DEFINED_TRANSFORMATION('','',#{},#{})",
+        ctx.origin, ctx.origin
+    ));
+    let rr = o.add(&format!(
+        "(REPRESENTATION_RELATIONSHIP('','',#{},#{})REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#{idt})SHAPE_REPRESENTATION_RELATIONSHIP())",
+        child.1, parent.1
+    ));
+    o.add(&format!(
+        "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(#{rr},#{pds})"
+    ));
+}
+
+/// The faceted solid of a closed mesh (metres in, millimetres out); `None` if it is empty.
+fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
+    if mesh.indices.len() < 12 {
+        return None;
+    }
+    // Weld by position.
+    let mut index: HashMap<[u32; 3], usize> = HashMap::new();
+    let mut verts: Vec<[f64; 3]> = Vec::new();
+    let mut remap = Vec::with_capacity(mesh.positions.len());
+    for p in &mesh.positions {
+        let key = [p[0].to_bits(), p[1].to_bits(), p[2].to_bits()];
+        let k = *index.entry(key).or_insert_with(|| {
+            verts.push([
+                f64::from(p[0]) * 1e3,
+                f64::from(p[1]) * 1e3,
+                f64::from(p[2]) * 1e3,
+            ]);
+            verts.len() - 1
+        });
+        remap.push(k);
+    }
+    let points: Vec<usize> = verts
+        .iter()
+        .map(|v| {
+            o.add(&format!(
+                "CARTESIAN_POINT('',({},{},{}))",
+                num(v[0]),
+                num(v[1]),
+                num(v[2])
+            ))
+        })
+        .collect();
+    let vps: Vec<usize> = points
+        .iter()
+        .map(|&c| o.add(&format!("VERTEX_POINT('',#{c})")))
+        .collect();
+    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut faces = Vec::new();
+    for tri in mesh.indices.chunks(3) {
+        let t = [
+            remap[tri[0] as usize],
+            remap[tri[1] as usize],
+            remap[tri[2] as usize],
+        ];
+        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+            continue;
+        }
+        let (a, b, c) = (verts[t[0]], verts[t[1]], verts[t[2]]);
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let nl = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let ul = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+        if !(nl > 1e-12 && ul > 0.0) {
+            continue;
+        }
+        let mut oes = Vec::new();
+        for k in 0..3 {
+            let (s, e) = (t[k], t[(k + 1) % 3]);
+            let key = (s.min(e), s.max(e));
+            let ec = match edges.get(&key) {
+                Some(&ec) => ec,
+                None => {
+                    let (p0, p1) = (verts[key.0], verts[key.1]);
+                    let d = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
+                    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                    let dir = o.add(&format!(
+                        "DIRECTION('',({},{},{}))",
+                        num(d[0] / l),
+                        num(d[1] / l),
+                        num(d[2] / l)
+                    ));
+                    let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
+                    let line = o.add(&format!("LINE('',#{},#{vec})", points[key.0]));
+                    let ec = o.add(&format!(
+                        "EDGE_CURVE('',#{},#{},#{line},.T.)",
+                        vps[key.0], vps[key.1]
+                    ));
+                    edges.insert(key, ec);
+                    ec
+                }
+            };
+            let sense = if s == key.0 { ".T." } else { ".F." };
+            oes.push(o.add(&format!("ORIENTED_EDGE('',*,*,#{ec},{sense})")));
+        }
+        let el = o.add(&format!(
+            "EDGE_LOOP('',(#{},#{},#{}))",
+            oes[0], oes[1], oes[2]
+        ));
+        let fb = o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"));
+        let nd = o.add(&format!(
+            "DIRECTION('',({},{},{}))",
+            num(n[0] / nl),
+            num(n[1] / nl),
+            num(n[2] / nl)
+        ));
+        let rd = o.add(&format!(
+            "DIRECTION('',({},{},{}))",
+            num(u[0] / ul),
+            num(u[1] / ul),
+            num(u[2] / ul)
+        ));
+        let ax = o.add(&format!(
+            "AXIS2_PLACEMENT_3D('',#{},#{nd},#{rd})",
+            points[t[0]]
+        ));
+        let pl = o.add(&format!("PLANE('',#{ax})"));
+        faces.push(o.add(&format!("ADVANCED_FACE('',(#{fb}),#{pl},.T.)")));
+    }
+    let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
+    let shell = o.add(&format!("CLOSED_SHELL('',({}))", list.join(",")));
+    Some(o.add(&format!(
+        "MANIFOLD_SOLID_BREP('{}',#{shell})",
+        name(&mesh.name)
+    )))
+}
+
+/// The STEP text of `project` with its groups.
+pub fn step(project: &str, groups: &[Group]) -> String {
+    let mut o = Out {
+        text: String::new(),
+        next: 1,
+    };
+    let app = o.add("APPLICATION_CONTEXT('automotive design')");
+    o.add(&format!(
+        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
+    ));
+    let product_ctx = o.add(&format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
+    let pd_ctx = o.add(&format!(
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
+    ));
+    let mm = o.add("(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))");
+    let rad = o.add("(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))");
+    let sr = o.add("(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())");
+    let unc = o.add(&format!(
+        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-06),#{mm},'distance_accuracy_value','confusion accuracy')"
+    ));
+    let geo = o.add(&format!(
+        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc}))GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr}))REPRESENTATION_CONTEXT('',''))"
+    ));
+    let c0 = o.add("CARTESIAN_POINT('',(0.,0.,0.))");
+    let z = o.add("DIRECTION('',(0.,0.,1.))");
+    let x = o.add("DIRECTION('',(1.,0.,0.))");
+    let origin = o.add(&format!("AXIS2_PLACEMENT_3D('',#{c0},#{z},#{x})"));
+    let ctx = Ctx {
+        product_ctx,
+        pd_ctx,
+        geo,
+        origin,
+    };
+    let root = product(&mut o, &ctx, project, &[origin], false);
+    let mut styled = Vec::new();
+    let mut styles: HashMap<u8, usize> = HashMap::new();
+    for g in groups {
+        let fam = product(&mut o, &ctx, &g.name, &[origin], false);
+        link(&mut o, &ctx, root, fam, &g.name);
+        for (k, m) in g.parts.iter().enumerate() {
+            let Some(brep) = solid(&mut o, m) else {
+                continue;
+            };
+            let part = product(&mut o, &ctx, &m.name, &[brep, origin], true);
+            link(&mut o, &ctx, fam, part, &format!("{}:{}", m.name, k + 1));
+            let key = m.finish as u8;
+            let psa = match styles.get(&key) {
+                Some(&p) => p,
+                None => {
+                    let c = rgb(m.finish);
+                    let col = o.add(&format!(
+                        "COLOUR_RGB('',{},{},{})",
+                        num(c[0]),
+                        num(c[1]),
+                        num(c[2])
+                    ));
+                    let fac = o.add(&format!("FILL_AREA_STYLE_COLOUR('',#{col})"));
+                    let fas = o.add(&format!("FILL_AREA_STYLE('',(#{fac}))"));
+                    let ssfa = o.add(&format!("SURFACE_STYLE_FILL_AREA(#{fas})"));
+                    let sss = o.add(&format!("SURFACE_SIDE_STYLE('',(#{ssfa}))"));
+                    let ssu = o.add(&format!("SURFACE_STYLE_USAGE(.BOTH.,#{sss})"));
+                    let psa = o.add(&format!("PRESENTATION_STYLE_ASSIGNMENT((#{ssu}))"));
+                    styles.insert(key, psa);
+                    psa
+                }
+            };
+            styled.push(o.add(&format!("STYLED_ITEM('color',(#{psa}),#{brep})")));
+        }
+    }
+    let list: Vec<String> = styled.iter().map(|s| format!("#{s}")).collect();
+    o.add(&format!(
+        "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION('',({}),#{geo})",
+        list.join(",")
+    ));
+    format!(
+        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('Lamella assembly: {p}'),'2;1');\n\
+         FILE_NAME('assembly.step','2000-01-01T00:00:00',(''),(''),'lamella','lamella','');\n\
+         FILE_SCHEMA(('AUTOMOTIVE_DESIGN {{ 1 0 10303 214 1 1 1 1 }}'));\nENDSEC;\nDATA;\n{}ENDSEC;\n\
+         END-ISO-10303-21;\n",
+        o.text,
+        p = name(project)
+    )
+}
