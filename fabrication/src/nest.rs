@@ -2,7 +2,7 @@
 //!
 //! Slats are long strips of one width, so the packing is by shelves: parts sorted by width
 //! (then length), each shelf as high as its first part and filled along the board's length
-//! first-fit; a board of 80 mm slats becomes lanes. Bamboo parts keep their grain along the
+//! best-fit (the shelf left with the least room); a board of 80 mm slats becomes lanes. Bamboo parts keep their grain along the
 //! board (0° or 180°), other parts may turn by 90°. Parts are placed by their bounding boxes
 //! (end cuts are not interlocked); the gap between parts and the sheet margin are options.
 //! Every board type of the material is tried and the one with the best utilization kept.
@@ -133,18 +133,26 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
     });
     let mut sheets: Vec<Open> = Vec::new();
     for it in &items {
+        // Best fit: the shelf, on any open sheet, that the part leaves the least room in (and
+        // whose height wastes least); otherwise a new shelf on the first sheet with room.
         let mut spot = None;
-        'find: for (si, s) in sheets.iter().enumerate() {
+        let mut best_left = f64::INFINITY;
+        for (si, s) in sheets.iter().enumerate() {
             for (hi, sh) in s.shelves.iter().enumerate() {
                 if it.w <= sh.h + 1e-9 && sh.x + it.l <= ul + 1e-9 {
-                    spot = Some((si, Some(hi)));
-                    break 'find;
+                    let left = (ul - sh.x - it.l) + 10.0 * (sh.h - it.w);
+                    if left < best_left - 1e-9 {
+                        best_left = left;
+                        spot = Some((si, Some(hi)));
+                    }
                 }
             }
-            if s.top + it.w <= uw + 1e-9 {
-                spot = Some((si, None));
-                break 'find;
-            }
+        }
+        if spot.is_none() {
+            spot = sheets
+                .iter()
+                .position(|s| s.top + it.w <= uw + 1e-9)
+                .map(|si| (si, None));
         }
         let (si, hi) = match spot {
             Some(s) => s,
