@@ -17,4 +17,5 @@ pub mod pipeline;
 pub mod scenario;
 pub mod schedules;
 pub mod stripjson;
+pub mod sweep;
 pub mod template;

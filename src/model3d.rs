@@ -10,183 +10,15 @@
 //! continues straight along the end tangent.
 
 use lamella_core::Vec3;
-use lamella_core::strips::{FeatureKind, Strip, StripModel};
+use lamella_core::strips::FeatureKind;
 use lamella_exporters::gltf::{Finish, Group, MeshPart};
 use lamella_fabrication::parts::{Part, PartKind};
-use lamella_fabrication::slats::{Slat, slat_arc_length};
 use serde_json::json;
 
 use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
+use crate::sweep::{Hole3, arc_table, orient_outward, push_quad, sweep};
 use crate::template::Template;
-
-/// Sweep samples per metre of slat (one every 50 mm: the chord error on a 3 m radius is
-/// 0.1 mm, on the 16 m radius of the facade mullions 0.02 mm).
-const SAMPLES_PER_M: f64 = 20.0;
-
-/// Largest corner displacement (mm) of a section relative to the previous kept one beyond a
-/// translation: bounds how far a triangulated twisted face strays from the slat surface.
-const TWIST_STEP_MM: f64 = 1.0;
-
-/// Arc length table of a slat: `(t, s_m)` pairs from `t_start`.
-fn arc_table(strip: &Strip, slat: &Slat) -> Vec<(f64, f64)> {
-    // One interval per 5 cm of slat: Gauss–Legendre on each is exact to far below a micrometre.
-    let n = ((slat.length_mm * 1e-3 * 20.0).ceil() as usize).max(8);
-    let d = slat.offset_mm * 1e-3;
-    let mut out = vec![(slat.t_start, 0.0)];
-    let mut s = 0.0;
-    for k in 1..=n {
-        let a = slat.t_start + (slat.t_end - slat.t_start) * (k - 1) as f64 / n as f64;
-        let b = slat.t_start + (slat.t_end - slat.t_start) * k as f64 / n as f64;
-        s += slat_arc_length(strip, d, a, b);
-        out.push((b, s));
-    }
-    out
-}
-
-/// Centre-curve parameter at slat distance `s` (metres), or the end it lies beyond and how far.
-fn t_at(table: &[(f64, f64)], s: f64) -> (f64, f64) {
-    let last = table[table.len() - 1];
-    if s <= 0.0 {
-        return (table[0].0, s);
-    }
-    if s >= last.1 {
-        return (last.0, s - last.1);
-    }
-    let k = table
-        .partition_point(|e| e.1 <= s)
-        .clamp(1, table.len() - 1);
-    let (a, b) = (table[k - 1], table[k]);
-    if !(b.1 > a.1) {
-        return (a.0, 0.0);
-    }
-    (a.0 + (b.0 - a.0) * (s - a.1) / (b.1 - a.1), 0.0)
-}
-
-/// Sweeps a box section along `strip` from slat distance `s0` to `s1` (metres).
-#[allow(clippy::too_many_arguments)]
-fn sweep(
-    strip: &Strip,
-    table: &[(f64, f64)],
-    s0: f64,
-    s1: f64,
-    lam: [f64; 2],
-    d: f64,
-    thickness: f64,
-    mesh: &mut MeshPart,
-) {
-    // Candidate sections every 5 mm; a section is kept when the last kept one is 50 mm
-    // behind or the section has turned by more than `TWIST_STEP_MM` at its widest corner
-    // (a twisted face between two sections is not planar: its triangles stray from the
-    // ruled surface by about a quarter of that).
-    let n = (((s1 - s0) * 200.0).ceil() as usize).max(1);
-    let mut cand: Vec<([Vec3; 4], Vec3)> = Vec::with_capacity(n + 1);
-    for k in 0..=n {
-        let s = s0 + (s1 - s0) * k as f64 / n as f64;
-        let (t, beyond) = t_at(table, s);
-        let Some(f) = strip.side_frame(t) else {
-            continue;
-        };
-        let dir = match strip.model {
-            StripModel::Developable => f.ruling,
-            StripModel::Twisted => f.width_dir,
-        };
-        let c = f.point + f.t * beyond;
-        let corner = |l: f64, e: f64| c + dir * l + f.across * (d + e);
-        let h = 0.5 * thickness;
-        cand.push((
-            [
-                corner(lam[0], -h),
-                corner(lam[1], -h),
-                corner(lam[1], h),
-                corner(lam[0], h),
-            ],
-            f.t,
-        ));
-    }
-    let mut sections: Vec<([Vec3; 4], Vec3)> = Vec::new();
-    let step = 1.0 / SAMPLES_PER_M;
-    for (k, c) in cand.iter().enumerate() {
-        let keep = match sections.last() {
-            None => true,
-            Some(last) => {
-                let along = ((c.0[0] + c.0[2]) - (last.0[0] + last.0[2])).norm() * 0.5;
-                // Turn of the section relative to a pure translation, at its corners.
-                let shift = c.0[0] - last.0[0];
-                let turn = (0..4)
-                    .map(|q| (c.0[q] - last.0[q] - shift).norm())
-                    .fold(0.0, f64::max);
-                k + 1 == cand.len() || along >= step - 1e-9 || turn >= TWIST_STEP_MM * 1e-3
-            }
-        };
-        if keep {
-            sections.push(*c);
-        }
-    }
-    if sections.len() < 2 {
-        return;
-    }
-    // Four long faces, each with its own vertices (sharp edges), normals from the section.
-    for side in 0..4 {
-        let base = mesh.positions.len() as u32;
-        for (sec, _) in &sections {
-            let (p, q) = (sec[side], sec[(side + 1) % 4]);
-            let centre = (sec[0] + sec[1] + sec[2] + sec[3]) * 0.25;
-            let mid = (p + q) * 0.5;
-            let out = mid - centre;
-            let edge = q - p;
-            let nrm = (out - edge * (out.dot(&edge) / edge.norm_squared().max(1e-30))).normalize();
-            for v in [p, q] {
-                mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
-                mesh.normals
-                    .push([nrm.x as f32, nrm.y as f32, nrm.z as f32]);
-            }
-        }
-        for k in 0..sections.len() as u32 - 1 {
-            let (a, b, c, e) = (
-                base + 2 * k,
-                base + 2 * k + 1,
-                base + 2 * k + 3,
-                base + 2 * k + 2,
-            );
-            // Alternate the diagonal so the triangles' strays from the twisted face cancel.
-            if k % 2 == 0 {
-                push_quad(mesh, [a, b, c, e]);
-            } else {
-                push_quad(mesh, [b, c, e, a]);
-            }
-        }
-    }
-    for (end, sign) in [(0usize, -1.0), (sections.len() - 1, 1.0)] {
-        let (sec, t) = &sections[end];
-        let nrm = *t * sign;
-        let base = mesh.positions.len() as u32;
-        for v in sec {
-            mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
-            mesh.normals
-                .push([nrm.x as f32, nrm.y as f32, nrm.z as f32]);
-        }
-        push_quad(mesh, [base, base + 1, base + 2, base + 3]);
-    }
-    orient_outward(mesh);
-}
-
-fn push_quad(mesh: &mut MeshPart, q: [u32; 4]) {
-    mesh.indices
-        .extend_from_slice(&[q[0], q[1], q[2], q[0], q[2], q[3]]);
-}
-
-/// Flips every triangle whose winding disagrees with its vertices' normals.
-fn orient_outward(mesh: &mut MeshPart) {
-    for tri in mesh.indices.chunks_mut(3) {
-        let p = |i: u32| Vec3::from(mesh.positions[i as usize].map(f64::from));
-        let n = Vec3::from(mesh.normals[tri[0] as usize].map(f64::from));
-        let w = (p(tri[1]) - p(tri[0])).cross(&(p(tri[2]) - p(tri[0])));
-        if w.dot(&n) < 0.0 {
-            tri.swap(1, 2);
-        }
-    }
-}
 
 /// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
 fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut MeshPart) {
@@ -246,6 +78,7 @@ fn mesh(name: &str, finish: Finish, extras: serde_json::Value) -> MeshPart {
         positions: Vec::new(),
         normals: Vec::new(),
         indices: Vec::new(),
+        faces: Vec::new(),
         extras,
     }
 }
@@ -311,6 +144,19 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             } else {
                 0.0
             };
+        // Holes through the slat, at their place along it (part x from the datum) and across.
+        let holes: Vec<Hole3> = if p.nested {
+            p.holes
+                .iter()
+                .map(|h| Hole3 {
+                    s_m: (h.x_mm - p.datum_x_mm) * 1e-3,
+                    lambda_m: l0 + (l1 - l0) * h.y_mm / p.width_mm,
+                    radius_m: 0.5 * h.diameter_mm * 1e-3,
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         sweep(
             strip,
             table,
@@ -319,6 +165,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             [l0, l1],
             d,
             p.thickness_mm * 1e-3,
+            &holes,
             &mut m,
         );
         if is_a {
@@ -359,6 +206,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                         [lam[0].min(lam[1]), lam[0].max(lam[1])],
                         0.0,
                         a.twin_gap_mm * 1e-3,
+                        &[],
                         &mut m,
                     );
                     hw.push(m);

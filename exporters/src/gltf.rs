@@ -49,6 +49,13 @@ impl Finish {
     }
 }
 
+/// A planar polygon face of a solid (indices into the mesh positions), with inner loops.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Face {
+    pub outer: Vec<u32>,
+    pub holes: Vec<Vec<u32>>,
+}
+
 /// A triangle mesh of one part (metres, Z up as the web; the file turns it).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MeshPart {
@@ -58,6 +65,9 @@ pub struct MeshPart {
     /// Unit normals, one per position.
     pub normals: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
+    /// The solid's faces as planar polygons with holes, when the triangles do not say it all
+    /// (drilled holes); empty means the triangles are the faces. Used by STEP, not glTF.
+    pub faces: Vec<Face>,
     pub extras: Value,
 }
 

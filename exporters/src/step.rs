@@ -4,8 +4,9 @@
 //! NEXT_ASSEMBLY_USAGE_OCCURRENCE with context-dependent shape representations, so CAD importers
 //! (OCCT's XDE) see names, colours and structure. Millimetres; a fixed header (no time stamp).
 //!
-//! Written directly, not through a modelling kernel: the solids are the same closed triangle
-//! meshes as the glTF model (welded by position), so both files show the same geometry.
+//! Written directly, not through a modelling kernel: the solids are the closed meshes of the
+//! glTF model (welded by position) with their polygon faces where holes are drilled, so both
+//! files show the same geometry and the STEP solids carry the holes.
 
 use std::collections::HashMap;
 use std::fmt::Write;
@@ -108,6 +109,9 @@ fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), l
     ));
 }
 
+/// A face as welded vertex loops (outer, inner) with the outward normal of the mesh there.
+type Poly = (Vec<usize>, Vec<Vec<usize>>, [f64; 3]);
+
 /// The faceted solid of a closed mesh (metres in, millimetres out); `None` if it is empty.
 fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
     if mesh.indices.len() < 12 {
@@ -146,80 +150,139 @@ fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         .collect();
     let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
     let mut faces = Vec::new();
-    for tri in mesh.indices.chunks(3) {
-        let t = [
-            remap[tri[0] as usize],
-            remap[tri[1] as usize],
-            remap[tri[2] as usize],
-        ];
-        if t[0] == t[1] || t[1] == t[2] || t[0] == t[2] {
+    // The faces: the polygon faces when the mesh has them, else its triangles.
+    let polys: Vec<Poly> = if mesh.faces.is_empty() {
+        mesh.indices
+            .chunks(3)
+            .map(|tri| {
+                let n = mesh.normals[tri[0] as usize];
+                (
+                    tri.iter().map(|&i| remap[i as usize]).collect(),
+                    Vec::new(),
+                    [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])],
+                )
+            })
+            .collect()
+    } else {
+        mesh.faces
+            .iter()
+            .map(|f| {
+                let n = mesh.normals[f.outer[0] as usize];
+                (
+                    f.outer.iter().map(|&i| remap[i as usize]).collect(),
+                    f.holes
+                        .iter()
+                        .map(|h| h.iter().map(|&i| remap[i as usize]).collect())
+                        .collect(),
+                    [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])],
+                )
+            })
+            .collect()
+    };
+    let newell = |l: &[usize]| {
+        let mut n = [0.0f64; 3];
+        for k in 0..l.len() {
+            let (a, b) = (verts[l[k]], verts[l[(k + 1) % l.len()]]);
+            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        n
+    };
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    for (mut outer, mut inner, hint) in polys {
+        outer.dedup();
+        if outer.len() < 3 || outer.first() == outer.last() {
             continue;
         }
-        let (a, b, c) = (verts[t[0]], verts[t[1]], verts[t[2]]);
-        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let v = [c[0] - a[0], c[1] - a[1], c[2] - a[2]];
-        let n = [
-            u[1] * v[2] - u[2] * v[1],
-            u[2] * v[0] - u[0] * v[2],
-            u[0] * v[1] - u[1] * v[0],
-        ];
-        let nl = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
-        let ul = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
-        if !(nl > 1e-12 && ul > 0.0) {
+        let mut n = newell(&outer);
+        let nl = dot(n, n).sqrt();
+        if !(nl > 1e-9) {
             continue;
         }
-        let mut oes = Vec::new();
-        for k in 0..3 {
-            let (s, e) = (t[k], t[(k + 1) % 3]);
-            let key = (s.min(e), s.max(e));
-            let ec = match edges.get(&key) {
-                Some(&ec) => ec,
-                None => {
-                    let (p0, p1) = (verts[key.0], verts[key.1]);
-                    let d = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
-                    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                    let dir = o.add(&format!(
-                        "DIRECTION('',({},{},{}))",
-                        num(d[0] / l),
-                        num(d[1] / l),
-                        num(d[2] / l)
-                    ));
-                    let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
-                    let line = o.add(&format!("LINE('',#{},#{vec})", points[key.0]));
-                    let ec = o.add(&format!(
-                        "EDGE_CURVE('',#{},#{},#{line},.T.)",
-                        vps[key.0], vps[key.1]
-                    ));
-                    edges.insert(key, ec);
-                    ec
-                }
+        // Outward as the mesh normals say; inner loops run the other way.
+        if dot(n, hint) < 0.0 {
+            outer.reverse();
+            n = [-n[0], -n[1], -n[2]];
+        }
+        for h in &mut inner {
+            if dot(newell(h), n) > 0.0 {
+                h.reverse();
+            }
+        }
+        let mut bounds = Vec::new();
+        for (k, lp) in std::iter::once(&outer).chain(inner.iter()).enumerate() {
+            let mut oes = Vec::new();
+            for q in 0..lp.len() {
+                let (s, e) = (lp[q], lp[(q + 1) % lp.len()]);
+                let key = (s.min(e), s.max(e));
+                let ec = match edges.get(&key) {
+                    Some(&ec) => ec,
+                    None => {
+                        let (p0, p1) = (verts[key.0], verts[key.1]);
+                        let d = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
+                        let l = dot(d, d).sqrt();
+                        let dir = o.add(&format!(
+                            "DIRECTION('',({},{},{}))",
+                            num(d[0] / l),
+                            num(d[1] / l),
+                            num(d[2] / l)
+                        ));
+                        let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
+                        let line = o.add(&format!("LINE('',#{},#{vec})", points[key.0]));
+                        let ec = o.add(&format!(
+                            "EDGE_CURVE('',#{},#{},#{line},.T.)",
+                            vps[key.0], vps[key.1]
+                        ));
+                        edges.insert(key, ec);
+                        ec
+                    }
+                };
+                let sense = if s == key.0 { ".T." } else { ".F." };
+                oes.push(format!(
+                    "#{}",
+                    o.add(&format!("ORIENTED_EDGE('',*,*,#{ec},{sense})"))
+                ));
+            }
+            let el = o.add(&format!("EDGE_LOOP('',({}))", oes.join(",")));
+            let kind = if k == 0 {
+                "FACE_OUTER_BOUND"
+            } else {
+                "FACE_BOUND"
             };
-            let sense = if s == key.0 { ".T." } else { ".F." };
-            oes.push(o.add(&format!("ORIENTED_EDGE('',*,*,#{ec},{sense})")));
+            bounds.push(format!("#{}", o.add(&format!("{kind}('',#{el},.T.)"))));
         }
-        let el = o.add(&format!(
-            "EDGE_LOOP('',(#{},#{},#{}))",
-            oes[0], oes[1], oes[2]
-        ));
-        let fb = o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"));
+        let (a, b) = (verts[outer[0]], verts[outer[1]]);
+        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
         let nd = o.add(&format!(
             "DIRECTION('',({},{},{}))",
             num(n[0] / nl),
             num(n[1] / nl),
             num(n[2] / nl)
         ));
+        // The reference direction must be perpendicular to the normal.
+        let un = dot(u, n) / nl;
+        let r = [
+            u[0] - un * n[0] / nl,
+            u[1] - un * n[1] / nl,
+            u[2] - un * n[2] / nl,
+        ];
+        let rl = dot(r, r).sqrt().max(1e-300);
         let rd = o.add(&format!(
             "DIRECTION('',({},{},{}))",
-            num(u[0] / ul),
-            num(u[1] / ul),
-            num(u[2] / ul)
+            num(r[0] / rl),
+            num(r[1] / rl),
+            num(r[2] / rl)
         ));
         let ax = o.add(&format!(
             "AXIS2_PLACEMENT_3D('',#{},#{nd},#{rd})",
-            points[t[0]]
+            points[outer[0]]
         ));
         let pl = o.add(&format!("PLANE('',#{ax})"));
-        faces.push(o.add(&format!("ADVANCED_FACE('',(#{fb}),#{pl},.T.)")));
+        faces.push(o.add(&format!(
+            "ADVANCED_FACE('',({}),#{pl},.T.)",
+            bounds.join(",")
+        )));
     }
     let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
     let shell = o.add(&format!("CLOSED_SHELL('',({}))", list.join(",")));

@@ -25,7 +25,13 @@ import csv
 
 path, parts_path, expected = sys.argv[1], sys.argv[2], int(sys.argv[3])
 limit = float(sys.argv[4])
+import math
+import os
+
 parts = {r["id"]: r for r in csv.DictReader(open(parts_path))}
+geometry = json.load(open(os.path.join(os.path.dirname(parts_path), "schedules.json")))
+hole_area = {g["id"]: sum(math.pi * 0.25 * h["diameter_mm"] ** 2 for h in g["holes"])
+             for g in geometry["part_geometry"]}
 doc = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
 reader = STEPCAFControl_Reader()
 reader.SetNameMode(True)
@@ -63,25 +69,22 @@ if solids != expected:
     sys.exit(f"{solids} solids, expected {expected}")
 if coloured != solids:
     sys.exit(f"only {coloured} of {solids} solids have a colour")
-# Slat volumes: length x width x thickness (their blanks are L x w parallelograms), minus
-# holes. Solids without modelled holes are checked against the plain volume and the hole
-# deficit is reported, not hidden.
-worst_plain, worst_holed, checked = 0.0, 0.0, 0
+# Slat volumes: length x width x thickness (their blanks are L x w parallelograms) minus the
+# holes drilled through the thickness.
+worst, checked, holed = 0.0, 0, 0
 for nm, vols in names.items():
     p = parts.get(nm)
     if p is None or p["kind"] not in ("slat", "beam strip"):
         continue
-    nominal = float(p["length_mm"]) * float(p["width_mm"]) * float(p["thickness_mm"])
+    t = float(p["thickness_mm"])
+    nominal = float(p["length_mm"]) * float(p["width_mm"]) * t - hole_area.get(nm, 0.0) * t
     for v in vols:
         rel = abs(v - nominal) / nominal
-        if int(p["hole_count"]) == 0:
-            worst_plain = max(worst_plain, rel)
-            checked += 1
-            if rel > limit:
-                sys.exit(f"{nm}: volume {v:.0f} mm3, nominal {nominal:.0f} mm3 ({100 * rel:.3f} %)")
-        else:
-            worst_holed = max(worst_holed, rel)
+        worst = max(worst, rel)
+        checked += 1
+        holed += int(p["hole_count"]) > 0
+        if rel > limit:
+            sys.exit(f"{nm}: volume {v:.0f} mm3, nominal {nominal:.0f} mm3 ({100 * rel:.3f} %)")
 report = {"solids": solids, "named": len(names), "coloured": coloured,
-          "slats_checked": checked, "worst_slat_volume_rel": worst_plain,
-          "worst_holed_slat_volume_rel_without_holes": worst_holed}
+          "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst}
 print(json.dumps(report))
