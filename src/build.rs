@@ -263,6 +263,28 @@ pub fn build_template(
             );
         }
     }
+    if want("step") {
+        // Exact NURBS: centre curve and both boundaries of every strip.
+        let mut curves = Vec::new();
+        for s in &set.strips {
+            let as_curve = |n: String, b: &lamella_core::bspline::BSpline| {
+                lamella_exporters::step::NamedCurve {
+                    name: n,
+                    degree: b.degree(),
+                    knots: b.knots().to_vec(),
+                    control_points: b.control_points().iter().map(|p| [p.x, p.y, p.z]).collect(),
+                }
+            };
+            curves.push(as_curve(format!("{} centre", s.id), &s.curve.spline));
+            for (k, b) in s.boundaries.iter().enumerate() {
+                curves.push(as_curve(format!("{} boundary {}", s.id, k + 1), &b.spline));
+            }
+        }
+        files.insert(
+            "model/strips.step".into(),
+            lamella_exporters::step::strips_step(&t.scenario.name, &curves).into_bytes(),
+        );
+    }
     let listed: Vec<serde_json::Value> = files
         .iter()
         .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))

@@ -149,6 +149,38 @@ fn check_step(out: &Path) {
         String::from_utf8_lossy(&o.stderr)
     );
     eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+    // strips.step: the centre curve and both boundaries of every strip, as OCCT edges.
+    let strips = m["counts"]["strips"].as_u64().expect("strips");
+    let script = "import sys\n\
+                  from OCP.STEPControl import STEPControl_Reader\n\
+                  from OCP.TopExp import TopExp_Explorer\n\
+                  from OCP.TopAbs import TopAbs_EDGE\n\
+                  from OCP.IFSelect import IFSelect_RetDone\n\
+                  r = STEPControl_Reader()\n\
+                  assert r.ReadFile(sys.argv[1]) == IFSelect_RetDone\n\
+                  r.TransferRoots()\n\
+                  e = TopExp_Explorer(r.OneShape(), TopAbs_EDGE)\n\
+                  n = 0\n\
+                  while e.More():\n\
+                  \x20   n += 1\n\
+                  \x20   e.Next()\n\
+                  print(n)\n";
+    let Some(py) = validator_python() else { return };
+    let o = Command::new(py)
+        .args(["-c", script])
+        .arg(out.join("model/strips.step"))
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "strips.step: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let edges: u64 = String::from_utf8_lossy(&o.stdout)
+        .trim()
+        .parse()
+        .expect("count");
+    assert_eq!(edges, 3 * strips, "strips.step curves");
 }
 
 fn check_documents(out: &Path) {

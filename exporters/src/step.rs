@@ -375,3 +375,101 @@ pub fn step(project: &str, groups: &[Group]) -> String {
         p = name(project)
     )
 }
+
+/// A B-spline curve for `strips_step`: degree, knot vector (full, clamped), control points in
+/// metres, and a name.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedCurve {
+    pub name: String,
+    pub degree: usize,
+    pub knots: Vec<f64>,
+    pub control_points: Vec<[f64; 3]>,
+}
+
+/// `strips.step`: every strip curve and boundary as an exact B-spline curve (millimetres) in
+/// one wireframe representation of a product `strips`, for CAD.
+pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
+    let mut o = Out {
+        text: String::new(),
+        next: 1,
+    };
+    let app = o.add("APPLICATION_CONTEXT('automotive design')");
+    o.add(&format!(
+        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
+    ));
+    let product_ctx = o.add(&format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
+    let pd_ctx = o.add(&format!(
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
+    ));
+    let mm = o.add("(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))");
+    let rad = o.add("(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))");
+    let sr = o.add("(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())");
+    let unc = o.add(&format!(
+        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-06),#{mm},'distance_accuracy_value','confusion accuracy')"
+    ));
+    let geo = o.add(&format!(
+        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc}))GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr}))REPRESENTATION_CONTEXT('',''))"
+    ));
+    let mut ids = Vec::new();
+    for c in curves {
+        let pts: Vec<String> = c
+            .control_points
+            .iter()
+            .map(|p| {
+                format!(
+                    "#{}",
+                    o.add(&format!(
+                        "CARTESIAN_POINT('',({},{},{}))",
+                        num(p[0] * 1e3),
+                        num(p[1] * 1e3),
+                        num(p[2] * 1e3)
+                    ))
+                )
+            })
+            .collect();
+        let mut distinct: Vec<(f64, usize)> = Vec::new();
+        for &k in &c.knots {
+            match distinct.last_mut() {
+                Some(last) if (last.0 - k).abs() <= 1e-12 * k.abs().max(1.0) => last.1 += 1,
+                _ => distinct.push((k, 1)),
+            }
+        }
+        let mults: Vec<String> = distinct.iter().map(|d| d.1.to_string()).collect();
+        let knots: Vec<String> = distinct.iter().map(|d| num(d.0)).collect();
+        ids.push(format!(
+            "#{}",
+            o.add(&format!(
+                "B_SPLINE_CURVE_WITH_KNOTS('{}',{},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+                name(&c.name),
+                c.degree,
+                pts.join(","),
+                mults.join(","),
+                knots.join(",")
+            ))
+        ));
+    }
+    let set = o.add(&format!(
+        "GEOMETRIC_CURVE_SET('strips',({}))",
+        ids.join(",")
+    ));
+    let c0 = o.add("CARTESIAN_POINT('',(0.,0.,0.))");
+    let z = o.add("DIRECTION('',(0.,0.,1.))");
+    let x = o.add("DIRECTION('',(1.,0.,0.))");
+    let origin = o.add(&format!("AXIS2_PLACEMENT_3D('',#{c0},#{z},#{x})"));
+    let p = o.add(&format!("PRODUCT('strips','strips','',(#{product_ctx}))"));
+    let pf = o.add(&format!("PRODUCT_DEFINITION_FORMATION('','',#{p})"));
+    let pd = o.add(&format!("PRODUCT_DEFINITION('design','',#{pf},#{pd_ctx})"));
+    let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{pd})"));
+    let rep = o.add(&format!(
+        "GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('strips',(#{set},#{origin}),#{geo})"
+    ));
+    o.add(&format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})"));
+    format!(
+        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('Lamella strip curves: {p}'),'2;1');\n\
+         FILE_NAME('strips.step','2000-01-01T00:00:00',(''),(''),'lamella','lamella','');\n\
+         FILE_SCHEMA(('AUTOMOTIVE_DESIGN {{ 1 0 10303 214 1 1 1 1 }}'));\nENDSEC;\nDATA;\n{}ENDSEC;\n\
+         END-ISO-10303-21;\n",
+        o.text,
+        p = name(project)
+    )
+}
