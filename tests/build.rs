@@ -126,9 +126,8 @@ fn check_gltf(out: &Path, prefix: &str) {
 
 /// OpenCASCADE (XDE) on `model/assembly.step`: every solid valid, as many solids as the
 /// manifest's model, each named and coloured; slat volumes against length × width × thickness
-/// minus their holes (which are built into the solids). Measured: within 0.38 % — the twisted
-/// strip model's edges are longer than its axis; the 0.1 % the 3D hand-off asks is not
-/// reached yet.
+/// minus their holes (which are built into the solids). Measured: within 0.26 %; the 0.1 % the
+/// 3D hand-off asks is not reached yet.
 fn check_step(out: &Path) {
     let Some(py) = validator_python() else { return };
     let m: serde_json::Value =

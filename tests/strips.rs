@@ -93,7 +93,12 @@ fn check_boundaries(set: &StripSet) {
 fn slat_point(set: &StripSet, strip: &str, d: f64, t: f64) -> Vec3 {
     let s = set.strips.iter().find(|s| s.id == strip).expect("strip");
     let f = s.side_frame(t).expect("frame");
-    f.point + f.across * d
+    // A twisted strip's slats are measured along their mid-width line.
+    let lam = match s.model {
+        StripModel::Developable => 0.0,
+        StripModel::Twisted => s.spec.mid_offset_m(),
+    };
+    f.point + f.across * d + f.width_dir * lam
 }
 
 /// Arc length of the slat curve from `a` to `b` by polylines of 400 and 800 chords per knot

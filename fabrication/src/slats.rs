@@ -1,13 +1,14 @@
 //! Unrolled slats: every physical slat of a strip, developed along its own curve.
 //!
 //! A strip develops to a straight band; a slat is cut from it. Positions along a slat are arc
-//! lengths of the slat's own reference curve `q(t) = c(t) + d·a(t)`, where `a` is the unit
+//! lengths of the slat's own reference curve `q(t) = c(t) + λ·w(t) + d·a(t)` (λ ≠ 0 only on a
+//! twisted strip: its mid-width line, see [`reference_width_offset_m`]), where `a` is the unit
 //! normal of the slat's plane (± the principal normal of the strip curve) and `d` the slat's
 //! offset from the strip surface: the two sides of a double lamella, a G slat woven above or
-//! below the web. With the Frenet equations `|q′| = |c′|·√((1 − σdκ)² + (σdτ)²)` (σ = ±1 the
-//! sign of `a` against the principal normal), so the twin slats of a double lamella get node
-//! spacings that differ by about `Δd·∫κ ds`. Offsets across the strip (levels of a standing A
-//! strip, the width) do not change positions: the node axis at a node is the width direction
+//! below the web. By the Frenet equations `|q′| ≈ |c′|·(1 − σdκ)` (σ = ±1 the sign of `a`
+//! against the principal normal), so the twin slats of a double lamella get node spacings that
+//! differ by about `Δd·∫κ ds`. On a developable strip offsets across the width (levels of a
+//! standing A strip) do not change positions: the node axis at a node is the width direction
 //! there, perpendicular to the slat axis in the development.
 //!
 //! End cut convention: `angle_deg` is the angle in the flat slat between the cut line and the
@@ -15,7 +16,7 @@
 //! positive side (the web-normal side for A slats); 0 is a square cut.
 
 use lamella_core::bspline::gauss_legendre;
-use lamella_core::strips::{FeatureKind, Strip};
+use lamella_core::strips::{FeatureKind, Strip, StripModel};
 use lamella_core::{Crop, CropPlane, Vec3};
 
 use crate::FabricationError;
@@ -97,13 +98,26 @@ pub fn slat_arc_length(strip: &Strip, d: f64, a: f64, b: f64) -> f64 {
         .sum()
 }
 
-/// `|q′(t)|` of the reference curve at offset `d`: `c′ + d·a′`, with the derivative of the
-/// plane normal `a` of the strip's own frame taken by central differences inside the knot span
+/// Offset of the slat's reference line across the strip (metres): 0 on a developable strip
+/// (lines parallel to the curve in the development share its axial coordinate), the mid-width
+/// of the strip on a twisted one (a slat twisted about its centre line keeps that line's
+/// length; its edges stretch, so lengths along the web curve would be short by ~(λτ)²/2).
+pub fn reference_width_offset_m(strip: &Strip) -> f64 {
+    match strip.model {
+        StripModel::Developable => 0.0,
+        StripModel::Twisted => strip.spec.mid_offset_m(),
+    }
+}
+
+/// `|q′(t)|` of the reference curve `q = c + λ·w + d·a` (λ from
+/// [`reference_width_offset_m`], `w` the width direction, `a` the plane normal of the strip's
+/// frame), the derivative of the offset taken by central differences inside the interval
 /// `(a, b)`, which lies within one knot span (the frame is smooth there; step 1e-6 of the
 /// interval, error far below a nanometre).
 fn speed(strip: &Strip, d: f64, t: f64, (a, b): (f64, f64)) -> f64 {
     let c1 = strip.curve.spline.derivs(t, false)[1];
-    if d == 0.0 {
+    let lam = reference_width_offset_m(strip);
+    if d == 0.0 && lam == 0.0 {
         return c1.norm();
     }
     let h = 1e-6 * (b - a);
@@ -118,7 +132,8 @@ fn speed(strip: &Strip, d: f64, t: f64, (a, b): (f64, f64)) -> f64 {
     let (Some(f0), Some(f1)) = (strip.side_frame(t0), strip.side_frame(t1)) else {
         return c1.norm();
     };
-    let v = (c1 + (f1.across - f0.across) * (d / (t1 - t0))).norm();
+    let offset = |f: &lamella_core::strips::SideFrame| f.across * d + f.width_dir * lam;
+    let v = (c1 + (offset(&f1) - offset(&f0)) / (t1 - t0)).norm();
     if v.is_finite() { v } else { c1.norm() }
 }
 
