@@ -18,6 +18,7 @@ use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind, rectangle, s
 use lamella_fabrication::slats::Slat;
 
 use crate::error::CliError;
+use crate::hardware::{HardwareLine, hardware_lines};
 use crate::panels::{PanelInfo, glass_panels};
 use crate::pipeline::StripSet;
 use crate::template::Template;
@@ -30,15 +31,6 @@ pub const JOINT_HOLE_FROM_END_MM: f64 = 50.0;
 pub const G_OVERHANG_MM: f64 = 40.0;
 /// Side of a square joint plate (mm).
 pub const JOINT_PLATE_MM: f64 = 260.0;
-
-/// A hardware line of the schedule.
-#[derive(Debug, Clone, PartialEq)]
-pub struct HardwareLine {
-    pub item: String,
-    pub designation: String,
-    pub count: u32,
-    pub spare: u32,
-}
 
 /// Everything a scenario is made of.
 #[derive(Debug, Clone)]
@@ -69,10 +61,6 @@ fn label(part: &mut Part, height: f64) {
 
 fn family_of(strip: &str) -> String {
     strip.split('-').nth(1).unwrap_or("X").to_string()
-}
-
-fn spare(count: u32, percent: f64) -> u32 {
-    (count as f64 * percent / 100.0).ceil() as u32
 }
 
 /// Longest usable board length for a material and thickness (mm).
@@ -534,38 +522,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         parts.extend(ps);
         panels = infos;
     }
-    // Hardware: bolts at nodes and mid-grid connections, a nut and washers on each.
-    let hw = &t.hardware;
-    let sp = hw.spare_percent;
-    let mut hardware = Vec::new();
-    let mut bolts = 0;
-    for (item, bolt, n) in [
-        ("node bolt", Some(&hw.node_bolt), node_count),
-        ("mid-grid bolt", hw.mid_bolt.as_ref(), mid_count),
-    ] {
-        if let (Some(b), true) = (bolt, n > 0) {
-            hardware.push(HardwareLine {
-                item: item.into(),
-                designation: b.designation(),
-                count: n,
-                spare: spare(n, sp),
-            });
-            bolts += n;
-        }
-    }
-    hardware.push(HardwareLine {
-        item: "nut".into(),
-        designation: format!("Hexagon nut {}", hw.nut),
-        count: bolts,
-        spare: spare(bolts, sp),
-    });
-    let washers = bolts * hw.washers_per_bolt;
-    hardware.push(HardwareLine {
-        item: "washer".into(),
-        designation: format!("Plain washer {}", hw.washer),
-        count: washers,
-        spare: spare(washers, sp),
-    });
+    let hardware = hardware_lines(&t.hardware, node_count, mid_count);
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,

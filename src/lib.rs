@@ -10,6 +10,7 @@ pub mod check;
 pub mod edit;
 pub mod error;
 pub mod fabricate;
+pub mod hardware;
 pub mod model3d;
 pub mod output;
 pub mod panels;

@@ -214,90 +214,64 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             }
         }
     }
-    // Bolts on the node axes (A–A nodes) and at the mid-grid connections.
-    let node_bolt = &t.hardware.node_bolt;
+    // Points on the node axes: A–A nodes, and the mid-grid connections (A-edge midpoints a G
+    // lamella is bolted to), each once.
     let mut seen = std::collections::BTreeSet::new();
-    for strip in set
-        .strips
-        .iter()
-        .filter(|s| s.line.role == lamella_core::Role::A)
-    {
+    let mut nodes = Vec::new();
+    let mut mids = Vec::new();
+    for strip in &set.strips {
         for p in &strip.line.nodes {
-            if p.feature == Some(FeatureKind::Node) && seen.insert(p.id.clone()) {
-                let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-                let mut m = mesh(
-                    &name,
-                    Finish::Hardware,
-                    json!({"kind": "bolt", "designation": node_bolt.designation()}),
-                );
-                prism(
-                    p.position,
-                    p.normal,
-                    0.5 * thread_mm(&node_bolt.thread) * 1e-3,
-                    node_bolt.length_mm * 1e-3,
-                    12,
-                    &mut m,
-                );
-                hw.push(m);
+            let is_node =
+                strip.line.role == lamella_core::Role::A && p.feature == Some(FeatureKind::Node);
+            let is_mid = strip.line.role == lamella_core::Role::G && fab.mid_points.contains(&p.id);
+            if (is_node || is_mid) && seen.insert(p.id.clone()) {
+                if is_node { nodes.push(p) } else { mids.push(p) }
             }
         }
     }
-    // Level spacers on the node axes, between the two levels (square, turned to the first A
-    // lamella's tangent is not needed for a schedule model: the square's sides follow the
-    // prism construction).
+    let bolt_mesh = |p: &lamella_core::strips::LinePoint, bolt: &crate::template::Bolt| {
+        let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+        let mut m = mesh(
+            &name,
+            Finish::Hardware,
+            json!({"kind": "bolt", "designation": bolt.designation()}),
+        );
+        prism(
+            p.position,
+            p.normal,
+            0.5 * thread_mm(&bolt.thread) * 1e-3,
+            bolt.length_mm * 1e-3,
+            12,
+            &mut m,
+        );
+        m
+    };
+    for p in &nodes {
+        hw.push(bolt_mesh(p, &t.hardware.node_bolt));
+    }
+    if let Some(mid_bolt) = &t.hardware.mid_bolt {
+        for p in &mids {
+            hw.push(bolt_mesh(p, mid_bolt));
+        }
+    }
+    // Level spacers on the node axes, between the two levels.
     if let Some(spacer) = fab
         .parts
         .iter()
         .find(|p| p.kind == PartKind::Spacer && p.nested)
     {
-        let mut done = std::collections::BTreeSet::new();
-        for strip in set
-            .strips
-            .iter()
-            .filter(|s| s.line.role == lamella_core::Role::A)
-        {
-            for p in &strip.line.nodes {
-                if p.feature == Some(FeatureKind::Node) && done.insert(p.id.clone()) {
-                    let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
-                    let r = 0.5 * spacer.width_mm * std::f64::consts::SQRT_2 * 1e-3;
-                    prism(
-                        p.position,
-                        p.normal,
-                        r,
-                        spacer.thickness_mm * 1e-3,
-                        4,
-                        &mut m,
-                    );
-                    hw.push(m);
-                }
-            }
-        }
-    }
-    if let (Some(mid_bolt), true) = (&t.hardware.mid_bolt, fab.mid_count > 0) {
-        for strip in set
-            .strips
-            .iter()
-            .filter(|s| s.line.role == lamella_core::Role::G)
-        {
-            for p in &strip.line.nodes {
-                if seen.insert(p.id.clone()) {
-                    let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-                    let mut m = mesh(
-                        &name,
-                        Finish::Hardware,
-                        json!({"kind": "bolt", "designation": mid_bolt.designation()}),
-                    );
-                    prism(
-                        p.position,
-                        p.normal,
-                        0.5 * thread_mm(&mid_bolt.thread) * 1e-3,
-                        mid_bolt.length_mm * 1e-3,
-                        12,
-                        &mut m,
-                    );
-                    hw.push(m);
-                }
-            }
+        for p in &nodes {
+            let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
+            let r = 0.5 * spacer.width_mm * std::f64::consts::SQRT_2 * 1e-3;
+            prism(
+                p.position,
+                p.normal,
+                r,
+                spacer.thickness_mm * 1e-3,
+                4,
+                &mut m,
+            );
+            hw.push(m);
         }
     }
     // Glass: each panel over its four web corners, as a thin plate along the web normal.

@@ -66,6 +66,24 @@ fn family_labels(web: &Web) -> Vec<(Family, String)> {
     out
 }
 
+/// A centred strip with one slat on it (G lamellas, plain webs).
+fn centred(strip_id: &str, width_mm: f64, thickness_mm: f64) -> (StripSpec, Vec<SlatSpec>) {
+    let spec = StripSpec {
+        width_m: width_mm * 1e-3,
+        placement: Placement::Centred,
+        clearance_m: 0.0,
+    };
+    let slat = SlatSpec {
+        id: format!("{strip_id}-C"),
+        level: "C".into(),
+        offset_m: 0.0,
+        width_mm,
+        thickness_mm,
+        segment_at_nodes: false,
+    };
+    (spec, vec![slat])
+}
+
 /// The strip and slat specifications of one lamella line.
 fn specs(
     line: &LamellaLine,
@@ -75,20 +93,7 @@ fn specs(
 ) -> Result<(StripSpec, Vec<SlatSpec>), CliError> {
     let Some(t) = t else {
         let (w, th) = PLAIN_SECTION_MM;
-        let spec = StripSpec {
-            width_m: w * 1e-3,
-            placement: Placement::Centred,
-            clearance_m: 0.0,
-        };
-        let slat = SlatSpec {
-            id: format!("{strip_id}-C"),
-            level: "C".into(),
-            offset_m: 0.0,
-            width_mm: w,
-            thickness_mm: th,
-            segment_at_nodes: false,
-        };
-        return Ok((spec, vec![slat]));
+        return Ok(centred(strip_id, w, th));
     };
     let section = |name: &str| {
         t.sections.get(name).ok_or_else(|| {
@@ -138,20 +143,7 @@ fn specs(
         }
         Role::G => {
             let sec = section(&t.lamellas.g.section)?;
-            let spec = StripSpec {
-                width_m: sec.width_mm * 1e-3,
-                placement: Placement::Centred,
-                clearance_m: 0.0,
-            };
-            let slat = SlatSpec {
-                id: format!("{strip_id}-C"),
-                level: "C".into(),
-                offset_m: 0.0,
-                width_mm: sec.width_mm,
-                thickness_mm: sec.thickness_mm,
-                segment_at_nodes: false,
-            };
-            Ok((spec, vec![slat]))
+            Ok(centred(strip_id, sec.width_mm, sec.thickness_mm))
         }
     }
 }

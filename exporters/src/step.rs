@@ -87,6 +87,50 @@ struct Ctx {
     origin: usize,
 }
 
+/// The application, product, units and geometry contexts every file starts with, and the
+/// origin placement.
+fn contexts(o: &mut Out) -> Ctx {
+    let app = o.add("APPLICATION_CONTEXT('automotive design')");
+    o.add(&format!(
+        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
+    ));
+    let product_ctx = o.add(&format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
+    let pd_ctx = o.add(&format!(
+        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
+    ));
+    let mm = o.add("(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))");
+    let rad = o.add("(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))");
+    let sr = o.add("(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())");
+    let unc = o.add(&format!(
+        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-06),#{mm},'distance_accuracy_value','confusion accuracy')"
+    ));
+    let geo = o.add(&format!(
+        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc}))GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr}))REPRESENTATION_CONTEXT('',''))"
+    ));
+    let c0 = o.add("CARTESIAN_POINT('',(0.,0.,0.))");
+    let z = o.add("DIRECTION('',(0.,0.,1.))");
+    let x = o.add("DIRECTION('',(1.,0.,0.))");
+    let origin = o.add(&format!("AXIS2_PLACEMENT_3D('',#{c0},#{z},#{x})"));
+    Ctx {
+        product_ctx,
+        pd_ctx,
+        geo,
+        origin,
+    }
+}
+
+/// The exchange file around a DATA section: a fixed header (no time stamp, so identical
+/// models give identical files).
+fn document(what: &str, file: &str, project: &str, data: &str) -> String {
+    format!(
+        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('{what}: {p}'),'2;1');\n\
+         FILE_NAME('{file}','2000-01-01T00:00:00',(''),(''),'lamella','lamella','');\n\
+         FILE_SCHEMA(('AUTOMOTIVE_DESIGN {{ 1 0 10303 214 1 1 1 1 }}'));\nENDSEC;\nDATA;\n{data}ENDSEC;\n\
+         END-ISO-10303-21;\n",
+        p = name(project)
+    )
+}
+
 /// Places `child` (identity transform) into `parent`.
 fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), label: &str) {
     let nauo = o.add(&format!(
@@ -298,33 +342,8 @@ pub fn step(project: &str, groups: &[Group]) -> String {
         text: String::new(),
         next: 1,
     };
-    let app = o.add("APPLICATION_CONTEXT('automotive design')");
-    o.add(&format!(
-        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
-    ));
-    let product_ctx = o.add(&format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
-    let pd_ctx = o.add(&format!(
-        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
-    ));
-    let mm = o.add("(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))");
-    let rad = o.add("(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))");
-    let sr = o.add("(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())");
-    let unc = o.add(&format!(
-        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-06),#{mm},'distance_accuracy_value','confusion accuracy')"
-    ));
-    let geo = o.add(&format!(
-        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc}))GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr}))REPRESENTATION_CONTEXT('',''))"
-    ));
-    let c0 = o.add("CARTESIAN_POINT('',(0.,0.,0.))");
-    let z = o.add("DIRECTION('',(0.,0.,1.))");
-    let x = o.add("DIRECTION('',(1.,0.,0.))");
-    let origin = o.add(&format!("AXIS2_PLACEMENT_3D('',#{c0},#{z},#{x})"));
-    let ctx = Ctx {
-        product_ctx,
-        pd_ctx,
-        geo,
-        origin,
-    };
+    let ctx = contexts(&mut o);
+    let (geo, origin) = (ctx.geo, ctx.origin);
     let root = product(&mut o, &ctx, project, &[origin], false);
     let mut styled = Vec::new();
     let mut styles: HashMap<u8, usize> = HashMap::new();
@@ -366,14 +385,7 @@ pub fn step(project: &str, groups: &[Group]) -> String {
         "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION('',({}),#{geo})",
         list.join(",")
     ));
-    format!(
-        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('Lamella assembly: {p}'),'2;1');\n\
-         FILE_NAME('assembly.step','2000-01-01T00:00:00',(''),(''),'lamella','lamella','');\n\
-         FILE_SCHEMA(('AUTOMOTIVE_DESIGN {{ 1 0 10303 214 1 1 1 1 }}'));\nENDSEC;\nDATA;\n{}ENDSEC;\n\
-         END-ISO-10303-21;\n",
-        o.text,
-        p = name(project)
-    )
+    document("Lamella assembly", "assembly.step", project, &o.text)
 }
 
 /// A B-spline curve for `strips_step`: degree, knot vector (full, clamped), control points in
@@ -393,23 +405,7 @@ pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
         text: String::new(),
         next: 1,
     };
-    let app = o.add("APPLICATION_CONTEXT('automotive design')");
-    o.add(&format!(
-        "APPLICATION_PROTOCOL_DEFINITION('international standard','automotive_design',2000,#{app})"
-    ));
-    let product_ctx = o.add(&format!("PRODUCT_CONTEXT('',#{app},'mechanical')"));
-    let pd_ctx = o.add(&format!(
-        "PRODUCT_DEFINITION_CONTEXT('part definition',#{app},'design')"
-    ));
-    let mm = o.add("(LENGTH_UNIT()NAMED_UNIT(*)SI_UNIT(.MILLI.,.METRE.))");
-    let rad = o.add("(NAMED_UNIT(*)PLANE_ANGLE_UNIT()SI_UNIT($,.RADIAN.))");
-    let sr = o.add("(NAMED_UNIT(*)SI_UNIT($,.STERADIAN.)SOLID_ANGLE_UNIT())");
-    let unc = o.add(&format!(
-        "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-06),#{mm},'distance_accuracy_value','confusion accuracy')"
-    ));
-    let geo = o.add(&format!(
-        "(GEOMETRIC_REPRESENTATION_CONTEXT(3)GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc}))GLOBAL_UNIT_ASSIGNED_CONTEXT((#{mm},#{rad},#{sr}))REPRESENTATION_CONTEXT('',''))"
-    ));
+    let ctx = contexts(&mut o);
     let mut ids = Vec::new();
     for c in curves {
         let pts: Vec<String> = c
@@ -452,24 +448,20 @@ pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
         "GEOMETRIC_CURVE_SET('strips',({}))",
         ids.join(",")
     ));
-    let c0 = o.add("CARTESIAN_POINT('',(0.,0.,0.))");
-    let z = o.add("DIRECTION('',(0.,0.,1.))");
-    let x = o.add("DIRECTION('',(1.,0.,0.))");
-    let origin = o.add(&format!("AXIS2_PLACEMENT_3D('',#{c0},#{z},#{x})"));
-    let p = o.add(&format!("PRODUCT('strips','strips','',(#{product_ctx}))"));
+    let p = o.add(&format!(
+        "PRODUCT('strips','strips','',(#{}))",
+        ctx.product_ctx
+    ));
     let pf = o.add(&format!("PRODUCT_DEFINITION_FORMATION('','',#{p})"));
-    let pd = o.add(&format!("PRODUCT_DEFINITION('design','',#{pf},#{pd_ctx})"));
+    let pd = o.add(&format!(
+        "PRODUCT_DEFINITION('design','',#{pf},#{})",
+        ctx.pd_ctx
+    ));
     let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{pd})"));
     let rep = o.add(&format!(
-        "GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('strips',(#{set},#{origin}),#{geo})"
+        "GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('strips',(#{set},#{}),#{})",
+        ctx.origin, ctx.geo
     ));
     o.add(&format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})"));
-    format!(
-        "ISO-10303-21;\nHEADER;\nFILE_DESCRIPTION(('Lamella strip curves: {p}'),'2;1');\n\
-         FILE_NAME('strips.step','2000-01-01T00:00:00',(''),(''),'lamella','lamella','');\n\
-         FILE_SCHEMA(('AUTOMOTIVE_DESIGN {{ 1 0 10303 214 1 1 1 1 }}'));\nENDSEC;\nDATA;\n{}ENDSEC;\n\
-         END-ISO-10303-21;\n",
-        o.text,
-        p = name(project)
-    )
+    document("Lamella strip curves", "strips.step", project, &o.text)
 }
