@@ -280,9 +280,29 @@ pub fn build_template(
                 curves.push(as_curve(format!("{} boundary {}", s.id, k + 1), &b.spline));
             }
         }
+        // The strip surfaces: ruled between the two boundaries, which share their knots.
+        let surfaces: Vec<lamella_exporters::step::NamedSurface> = set
+            .strips
+            .iter()
+            .filter(|s| s.boundaries.len() == 2)
+            .filter(|s| s.boundaries[0].spline.knots() == s.boundaries[1].spline.knots())
+            .map(|s| lamella_exporters::step::NamedSurface {
+                name: format!("{} surface", s.id),
+                degree: s.boundaries[0].spline.degree(),
+                knots: s.boundaries[0].spline.knots().to_vec(),
+                rows: [0, 1].map(|k| {
+                    s.boundaries[k]
+                        .spline
+                        .control_points()
+                        .iter()
+                        .map(|p| [p.x, p.y, p.z])
+                        .collect()
+                }),
+            })
+            .collect();
         files.insert(
             "model/strips.step".into(),
-            lamella_exporters::step::strips_step(&t.scenario.name, &curves).into_bytes(),
+            lamella_exporters::step::strips_step(&t.scenario.name, &curves, &surfaces).into_bytes(),
         );
     }
     let listed: Vec<serde_json::Value> = files

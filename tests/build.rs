@@ -148,7 +148,7 @@ fn check_step(out: &Path) {
         String::from_utf8_lossy(&o.stderr)
     );
     eprintln!("{}", String::from_utf8_lossy(&o.stdout));
-    // strips.step: the centre curve and both boundaries of every strip, as OCCT edges.
+    // strips.step: the centre curve and both boundaries of every strip, and its surface.
     let strips = m["counts"]["strips"].as_u64().expect("strips");
     let script = "import sys\n\
                   from OCP.STEPControl import STEPControl_Reader\n\
@@ -158,12 +158,18 @@ fn check_step(out: &Path) {
                   r = STEPControl_Reader()\n\
                   assert r.ReadFile(sys.argv[1]) == IFSelect_RetDone\n\
                   r.TransferRoots()\n\
-                  e = TopExp_Explorer(r.OneShape(), TopAbs_EDGE)\n\
-                  n = 0\n\
-                  while e.More():\n\
-                  \x20   n += 1\n\
-                  \x20   e.Next()\n\
-                  print(n)\n";
+                  from OCP.TopAbs import TopAbs_FACE\n\
+                  from OCP.BRepCheck import BRepCheck_Analyzer\n\
+                  s = r.OneShape()\n\
+                  assert BRepCheck_Analyzer(s).IsValid()\n\
+                  def count(kind):\n\
+                  \x20   e = TopExp_Explorer(s, kind)\n\
+                  \x20   n = 0\n\
+                  \x20   while e.More():\n\
+                  \x20       n += 1\n\
+                  \x20       e.Next()\n\
+                  \x20   return n\n\
+                  print(count(TopAbs_FACE), count(TopAbs_EDGE))\n";
     let Some(py) = validator_python() else { return };
     let o = Command::new(py)
         .args(["-c", script])
@@ -175,11 +181,13 @@ fn check_step(out: &Path) {
         "strips.step: {}",
         String::from_utf8_lossy(&o.stderr)
     );
-    let edges: u64 = String::from_utf8_lossy(&o.stdout)
-        .trim()
-        .parse()
-        .expect("count");
-    assert_eq!(edges, 3 * strips, "strips.step curves");
+    let counts: Vec<u64> = String::from_utf8_lossy(&o.stdout)
+        .split_whitespace()
+        .map(|v| v.parse().expect("count"))
+        .collect();
+    // One ruled surface per strip; its three curves plus the surface's own four edges.
+    assert_eq!(counts[0], strips, "strips.step surfaces");
+    assert_eq!(counts[1], 7 * strips, "strips.step edges");
 }
 
 fn check_documents(out: &Path) {

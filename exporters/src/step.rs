@@ -398,9 +398,45 @@ pub struct NamedCurve {
     pub control_points: Vec<[f64; 3]>,
 }
 
-/// `strips.step`: every strip curve and boundary as an exact B-spline curve (millimetres) in
-/// one wireframe representation of a product `strips`, for CAD.
-pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
+/// A ruled B-spline surface between two curves with the same degree and knots (a strip).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NamedSurface {
+    pub name: String,
+    pub degree: usize,
+    pub knots: Vec<f64>,
+    /// Control points of the two boundary curves (metres).
+    pub rows: [Vec<[f64; 3]>; 2],
+}
+
+fn knot_lists(knots: &[f64]) -> (String, String) {
+    let mut distinct: Vec<(f64, usize)> = Vec::new();
+    for &k in knots {
+        match distinct.last_mut() {
+            Some(last) if (last.0 - k).abs() <= 1e-12 * k.abs().max(1.0) => last.1 += 1,
+            _ => distinct.push((k, 1)),
+        }
+    }
+    let mults: Vec<String> = distinct.iter().map(|d| d.1.to_string()).collect();
+    let values: Vec<String> = distinct.iter().map(|d| num(d.0)).collect();
+    (mults.join(","), values.join(","))
+}
+
+fn point_mm(o: &mut Out, p: &[f64; 3]) -> String {
+    format!(
+        "#{}",
+        o.add(&format!(
+            "CARTESIAN_POINT('',({},{},{}))",
+            num(p[0] * 1e3),
+            num(p[1] * 1e3),
+            num(p[2] * 1e3)
+        ))
+    )
+}
+
+/// `strips.step`: every strip curve and boundary as an exact B-spline curve and every strip as
+/// a ruled B-spline surface between its boundaries (millimetres), in one surface model of a
+/// product `strips`, for CAD.
+pub fn strips_step(project: &str, curves: &[NamedCurve], surfaces: &[NamedSurface]) -> String {
     let mut o = Out {
         text: String::new(),
         next: 1,
@@ -411,43 +447,41 @@ pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
         let pts: Vec<String> = c
             .control_points
             .iter()
-            .map(|p| {
-                format!(
-                    "#{}",
-                    o.add(&format!(
-                        "CARTESIAN_POINT('',({},{},{}))",
-                        num(p[0] * 1e3),
-                        num(p[1] * 1e3),
-                        num(p[2] * 1e3)
-                    ))
-                )
-            })
+            .map(|p| point_mm(&mut o, p))
             .collect();
-        let mut distinct: Vec<(f64, usize)> = Vec::new();
-        for &k in &c.knots {
-            match distinct.last_mut() {
-                Some(last) if (last.0 - k).abs() <= 1e-12 * k.abs().max(1.0) => last.1 += 1,
-                _ => distinct.push((k, 1)),
-            }
-        }
-        let mults: Vec<String> = distinct.iter().map(|d| d.1.to_string()).collect();
-        let knots: Vec<String> = distinct.iter().map(|d| num(d.0)).collect();
+        let (mults, knots) = knot_lists(&c.knots);
         ids.push(format!(
             "#{}",
             o.add(&format!(
-                "B_SPLINE_CURVE_WITH_KNOTS('{}',{},({}),.UNSPECIFIED.,.F.,.F.,({}),({}),.UNSPECIFIED.)",
+                "B_SPLINE_CURVE_WITH_KNOTS('{}',{},({}),.UNSPECIFIED.,.F.,.F.,({mults}),({knots}),.UNSPECIFIED.)",
                 name(&c.name),
                 c.degree,
-                pts.join(","),
-                mults.join(","),
-                knots.join(",")
+                pts.join(",")
             ))
         ));
     }
-    let set = o.add(&format!(
-        "GEOMETRIC_CURVE_SET('strips',({}))",
-        ids.join(",")
-    ));
+    for srf in surfaces {
+        if srf.rows[0].len() != srf.rows[1].len() {
+            continue;
+        }
+        let mut cols = Vec::new();
+        for i in 0..srf.rows[0].len() {
+            let a = point_mm(&mut o, &srf.rows[0][i]);
+            let b = point_mm(&mut o, &srf.rows[1][i]);
+            cols.push(format!("({a},{b})"));
+        }
+        let (mults, knots) = knot_lists(&srf.knots);
+        ids.push(format!(
+            "#{}",
+            o.add(&format!(
+                "B_SPLINE_SURFACE_WITH_KNOTS('{}',{},1,({}),.RULED_SURF.,.F.,.F.,.F.,({mults}),(2,2),({knots}),(0.,1.),.UNSPECIFIED.)",
+                name(&srf.name),
+                srf.degree,
+                cols.join(",")
+            ))
+        ));
+    }
+    let set = o.add(&format!("GEOMETRIC_SET('strips',({}))", ids.join(",")));
     let p = o.add(&format!(
         "PRODUCT('strips','strips','',(#{}))",
         ctx.product_ctx
@@ -459,7 +493,7 @@ pub fn strips_step(project: &str, curves: &[NamedCurve]) -> String {
     ));
     let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{pd})"));
     let rep = o.add(&format!(
-        "GEOMETRICALLY_BOUNDED_WIREFRAME_SHAPE_REPRESENTATION('strips',(#{set},#{}),#{})",
+        "GEOMETRICALLY_BOUNDED_SURFACE_SHAPE_REPRESENTATION('strips',(#{set},#{}),#{})",
         ctx.origin, ctx.geo
     ));
     o.add(&format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})"));

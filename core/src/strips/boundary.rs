@@ -5,7 +5,9 @@
 //! derivative is not. So the approximation is a cubic B-spline with a triple knot (C0) at every
 //! breakpoint of the centre curve, passing through `b` there, and single knots inserted inside
 //! a span (uniformly, doubling) until the span meets the tolerance. Spans are fitted
-//! independently by least squares on samples of `b`, since the triple knots decouple them.
+//! independently by least squares on samples of `b`, since the triple knots decouple them. The
+//! boundaries of one strip share their knot vector, so the strip surface is the exact ruled
+//! B-spline surface on their control points.
 
 use nalgebra::{DMatrix, Matrix3xX};
 
@@ -140,43 +142,77 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
 
 /// Approximates a boundary sampled span by span within `tol_m` (metres).
 pub fn approximate(spans: &[SpanSamples], tol_m: f64) -> Result<Approximation, String> {
-    let (Some(head), Some(tail)) = (spans.first(), spans.last()) else {
+    approximate_together(std::slice::from_ref(&spans.to_vec()), tol_m)?
+        .pop()
+        .ok_or_else(|| "no boundary".to_string())
+}
+
+/// Approximates several boundaries of one strip with one shared knot vector (each span gets
+/// as many knots as its most demanding boundary), so that the strip surface between them is
+/// an exact ruled B-spline surface on their control points.
+pub fn approximate_together(
+    boundaries: &[Vec<SpanSamples>],
+    tol_m: f64,
+) -> Result<Vec<Approximation>, String> {
+    let Some(first) = boundaries.first() else {
+        return Err("no boundary to approximate".into());
+    };
+    let (Some(head), Some(tail)) = (first.first(), first.last()) else {
         return Err("a boundary needs at least one span".into());
     };
+    let nb = boundaries.len();
+    if boundaries.iter().any(|b| b.len() != first.len()) {
+        return Err("boundaries of one strip must share their spans".into());
+    }
     let mut knots = vec![head.a; 4];
-    let mut ctrl: Vec<Vec3> = Vec::new();
-    let mut max_dev: f64 = 0.0;
-    let mut within = true;
-    for (k, s) in spans.iter().enumerate() {
-        if s.t.len() < 2 || s.t.len() != s.p.len() || !(s.b > s.a) {
-            return Err(format!("span {k} of the boundary has no samples"));
+    let mut ctrl: Vec<Vec<Vec3>> = vec![Vec::new(); nb];
+    let mut max_dev = vec![0.0f64; nb];
+    let mut within = vec![true; nb];
+    for k in 0..first.len() {
+        for b in boundaries {
+            let s = &b[k];
+            if s.t.len() < 2 || s.t.len() != s.p.len() || !(s.b > s.a) {
+                return Err(format!("span {k} of the boundary has no samples"));
+            }
         }
+        let samples = first[k].t.len();
         let mut n_int = 0;
-        let (mut c, mut dev) = fit_span(s, n_int);
-        while dev > tol_m && n_int < MAX_INTERIOR_KNOTS && 2 * (2 * n_int + 5) <= s.t.len() {
+        let mut fits: Vec<(Vec<Vec3>, f64)> =
+            boundaries.iter().map(|b| fit_span(&b[k], n_int)).collect();
+        while fits.iter().any(|f| f.1 > tol_m)
+            && n_int < MAX_INTERIOR_KNOTS
+            && 2 * (2 * n_int + 5) <= samples
+        {
             n_int = 2 * n_int + 1;
-            (c, dev) = fit_span(s, n_int);
+            fits = boundaries.iter().map(|b| fit_span(&b[k], n_int)).collect();
         }
-        within &= dev <= tol_m;
-        max_dev = max_dev.max(dev);
+        let s = &first[k];
         for q in 1..=n_int {
             knots.push(s.a + (s.b - s.a) * q as f64 / (n_int + 1) as f64);
         }
-        if k + 1 < spans.len() {
+        if k + 1 < first.len() {
             knots.extend([s.b; 3]);
         }
-        if ctrl.is_empty() {
-            ctrl.extend(c);
-        } else {
-            // The first control point is the previous span's last (both are b(s.a)).
-            ctrl.extend(c.into_iter().skip(1));
+        for (i, (c, dev)) in fits.into_iter().enumerate() {
+            within[i] &= dev <= tol_m;
+            max_dev[i] = max_dev[i].max(dev);
+            if ctrl[i].is_empty() {
+                ctrl[i].extend(c);
+            } else {
+                // The first control point is the previous span's last (both are b(s.a)).
+                ctrl[i].extend(c.into_iter().skip(1));
+            }
         }
     }
     knots.extend([tail.b; 4]);
-    let spline = BSpline::try_new(3, knots, ctrl)?;
-    Ok(Approximation {
-        spline,
-        max_deviation_m: max_dev,
-        within_tolerance: within,
-    })
+    ctrl.into_iter()
+        .zip(max_dev.into_iter().zip(within))
+        .map(|(c, (dev, ok))| {
+            Ok(Approximation {
+                spline: BSpline::try_new(3, knots.clone(), c)?,
+                max_deviation_m: dev,
+                within_tolerance: ok,
+            })
+        })
+        .collect()
 }

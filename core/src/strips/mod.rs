@@ -451,9 +451,9 @@ pub fn build_strip(
     if line.role == Role::G {
         warnings.extend(near_asymptotic(&curve, line, opts.near_asymptotic_deg));
     }
+    let fits = boundary::approximate_together(&samples, 0.5 * opts.boundary_tol_m).map_err(err)?;
     let mut boundaries = Vec::new();
-    for (s, &lam) in samples.iter().zip(&offsets) {
-        let fit = boundary::approximate(s, 0.5 * opts.boundary_tol_m).map_err(err)?;
+    for (fit, &lam) in fits.into_iter().zip(&offsets) {
         if !fit.within_tolerance {
             warnings.push(StripWarning {
                 kind: WarningKind::Tolerance,
