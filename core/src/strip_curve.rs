@@ -132,8 +132,6 @@ pub struct InBetween {
     pub span: usize,
     /// Position (metres).
     pub point: Vec3,
-    /// The web normal there, if known (a refined web's star normal).
-    pub normal: Option<Vec3>,
 }
 
 /// Coefficient row of `d · c⁽ᵏ⁾(u)` from a basis row of the k-th derivative.
@@ -168,7 +166,6 @@ pub fn fit_strip_curve(
     // Node parameters by chord length through the in-between points (the refined polyline),
     // and one extra double knot inside every node span (see `StripCurveOptions::split_spans`).
     let mut mid_pt: Vec<Option<Vec3>> = vec![None; n_seg];
-    let mut mid_normal: Vec<Option<Vec3>> = vec![None; n_seg];
     for b in between {
         if b.span >= n_seg {
             return Err(WebError::Generator(format!(
@@ -177,7 +174,6 @@ pub fn fit_strip_curve(
             )));
         }
         mid_pt[b.span] = Some(b.point);
-        mid_normal[b.span] = b.normal.map(|n| n.normalize());
     }
     let mut u = vec![0.0];
     let mut u_mid = Vec::with_capacity(n_seg);

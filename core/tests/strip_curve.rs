@@ -57,7 +57,6 @@ fn helix_on_a_cylinder_is_a_geodesic_with_known_curvatures() {
             InBetween {
                 span: k,
                 point: Vec3::new(r * t.cos(), r * t.sin(), h * t),
-                normal: Some(Vec3::new(t.cos(), t.sin(), 0.0)),
             }
         })
         .collect();

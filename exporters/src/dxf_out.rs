@@ -33,30 +33,35 @@ pub fn drill_layer(d: f64) -> String {
     format!("DRILL_D{s}")
 }
 
+/// Where entities go: the `dxf` crate's drawing (R2000), or DXF text written directly (R12,
+/// see `r12_document`).
+enum Target {
+    R2000(Box<Drawing>),
+    R12(String),
+}
+
 struct Writer {
-    d: Drawing,
+    target: Target,
     layers: Vec<String>,
     colors: Vec<u8>,
-    version: DxfVersion,
-    /// R12 entities as DXF text (R12 is written directly: see `r12_document`).
-    r12: String,
 }
 
 impl Writer {
     fn new(version: DxfVersion) -> Self {
-        let mut d = Drawing::new();
-        d.header.version = match version {
-            DxfVersion::R12 => AcadVersion::R12,
-            DxfVersion::R2000 => AcadVersion::R2000,
+        let target = match version {
+            DxfVersion::R12 => Target::R12(String::new()),
+            DxfVersion::R2000 => {
+                let mut d = Drawing::new();
+                d.header.version = AcadVersion::R2000;
+                d.header.default_drawing_units = Units::Millimeters;
+                d.header.drawing_units = DrawingUnits::Metric;
+                Target::R2000(Box::new(d))
+            }
         };
-        d.header.default_drawing_units = Units::Millimeters;
-        d.header.drawing_units = DrawingUnits::Metric;
         let mut w = Writer {
-            d,
+            target,
             layers: Vec::new(),
             colors: Vec::new(),
-            version,
-            r12: String::new(),
         };
         for (name, color) in [
             ("CUT_INNER", 1),
@@ -77,15 +82,17 @@ impl Writer {
         }
         self.layers.push(name.to_string());
         self.colors.push(color);
-        self.d.add_layer(Layer {
-            name: name.to_string(),
-            color: Color::from_index(color),
-            ..Default::default()
-        });
+        if let Target::R2000(d) = &mut self.target {
+            d.add_layer(Layer {
+                name: name.to_string(),
+                color: Color::from_index(color),
+                ..Default::default()
+            });
+        }
     }
 
     fn add(&mut self, layer: &str, e: EntityType) {
-        if self.version == DxfVersion::R12 {
+        if let Target::R12(r12) = &mut self.target {
             let g = |v: f64| fmt_fixed(v, 6);
             let body = match &e {
                 EntityType::Circle(c) => format!(
@@ -110,31 +117,33 @@ impl Writer {
                 ),
                 _ => String::new(),
             };
-            self.r12.push_str(&body);
+            r12.push_str(&body);
             return;
         }
-        let mut ent = Entity::new(e);
-        ent.common.layer = layer.to_string();
-        self.d.add_entity(ent);
+        if let Target::R2000(d) = &mut self.target {
+            let mut ent = Entity::new(e);
+            ent.common.layer = layer.to_string();
+            d.add_entity(ent);
+        }
     }
 
     fn polyline(&mut self, layer: &str, pts: &[(f64, f64, f64)], closed: bool) {
-        if self.version == DxfVersion::R12 {
+        if let Target::R12(r12) = &mut self.target {
             // R12 has no LWPOLYLINE: the old POLYLINE with VERTEX entities.
             let g = |v: f64| fmt_fixed(v, 6);
-            self.r12.push_str(&format!(
+            r12.push_str(&format!(
                 "0\nPOLYLINE\n8\n{layer}\n66\n1\n10\n0.0\n20\n0.0\n30\n0.0\n70\n{}\n",
                 u8::from(closed)
             ));
             for &(x, y, bulge) in pts {
-                self.r12.push_str(&format!(
+                r12.push_str(&format!(
                     "0\nVERTEX\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n42\n{}\n",
                     g(x),
                     g(y),
                     g(bulge)
                 ));
             }
-            self.r12.push_str(&format!("0\nSEQEND\n8\n{layer}\n"));
+            r12.push_str(&format!("0\nSEQEND\n8\n{layer}\n"));
             return;
         }
         let mut p = LwPolyline {
@@ -216,7 +225,7 @@ impl Writer {
 
     /// A complete R12 file: header (version and the drawing's extent), the linetype and layer
     /// tables, the entities.
-    fn r12_document(&self) -> Vec<u8> {
+    fn r12_document(&self, entities: &str) -> Vec<u8> {
         let mut out = String::from(
             "0\nSECTION\n2\nHEADER\n9\n$ACADVER\n1\nAC1009\n9\n$MEASUREMENT\n70\n1\n0\nENDSEC\n",
         );
@@ -235,20 +244,21 @@ impl Writer {
             ));
         }
         out.push_str("0\nENDTAB\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n");
-        out.push_str(&self.r12);
+        out.push_str(entities);
         out.push_str("0\nENDSEC\n0\nEOF\n");
         out.into_bytes()
     }
 
     fn finish(self) -> Result<Vec<u8>, ExportError> {
-        if self.version == DxfVersion::R12 {
-            return Ok(self.r12_document());
+        match &self.target {
+            Target::R12(entities) => Ok(self.r12_document(entities)),
+            Target::R2000(d) => {
+                let mut buf = Vec::new();
+                d.save(&mut buf)
+                    .map_err(|e| ExportError::Format(format!("DXF: {e}")))?;
+                Ok(normalise_header(&buf))
+            }
         }
-        let mut buf = Vec::new();
-        self.d
-            .save(&mut buf)
-            .map_err(|e| ExportError::Format(format!("DXF: {e}")))?;
-        Ok(normalise_header(&buf))
     }
 }
 

@@ -140,14 +140,8 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
     (ctrl, dev)
 }
 
-/// Approximates a boundary sampled span by span within `tol_m` (metres).
-pub fn approximate(spans: &[SpanSamples], tol_m: f64) -> Result<Approximation, String> {
-    approximate_together(std::slice::from_ref(&spans.to_vec()), tol_m)?
-        .pop()
-        .ok_or_else(|| "no boundary".to_string())
-}
-
-/// Approximates several boundaries of one strip with one shared knot vector (each span gets
+/// Approximates the boundaries of one strip, sampled span by span, within `tol_m` (metres),
+/// with one shared knot vector (each span gets
 /// as many knots as its most demanding boundary), so that the strip surface between them is
 /// an exact ruled B-spline surface on their control points.
 pub fn approximate_together(

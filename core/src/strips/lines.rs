@@ -77,7 +77,6 @@ impl LamellaLine {
                 p.as_ref().map(|p| InBetween {
                     span: k,
                     point: p.position,
-                    normal: Some(p.normal),
                 })
             })
             .collect()
@@ -180,7 +179,7 @@ fn partial_star_normal(e: &[Option<Vec3>; 4]) -> Option<Vec3> {
 
 /// Whether refined line `line` of `family` is one of the original lamellas, and which of its
 /// vertices are nodes.
-fn refined_role(web: &Web, family: Family, role: Role, line: &[(usize, usize)]) -> bool {
+fn refined_role(web: &Web, role: Role, line: &[(usize, usize)]) -> bool {
     match role {
         // Original A lines: every vertex a node or an A-edge midpoint.
         Role::A => line.iter().all(|&(i, j)| {
@@ -189,10 +188,7 @@ fn refined_role(web: &Web, family: Family, role: Role, line: &[(usize, usize)]) 
                 Some(VertexTag::Node { .. } | VertexTag::MidU { .. } | VertexTag::MidV { .. })
             )
         }),
-        Role::G => {
-            let _ = family;
-            line.iter().any(|&(i, j)| web.geodesic_required(i, j))
-        }
+        Role::G => line.iter().any(|&(i, j)| web.geodesic_required(i, j)),
     }
 }
 
@@ -210,7 +206,7 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
     for (family, role) in web.families().assigned() {
         let mut index = 0;
         for line in web.polylines(family) {
-            if refinement.is_some() && !refined_role(web, family, role, &line) {
+            if refinement.is_some() && !refined_role(web, role, &line) {
                 continue;
             }
             let mut nodes: Vec<LinePoint> = Vec::new();

@@ -194,11 +194,6 @@ pub struct Strip {
 }
 
 impl Strip {
-    /// The web normal at parameter `t`, interpolated between the nodes' normals.
-    pub fn web_normal(&self, t: f64) -> Vec3 {
-        web_normal_at(&self.curve, &self.line, t)
-    }
-
     /// The frame of the strip's model at `t` (right limits at knots); `None` only where the
     /// curve has zero speed.
     pub fn side_frame(&self, t: f64) -> Option<SideFrame> {
