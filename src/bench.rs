@@ -135,15 +135,19 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
     );
     let mut rows: Vec<(String, crate::template::Template, String)> = Vec::new();
     for name in ["bamboo-roof", "steel-glass-facade"] {
-        let (text, _) = crate::scenario::template_text(name)?;
-        rows.push((name.into(), crate::scenario::load_template(name)?, text));
+        let (text, origin) = crate::scenario::template_text(name)?;
+        rows.push((
+            name.into(),
+            crate::scenario::parse_template(&text, &origin)?,
+            text,
+        ));
     }
     for (label, f) in [
         ("bamboo-roof 2x nodes", 2f64.sqrt()),
         ("bamboo-roof 4x nodes", 2.0),
     ] {
-        let (text, _) = crate::scenario::template_text("bamboo-roof")?;
-        let mut t = crate::scenario::load_template("bamboo-roof")?;
+        let (text, origin) = crate::scenario::template_text("bamboo-roof")?;
+        let mut t = crate::scenario::parse_template(&text, &origin)?;
         t.web.angle_step_deg /= f;
         rows.push((label.into(), t, text));
     }

@@ -75,8 +75,9 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
             )));
         }
     }
+    // One read: the manifest hashes the very text that was parsed.
     let (text, name) = crate::scenario::template_text(arg)?;
-    let t = crate::scenario::load_template(arg)?;
+    let t = crate::scenario::parse_template(&text, &name)?;
     build_template(&name, &text, t, only, quiet)
 }
 

@@ -42,7 +42,12 @@ pub fn template_text(arg: &str) -> Result<(String, String), CliError> {
 /// Reads and validates a template.
 pub fn load_template(arg: &str) -> Result<Template, CliError> {
     let (text, origin) = template_text(arg)?;
-    let t = Template::from_toml(&text).map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
+    parse_template(&text, &origin)
+}
+
+/// Parses and validates template text; `origin` names it in messages.
+pub fn parse_template(text: &str, origin: &str) -> Result<Template, CliError> {
+    let t = Template::from_toml(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
     t.validate()
         .map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
     Ok(t)
