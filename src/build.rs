@@ -58,10 +58,55 @@ fn sha256_hex(bytes: &[u8]) -> String {
         .collect()
 }
 
-fn progress(quiet: bool, what: &str) {
-    if !quiet {
-        let mut e = std::io::stderr().lock();
-        let _ = writeln!(e, "lamella build: {what}");
+/// Build progress on stderr: a bar on a terminal, one line per stage otherwise (logs, CI),
+/// nothing when quiet.
+enum Progress {
+    Quiet,
+    Lines,
+    Bar(indicatif::ProgressBar),
+}
+
+impl Progress {
+    fn new(quiet: bool, stages: u64) -> Self {
+        use std::io::IsTerminal;
+        if quiet {
+            return Progress::Quiet;
+        }
+        if !std::io::stderr().is_terminal() {
+            return Progress::Lines;
+        }
+        let bar = indicatif::ProgressBar::new(stages);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("lamella build [{bar:24}] {pos}/{len} {msg}")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        Progress::Bar(bar)
+    }
+
+    /// Starts stage `what` (the previous one is done).
+    fn stage(&self, what: &str) {
+        match self {
+            Progress::Quiet => {}
+            Progress::Lines => {
+                let mut e = std::io::stderr().lock();
+                let _ = writeln!(e, "lamella build: {what}");
+            }
+            Progress::Bar(b) => {
+                if !b.message().is_empty() {
+                    b.inc(1);
+                }
+                b.set_message(what.to_string());
+            }
+        }
+    }
+}
+
+impl Drop for Progress {
+    fn drop(&mut self) {
+        if let Progress::Bar(b) = self {
+            b.finish_and_clear();
+        }
     }
 }
 
@@ -90,14 +135,16 @@ pub fn build_template(
     quiet: bool,
 ) -> Result<Built, CliError> {
     let want = |k: &str| only.is_empty() || only.iter().any(|o| o == k);
-    progress(quiet, "web");
+    let model = want("glb") || want("step");
+    let progress = Progress::new(quiet, if model { 6 } else { 5 });
+    progress.stage("web");
     let web = strip_web(&t)?;
-    progress(quiet, "strips and slats");
+    progress.stage("strips and slats");
     let set = strips_and_slats(&web, Some(&t), &StripOptions::default())
         .map_err(|e| CliError::Input(format!("{name}: {e}")))?;
-    progress(quiet, "parts");
+    progress.stage("parts");
     let fab = fabricate(&t, &set)?;
-    progress(quiet, "nesting");
+    progress.stage("nesting");
     let stock: Vec<SheetType> = t
         .stock
         .boards
@@ -115,7 +162,7 @@ pub fn build_template(
         kerf_mm: t.nesting.kerf_mm,
     };
     let sheets = nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?;
-    progress(quiet, "files");
+    progress.stage("files");
     let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
     if want("json") {
         files.insert(
@@ -246,11 +293,19 @@ pub fn build_template(
             crate::book::book(&t, &fab, &sheets, &schedules, &summary),
         );
     }
-    let mut model_solids = 0;
-    if want("glb") || want("step") {
-        progress(quiet, "3D model");
+    let (mut model_solids, mut hardware_solids) = (0, 0);
+    if model {
+        progress.stage("3D model");
         let groups = crate::model3d::assembly(&t, &set, &fab);
         model_solids = groups.iter().map(|g| g.parts.len()).sum::<usize>();
+        // Solids that are not schedule parts: the bolts.
+        let ids: std::collections::BTreeSet<&str> =
+            fab.parts.iter().map(|p| p.id.as_str()).collect();
+        hardware_solids = groups
+            .iter()
+            .flat_map(|g| &g.parts)
+            .filter(|m| !ids.contains(m.name.as_str()))
+            .count();
         if want("glb") {
             files.insert(
                 "model/assembly.glb".into(),
@@ -326,6 +381,7 @@ pub fn build_template(
             "nodes": fab.node_count,
             "mid_grid_connections": fab.mid_count,
             "model_solids": model_solids,
+            "model_hardware_solids": hardware_solids,
         },
         "utilization": (utilization * 1e6).round() / 1e6,
         "files": listed,

@@ -29,6 +29,12 @@ pub const JOINT_CLEARANCE_MM: f64 = 120.0;
 pub const JOINT_HOLE_FROM_END_MM: f64 = 50.0;
 /// Length beyond the end features of a G slat (mm): room for the end hole.
 pub const G_OVERHANG_MM: f64 = 40.0;
+/// Whether the spacers of a beam are counted (and modelled) on this slat: once per pair of
+/// strips, on the first (`…-C1…`), or on the only one.
+pub fn carries_spacers(slat_id: &str, double: bool) -> bool {
+    !double || slat_id.contains("-C1")
+}
+
 /// Side of a square joint plate (mm).
 pub const JOINT_PLATE_MM: f64 = 260.0;
 
@@ -224,7 +230,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             }
             xs.sort_by(f64::total_cmp);
             // Spacers couple the two strips: count them once per pair (on side 1).
-            if slat.id.contains("C1") || !a.double {
+            if carries_spacers(&slat.id, a.double) {
                 spacer_count += xs.len().saturating_sub(2) as u32;
             }
             for (k, x) in xs.iter().enumerate() {

@@ -11,13 +11,13 @@
 
 use lamella_core::Vec3;
 use lamella_core::strips::FeatureKind;
-use lamella_exporters::gltf::{Finish, Group, MeshPart};
+use lamella_exporters::gltf::{Circle, Face, Finish, Group, MeshPart};
 use lamella_fabrication::parts::{Part, PartKind};
 use serde_json::json;
 
 use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
-use crate::sweep::{Hole3, arc_table, orient_outward, push_quad, sweep};
+use crate::sweep::{Hole3, Stretch, arc_table, orient_outward, push_quad, sweep};
 use crate::template::Template;
 
 /// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
@@ -39,7 +39,7 @@ fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut
         let (r, _) = ring(k);
         for e in [-0.5, 0.5] {
             let p = c + r * radius + a * (e * length);
-            mesh.positions.push([p.x as f32, p.y as f32, p.z as f32]);
+            mesh.positions.push([p.x, p.y, p.z]);
             mesh.normals.push([r.x as f32, r.y as f32, r.z as f32]);
         }
     }
@@ -61,12 +61,70 @@ fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut
         for k in 0..sides {
             let (r, _) = ring(k);
             let p = c + r * radius + a * (e * length);
-            mesh.positions.push([p.x as f32, p.y as f32, p.z as f32]);
+            mesh.positions.push([p.x, p.y, p.z]);
             mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
         }
         for k in 1..sides as u32 - 1 {
             mesh.indices.extend_from_slice(&[cb, cb + k, cb + k + 1]);
         }
+    }
+    orient_outward(mesh);
+}
+
+/// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
+/// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
+/// faces; the glTF mesh stays whole).
+fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &mut MeshPart) {
+    let corner = |i: usize, j: usize, k: usize| {
+        let sign = |b: usize| if b == 0 { -1.0 } else { 1.0 };
+        c + ax[0] * (sign(i) * half[0]) + ax[1] * (sign(j) * half[1]) + ax[2] * (sign(k) * half[2])
+    };
+    let drilled = hole_radius > 0.0;
+    let mut rims = [0usize; 2];
+    if drilled {
+        for (q, e) in [-1.0, 1.0].into_iter().enumerate() {
+            let centre = c + ax[2] * (e * half[2]);
+            rims[q] = mesh.circles.len();
+            mesh.circles.push(Circle {
+                centre: [centre.x, centre.y, centre.z],
+                axis: [ax[2].x, ax[2].y, ax[2].z],
+                ref_dir: [ax[0].x, ax[0].y, ax[0].z],
+                radius_m: hole_radius,
+            });
+        }
+        mesh.faces.push(Face::Bore { rims });
+    }
+    // Each face: its corners (i, j, k bits), outward normal and the rim it carries.
+    type BoxFace = ([(usize, usize, usize); 4], Vec3, Option<usize>);
+    let faces: [BoxFace; 6] = [
+        (
+            [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)],
+            -ax[2],
+            Some(rims[0]),
+        ),
+        (
+            [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
+            ax[2],
+            Some(rims[1]),
+        ),
+        ([(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)], -ax[1], None),
+        ([(0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1)], ax[1], None),
+        ([(0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1)], -ax[0], None),
+        ([(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)], ax[0], None),
+    ];
+    for (corners, n, rim) in faces {
+        let base = mesh.positions.len() as u32;
+        for (i, j, k) in corners {
+            let p = corner(i, j, k);
+            mesh.positions.push([p.x, p.y, p.z]);
+            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
+        }
+        let q = [base, base + 1, base + 2, base + 3];
+        push_quad(mesh, q);
+        mesh.faces.push(Face::Polygon {
+            outer: q.to_vec(),
+            holes: rim.filter(|_| drilled).into_iter().collect(),
+        });
     }
     orient_outward(mesh);
 }
@@ -79,6 +137,7 @@ fn mesh(name: &str, finish: Finish, extras: serde_json::Value) -> MeshPart {
         normals: Vec::new(),
         indices: Vec::new(),
         faces: Vec::new(),
+        circles: Vec::new(),
         extras,
     }
 }
@@ -160,12 +219,17 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         sweep(
             strip,
             table,
-            span[0] * 1e-3,
-            span[1] * 1e-3,
-            [l0, l1],
-            d,
-            p.thickness_mm * 1e-3,
-            &holes,
+            &Stretch {
+                s_m: [span[0] * 1e-3, span[1] * 1e-3],
+                lam_m: [l0, l1],
+                offset_m: d,
+                thickness_m: p.thickness_mm * 1e-3,
+                end_cut_tan: [
+                    p.end_cuts_deg[0].to_radians().tan(),
+                    p.end_cuts_deg[1].to_radians().tan(),
+                ],
+                holes: &holes,
+            },
             &mut m,
         );
         if is_a {
@@ -201,16 +265,121 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                     sweep(
                         strip,
                         table,
-                        s_a.min(s_b) * 1e-3,
-                        s_a.max(s_b) * 1e-3,
-                        [lam[0].min(lam[1]), lam[0].max(lam[1])],
-                        0.0,
-                        a.twin_gap_mm * 1e-3,
-                        &[],
+                        &Stretch {
+                            s_m: [s_a.min(s_b) * 1e-3, s_a.max(s_b) * 1e-3],
+                            lam_m: [lam[0].min(lam[1]), lam[0].max(lam[1])],
+                            offset_m: 0.0,
+                            thickness_m: a.twin_gap_mm * 1e-3,
+                            end_cut_tan: [0.0; 2],
+                            holes: &[],
+                        },
                         &mut m,
                     );
                     hw.push(m);
                 }
+            }
+        }
+    }
+    // A splice plate over every split of a slat, on the slat's outer face (away from its twin;
+    // the +a side of a single slat), as long as the template says, centred on the cut.
+    if let Some(splice) = fab.parts.iter().find(|p| p.kind == PartKind::SplicePlate) {
+        let pieces: Vec<&Part> = fab
+            .parts
+            .iter()
+            .filter(|p| p.kind == PartKind::Slat && p.span_s_mm.is_some())
+            .collect();
+        for w in pieces.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let (Some(sa), Some(sb), Some(slat)) =
+                (a.span_s_mm, b.span_s_mm, slat_by_id(&a.source))
+            else {
+                continue;
+            };
+            let Some(strip) = strip_by_id(&slat.strip).filter(|_| a.source == b.source) else {
+                continue;
+            };
+            let table = tables
+                .entry(slat.id.clone())
+                .or_insert_with(|| arc_table(strip, slat));
+            let cut_mm = 0.5 * (sa[1] + sb[0]);
+            let side = if slat.offset_mm < 0.0 { -1.0 } else { 1.0 };
+            let d =
+                slat.offset_mm * 1e-3 + side * 0.5 * (a.thickness_mm + splice.thickness_mm) * 1e-3;
+            let lam = strip.spec.boundary_offsets_m();
+            let is_a = a.family.starts_with('A');
+            let finish = if is_a {
+                Finish::AFamily
+            } else {
+                Finish::GFamily
+            };
+            let mut m = mesh(&splice.id, finish, extras(splice));
+            sweep(
+                strip,
+                table,
+                &Stretch {
+                    s_m: [
+                        (cut_mm - 0.5 * splice.length_mm) * 1e-3,
+                        (cut_mm + 0.5 * splice.length_mm) * 1e-3,
+                    ],
+                    lam_m: [lam[0].min(lam[1]), lam[0].max(lam[1])],
+                    offset_m: d,
+                    thickness_m: splice.thickness_mm * 1e-3,
+                    end_cut_tan: [0.0; 2],
+                    holes: &[],
+                },
+                &mut m,
+            );
+            if is_a {
+                a_parts.push(m)
+            } else {
+                g_parts.push(m)
+            }
+        }
+    }
+    // Facade: a bar spacer in the gap of every beam at each spacer hole of its first strip.
+    if let Some(spacer) = fab
+        .parts
+        .iter()
+        .find(|p| p.kind == PartKind::Spacer && !p.nested)
+    {
+        for p in fab.parts.iter().filter(|p| {
+            p.kind == PartKind::BeamStrip
+                && crate::fabricate::carries_spacers(&p.source, t.lamellas.a.double)
+        }) {
+            let (Some(slat), Some(span)) = (slat_by_id(&p.source), p.span_s_mm) else {
+                continue;
+            };
+            let Some(strip) = strip_by_id(&slat.strip) else {
+                continue;
+            };
+            let table = tables
+                .entry(slat.id.clone())
+                .or_insert_with(|| arc_table(strip, slat));
+            let lam = strip.spec.boundary_offsets_m();
+            let (l0, l1) = (lam[0].min(lam[1]), lam[0].max(lam[1]));
+            for h in p.holes.iter().filter(|h| h.feature == "spacer") {
+                let s_mm = h.x_mm - p.datum_x_mm;
+                debug_assert!(s_mm >= span[0] && s_mm <= span[1]);
+                let l = l0 + (l1 - l0) * h.y_mm / p.width_mm;
+                let half = 0.5 * spacer.width_mm * 1e-3;
+                let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
+                sweep(
+                    strip,
+                    table,
+                    &Stretch {
+                        s_m: [
+                            (s_mm - 0.5 * spacer.length_mm) * 1e-3,
+                            (s_mm + 0.5 * spacer.length_mm) * 1e-3,
+                        ],
+                        lam_m: [l - half, l + half],
+                        offset_m: 0.0,
+                        thickness_m: a.twin_gap_mm * 1e-3,
+                        end_cut_tan: [0.0; 2],
+                        holes: &[],
+                    },
+                    &mut m,
+                );
+                hw.push(m);
             }
         }
     }
@@ -219,13 +388,25 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut seen = std::collections::BTreeSet::new();
     let mut nodes = Vec::new();
     let mut mids = Vec::new();
+    // Each A–A node with the direction of the first A line through it.
+    let mut node_dirs: Vec<(&lamella_core::strips::LinePoint, Vec3)> = Vec::new();
     for strip in &set.strips {
-        for p in &strip.line.nodes {
+        let line = &strip.line.nodes;
+        for (i, p) in line.iter().enumerate() {
             let is_node =
                 strip.line.role == lamella_core::Role::A && p.feature == Some(FeatureKind::Node);
             let is_mid = strip.line.role == lamella_core::Role::G && fab.mid_points.contains(&p.id);
             if (is_node || is_mid) && seen.insert(p.id.clone()) {
-                if is_node { nodes.push(p) } else { mids.push(p) }
+                if is_node {
+                    let (a, b) = (
+                        &line[i.saturating_sub(1)],
+                        &line[(i + 1).min(line.len() - 1)],
+                    );
+                    node_dirs.push((p, b.position - a.position));
+                    nodes.push(p)
+                } else {
+                    mids.push(p)
+                }
             }
         }
     }
@@ -252,6 +433,36 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     if let Some(mid_bolt) = &t.hardware.mid_bolt {
         for p in &mids {
             hw.push(bolt_mesh(p, mid_bolt));
+        }
+    }
+    // Facade: the three joint plates of every node, across its axis and spread over the grip
+    // of the central bolt (both ends and the middle), drilled for it, edges along the first A
+    // line through the node. The joint itself is schematic (see the fabrication notes).
+    if let Some(plate) = fab.parts.iter().find(|p| p.kind == PartKind::JointPlate) {
+        let th = plate.thickness_mm * 1e-3;
+        let reach = 0.5 * t.hardware.node_bolt.length_mm * 1e-3 - th;
+        let bore = plate
+            .holes
+            .iter()
+            .find(|h| h.feature == "central bolt")
+            .map_or(0.0, |h| 0.5 * h.diameter_mm * 1e-3);
+        for (p, along) in &node_dirs {
+            let n = p.normal.normalize();
+            let u = (along - n * along.dot(&n)).normalize();
+            let v = n.cross(&u);
+            for e in [-1.0, 0.0, 1.0] {
+                let c = p.position + n * (e * (reach - 0.5 * th));
+                let mut m = mesh(&plate.id, Finish::Hardware, extras(plate));
+                let half = 0.5 * plate.width_mm * 1e-3;
+                cuboid(
+                    c,
+                    [u, v, n],
+                    [half, 0.5 * plate.length_mm * 1e-3, 0.5 * th],
+                    bore,
+                    &mut m,
+                );
+                hw.push(m);
+            }
         }
     }
     // Level spacers on the node axes, between the two levels.
@@ -295,7 +506,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             let base = m.positions.len() as u32;
             for p in &pts {
                 let q = p + n * (side * h);
-                m.positions.push([q.x as f32, q.y as f32, q.z as f32]);
+                m.positions.push([q.x, q.y, q.z]);
                 let nn = n * side;
                 m.normals.push([nn.x as f32, nn.y as f32, nn.z as f32]);
             }
@@ -307,7 +518,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             let out = ((p + q) * 0.5 - (pts[0] + pts[1] + pts[2] + pts[3]) * 0.25).normalize();
             let base = m.positions.len() as u32;
             for v in [p - n * h, q - n * h, q + n * h, p + n * h] {
-                m.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+                m.positions.push([v.x, v.y, v.z]);
                 m.normals.push([out.x as f32, out.y as f32, out.z as f32]);
             }
             push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
@@ -330,4 +541,132 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         }
     }
     groups
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
+    /// positions far from the origin are not lost).
+    fn mesh_volume(m: &MeshPart) -> f64 {
+        let o = Vec3::from(m.positions[0]);
+        let p = |i: u32| Vec3::from(m.positions[i as usize]) - o;
+        m.indices
+            .chunks(3)
+            .map(|t| p(t[0]).dot(&p(t[1]).cross(&p(t[2]))) / 6.0)
+            .sum()
+    }
+
+    /// The ends of the slats cut along a crop plane run parallel to it in 3D: the line across
+    /// the end face at mid-thickness keeps one distance to the plane (the end node's own
+    /// distance, within the 0.6 m reach of the end-cut rule, plus the slat's overhang beyond
+    /// it), so the solid's ends follow the blank's end cuts in angle and sign. (A saw cut square to the board cannot be flush across the thickness
+    /// where the plane meets the slat obliquely.) A square or mirrored end would tilt by
+    /// `w·tan α` (> 2 mm at the 3° the test requires).
+    #[test]
+    fn slat_ends_run_parallel_to_their_crop_planes() {
+        let t = crate::scenario::load_template("bamboo-roof").expect("template");
+        let web = crate::pipeline::strip_web(&t).expect("web");
+        let set =
+            crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+        let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+        let planes = lamella_fabrication::slats::crop_planes(set.web.crop());
+        let (mut checked, mut steep, mut worst) = (0, 0, 0.0f64);
+        for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {
+            let Some(p) = fab
+                .parts
+                .iter()
+                .find(|p| p.id == m.name && p.kind == PartKind::Slat)
+            else {
+                continue;
+            };
+            let slat = set.slats.iter().find(|s| s.id == p.source).expect("slat");
+            // End caps: the four-cornered faces without holes; corners ordered [λ0, −h],
+            // [λ1, −h], [λ1, h], [λ0, h] as the sweep writes them.
+            let caps: Vec<[Vec3; 4]> = m
+                .faces
+                .iter()
+                .filter_map(|f| match f {
+                    Face::Polygon { outer, holes } if outer.len() == 4 && holes.is_empty() => {
+                        let c = |k: usize| Vec3::from(m.positions[outer[k] as usize]);
+                        Some([c(0), c(1), c(2), c(3)])
+                    }
+                    _ => None,
+                })
+                .collect();
+            for (k, cut) in slat.end_cuts.iter().enumerate() {
+                // Pieces of a split slat keep the slat's cut only at the slat's own ends.
+                if p.end_cuts_deg[k] != cut.angle_deg || cut.angle_deg == 0.0 {
+                    continue;
+                }
+                // The cap nearest the plane, and how much its mid-thickness line tilts.
+                let (near, tilt) = planes
+                    .iter()
+                    .filter(|pl| pl.label == cut.along)
+                    .flat_map(|pl| {
+                        let (o, n) = (Vec3::from(pl.point), Vec3::from(pl.normal).normalize());
+                        caps.iter().map(move |c| {
+                            let dist = |x: Vec3| (x - o).dot(&n);
+                            let (a, b) = ((c[0] + c[3]) * 0.5, (c[1] + c[2]) * 0.5);
+                            (dist(a).abs().min(dist(b).abs()), (dist(a) - dist(b)).abs())
+                        })
+                    })
+                    .fold((f64::INFINITY, 0.0), |x, y| if y.0 < x.0 { y } else { x });
+                assert!(
+                    near < 0.6,
+                    "{} {}: no end face near its plane ({:.3} m)",
+                    p.id,
+                    cut.end,
+                    near
+                );
+                assert!(
+                    tilt < 1e-3,
+                    "{} {}: end tilts {:.2} mm against its plane",
+                    p.id,
+                    cut.end,
+                    tilt * 1e3
+                );
+                worst = worst.max(tilt);
+                checked += 1;
+                steep += (cut.angle_deg.abs() > 3.0) as usize;
+            }
+        }
+        eprintln!(
+            "{checked} cut ends parallel to their planes, worst tilt {:.3} mm",
+            worst * 1e3
+        );
+        assert!(
+            checked > 20 && steep > 5,
+            "{checked} ends checked, {steep} steeper than 3°"
+        );
+    }
+
+    /// Every slat and beam strip mesh (the glTF mesh carries no holes) encloses its flat
+    /// blank's length × width × thickness within 0.1 %: the sweep neither folds near holes
+    /// nor loses volume on warped facets.
+    #[test]
+    fn slat_meshes_hold_the_blank_volume() {
+        for name in ["bamboo-roof", "steel-glass-facade"] {
+            let t = crate::scenario::load_template(name).expect("template");
+            let web = crate::pipeline::strip_web(&t).expect("web");
+            let set = crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default())
+                .expect("strips");
+            let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+            let mut checked = 0;
+            for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {
+                let Some(p) = fab.parts.iter().find(|p| p.id == m.name) else {
+                    continue;
+                };
+                if !matches!(p.kind, PartKind::Slat | PartKind::BeamStrip) {
+                    continue;
+                }
+                let blank = p.length_mm * p.width_mm * p.thickness_mm * 1e-9;
+                let rel = mesh_volume(m) / blank - 1.0;
+                assert!(rel.abs() < 1e-3, "{name} {}: volume off by {rel:+.5}", p.id);
+                checked += 1;
+            }
+            assert!(checked > 50, "{name}: only {checked} slats checked");
+        }
+    }
 }

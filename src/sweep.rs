@@ -1,27 +1,41 @@
 //! Sweeping a slat's box section along its strip, with the drilled holes built into the solid.
 //!
-//! Sections are placed where the slat needs them (every 50 mm, or sooner where the section
-//! turns by 1 mm at a corner). Around every hole the slat is modelled as a straight piece: the
-//! two sections that bound it are the hole's own section moved along the tangent, so its faces
-//! there are exact planes, the hole is a polygonal loop in the two faces it passes through and
-//! its wall is made of planar quads. The mesh (for glTF) keeps those faces whole; the polygon
-//! faces (for STEP) carry the holes.
+//! Candidate sections are taken every [`CANDIDATE_STEP_M`]; of those the sweep keeps as few as
+//! it can so that every dropped section's corners stay within [`SWEEP_TOL_M`] of the straight
+//! edges between the kept ones and no facet warps more than [`FACET_WARP_TOL_M`]. Around every hole the slat is
+//! modelled as a straight piece: the two sections that bound it are the hole's own section moved
+//! along the tangent, so its faces there are exact planes, the hole is a circle in the two
+//! faces it passes through and its wall a cylinder. Where the rulings swing
+//! fast (near nodes) a curve section next to a piece could lie partly behind the piece's end
+//! plane and fold the solid; such sections are dropped. The mesh (for glTF) keeps the holed
+//! faces whole; the polygon faces (for STEP) carry the holes.
 
 use lamella_core::Vec3;
 use lamella_core::strips::{Strip, StripModel};
-use lamella_exporters::gltf::{Face, MeshPart};
+use lamella_exporters::gltf::{Circle, Face, MeshPart};
 use lamella_fabrication::slats::{Slat, slat_arc_length};
 
-/// Sweep samples per metre of slat (one every 50 mm: the chord error on a 3 m radius is
-/// 0.1 mm, on the 16 m radius of the facade mullions 0.02 mm).
-const SAMPLES_PER_M: f64 = 20.0;
+/// Spacing of the candidate sections along the slat (metres).
+const CANDIDATE_STEP_M: f64 = 0.005;
 
-/// Largest corner displacement (mm) of a section relative to the previous kept one beyond a
-/// translation: bounds how far a triangulated twisted face strays from the slat surface.
-const TWIST_STEP_MM: f64 = 1.0;
+/// Largest distance (metres) of a dropped section's corner from the straight edges between
+/// the kept sections: how far the facet edges may stray from the slat's edges (0.1 mm; the
+/// volume is then short by about `κ·tol/3`, relative: 1e-5 on a 3 m radius).
+const SWEEP_TOL_M: f64 = 1e-4;
 
-/// Sides of the polygon a hole is modelled by.
-const HOLE_SIDES: usize = 16;
+/// Largest warp (metres) of a facet's four corners (the distance between its diagonals) on a
+/// twisted strip: its two triangles then stray at most half of it from the ruled face between
+/// the sections. Opposite faces stray alike (parallel diagonals), so the thickness and the
+/// volume hold; 0.5 mm keeps facets of a 200 mm face twisting 0.05 rad/m about 50 mm long.
+const FACET_WARP_TOL_M: f64 = 5e-4;
+
+/// Closest approach (metres) a curve section may keep to a straight piece's end plane: nearer
+/// ones would make sliver facets.
+const PIECE_GAP_M: f64 = 5e-4;
+
+/// Longest facet along the slat (metres), so straight members still get sections for
+/// rendering and their triangles stay reasonably shaped.
+const MAX_FACET_M: f64 = 0.5;
 
 /// A hole through the slat: at slat distance `s_m`, `lambda_m` across the strip, radius.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -111,13 +125,8 @@ fn section(
     })
 }
 
-/// The unit direction across the strip in the face plane, perpendicular to the tangent.
-fn in_plane(sec: &Section) -> Vec3 {
-    (sec.dir - sec.t * sec.dir.dot(&sec.t)).normalize()
-}
-
 fn push(mesh: &mut MeshPart, v: Vec3, n: Vec3) -> u32 {
-    mesh.positions.push([v.x as f32, v.y as f32, v.z as f32]);
+    mesh.positions.push([v.x, v.y, v.z]);
     mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
     (mesh.positions.len() - 1) as u32
 }
@@ -131,7 +140,7 @@ pub fn push_quad(mesh: &mut MeshPart, q: [u32; 4]) {
 /// Flips every triangle whose winding disagrees with its vertices' normals.
 pub fn orient_outward(mesh: &mut MeshPart) {
     for tri in mesh.indices.chunks_mut(3) {
-        let p = |i: u32| Vec3::from(mesh.positions[i as usize].map(f64::from));
+        let p = |i: u32| Vec3::from(mesh.positions[i as usize]);
         let n = Vec3::from(mesh.normals[tri[0] as usize].map(f64::from));
         let w = (p(tri[1]) - p(tri[0])).cross(&(p(tri[2]) - p(tri[0])));
         if w.dot(&n) < 0.0 {
@@ -140,20 +149,153 @@ pub fn orient_outward(mesh: &mut MeshPart) {
     }
 }
 
-/// Sweeps a box section along `strip` from slat distance `s0` to `s1` (metres) with `holes`
-/// through its faces at `e = ±thickness/2`.
-#[allow(clippy::too_many_arguments)]
-pub fn sweep(
-    strip: &Strip,
-    table: &[(f64, f64)],
-    s0: f64,
-    s1: f64,
-    lam: [f64; 2],
-    d: f64,
-    thickness: f64,
-    holes: &[Hole3],
-    mesh: &mut MeshPart,
-) {
+/// Shears the first and last of the sorted candidate sections along the slat so the solid's
+/// ends follow the end cuts (`tan`, see [`Stretch::end_cut_tan`]), and drops the sections that
+/// would reach beyond those end planes (except the ends of straight pieces).
+fn shear_ends(cand: &mut Vec<(f64, Section)>, lam: [f64; 2], tan: [f64; 2], pieces: &[(f64, f64)]) {
+    let n = cand.len();
+    if n < 2 {
+        return;
+    }
+    let mid = 0.5 * (lam[0] + lam[1]);
+    let at = [lam[0], lam[1], lam[1], lam[0]];
+    for (i, tn) in [(0, tan[0]), (n - 1, tan[1])] {
+        let sec = &mut cand[i].1;
+        // A developable strip's section runs along the ruling, which leans along the slat by
+        // `dir·t` per unit across: take that lean out so the end follows the blank's cut line.
+        let lean = sec.dir.dot(&sec.t);
+        let t = sec.t;
+        for (c, l) in sec.corners.iter_mut().zip(at) {
+            *c += t * ((l - mid) * tn - l * lean);
+        }
+    }
+    // The end planes, their normals along the slat.
+    let plane = |sec: &Section| {
+        let nrm = (sec.corners[1] - sec.corners[0])
+            .cross(&(sec.corners[3] - sec.corners[0]))
+            .normalize();
+        (
+            sec.corners[0],
+            if nrm.dot(&sec.t) < 0.0 { -nrm } else { nrm },
+        )
+    };
+    let ((a, na), (b, nb)) = (plane(&cand[0].1), plane(&cand[n - 1].1));
+    let mut i = 0;
+    cand.retain(|(s, c)| {
+        let k = i;
+        i += 1;
+        let piece = c.hole_start.is_some() || pieces.iter().any(|p| (p.1 - s).abs() < 1e-9);
+        debug_assert!(
+            !piece
+                || c.corners
+                    .iter()
+                    .all(|x| (x - a).dot(&na) > 0.0 && (b - x).dot(&nb) > 0.0),
+            "a hole's straight piece reaches beyond the slat's end cut"
+        );
+        k == 0
+            || k + 1 == n
+            || piece
+            || c.corners
+                .iter()
+                .all(|x| (x - a).dot(&na) > PIECE_GAP_M && (b - x).dot(&nb) > PIECE_GAP_M)
+    });
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn to_segment(p: Vec3, a: Vec3, b: Vec3) -> f64 {
+    let ab = b - a;
+    let u = ((p - a).dot(&ab) / ab.norm_squared().max(1e-30)).clamp(0.0, 1.0);
+    (p - (a + ab * u)).norm()
+}
+
+/// Distance between the diagonals `a`–`c` and `b`–`e` of a quad (0 when it is planar).
+fn warp(a: Vec3, b: Vec3, c: Vec3, e: Vec3) -> f64 {
+    let n = (c - a).cross(&(e - b));
+    let len = n.norm();
+    if len < 1e-30 {
+        return 0.0;
+    }
+    (b - a).dot(&n).abs() / len
+}
+
+/// The sections to build the solid from: the first, the last, both ends of every straight
+/// piece, and in between as few as keep every dropped corner within [`SWEEP_TOL_M`] of the
+/// edges between its neighbours (greedy: each kept section reaches as far as it can).
+fn keep_sections(cand: &[(f64, Section)]) -> Vec<Section> {
+    let mut out: Vec<Section> = Vec::new();
+    let Some(first) = cand.first() else {
+        return out;
+    };
+    out.push(first.1);
+    let mut last = 0usize;
+    let forced = |k: usize| {
+        k + 1 == cand.len() || cand[k].1.hole_start.is_some() || cand[k - 1].1.hole_start.is_some()
+    };
+    let fits = |from: usize, to: usize| {
+        let (a, b) = (&cand[from].1.corners, &cand[to].1.corners);
+        cand[to].0 - cand[from].0 <= MAX_FACET_M
+            && (0..4).all(|q| warp(a[q], a[(q + 1) % 4], b[(q + 1) % 4], b[q]) <= FACET_WARP_TOL_M)
+            && (from + 1..to).all(|i| {
+                (0..4).all(|q| {
+                    to_segment(
+                        cand[i].1.corners[q],
+                        cand[from].1.corners[q],
+                        cand[to].1.corners[q],
+                    ) <= SWEEP_TOL_M
+                })
+            })
+    };
+    let mut k = 1;
+    while k < cand.len() {
+        // A piece's end follows its start directly.
+        if cand[last].1.hole_start.is_some() && k == last + 1 {
+            out.push(cand[k].1);
+            last = k;
+            k += 1;
+            continue;
+        }
+        if !fits(last, k) && k > last + 1 {
+            out.push(cand[k - 1].1);
+            last = k - 1;
+            continue;
+        }
+        if forced(k) {
+            out.push(cand[k].1);
+            last = k;
+        }
+        k += 1;
+    }
+    out
+}
+
+/// What [`sweep`] builds: a box section over a stretch of a slat.
+#[derive(Debug, Clone, Copy)]
+pub struct Stretch<'a> {
+    /// Slat distances of the two ends (metres, from the slat datum).
+    pub s_m: [f64; 2],
+    /// Range across the strip (metres along the section direction), lower first.
+    pub lam_m: [f64; 2],
+    /// Offset of the section's centre along the normal of the slat's plane (metres).
+    pub offset_m: f64,
+    pub thickness_m: f64,
+    /// Tangents of the end-cut angles at the start and the end (0: square), in the
+    /// convention of the flat blank: the cut passes through the mid-width at the end and
+    /// reaches `(λ − λ_mid)·tan` further along the slat at `λ`.
+    pub end_cut_tan: [f64; 2],
+    /// Holes through the faces at `e = ±thickness/2`.
+    pub holes: &'a [Hole3],
+}
+
+/// Sweeps the box section of `st` along `strip` (`table`: the slat's arc lengths) into `mesh`.
+pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshPart) {
+    let (s0, s1, lam, d, thickness, holes) = (
+        st.s_m[0],
+        st.s_m[1],
+        st.lam_m,
+        st.offset_m,
+        st.thickness_m,
+        st.holes,
+    );
     let h = 0.5 * thickness;
     // The straight pieces around the holes, as slat-distance intervals.
     let pieces: Vec<(f64, f64)> = holes
@@ -164,8 +306,8 @@ pub fn sweep(
         })
         .collect();
     let inside = |s: f64| pieces.iter().any(|&(a, b)| s > a - 1e-6 && s < b + 1e-6);
-    let n = (((s1 - s0) * 200.0).ceil() as usize).max(1);
-    let mut cand: Vec<(f64, Section)> = Vec::with_capacity(n + 1);
+    let n = (((s1 - s0) / CANDIDATE_STEP_M).ceil() as usize).max(1);
+    let mut cand: Vec<(f64, Section)> = Vec::with_capacity(n + 1 + 2 * holes.len());
     for k in 0..=n {
         let s = s0 + (s1 - s0) * k as f64 / n as f64;
         if inside(s) {
@@ -175,6 +317,7 @@ pub fn sweep(
             cand.push((s, sec));
         }
     }
+    let mut ends: Vec<(Section, Section)> = Vec::with_capacity(holes.len());
     for (k, (hh, &(a, b))) in holes.iter().zip(&pieces).enumerate() {
         // Both ends of the straight piece from the hole's own section.
         if let (Some(mut p0), Some(p1)) = (
@@ -184,36 +327,53 @@ pub fn sweep(
             p0.hole_start = Some(k);
             cand.push((a, p0));
             cand.push((b, p1));
+            ends.push((p0, p1));
         }
     }
+    // Curve sections reaching behind a piece's end plane (or ahead of its start plane) would
+    // fold the solid there.
+    cand.retain(|(s, c)| {
+        c.hole_start.is_some()
+            || ends.iter().zip(&pieces).all(|((p0, p1), &(a, b))| {
+                let along = |p: &Section, q: usize| (c.corners[q] - p.corners[q]).dot(&p.t);
+                if *s < a - 1e-9 {
+                    (0..4).all(|q| along(p0, q) < -PIECE_GAP_M)
+                } else if *s > b + 1e-9 {
+                    (0..4).all(|q| along(p1, q) > PIECE_GAP_M)
+                } else {
+                    // The piece's own end section.
+                    true
+                }
+            })
+    });
     cand.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut sections: Vec<Section> = Vec::new();
-    let step = 1.0 / SAMPLES_PER_M;
-    for (k, (_, c)) in cand.iter().enumerate() {
-        let keep = match sections.last() {
-            None => true,
-            Some(last) => {
-                let along = (c.centre - last.centre).norm();
-                let shift = c.corners[0] - last.corners[0];
-                let turn = (0..4)
-                    .map(|q| (c.corners[q] - last.corners[q] - shift).norm())
-                    .fold(0.0, f64::max);
-                k + 1 == cand.len()
-                    || c.hole_start.is_some()
-                    || last.hole_start.is_some()
-                    || along >= step - 1e-9
-                    || turn >= TWIST_STEP_MM * 1e-3
-                    || cand.get(k + 1).is_some_and(|n| n.1.hole_start.is_some())
-            }
-        };
-        if keep {
-            sections.push(*c);
-        }
-    }
+    shear_ends(&mut cand, lam, st.end_cut_tan, &pieces);
+    let sections = keep_sections(&cand);
     if sections.len() < 2 {
         return;
     }
-    let with_faces = !holes.is_empty();
+    // Every hole's two rims (at e = −h, then +h, on the axis across the slat) and its wall.
+    let mut rims = vec![0usize; holes.len()];
+    for (k, sec) in sections.iter().enumerate() {
+        let (Some(hi), Some(next)) = (sec.hole_start, sections.get(k + 1)) else {
+            continue;
+        };
+        let hh = holes[hi];
+        let mid = (sec.centre + next.centre) * 0.5 + sec.dir * hh.lambda_m + sec.across * d;
+        rims[hi] = mesh.circles.len();
+        for e in [-h, h] {
+            let c = mid + sec.across * e;
+            mesh.circles.push(Circle {
+                centre: [c.x, c.y, c.z],
+                axis: [sec.across.x, sec.across.y, sec.across.z],
+                ref_dir: [sec.t.x, sec.t.y, sec.t.z],
+                radius_m: hh.radius_m,
+            });
+        }
+        mesh.faces.push(Face::Bore {
+            rims: [rims[hi], rims[hi] + 1],
+        });
+    }
     // Four long faces, each with its own vertices (sharp edges), normals from the section.
     for side in 0..4 {
         let base = mesh.positions.len() as u32;
@@ -226,7 +386,13 @@ pub fn sweep(
             push(mesh, p, nrm);
             push(mesh, q, nrm);
         }
-        for k in 0..sections.len() - 1 {
+        // The B-rep faces: a ruled band between holes, the straight pieces as planar faces.
+        let band = |k0: usize, k1: usize| Face::Band {
+            left: (k0..=k1).map(|k| base + 2 * k as u32).collect(),
+            right: (k0..=k1).map(|k| base + 2 * k as u32 + 1).collect(),
+        };
+        let mut run_start = 0usize;
+        for (k, sec) in sections[..sections.len() - 1].iter().enumerate() {
             let k32 = k as u32;
             let (a, b, c, e) = (
                 base + 2 * k32,
@@ -234,54 +400,37 @@ pub fn sweep(
                 base + 2 * k32 + 3,
                 base + 2 * k32 + 2,
             );
-            let hole = sections[k].hole_start.filter(|_| side == 0 || side == 2);
-            // Alternate the diagonal so the triangles' strays from the twisted face cancel.
-            let quad = if k % 2 == 0 {
+            // Opposite faces take parallel diagonals, so where a facet is warped the two faces
+            // stray the same way and the volume stays; alternating along the slat keeps the
+            // facets from leaning one way.
+            let quad = if (k + side / 2) % 2 == 0 {
                 [a, b, c, e]
             } else {
                 [b, c, e, a]
             };
             push_quad(mesh, quad);
-            if !with_faces {
+            let Some(hi) = sec.hole_start else {
                 continue;
+            };
+            if k > run_start {
+                mesh.faces.push(band(run_start, k));
             }
-            match hole {
-                None if sections[k].hole_start.is_some() => mesh.faces.push(Face {
+            run_start = k + 1;
+            if side == 1 || side == 3 {
+                mesh.faces.push(Face::Polygon {
                     outer: vec![a, b, c, e],
                     holes: Vec::new(),
-                }),
-                None => {
-                    mesh.faces.push(Face {
-                        outer: vec![quad[0], quad[1], quad[2]],
-                        holes: Vec::new(),
-                    });
-                    mesh.faces.push(Face {
-                        outer: vec![quad[0], quad[2], quad[3]],
-                        holes: Vec::new(),
-                    });
-                }
-                Some(hi) => {
-                    let sec = &sections[k];
-                    let e_off = if side == 0 { -h } else { h };
-                    let hh = holes[hi];
-                    let centre = (sec.centre + sections[k + 1].centre) * 0.5
-                        + sec.dir * hh.lambda_m
-                        + sec.across * (d + e_off);
-                    let nrm = sec.across * e_off.signum();
-                    let ring: Vec<u32> = (0..HOLE_SIDES)
-                        .map(|q| {
-                            let ang = std::f64::consts::TAU * q as f64 / HOLE_SIDES as f64;
-                            let p = centre
-                                + (sec.t * ang.cos() + in_plane(sec) * ang.sin()) * hh.radius_m;
-                            push(mesh, p, nrm)
-                        })
-                        .collect();
-                    mesh.faces.push(Face {
-                        outer: vec![a, b, c, e],
-                        holes: vec![ring],
-                    });
-                }
+                });
+                continue;
             }
+            let rim = rims[hi];
+            mesh.faces.push(Face::Polygon {
+                outer: vec![a, b, c, e],
+                holes: vec![if side == 0 { rim } else { rim + 1 }],
+            });
+        }
+        if sections.len() - 1 > run_start {
+            mesh.faces.push(band(run_start, sections.len() - 1));
         }
     }
     for (end, sign) in [(0usize, -1.0), (sections.len() - 1, 1.0)] {
@@ -289,43 +438,10 @@ pub fn sweep(
         let nrm = sec.t * sign;
         let q: Vec<u32> = sec.corners.iter().map(|v| push(mesh, *v, nrm)).collect();
         push_quad(mesh, [q[0], q[1], q[2], q[3]]);
-        if with_faces {
-            mesh.faces.push(Face {
-                outer: q,
-                holes: Vec::new(),
-            });
-        }
-    }
-    // Hole walls: quads between the two rings (STEP only; the glTF mesh stays unholed).
-    if with_faces {
-        for (k, sec) in sections.iter().enumerate() {
-            let Some(hi) = sec.hole_start else { continue };
-            let Some(next) = sections.get(k + 1) else {
-                continue;
-            };
-            let hh = holes[hi];
-            let mid = (sec.centre + next.centre) * 0.5 + sec.dir * hh.lambda_m + sec.across * d;
-            let ring = |e: f64, q: usize| {
-                let ang = std::f64::consts::TAU * q as f64 / HOLE_SIDES as f64;
-                mid + sec.across * e + (sec.t * ang.cos() + in_plane(sec) * ang.sin()) * hh.radius_m
-            };
-            for q in 0..HOLE_SIDES {
-                let (q2, ang) = (
-                    (q + 1) % HOLE_SIDES,
-                    std::f64::consts::TAU * (q as f64 + 0.5) / HOLE_SIDES as f64,
-                );
-                // The wall faces the hole's axis.
-                let inward = -(sec.t * ang.cos() + in_plane(sec) * ang.sin());
-                let v: Vec<u32> = [ring(-h, q), ring(-h, q2), ring(h, q2), ring(h, q)]
-                    .iter()
-                    .map(|p| push(mesh, *p, inward))
-                    .collect();
-                mesh.faces.push(Face {
-                    outer: v,
-                    holes: Vec::new(),
-                });
-            }
-        }
+        mesh.faces.push(Face::Polygon {
+            outer: q,
+            holes: Vec::new(),
+        });
     }
     orient_outward(mesh);
 }

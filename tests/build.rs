@@ -124,10 +124,11 @@ fn check_gltf(out: &Path, prefix: &str) {
     }
 }
 
-/// OpenCASCADE (XDE) on `model/assembly.step`: every solid valid, as many solids as the
-/// manifest's model, each named and coloured; slat volumes against length × width × thickness
-/// minus their holes (which are built into the solids). Measured: within 0.26 %; the 0.1 % the
-/// 3D hand-off asks is not reached yet.
+/// OpenCASCADE (XDE) on `model/assembly.step`: every solid valid, one per schedule piece named
+/// with its ID (their number is the manifest's part count) and the bolts besides, coloured; slat volumes against length × width × thickness
+/// minus their holes (which are built into the solids), within the 0.1 % the 3D hand-off asks
+/// (measured 0.043 % on the roof: the twisted A slats, whose blanks are measured along their
+/// mid-width line).
 fn check_step(out: &Path) {
     let Some(py) = validator_python() else { return };
     let m: serde_json::Value =
@@ -136,10 +137,8 @@ fn check_step(out: &Path) {
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/check_step.py");
     let o = Command::new(py)
         .arg(script)
-        .arg(out.join("model/assembly.step"))
-        .arg(out.join("schedules/parts.csv"))
-        .arg(m["counts"]["model_solids"].to_string())
-        .arg("5e-3")
+        .arg(out)
+        .arg("1e-3")
         .output()
         .expect("python runs");
     assert!(
@@ -373,6 +372,7 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
     check_cut_files(&out, 15.0);
     check_documents(&out);
     check_gltf(&out, "F");
+    check_step(&out);
     let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
     let web = lamella::pipeline::strip_web(&t).expect("web");
     let any = |_: usize, _: usize| true;

@@ -49,11 +49,31 @@ impl Finish {
     }
 }
 
-/// A planar polygon face of a solid (indices into the mesh positions), with inner loops.
+/// A circle of a solid's B-rep (metres): the rim of a drilled hole, running anticlockwise
+/// about `axis` from `centre + radius_m·ref_dir`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    pub centre: [f64; 3],
+    /// Unit axis.
+    pub axis: [f64; 3],
+    /// Unit direction perpendicular to the axis.
+    pub ref_dir: [f64; 3],
+    pub radius_m: f64,
+}
+
+/// A face of a solid for the B-rep writers (vertex indices into the mesh positions, circle
+/// indices into its circles).
 #[derive(Debug, Clone, PartialEq)]
-pub struct Face {
-    pub outer: Vec<u32>,
-    pub holes: Vec<Vec<u32>>,
+pub enum Face {
+    /// A planar polygon, with drilled holes (circles in its plane) as inner bounds.
+    Polygon { outer: Vec<u32>, holes: Vec<usize> },
+    /// A ruled band between two rows of vertices of equal length (at least 2): bilinear
+    /// between consecutive rungs `left[i]`–`right[i]`, as a swept face is between its
+    /// sections. Written as one degree-1 B-spline surface instead of two triangles per rung.
+    Band { left: Vec<u32>, right: Vec<u32> },
+    /// The cylindrical wall of a hole between two circles on one axis (the first at the start
+    /// of the axis), facing the axis.
+    Bore { rims: [usize; 2] },
 }
 
 /// A triangle mesh of one part (metres, Z up as the web; the file turns it).
@@ -61,13 +81,17 @@ pub struct Face {
 pub struct MeshPart {
     pub name: String,
     pub finish: Finish,
-    pub positions: Vec<[f32; 3]>,
+    /// Vertex positions (metres, full precision: the B-rep writers use them as they are;
+    /// glTF stores them as f32).
+    pub positions: Vec<[f64; 3]>,
     /// Unit normals, one per position.
     pub normals: Vec<[f32; 3]>,
     pub indices: Vec<u32>,
-    /// The solid's faces as planar polygons with holes, when the triangles do not say it all
-    /// (drilled holes); empty means the triangles are the faces. Used by STEP, not glTF.
+    /// The solid's faces (planar polygons with holes, ruled bands) when the triangles do not
+    /// say it all; empty means the triangles are the faces. Used by STEP, not glTF.
     pub faces: Vec<Face>,
+    /// The circles the faces refer to.
+    pub circles: Vec<Circle>,
     pub extras: Value,
 }
 
@@ -114,9 +138,10 @@ pub fn glb(project: &str, groups: &[Group]) -> Vec<u8> {
             let (mut lo, mut hi) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
             for v in &p.positions {
                 for k in 0..3 {
-                    lo[k] = lo[k].min(v[k]);
-                    hi[k] = hi[k].max(v[k]);
-                    pos.extend_from_slice(&v[k].to_le_bytes());
+                    let x = v[k] as f32;
+                    lo[k] = lo[k].min(x);
+                    hi[k] = hi[k].max(x);
+                    pos.extend_from_slice(&x.to_le_bytes());
                 }
             }
             let mut nor = Vec::with_capacity(12 * p.normals.len());

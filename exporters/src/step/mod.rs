@@ -1,18 +1,23 @@
 //! STEP AP214 (ISO 10303-21, `AUTOMOTIVE_DESIGN`) of the assembly: every part a named product
-//! with one faceted B-rep solid (planar triangular faces sharing their edges, a closed shell),
+//! with one B-rep solid (a closed shell of faces sharing their edges: planar polygons, and on
+//! swept slats one ruled degree-1 B-spline band per long side between holes),
 //! a colour per family, and an assembly tree project → family → part built from
 //! NEXT_ASSEMBLY_USAGE_OCCURRENCE with context-dependent shape representations, so CAD importers
 //! (OCCT's XDE) see names, colours and structure. Millimetres; a fixed header (no time stamp).
 //!
 //! Written directly, not through a modelling kernel: the solids are the closed meshes of the
-//! glTF model (welded by position) with their polygon faces where holes are drilled, so both
+//! glTF model (welded by position) with their B-rep faces where the mesh has them, so both
 //! files show the same geometry and the STEP solids carry the holes.
 
 use std::collections::HashMap;
 use std::fmt::Write;
 
+mod brep;
+
 use crate::fmt_fixed;
-use crate::gltf::{Finish, Group, MeshPart};
+use crate::gltf::{Finish, Group};
+
+use brep::solid;
 
 struct Out {
     text: String,
@@ -32,6 +37,20 @@ fn num(v: f64) -> String {
     // STEP reals need a decimal point.
     let s = fmt_fixed(v, 6);
     if s.contains('.') { s } else { format!("{s}.") }
+}
+
+/// A unit-vector component: with 15 decimals, so a line drawn from one written point along a
+/// written direction meets the next written point far within the reader's confusion
+/// tolerance (1e-7 mm in OCCT).
+fn unit_num(v: f64) -> String {
+    let s = fmt_fixed(v, 15);
+    if s.contains('.') { s } else { format!("{s}.") }
+}
+
+/// A coordinate (millimetres) on the 1e-6 mm grid `num` writes, so geometry derived from it
+/// (directions, lengths) is derived from what the file says.
+fn on_grid(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
 }
 
 fn name(s: &str) -> String {
@@ -151,189 +170,6 @@ fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), l
     o.add(&format!(
         "CONTEXT_DEPENDENT_SHAPE_REPRESENTATION(#{rr},#{pds})"
     ));
-}
-
-/// A face as welded vertex loops (outer, inner) with the outward normal of the mesh there.
-type Poly = (Vec<usize>, Vec<Vec<usize>>, [f64; 3]);
-
-/// The faceted solid of a closed mesh (metres in, millimetres out); `None` if it is empty.
-fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
-    if mesh.indices.len() < 12 {
-        return None;
-    }
-    // Weld by position.
-    let mut index: HashMap<[u32; 3], usize> = HashMap::new();
-    let mut verts: Vec<[f64; 3]> = Vec::new();
-    let mut remap = Vec::with_capacity(mesh.positions.len());
-    for p in &mesh.positions {
-        let key = [p[0].to_bits(), p[1].to_bits(), p[2].to_bits()];
-        let k = *index.entry(key).or_insert_with(|| {
-            verts.push([
-                f64::from(p[0]) * 1e3,
-                f64::from(p[1]) * 1e3,
-                f64::from(p[2]) * 1e3,
-            ]);
-            verts.len() - 1
-        });
-        remap.push(k);
-    }
-    let points: Vec<usize> = verts
-        .iter()
-        .map(|v| {
-            o.add(&format!(
-                "CARTESIAN_POINT('',({},{},{}))",
-                num(v[0]),
-                num(v[1]),
-                num(v[2])
-            ))
-        })
-        .collect();
-    let vps: Vec<usize> = points
-        .iter()
-        .map(|&c| o.add(&format!("VERTEX_POINT('',#{c})")))
-        .collect();
-    let mut edges: HashMap<(usize, usize), usize> = HashMap::new();
-    let mut faces = Vec::new();
-    // The faces: the polygon faces when the mesh has them, else its triangles.
-    let polys: Vec<Poly> = if mesh.faces.is_empty() {
-        mesh.indices
-            .chunks(3)
-            .map(|tri| {
-                let n = mesh.normals[tri[0] as usize];
-                (
-                    tri.iter().map(|&i| remap[i as usize]).collect(),
-                    Vec::new(),
-                    [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])],
-                )
-            })
-            .collect()
-    } else {
-        mesh.faces
-            .iter()
-            .map(|f| {
-                let n = mesh.normals[f.outer[0] as usize];
-                (
-                    f.outer.iter().map(|&i| remap[i as usize]).collect(),
-                    f.holes
-                        .iter()
-                        .map(|h| h.iter().map(|&i| remap[i as usize]).collect())
-                        .collect(),
-                    [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])],
-                )
-            })
-            .collect()
-    };
-    let newell = |l: &[usize]| {
-        let mut n = [0.0f64; 3];
-        for k in 0..l.len() {
-            let (a, b) = (verts[l[k]], verts[l[(k + 1) % l.len()]]);
-            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-        }
-        n
-    };
-    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-    for (mut outer, mut inner, hint) in polys {
-        outer.dedup();
-        if outer.len() < 3 || outer.first() == outer.last() {
-            continue;
-        }
-        let mut n = newell(&outer);
-        let nl = dot(n, n).sqrt();
-        if !(nl > 1e-9) {
-            continue;
-        }
-        // Outward as the mesh normals say; inner loops run the other way.
-        if dot(n, hint) < 0.0 {
-            outer.reverse();
-            n = [-n[0], -n[1], -n[2]];
-        }
-        for h in &mut inner {
-            if dot(newell(h), n) > 0.0 {
-                h.reverse();
-            }
-        }
-        let mut bounds = Vec::new();
-        for (k, lp) in std::iter::once(&outer).chain(inner.iter()).enumerate() {
-            let mut oes = Vec::new();
-            for q in 0..lp.len() {
-                let (s, e) = (lp[q], lp[(q + 1) % lp.len()]);
-                let key = (s.min(e), s.max(e));
-                let ec = match edges.get(&key) {
-                    Some(&ec) => ec,
-                    None => {
-                        let (p0, p1) = (verts[key.0], verts[key.1]);
-                        let d = [p1[0] - p0[0], p1[1] - p0[1], p1[2] - p0[2]];
-                        let l = dot(d, d).sqrt();
-                        let dir = o.add(&format!(
-                            "DIRECTION('',({},{},{}))",
-                            num(d[0] / l),
-                            num(d[1] / l),
-                            num(d[2] / l)
-                        ));
-                        let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
-                        let line = o.add(&format!("LINE('',#{},#{vec})", points[key.0]));
-                        let ec = o.add(&format!(
-                            "EDGE_CURVE('',#{},#{},#{line},.T.)",
-                            vps[key.0], vps[key.1]
-                        ));
-                        edges.insert(key, ec);
-                        ec
-                    }
-                };
-                let sense = if s == key.0 { ".T." } else { ".F." };
-                oes.push(format!(
-                    "#{}",
-                    o.add(&format!("ORIENTED_EDGE('',*,*,#{ec},{sense})"))
-                ));
-            }
-            let el = o.add(&format!("EDGE_LOOP('',({}))", oes.join(",")));
-            let kind = if k == 0 {
-                "FACE_OUTER_BOUND"
-            } else {
-                "FACE_BOUND"
-            };
-            bounds.push(format!("#{}", o.add(&format!("{kind}('',#{el},.T.)"))));
-        }
-        let (a, b) = (verts[outer[0]], verts[outer[1]]);
-        let u = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-        let nd = o.add(&format!(
-            "DIRECTION('',({},{},{}))",
-            num(n[0] / nl),
-            num(n[1] / nl),
-            num(n[2] / nl)
-        ));
-        // The reference direction must be perpendicular to the normal.
-        let un = dot(u, n) / nl;
-        let r = [
-            u[0] - un * n[0] / nl,
-            u[1] - un * n[1] / nl,
-            u[2] - un * n[2] / nl,
-        ];
-        let rl = dot(r, r).sqrt().max(1e-300);
-        let rd = o.add(&format!(
-            "DIRECTION('',({},{},{}))",
-            num(r[0] / rl),
-            num(r[1] / rl),
-            num(r[2] / rl)
-        ));
-        let ax = o.add(&format!(
-            "AXIS2_PLACEMENT_3D('',#{},#{nd},#{rd})",
-            points[outer[0]]
-        ));
-        let pl = o.add(&format!("PLANE('',#{ax})"));
-        faces.push(o.add(&format!(
-            "ADVANCED_FACE('',({}),#{pl},.T.)",
-            bounds.join(",")
-        )));
-    }
-    let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
-    let shell = o.add(&format!("CLOSED_SHELL('',({}))", list.join(",")));
-    Some(o.add(&format!(
-        "MANIFOLD_SOLID_BREP('{}',#{shell})",
-        name(&mesh.name)
-    )))
 }
 
 /// The STEP text of `project` with its groups.

@@ -1,0 +1,377 @@
+//! The B-rep solid of one mesh part: welded vertices, edges shared by their vertex chains,
+//! planar faces with drilled circles, ruled bands as degree-1 B-spline surfaces, bores as
+//! cylinders (millimetres out).
+
+use std::collections::HashMap;
+
+use super::{Out, fmt_fixed, name, num, on_grid, unit_num};
+use crate::gltf::{Circle, Face, MeshPart};
+
+/// A face as a welded vertex loop and its drilled holes (circle indices), with the outward
+/// normal of the mesh there.
+type Poly = (Vec<usize>, Vec<usize>, [f64; 3]);
+
+/// A ruled band as welded vertex rows (left, right) with the outward normal at its start.
+type Band = (Vec<usize>, Vec<usize>, [f64; 3]);
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+/// The B-rep of one solid under construction: welded points and the edges already written,
+/// each keyed by its vertex chain (a line between two vertices, a polyline along a band).
+struct Brep<'a> {
+    verts: &'a [[f64; 3]],
+    points: Vec<usize>,
+    vps: Vec<Option<usize>>,
+    edges: HashMap<Vec<usize>, usize>,
+    circles: &'a [Circle],
+    /// The closed edge of every circle once written.
+    rims: HashMap<usize, usize>,
+}
+
+impl Brep<'_> {
+    /// The vertex point of welded vertex `v`, written the first time an edge ends there.
+    fn vertex(&mut self, o: &mut Out, v: usize) -> usize {
+        *self.vps[v].get_or_insert_with(|| o.add(&format!("VERTEX_POINT('',#{})", self.points[v])))
+    }
+
+    /// An oriented edge along `chain`, writing the edge the first time it is met.
+    fn oriented(&mut self, o: &mut Out, chain: &[usize]) -> String {
+        let forward = chain[0] < chain[chain.len() - 1];
+        let key: Vec<usize> = if forward {
+            chain.to_vec()
+        } else {
+            chain.iter().rev().copied().collect()
+        };
+        let ec = match self.edges.get(&key) {
+            Some(&ec) => ec,
+            None => {
+                let (first, last) = (key[0], key[key.len() - 1]);
+                let curve = if key.len() == 2 {
+                    let d = sub(self.verts[last], self.verts[first]);
+                    let l = dot(d, d).sqrt();
+                    let dir = o.add(&format!(
+                        "DIRECTION('',({},{},{}))",
+                        unit_num(d[0] / l),
+                        unit_num(d[1] / l),
+                        unit_num(d[2] / l)
+                    ));
+                    let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
+                    o.add(&format!("LINE('',#{},#{vec})", self.points[first]))
+                } else {
+                    let cps: Vec<String> = key
+                        .iter()
+                        .map(|&v| format!("#{}", self.points[v]))
+                        .collect();
+                    let (mults, values) = uniform_knots(key.len());
+                    o.add(&format!(
+                        "B_SPLINE_CURVE_WITH_KNOTS('',1,({}),.POLYLINE_FORM.,.F.,.F.,({mults}),({values}),.UNSPECIFIED.)",
+                        cps.join(",")
+                    ))
+                };
+                let (v0, v1) = (self.vertex(o, first), self.vertex(o, last));
+                let ec = o.add(&format!("EDGE_CURVE('',#{v0},#{v1},#{curve},.T.)"));
+                self.edges.insert(key, ec);
+                ec
+            }
+        };
+        let sense = if forward { ".T." } else { ".F." };
+        format!(
+            "#{}",
+            o.add(&format!("ORIENTED_EDGE('',*,*,#{ec},{sense})"))
+        )
+    }
+
+    /// The closed edge along circle `c` (millimetres out), written the first time.
+    fn rim(&mut self, o: &mut Out, c: usize) -> usize {
+        if let Some(&e) = self.rims.get(&c) {
+            return e;
+        }
+        let ci = self.circles[c];
+        let mm = |v: [f64; 3]| [v[0] * 1e3, v[1] * 1e3, v[2] * 1e3];
+        let (centre, r) = (mm(ci.centre), ci.radius_m * 1e3);
+        let start = [
+            centre[0] + r * ci.ref_dir[0],
+            centre[1] + r * ci.ref_dir[1],
+            centre[2] + r * ci.ref_dir[2],
+        ];
+        // The rim's vertex on its circle to 1e-9 mm: the circle is not on the vertex grid.
+        let p = o.add(&fine_point(start));
+        let v = o.add(&format!("VERTEX_POINT('',#{p})"));
+        let ax = placement(o, centre, ci.axis, ci.ref_dir);
+        let circle = o.add(&format!("CIRCLE('',#{ax},{})", num(r)));
+        let e = o.add(&format!("EDGE_CURVE('',#{v},#{v},#{circle},.T.)"));
+        self.rims.insert(c, e);
+        e
+    }
+
+    /// A bound made of circle `c` alone, run anticlockwise about its axis or not.
+    fn rim_bound(&mut self, o: &mut Out, c: usize, anticlockwise: bool) -> String {
+        let e = self.rim(o, c);
+        let sense = if anticlockwise { ".T." } else { ".F." };
+        let oe = o.add(&format!("ORIENTED_EDGE('',*,*,#{e},{sense})"));
+        let el = o.add(&format!("EDGE_LOOP('',(#{oe}))"));
+        format!("#{}", o.add(&format!("FACE_BOUND('',#{el},.T.)")))
+    }
+
+    /// The cylindrical wall between rims `a` (start of the axis) and `b`, facing the axis: the
+    /// face is the cylinder reversed, so the rim at the start runs clockwise about the axis.
+    fn bore_face(&mut self, o: &mut Out, a: usize, b: usize) -> usize {
+        let ca = self.circles[a];
+        let centre = [ca.centre[0] * 1e3, ca.centre[1] * 1e3, ca.centre[2] * 1e3];
+        let ax = placement(o, centre, ca.axis, ca.ref_dir);
+        let cyl = o.add(&format!(
+            "CYLINDRICAL_SURFACE('',#{ax},{})",
+            num(ca.radius_m * 1e3)
+        ));
+        let bounds = [self.rim_bound(o, a, false), self.rim_bound(o, b, true)];
+        o.add(&format!(
+            "ADVANCED_FACE('',({}),#{cyl},.F.)",
+            bounds.join(",")
+        ))
+    }
+
+    /// A planar face bounded by `outer` (already oriented) with circular holes.
+    fn plane_face(&mut self, o: &mut Out, outer: &[usize], holes: &[usize], n: [f64; 3]) -> usize {
+        let nl = dot(n, n).sqrt();
+        let oes: Vec<String> = (0..outer.len())
+            .map(|q| self.oriented(o, &[outer[q], outer[(q + 1) % outer.len()]]))
+            .collect();
+        let el = o.add(&format!("EDGE_LOOP('',({}))", oes.join(",")));
+        let mut bounds = vec![format!(
+            "#{}",
+            o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"))
+        )];
+        for &c in holes {
+            // An inner bound runs clockwise about the face normal.
+            let anticlockwise = dot(self.circles[c].axis, n) < 0.0;
+            bounds.push(self.rim_bound(o, c, anticlockwise));
+        }
+        let u = sub(self.verts[outer[1]], self.verts[outer[0]]);
+        let nd = o.add(&format!(
+            "DIRECTION('',({},{},{}))",
+            unit_num(n[0] / nl),
+            unit_num(n[1] / nl),
+            unit_num(n[2] / nl)
+        ));
+        // The reference direction must be perpendicular to the normal.
+        let un = dot(u, n) / nl;
+        let r = [
+            u[0] - un * n[0] / nl,
+            u[1] - un * n[1] / nl,
+            u[2] - un * n[2] / nl,
+        ];
+        let rl = dot(r, r).sqrt().max(1e-300);
+        let rd = o.add(&format!(
+            "DIRECTION('',({},{},{}))",
+            unit_num(r[0] / rl),
+            unit_num(r[1] / rl),
+            unit_num(r[2] / rl)
+        ));
+        let ax = o.add(&format!(
+            "AXIS2_PLACEMENT_3D('',#{},#{nd},#{rd})",
+            self.points[outer[0]]
+        ));
+        let pl = o.add(&format!("PLANE('',#{ax})"));
+        o.add(&format!(
+            "ADVANCED_FACE('',({}),#{pl},.T.)",
+            bounds.join(",")
+        ))
+    }
+
+    /// A ruled band as one degree-1 B-spline surface (u along the rows, v from `left` to
+    /// `right`, so its normal is `∂u × ∂v`), bounded by the two row polylines and the end rungs.
+    fn band_face(&mut self, o: &mut Out, left: &[usize], right: &[usize]) -> usize {
+        let n = left.len();
+        let rows: Vec<String> = (0..n)
+            .map(|i| format!("(#{},#{})", self.points[left[i]], self.points[right[i]]))
+            .collect();
+        let (mults, values) = uniform_knots(n);
+        let srf = o.add(&format!(
+            "B_SPLINE_SURFACE_WITH_KNOTS('',1,1,({}),.UNSPECIFIED.,.F.,.F.,.F.,({mults}),(2,2),({values}),(0.,1.),.UNSPECIFIED.)",
+            rows.join(",")
+        ));
+        let back: Vec<usize> = right.iter().rev().copied().collect();
+        let oes = [
+            self.oriented(o, left),
+            self.oriented(o, &[left[n - 1], right[n - 1]]),
+            self.oriented(o, &back),
+            self.oriented(o, &[right[0], left[0]]),
+        ];
+        let el = o.add(&format!("EDGE_LOOP('',({}))", oes.join(",")));
+        let fb = o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"));
+        o.add(&format!("ADVANCED_FACE('',(#{fb}),#{srf},.T.)"))
+    }
+}
+
+/// A `CARTESIAN_POINT` to 1e-9 mm, for centres and rims of circles (millimetres in).
+fn fine_point(p: [f64; 3]) -> String {
+    let f = |v: f64| {
+        let s = fmt_fixed(v, 9);
+        if s.contains('.') { s } else { format!("{s}.") }
+    };
+    format!("CARTESIAN_POINT('',({},{},{}))", f(p[0]), f(p[1]), f(p[2]))
+}
+
+/// An `AXIS2_PLACEMENT_3D` at `origin` (millimetres) with unit `axis` and `ref_dir`.
+fn placement(o: &mut Out, origin: [f64; 3], axis: [f64; 3], ref_dir: [f64; 3]) -> usize {
+    let p = o.add(&fine_point(origin));
+    let z = o.add(&format!(
+        "DIRECTION('',({},{},{}))",
+        unit_num(axis[0]),
+        unit_num(axis[1]),
+        unit_num(axis[2])
+    ));
+    let x = o.add(&format!(
+        "DIRECTION('',({},{},{}))",
+        unit_num(ref_dir[0]),
+        unit_num(ref_dir[1]),
+        unit_num(ref_dir[2])
+    ));
+    o.add(&format!("AXIS2_PLACEMENT_3D('',#{p},#{z},#{x})"))
+}
+
+/// Multiplicities and values of a clamped degree-1 knot vector on `n` points: `0, 1, …, n−1`.
+fn uniform_knots(n: usize) -> (String, String) {
+    let mults: Vec<String> = (0..n)
+        .map(|i| if i == 0 || i + 1 == n { "2" } else { "1" }.to_string())
+        .collect();
+    let values: Vec<String> = (0..n).map(|i| num(i as f64)).collect();
+    (mults.join(","), values.join(","))
+}
+
+/// The B-rep solid of a closed mesh (metres in, millimetres out): its polygon and band faces
+/// when it has them, else its triangles; `None` if it is empty.
+pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
+    if mesh.indices.len() < 12 {
+        return None;
+    }
+    // Weld by position.
+    let mut index: HashMap<[u64; 3], usize> = HashMap::new();
+    let mut verts: Vec<[f64; 3]> = Vec::new();
+    let mut remap = Vec::with_capacity(mesh.positions.len());
+    for p in &mesh.positions {
+        let key = [p[0].to_bits(), p[1].to_bits(), p[2].to_bits()];
+        let k = *index.entry(key).or_insert_with(|| {
+            verts.push([
+                on_grid(p[0] * 1e3),
+                on_grid(p[1] * 1e3),
+                on_grid(p[2] * 1e3),
+            ]);
+            verts.len() - 1
+        });
+        remap.push(k);
+    }
+    let points: Vec<usize> = verts
+        .iter()
+        .map(|v| {
+            o.add(&format!(
+                "CARTESIAN_POINT('',({},{},{}))",
+                num(v[0]),
+                num(v[1]),
+                num(v[2])
+            ))
+        })
+        .collect();
+    // Vertex points only where edges end (a band's inner points are control points only).
+    let vps: Vec<Option<usize>> = vec![None; points.len()];
+    let hint = |i: u32| {
+        let n = mesh.normals[i as usize];
+        [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])]
+    };
+    let welded = |l: &[u32]| -> Vec<usize> { l.iter().map(|&i| remap[i as usize]).collect() };
+    let mut polys: Vec<Poly> = Vec::new();
+    let mut bands: Vec<Band> = Vec::new();
+    let mut bores: Vec<[usize; 2]> = Vec::new();
+    if mesh.faces.is_empty() {
+        for tri in mesh.indices.chunks(3) {
+            polys.push((welded(tri), Vec::new(), hint(tri[0])));
+        }
+    }
+    for f in &mesh.faces {
+        match f {
+            Face::Polygon { outer, holes } => {
+                polys.push((welded(outer), holes.clone(), hint(outer[0])))
+            }
+            Face::Band { left, right } => bands.push((welded(left), welded(right), hint(left[0]))),
+            Face::Bore { rims } => bores.push(*rims),
+        }
+    }
+    let newell = |l: &[usize]| {
+        let mut n = [0.0f64; 3];
+        for k in 0..l.len() {
+            let (a, b) = (verts[l[k]], verts[l[(k + 1) % l.len()]]);
+            n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+            n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+            n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        }
+        n
+    };
+    let mut b = Brep {
+        verts: &verts,
+        points,
+        vps,
+        edges: HashMap::new(),
+        circles: &mesh.circles,
+        rims: HashMap::new(),
+    };
+    let mut faces = Vec::new();
+    for [a, c] in bores {
+        faces.push(b.bore_face(o, a, c));
+    }
+    for (mut outer, inner, hint) in polys {
+        outer.dedup();
+        if outer.len() < 3 || outer.first() == outer.last() {
+            continue;
+        }
+        let mut n = newell(&outer);
+        if !(dot(n, n).sqrt() > 1e-9) {
+            continue;
+        }
+        // Outward as the mesh normals say.
+        if dot(n, hint) < 0.0 {
+            outer.reverse();
+            n = [-n[0], -n[1], -n[2]];
+        }
+        faces.push(b.plane_face(o, &outer, &inner, n));
+    }
+    for (left, right, hint) in bands {
+        // Rungs that weld onto the previous one add nothing.
+        let mut l: Vec<usize> = Vec::with_capacity(left.len());
+        let mut r: Vec<usize> = Vec::with_capacity(right.len());
+        for (&a, &c) in left.iter().zip(&right) {
+            if l.last() != Some(&a) || r.last() != Some(&c) {
+                l.push(a);
+                r.push(c);
+            }
+        }
+        if l.len() < 2 {
+            continue;
+        }
+        let n = cross(sub(verts[l[1]], verts[l[0]]), sub(verts[r[0]], verts[l[0]]));
+        faces.push(if dot(n, hint) < 0.0 {
+            b.band_face(o, &r, &l)
+        } else {
+            b.band_face(o, &l, &r)
+        });
+    }
+    let list: Vec<String> = faces.iter().map(|f| format!("#{f}")).collect();
+    let shell = o.add(&format!("CLOSED_SHELL('',({}))", list.join(",")));
+    Some(o.add(&format!(
+        "MANIFOLD_SOLID_BREP('{}',#{shell})",
+        name(&mesh.name)
+    )))
+}
