@@ -29,6 +29,11 @@ pub const JOINT_CLEARANCE_MM: f64 = 120.0;
 pub const JOINT_HOLE_FROM_END_MM: f64 = 50.0;
 /// Length beyond the end features of a G slat (mm): room for the end hole.
 pub const G_OVERHANG_MM: f64 = 40.0;
+/// Whether a strip is an edge lamella (`<prefix>-E-001`, see the pipeline).
+pub fn is_edge_strip(strip_id: &str) -> bool {
+    strip_id.contains("-E-")
+}
+
 /// Whether the spacers of a beam are counted (and modelled) on this slat: once per pair of
 /// strips, on the first (`…-C1…`), or on the only one.
 pub fn carries_spacers(slat_id: &str, double: bool) -> bool {
@@ -49,6 +54,9 @@ pub struct Fabrication {
     pub mid_count: u32,
     /// IDs of the mid-grid connections (A-edge midpoints joined to a G lamella).
     pub mid_points: std::collections::BTreeSet<String>,
+    /// Nodes an edge lamella passes: it sits between the levels there, in the level
+    /// spacer's place.
+    pub edge_nodes: std::collections::BTreeSet<String>,
     pub warnings: Vec<String>,
 }
 
@@ -197,6 +205,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
     let mut splice_count = 0u32;
     for slat in &set.slats {
         let is_a = slat.strip.contains("-A");
+        let is_edge = is_edge_strip(&slat.strip);
         if is_a && a.segment_at_nodes {
             // Facade beam strip: node to node, short of the joints.
             let mat = &a_sec.material;
@@ -377,7 +386,9 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             let half_gap = 0.5 * a.twin_gap_mm;
             for f in slat.features.iter().filter(|f| f.s_mm >= s0 && f.s_mm < s1) {
                 let x = p.datum_x_mm + f.s_mm;
-                if is_a && !joint(f) || !is_a && !g_targets.contains(&f.node) {
+                // An edge lamella is bolted at every node it passes.
+                let g_hole = g_targets.contains(&f.node) || is_edge && f.kind == FeatureKind::Node;
+                if is_a && !joint(f) || !is_a && !g_hole {
                     continue;
                 }
                 if is_a {
@@ -412,6 +423,24 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         }
     }
     let node_count = nodes.len() as u32;
+    let edge_nodes: std::collections::BTreeSet<String> = set
+        .slats
+        .iter()
+        .filter(|s| is_edge_strip(&s.strip))
+        .flat_map(|s| &s.features)
+        .filter(|f| f.kind == FeatureKind::Node && nodes.contains(&f.node))
+        .map(|f| f.node.clone())
+        .collect();
+    let edges_built = set.strips.iter().filter(|s| is_edge_strip(&s.id)).count();
+    for label in crate::pipeline::EDGE_PLANES
+        .iter()
+        .take(t.lamellas.g.edge_lamellas as usize)
+        .skip(edges_built)
+    {
+        warnings.push(format!(
+            "edge lamella along the {label} plane not built: fewer than three web nodes lie on it"
+        ));
+    }
     let mid_count = mids.len() as u32;
     if let Some(bs) = &a.block_section {
         let bs = sec(bs)?;
@@ -439,7 +468,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             ss.thickness_mm,
             ss.width_mm,
             ss.width_mm,
-            node_count,
+            node_count - edge_nodes.len() as u32,
             grain(&ss.material),
         );
         p.holes.push(Hole {
@@ -537,6 +566,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         node_count,
         mid_count,
         mid_points: mids,
+        edge_nodes,
         warnings,
     })
 }

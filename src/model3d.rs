@@ -471,7 +471,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         .iter()
         .find(|p| p.kind == PartKind::Spacer && p.nested)
     {
-        for p in &nodes {
+        for p in nodes.iter().filter(|p| !fab.edge_nodes.contains(&p.id)) {
             let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
             let r = 0.5 * spacer.width_mm * std::f64::consts::SQRT_2 * 1e-3;
             prism(

@@ -5,13 +5,13 @@
 //! in family order) or `G` (`G1`, `G2` when there are two), e.g. `R-A1-017`; slats append the
 //! level (`T` top, `B` bottom, `C` centred) and, for a double lamella, the side (`1` on the
 //! negative side of the slat's plane, `2` on the positive side): `R-A1-017-T2`; segments of a
-//! segmented lamella append `-s03`.
+//! segmented lamella append `-s03`. Edge lamellas along boundary planes are `<prefix>-E-001`, ….
 
-use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
+use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
-    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
+    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, edge_line, lamella_lines,
 };
-use lamella_core::{Family, Role, Web};
+use lamella_core::{Family, Role, Vec3, Web};
 use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
 
 use crate::error::CliError;
@@ -40,7 +40,26 @@ pub fn strip_web(t: &Template) -> Result<Web, CliError> {
     }
     let refined = lamella_core::refine::subdivide(&web, true)
         .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
-    let (out, _) = optimize(&refined, &Edits::default(), &OptimizeOptions::default())
+    // Vertices on a boundary plane (a base slab, a side) stay on it while the refined web is
+    // made exact: supports and edge lamellas are built on those planes.
+    let mut edits = Edits::default();
+    for pl in &refined.crop().boundaries {
+        let (o, n) = (Vec3::from(pl.point), Vec3::from(pl.normal).normalize());
+        let nodes: Vec<(usize, usize)> = refined
+            .vertices()
+            .filter(|(_, _, p)| (p - o).dot(&n).abs() <= ON_PLANE_M)
+            .map(|(i, j, _)| (i, j))
+            .collect();
+        if !nodes.is_empty() {
+            edits.planes.push(PlaneGlide {
+                nodes,
+                point_m: o,
+                normal: n,
+                label: pl.label.clone(),
+            });
+        }
+    }
+    let (out, _) = optimize(&refined, &edits, &OptimizeOptions::default())
         .map_err(|e| CliError::Input(format!("scenario `{}`: refinement: {e}", t.scenario.name)))?;
     Ok(out)
 }
@@ -148,6 +167,46 @@ fn specs(
     }
 }
 
+/// Boundary planes an edge lamella may run along, in the order they are taken.
+pub const EDGE_PLANES: [&str; 2] = ["bottom", "top"];
+
+/// How far (metres) a node may lie from a boundary plane to count as on it: the generators put
+/// boundary nodes on their planes to rounding.
+const ON_PLANE_M: f64 = 1e-6;
+
+/// The template's edge lamellas (`lamellas.g.edge_lamellas`, at most one per plane of
+/// [`EDGE_PLANES`]) along the boundary planes that carry at least three nodes, with their IDs
+/// (`<prefix>-E-001`, …). Edges the web has no nodes on are left to the fabrication report.
+fn edge_lines(
+    web: &Web,
+    t: Option<&Template>,
+    lines: &[(LamellaLine, String)],
+) -> Vec<(LamellaLine, String)> {
+    let Some(t) = t else { return Vec::new() };
+    let Some(g) = web.families().with_role(Role::G).first().copied() else {
+        return Vec::new();
+    };
+    let plain: Vec<LamellaLine> = lines.iter().map(|(l, _)| l.clone()).collect();
+    let mut out = Vec::new();
+    for label in EDGE_PLANES.iter().take(t.lamellas.g.edge_lamellas as usize) {
+        let Some(pl) = web.crop().boundaries.iter().find(|p| p.label == *label) else {
+            continue;
+        };
+        if let Some(line) = edge_line(
+            &plain,
+            Vec3::from(pl.point),
+            Vec3::from(pl.normal),
+            ON_PLANE_M,
+            g,
+            out.len(),
+        ) {
+            let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.len() + 1);
+            out.push((line, id));
+        }
+    }
+    out
+}
+
 /// Builds every strip and slat of `web`, with the template's sections and levels when given.
 pub fn strips_and_slats(
     web: &Web,
@@ -160,13 +219,21 @@ pub fn strips_and_slats(
     let planes = crop_planes(web.crop());
     let reach = 1.5 * web.mean_edge_length() * if web.refinement().is_some() { 2.0 } else { 1.0 };
     let a_families: Vec<Family> = web.families().with_role(Role::A);
-    let lines = lamella_lines(web);
-    let build = |line: &LamellaLine| -> Result<(Strip, Vec<Slat>), CliError> {
-        let label = labels
-            .iter()
-            .find(|(f, _)| *f == line.family)
-            .map_or("X", |(_, l)| l.as_str());
-        let id = format!("{prefix}-{label}-{:03}", line.index + 1);
+    let mut lines: Vec<(LamellaLine, String)> = lamella_lines(web)
+        .into_iter()
+        .map(|line| {
+            let label = labels
+                .iter()
+                .find(|(f, _)| *f == line.family)
+                .map_or("X", |(_, l)| l.as_str());
+            let id = format!("{prefix}-{label}-{:03}", line.index + 1);
+            (line, id)
+        })
+        .collect();
+    let edges = edge_lines(web, t, &lines);
+    lines.extend(edges);
+    let build = |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), CliError> {
+        let id = id.clone();
         let a_rank = a_families
             .iter()
             .position(|f| *f == line.family)

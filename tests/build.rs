@@ -268,9 +268,18 @@ fn run_len(
 /// Nodes and mid-grid connections of the roof, from its refined topology: a node lies on an
 /// A lamella of each family (≥ 3 nodes); a mid-grid connection is an A-edge midpoint on an A
 /// lamella and on a shifted G lamella (≥ 3 vertices).
-fn roof_topology() -> (u32, u32, u32) {
+fn roof_topology() -> (u32, u32, u32, u32) {
     let t = lamella::scenario::load_template("bamboo-roof").expect("template");
     let web = lamella::scenario::web_from_template(&t).expect("web").web;
+    // Nodes on the base plane (z = 0), where the edge lamella runs.
+    let base = web
+        .vertices()
+        .filter(|&(i, j, p)| {
+            p.z.abs() < 1e-9
+                && run_len(&web, i, j, Family::U, &|_, _| true) >= 3
+                && run_len(&web, i, j, Family::V, &|_, _| true) >= 3
+        })
+        .count() as u32;
     let r = lamella_core::refine::subdivide(&web, true).expect("refined");
     let is_node = |i: usize, j: usize| matches!(r.tag(i, j), Some(VertexTag::Node { .. }));
     let any = |_: usize, _: usize| true;
@@ -302,7 +311,7 @@ fn roof_topology() -> (u32, u32, u32) {
             _ => {}
         }
     }
-    (nodes, mids, a_features)
+    (nodes, mids, a_features, base)
 }
 
 #[test]
@@ -323,8 +332,11 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
     check_documents(&out);
     check_gltf(&out, "R");
     check_step(&out);
-    let (nodes, mids, a_features) = roof_topology();
-    eprintln!("topology: {nodes} nodes, {mids} mid-grid connections, {a_features} A joints");
+    let (nodes, mids, a_features, base) = roof_topology();
+    eprintln!(
+        "topology: {nodes} nodes ({base} on the base plane), {mids} mid-grid connections, \
+         {a_features} A joints"
+    );
     assert!(nodes > 50 && mids > 50);
     assert_eq!(hardware_count(&out, "node bolt"), nodes);
     assert_eq!(hardware_count(&out, "mid-grid bolt"), mids);
@@ -332,8 +344,49 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
     assert_eq!(hardware_count(&out, "washer"), 2 * (nodes + mids));
     assert_eq!(
         part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "spacer"),
-        nodes
+        nodes - base,
+        "a level spacer at every node but those the edge lamella takes"
     );
+    // The bottom edge lamella: bolted at every base node, its strip the upright cylinder over
+    // the base ring (the rectifying developable of a plane curve: rulings along the plane
+    // normal), centred on the base plane.
+    let edge: Vec<_> = csv(&out, "parts.csv")
+        .into_iter()
+        .filter(|r| r["family"] == "E")
+        .collect();
+    assert_eq!(
+        edge.len(),
+        1,
+        "one edge lamella (the top edge has no nodes on a plane)"
+    );
+    assert_eq!(edge[0]["hole_count"].parse::<u32>().expect("count"), base);
+    let strips: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("strips.json")).expect("strips"))
+            .expect("json");
+    let e = strips["strips"]
+        .as_array()
+        .expect("strips")
+        .iter()
+        .find(|s| s["id"] == "R-E-001")
+        .expect("edge strip");
+    assert!(e["max_ruling_angle_deg"].as_f64().expect("angle") < 1e-3);
+    for (k, b) in e["boundaries"]
+        .as_array()
+        .expect("boundaries")
+        .iter()
+        .enumerate()
+    {
+        for cp in b["control_points"].as_array().expect("points") {
+            let z = cp[2].as_f64().expect("z");
+            assert!((z.abs() - 0.04).abs() < 1e-6, "boundary {k} at z = {z}");
+        }
+    }
+    for cp in e["centre"]["control_points"].as_array().expect("points") {
+        assert!(
+            cp[2].as_f64().expect("z").abs() < 1e-9,
+            "edge curve leaves the base plane"
+        );
+    }
     // Two blocks per joint of a double lamella: every node on each of its two A lamellas and
     // every mid-grid point on its A lamella.
     assert_eq!(
@@ -529,4 +582,25 @@ fn r12_cut_files_on_request() {
         .output()
         .expect("python runs");
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// The web the roof's strips come from: refined, made exact again (shifted geodesics), with the
+/// base nodes kept on the base plane, where the edge lamella and the column are.
+#[test]
+fn the_refined_roof_web_is_exact_and_keeps_its_base_on_the_plane() {
+    let t = lamella::scenario::load_template("bamboo-roof").expect("template");
+    let web = lamella::pipeline::strip_web(&t).expect("web");
+    let r = lamella_core::residual::residuals(&web, &web.families()).expect("report");
+    assert!(r.max_residual() <= 1e-10, "residual {:e}", r.max_residual());
+    let before = lamella::scenario::web_from_template(&t).expect("web").web;
+    let mut on_base = 0;
+    for (i, j, p) in before.vertices() {
+        if p.z.abs() < 1e-9 {
+            // The refined grid doubles the indices of the original vertices.
+            let q = web.position(2 * i, 2 * j).expect("kept");
+            assert!(q.z.abs() < 1e-9, "base vertex ({i}, {j}) left the plane: z = {}", q.z);
+            on_base += 1;
+        }
+    }
+    assert!(on_base >= 5, "{on_base} base vertices");
 }

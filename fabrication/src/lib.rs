@@ -5,6 +5,7 @@
 pub mod nest;
 pub mod parts;
 pub mod slats;
+pub mod slide;
 
 use lamella_core::{Web, WebError, WebType};
 use thiserror::Error;

@@ -2,13 +2,17 @@
 //!
 //! Slats are long strips of one width, so the packing is by shelves: parts sorted by width
 //! (then length), each shelf as high as its first part and filled along the board's length
-//! best-fit (the shelf left with the least room); a board of 80 mm slats becomes lanes. Bamboo parts keep their grain along the
-//! board (0° or 180°), other parts may turn by 90°. Parts are placed by their bounding boxes
-//! (end cuts are not interlocked); the gap between parts and the sheet margin are options.
-//! Every board type of the material is tried and the one with the best utilization kept.
+//! best-fit (the shelf left with the least room); a board of 80 mm slats becomes lanes.
+//! Bamboo parts keep their grain along the board (0° or 180°), other parts may also turn by
+//! 90°. A part slides along its shelf against the outlines already there ([`crate::slide`]),
+//! as it is or turned by 180°, whichever leaves more room: slanted end cuts of consecutive
+//! slats interlock, leaning or tapered glass panels nest into each other. The gap between
+//! parts (plus the kerf) and the sheet margin are options. Every board type of the material
+//! is tried and the one with the best utilization kept.
 
 use crate::FabricationError;
 use crate::parts::{Grain, Part};
+use crate::slide::{Shape, clear_x};
 
 /// A board or sheet that parts are cut from (mm). `length_mm` runs along x (the grain).
 #[derive(Debug, Clone, PartialEq)]
@@ -77,14 +81,17 @@ struct Item {
     copy: u32,
     l: f64,
     w: f64,
-    rotation: u32,
-    bbox: [f64; 4],
+    /// The outline in the orientation the grain and the board allow, and turned by 180°.
+    shapes: [(u32, Shape); 2],
 }
 
 struct Shelf {
     y: f64,
     h: f64,
+    /// Right end of the rightmost part.
     x: f64,
+    /// The parts on the shelf: outline and x of its box.
+    placed: Vec<(Shape, f64)>,
 }
 
 struct Open {
@@ -106,6 +113,21 @@ fn orient(part: &Part, usable_l: f64, usable_w: f64) -> Option<(f64, f64, u32)> 
     None
 }
 
+/// Where `shape` goes on `sh`: the smallest x at which it keeps the gap to the parts near the
+/// shelf's right end (sliding into their end cuts or slants), if it still fits.
+fn slide_onto(sh: &Shelf, shape: &Shape, gap: f64, usable_l: f64) -> Option<f64> {
+    let mut x = 0.0f64;
+    for (p, px) in &sh.placed {
+        if px + p.l < sh.x - shape.l - 2.0 * gap {
+            continue;
+        }
+        if let Some(need) = clear_x(p, *px, sh.y, shape, sh.y, gap) {
+            x = x.max(need);
+        }
+    }
+    (x + shape.l <= usable_l + 1e-9).then_some(x)
+}
+
 fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Option<Vec<Open>> {
     let m = o.sheet_margin_mm;
     let gap = o.part_gap_mm + o.kerf_mm;
@@ -114,14 +136,20 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
     for &p in idx {
         let part = &parts[p];
         let (l, w, rotation) = orient(part, ul, uw)?;
+        let shapes = [
+            (rotation, Shape::new(part, rotation)),
+            (
+                (rotation + 180) % 360,
+                Shape::new(part, (rotation + 180) % 360),
+            ),
+        ];
         for copy in 0..part.quantity {
             items.push(Item {
                 part: p,
                 copy,
                 l,
                 w,
-                rotation,
-                bbox: part.bbox(),
+                shapes: shapes.clone(),
             });
         }
     }
@@ -133,17 +161,23 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
     });
     let mut sheets: Vec<Open> = Vec::new();
     for it in &items {
-        // Best fit: the shelf, on any open sheet, that the part leaves the least room in (and
-        // whose height wastes least); otherwise a new shelf on the first sheet with room.
+        // Best fit: the shelf and turn, on any open sheet, that the part leaves the least room
+        // in (and whose height wastes least); otherwise a new shelf on the first sheet with
+        // room.
         let mut spot = None;
         let mut best_left = f64::INFINITY;
         for (si, s) in sheets.iter().enumerate() {
             for (hi, sh) in s.shelves.iter().enumerate() {
-                if it.w <= sh.h + 1e-9 && sh.x + it.l <= ul + 1e-9 {
-                    let left = (ul - sh.x - it.l) + 10.0 * (sh.h - it.w);
-                    if left < best_left - 1e-9 {
-                        best_left = left;
-                        spot = Some((si, Some(hi)));
+                if it.w > sh.h + 1e-9 {
+                    continue;
+                }
+                for (k, (_, shape)) in it.shapes.iter().enumerate() {
+                    if let Some(x) = slide_onto(sh, shape, gap, ul) {
+                        let left = (ul - x - shape.l) + 10.0 * (sh.h - it.w);
+                        if left < best_left - 1e-9 {
+                            best_left = left;
+                            spot = Some((si, Some((hi, k, x))));
+                        }
                     }
                 }
             }
@@ -154,7 +188,7 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
                 .position(|s| s.top + it.w <= uw + 1e-9)
                 .map(|si| (si, None));
         }
-        let (si, hi) = match spot {
+        let (si, at) = match spot {
             Some(s) => s,
             None => {
                 sheets.push(Open {
@@ -166,33 +200,31 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
             }
         };
         let s = &mut sheets[si];
-        let hi = match hi {
-            Some(h) => h,
+        let (hi, k, x) = match at {
+            Some(a) => a,
             None => {
                 s.shelves.push(Shelf {
                     y: s.top,
                     h: it.w,
                     x: 0.0,
+                    placed: Vec::new(),
                 });
                 s.top += it.w + gap;
-                s.shelves.len() - 1
+                (s.shelves.len() - 1, 0, 0.0)
             }
         };
         let sh = &mut s.shelves[hi];
-        // Translate so the rotated bounding box starts at the shelf position.
-        let b = it.bbox;
-        let (minx, miny) = match it.rotation {
-            90 => (-b[3], b[0]),
-            _ => (b[0], b[1]),
-        };
+        let (rotation, shape) = &it.shapes[k];
+        // The turned outline's box starts at (x, shelf y).
         s.placed.push(Placed {
             part: it.part,
             copy: it.copy,
-            rotation_deg: it.rotation,
-            dx_mm: m + sh.x - minx,
-            dy_mm: m + sh.y - miny,
+            rotation_deg: *rotation,
+            dx_mm: m + x - shape.min.0,
+            dy_mm: m + sh.y - shape.min.1,
         });
-        sh.x += it.l + gap;
+        sh.x = sh.x.max(x + shape.l);
+        sh.placed.push((shape.clone(), x));
     }
     Some(sheets)
 }

@@ -284,3 +284,84 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
     }
     out
 }
+
+/// The edge line along a boundary plane: the A–A nodes of `lines` within `tol_m` of the plane
+/// through `point` with unit `normal`, ordered along the boundary, as a G-role line whose
+/// point normals are the boundary's own curvature directions in the plane. Its strip is then
+/// the rectifying developable of that planar curve: the rulings run along the plane normal
+/// (the binormal of a planar curve), so an edge lamella is a straight flat slat bent about
+/// its weak axis into a band square to the boundary plane. The node order makes the band's
+/// positive side point into the web (against `normal`, which points out of it). `None` when
+/// fewer than [`MIN_LINE_NODES`] nodes lie on the plane.
+pub fn edge_line(
+    lines: &[LamellaLine],
+    point: Vec3,
+    normal: Vec3,
+    tol_m: f64,
+    family: Family,
+    index: usize,
+) -> Option<LamellaLine> {
+    let n = normal.normalize();
+    let mut nodes: Vec<LinePoint> = Vec::new();
+    for p in lines
+        .iter()
+        .filter(|l| l.role == Role::A)
+        .flat_map(|l| &l.nodes)
+        .filter(|p| p.feature == Some(FeatureKind::Node))
+    {
+        if (p.position - point).dot(&n).abs() <= tol_m && !nodes.iter().any(|q| q.id == p.id) {
+            nodes.push(p.clone());
+        }
+    }
+    if nodes.len() < MIN_LINE_NODES {
+        return None;
+    }
+    // Order along the chord between the two nodes farthest apart (the edge is an open arc).
+    let (mut a, mut b, mut far) = (0, 0, -1.0);
+    for i in 0..nodes.len() {
+        for j in i + 1..nodes.len() {
+            let d = (nodes[i].position - nodes[j].position).norm();
+            if d > far {
+                (a, b, far) = (i, j, d);
+            }
+        }
+    }
+    let (pa, chord) = (nodes[a].position, nodes[b].position - nodes[a].position);
+    nodes.sort_by(|p, q| {
+        (p.position - pa)
+            .dot(&chord)
+            .total_cmp(&(q.position - pa).dot(&chord))
+            .then(p.id.cmp(&q.id))
+    });
+    // In-plane curvature directions (discrete, at the ends those of the neighbour).
+    let m = nodes.len();
+    let bend: Vec<Vec3> = (0..m)
+        .map(|k| {
+            let k = k.clamp(1, m - 2);
+            let v = nodes[k - 1].position + nodes[k + 1].position - nodes[k].position * 2.0;
+            let v = v - n * v.dot(&n);
+            if v.norm() > 1e-12 {
+                v.normalize()
+            } else {
+                n.cross(&chord).normalize()
+            }
+        })
+        .collect();
+    for (p, c) in nodes.iter_mut().zip(&bend) {
+        p.normal = *c;
+        p.feature = Some(FeatureKind::Node);
+        p.asymptotic_dirs.clear();
+    }
+    // A G strip's width runs along normal × tangent: point it into the web.
+    let t0 = nodes[1].position - nodes[0].position;
+    if nodes[0].normal.cross(&t0).dot(&n) > 0.0 {
+        nodes.reverse();
+    }
+    Some(LamellaLine {
+        family,
+        role: Role::G,
+        index,
+        between: vec![None; nodes.len() - 1],
+        nodes,
+    })
+}

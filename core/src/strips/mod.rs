@@ -18,7 +18,7 @@ use crate::families::Role;
 use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame};
 use crate::web::Vec3;
 
-pub use lines::{FeatureKind, LamellaLine, LinePoint, lamella_lines, web_normals};
+pub use lines::{FeatureKind, LamellaLine, LinePoint, edge_line, lamella_lines, web_normals};
 
 /// Where a strip lies across its curve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
