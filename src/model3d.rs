@@ -71,6 +71,39 @@ fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut
     orient_outward(mesh);
 }
 
+/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
+/// and a disc at each end (metres).
+fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
+    let a = axis.normalize();
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let u = a.cross(&helper).normalize();
+    let first = mesh.circles.len();
+    for e in [-0.5, 0.5] {
+        let centre = c + a * (e * length);
+        mesh.circles.push(Circle {
+            centre: [centre.x, centre.y, centre.z],
+            axis: [a.x, a.y, a.z],
+            ref_dir: [u.x, u.y, u.z],
+            radius_m: radius,
+        });
+    }
+    mesh.faces.push(Face::Shaft {
+        rims: [first, first + 1],
+    });
+    mesh.faces.push(Face::Disc {
+        rim: first,
+        outward_along_axis: false,
+    });
+    mesh.faces.push(Face::Disc {
+        rim: first + 1,
+        outward_along_axis: true,
+    });
+}
+
 /// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
 /// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
 /// faces; the glTF mesh stays whole).
@@ -417,14 +450,16 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             Finish::Hardware,
             json!({"kind": "bolt", "designation": bolt.designation()}),
         );
+        let radius = 0.5 * thread_mm(&bolt.thread) * 1e-3;
         prism(
             p.position,
             p.normal,
-            0.5 * thread_mm(&bolt.thread) * 1e-3,
+            radius,
             bolt.length_mm * 1e-3,
             12,
             &mut m,
         );
+        shank_faces(p.position, p.normal, radius, bolt.length_mm * 1e-3, &mut m);
         m
     };
     for p in &nodes {

@@ -598,7 +598,11 @@ fn the_refined_roof_web_is_exact_and_keeps_its_base_on_the_plane() {
         if p.z.abs() < 1e-9 {
             // The refined grid doubles the indices of the original vertices.
             let q = web.position(2 * i, 2 * j).expect("kept");
-            assert!(q.z.abs() < 1e-9, "base vertex ({i}, {j}) left the plane: z = {}", q.z);
+            assert!(
+                q.z.abs() < 1e-9,
+                "base vertex ({i}, {j}) left the plane: z = {}",
+                q.z
+            );
             on_base += 1;
         }
     }

@@ -74,6 +74,15 @@ pub enum Face {
     /// The cylindrical wall of a hole between two circles on one axis (the first at the start
     /// of the axis), facing the axis.
     Bore { rims: [usize; 2] },
+    /// The outside of a cylinder (a bolt's shank) between two circles on one axis (the first
+    /// at the start of the axis).
+    Shaft { rims: [usize; 2] },
+    /// A flat disc bounded by one circle, facing along its axis (`outward_along_axis`) or
+    /// against it: the end of a shank.
+    Disc {
+        rim: usize,
+        outward_along_axis: bool,
+    },
 }
 
 /// A triangle mesh of one part (metres, Z up as the web; the file turns it).

@@ -127,9 +127,10 @@ impl Brep<'_> {
         format!("#{}", o.add(&format!("FACE_BOUND('',#{el},.T.)")))
     }
 
-    /// The cylindrical wall between rims `a` (start of the axis) and `b`, facing the axis: the
-    /// face is the cylinder reversed, so the rim at the start runs clockwise about the axis.
-    fn bore_face(&mut self, o: &mut Out, a: usize, b: usize) -> usize {
+    /// The cylindrical face between rims `a` (start of the axis) and `b`: facing the axis (a
+    /// bore: the cylinder reversed, so the rim at the start runs clockwise about the axis) or
+    /// away from it (a shank: the start rim runs anticlockwise).
+    fn cylinder_face(&mut self, o: &mut Out, a: usize, b: usize, outward: bool) -> usize {
         let ca = self.circles[a];
         let centre = [ca.centre[0] * 1e3, ca.centre[1] * 1e3, ca.centre[2] * 1e3];
         let ax = placement(o, centre, ca.axis, ca.ref_dir);
@@ -137,11 +138,35 @@ impl Brep<'_> {
             "CYLINDRICAL_SURFACE('',#{ax},{})",
             num(ca.radius_m * 1e3)
         ));
-        let bounds = [self.rim_bound(o, a, false), self.rim_bound(o, b, true)];
+        let bounds = [
+            self.rim_bound(o, a, outward),
+            self.rim_bound(o, b, !outward),
+        ];
+        let sense = if outward { ".T." } else { ".F." };
         o.add(&format!(
-            "ADVANCED_FACE('',({}),#{cyl},.F.)",
+            "ADVANCED_FACE('',({}),#{cyl},{sense})",
             bounds.join(",")
         ))
+    }
+
+    /// A disc bounded by rim `c`, its normal along the circle's axis or against it; the
+    /// bound runs anticlockwise about that normal.
+    fn disc_face(&mut self, o: &mut Out, c: usize, along: bool) -> usize {
+        let ci = self.circles[c];
+        let n = if along {
+            ci.axis
+        } else {
+            [-ci.axis[0], -ci.axis[1], -ci.axis[2]]
+        };
+        let centre = [ci.centre[0] * 1e3, ci.centre[1] * 1e3, ci.centre[2] * 1e3];
+        let ax = placement(o, centre, n, ci.ref_dir);
+        let pl = o.add(&format!("PLANE('',#{ax})"));
+        let e = self.rim(o, c);
+        let sense = if along { ".T." } else { ".F." };
+        let oe = o.add(&format!("ORIENTED_EDGE('',*,*,#{e},{sense})"));
+        let el = o.add(&format!("EDGE_LOOP('',(#{oe}))"));
+        let fb = o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"));
+        o.add(&format!("ADVANCED_FACE('',(#{fb}),#{pl},.T.)"))
     }
 
     /// A planar face bounded by `outer` (already oriented) with circular holes.
@@ -295,7 +320,8 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
     let welded = |l: &[u32]| -> Vec<usize> { l.iter().map(|&i| remap[i as usize]).collect() };
     let mut polys: Vec<Poly> = Vec::new();
     let mut bands: Vec<Band> = Vec::new();
-    let mut bores: Vec<[usize; 2]> = Vec::new();
+    // Faces on circles: (rim, rim, outward, 0 = cylinder | 1 = disc).
+    let mut round: Vec<(usize, usize, bool, u8)> = Vec::new();
     if mesh.faces.is_empty() {
         for tri in mesh.indices.chunks(3) {
             polys.push((welded(tri), Vec::new(), hint(tri[0])));
@@ -307,7 +333,12 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
                 polys.push((welded(outer), holes.clone(), hint(outer[0])))
             }
             Face::Band { left, right } => bands.push((welded(left), welded(right), hint(left[0]))),
-            Face::Bore { rims } => bores.push(*rims),
+            Face::Bore { rims } => round.push((rims[0], rims[1], false, 0)),
+            Face::Shaft { rims } => round.push((rims[0], rims[1], true, 0)),
+            Face::Disc {
+                rim,
+                outward_along_axis,
+            } => round.push((*rim, *rim, *outward_along_axis, 1)),
         }
     }
     let newell = |l: &[usize]| {
@@ -329,8 +360,12 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         rims: HashMap::new(),
     };
     let mut faces = Vec::new();
-    for [a, c] in bores {
-        faces.push(b.bore_face(o, a, c));
+    for (a, c, outward, kind) in round {
+        faces.push(if kind == 0 {
+            b.cylinder_face(o, a, c, outward)
+        } else {
+            b.disc_face(o, a, outward)
+        });
     }
     for (mut outer, inner, hint) in polys {
         outer.dedup();
