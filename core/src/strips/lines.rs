@@ -316,32 +316,46 @@ pub fn edge_line(
     if nodes.len() < MIN_LINE_NODES {
         return None;
     }
-    // Order along the chord between the two nodes farthest apart (the edge is an open arc).
-    let (mut a, mut b, mut far) = (0, 0, -1.0);
-    for i in 0..nodes.len() {
-        for j in i + 1..nodes.len() {
-            let d = (nodes[i].position - nodes[j].position).norm();
-            if d > far {
-                (a, b, far) = (i, j, d);
-            }
-        }
+    // Order along the boundary: from the node farthest from the nodes' centroid (an end of an
+    // open arc, even one bent past a half circle), always on to the nearest node not yet taken.
+    let centroid = nodes.iter().fold(Vec3::zeros(), |c, p| c + p.position) / nodes.len() as f64;
+    let start = (0..nodes.len())
+        .max_by(|&a, &b| {
+            (nodes[a].position - centroid)
+                .norm()
+                .total_cmp(&(nodes[b].position - centroid).norm())
+                .then(nodes[b].id.cmp(&nodes[a].id))
+        })
+        .unwrap_or(0);
+    let mut rest = nodes;
+    let mut ordered = vec![rest.swap_remove(start)];
+    while !rest.is_empty() {
+        let last = ordered[ordered.len() - 1].position;
+        let k = (0..rest.len())
+            .min_by(|&a, &b| {
+                (rest[a].position - last)
+                    .norm()
+                    .total_cmp(&(rest[b].position - last).norm())
+                    .then(rest[a].id.cmp(&rest[b].id))
+            })
+            .unwrap_or(0);
+        ordered.push(rest.swap_remove(k));
     }
-    let (pa, chord) = (nodes[a].position, nodes[b].position - nodes[a].position);
-    nodes.sort_by(|p, q| {
-        (p.position - pa)
-            .dot(&chord)
-            .total_cmp(&(q.position - pa).dot(&chord))
-            .then(p.id.cmp(&q.id))
-    });
-    // In-plane curvature directions (discrete, at the ends those of the neighbour).
+    let mut nodes = ordered;
+    let chord = nodes[nodes.len() - 1].position - nodes[0].position;
+    // Principal normals of a plane curve: in the plane, square to the tangent (central
+    // differences, one-sided at the ends), on the side the polyline bends to.
     let m = nodes.len();
     let bend: Vec<Vec3> = (0..m)
         .map(|k| {
-            let k = k.clamp(1, m - 2);
-            let v = nodes[k - 1].position + nodes[k + 1].position - nodes[k].position * 2.0;
-            let v = v - n * v.dot(&n);
-            if v.norm() > 1e-12 {
-                v.normalize()
+            let (a, b) = (k.saturating_sub(1), (k + 1).min(m - 1));
+            let t = nodes[b].position - nodes[a].position;
+            let side = n.cross(&t).normalize();
+            let i = k.clamp(1, m - 2);
+            let turn = nodes[i - 1].position + nodes[i + 1].position - nodes[i].position * 2.0;
+            let sign = if turn.dot(&side) < 0.0 { -1.0 } else { 1.0 };
+            if side.norm().is_finite() && chord.norm() > 0.0 {
+                side * sign
             } else {
                 n.cross(&chord).normalize()
             }
