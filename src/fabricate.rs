@@ -523,28 +523,24 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             3 * node_count,
             Grain::Free,
         );
+        // Only the central bolt's hole: how the beams' joint holes (JOINT_HOLE_FROM_END_MM
+        // from each strip end, JOINT_CLEARANCE_MM + that from the node, square to the beam)
+        // meet the plates is not detailed yet, and a hole that meets nothing would be scrap.
         let c = 0.5 * JOINT_PLATE_MM;
-        for (k, (dx, dy)) in [
-            (0.0, 0.0),
-            (-80.0, 0.0),
-            (80.0, 0.0),
-            (0.0, -80.0),
-            (0.0, 80.0),
-        ]
-        .iter()
-        .enumerate()
-        {
-            plate.holes.push(Hole {
-                id: format!("{}-H{:02}", plate.id, k + 1),
-                x_mm: c + dx,
-                y_mm: c + dy,
-                diameter_mm: hole_d,
-                feature: if k == 0 {
-                    "central bolt".into()
-                } else {
-                    "beam".into()
-                },
-            });
+        plate.holes.push(Hole {
+            id: format!("{}-H01", plate.id),
+            x_mm: c,
+            y_mm: c,
+            diameter_mm: hole_d,
+            feature: "central bolt".into(),
+        });
+        if node_count > 0 {
+            warnings.push(format!(
+                "joint plates {}: only the central bolt hole is placed; the beam connections \
+                 (joint holes {:.0} mm from the node) are not detailed",
+                plate.id,
+                JOINT_CLEARANCE_MM + JOINT_HOLE_FROM_END_MM
+            ));
         }
         label(&mut plate, label_h);
         if node_count > 0 {
