@@ -443,31 +443,50 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             }
         }
     }
-    let bolt_mesh = |p: &lamella_core::strips::LinePoint, bolt: &crate::template::Bolt| {
-        let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-        let mut m = mesh(
-            &name,
-            Finish::Hardware,
-            json!({"kind": "bolt", "designation": bolt.designation()}),
-        );
-        let radius = 0.5 * thread_mm(&bolt.thread) * 1e-3;
-        prism(
-            p.position,
-            p.normal,
-            radius,
-            bolt.length_mm * 1e-3,
-            12,
-            &mut m,
-        );
-        shank_faces(p.position, p.normal, radius, bolt.length_mm * 1e-3, &mut m);
-        m
-    };
+    let bolt_mesh =
+        |p: &lamella_core::strips::LinePoint, bolt: &crate::template::Bolt, shift: f64| {
+            let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+            let mut m = mesh(
+                &name,
+                Finish::Hardware,
+                json!({"kind": "bolt", "designation": bolt.designation()}),
+            );
+            let radius = 0.5 * thread_mm(&bolt.thread) * 1e-3;
+            let c = p.position + p.normal.normalize() * shift;
+            prism(c, p.normal, radius, bolt.length_mm * 1e-3, 12, &mut m);
+            shank_faces(c, p.normal, radius, bolt.length_mm * 1e-3, &mut m);
+            m
+        };
     for p in &nodes {
-        hw.push(bolt_mesh(p, &t.hardware.node_bolt));
+        hw.push(bolt_mesh(p, &t.hardware.node_bolt, 0.0));
     }
     if let Some(mid_bolt) = &t.hardware.mid_bolt {
+        // A mid-grid bolt joins the G slat to the one A lamella through that point, on the
+        // bottom or the top level: its head rests on the G slat's far face and the shank runs
+        // through that lamella (offsets along the web normal, top positive).
+        let level_of: std::collections::BTreeMap<&str, &str> = set
+            .slats
+            .iter()
+            .filter(|s| s.strip.contains("-A"))
+            .flat_map(|s| {
+                s.features
+                    .iter()
+                    .map(move |f| (f.node.as_str(), s.level.as_str()))
+            })
+            .collect();
+        let g_half = 0.5
+            * t.sections
+                .get(&t.lamellas.g.section)
+                .map_or(0.0, |s| s.thickness_mm)
+            * 1e-3;
+        let half = 0.5 * mid_bolt.length_mm * 1e-3;
         for p in &mids {
-            hw.push(bolt_mesh(p, mid_bolt));
+            let shift = match level_of.get(p.id.as_str()) {
+                Some(&"B") => g_half - half,
+                Some(&"T") => half - g_half,
+                _ => 0.0,
+            };
+            hw.push(bolt_mesh(p, mid_bolt, shift));
         }
     }
     // Facade: the three joint plates of every node, across its axis and spread over the grip
