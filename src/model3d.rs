@@ -696,6 +696,61 @@ mod tests {
         );
     }
 
+    /// Every mid-grid bolt of the roof runs through the G slat and the whole height of the
+    /// one A lamella it joins: along the node axis its shank covers the lamella's width range
+    /// at that point (on the bottom or the top level) and both faces of the G slat (its head
+    /// rests on one: 1 mm allowed for the A strip's axis against the G line's normal).
+    #[test]
+    fn mid_grid_bolts_run_through_their_lamella() {
+        let t = crate::scenario::load_template("bamboo-roof").expect("template");
+        let web = crate::pipeline::strip_web(&t).expect("web");
+        let set =
+            crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+        let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+        let groups = assembly(&t, &set, &fab);
+        let bolt = t.hardware.mid_bolt.as_ref().expect("mid bolt");
+        let g_half = 0.5 * t.sections[&t.lamellas.g.section].thickness_mm * 1e-3;
+        let mut checked = 0;
+        for id in &fab.mid_points {
+            let m = groups
+                .iter()
+                .flat_map(|g| &g.parts)
+                .find(|m| m.name == format!("R-B-{id}"))
+                .expect("a bolt at every mid-grid point");
+            let centre = m
+                .positions
+                .iter()
+                .fold(Vec3::zeros(), |c, p| c + Vec3::from(*p))
+                / m.positions.len() as f64;
+            // The A strip through the point, and where its lamella spans along the axis.
+            let (strip, f) = set
+                .slats
+                .iter()
+                .filter(|s| s.strip.contains("-A"))
+                .find_map(|s| {
+                    let f = s.features.iter().find(|f| f.node == *id)?;
+                    Some((set.strips.iter().find(|x| x.id == s.strip)?, f))
+                })
+                .expect("an A lamella through the point");
+            let frame = strip.side_frame(f.t).expect("frame");
+            let axis = frame.width_dir;
+            let s = (centre - frame.point).dot(&axis);
+            let half = 0.5 * bolt.length_mm * 1e-3;
+            let lam = strip.spec.boundary_offsets_m();
+            for need in [lam[0], lam[1], g_half, -g_half] {
+                assert!(
+                    need >= s - half - 1e-3 && need <= s + half + 1e-3,
+                    "bolt at {id} spans {:.1}..{:.1} mm, misses {:.1} mm",
+                    (s - half) * 1e3,
+                    (s + half) * 1e3,
+                    need * 1e3
+                );
+            }
+            checked += 1;
+        }
+        assert!(checked > 100, "{checked} mid-grid bolts");
+    }
+
     /// Every slat and beam strip mesh (the glTF mesh carries no holes) encloses its flat
     /// blank's length × width × thickness within 0.1 %: the sweep neither folds near holes
     /// nor loses volume on warped facets.
