@@ -1,0 +1,181 @@
+//! Tests of the 3D model against geometry: volumes, end cuts, bolts.
+
+use super::*;
+
+/// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
+/// positions far from the origin are not lost).
+fn mesh_volume(m: &MeshPart) -> f64 {
+    let o = Vec3::from(m.positions[0]);
+    let p = |i: u32| Vec3::from(m.positions[i as usize]) - o;
+    m.indices
+        .chunks(3)
+        .map(|t| p(t[0]).dot(&p(t[1]).cross(&p(t[2]))) / 6.0)
+        .sum()
+}
+
+/// The ends of the slats cut along a crop plane run parallel to it in 3D: the line across
+/// the end face at mid-thickness keeps one distance to the plane (the end node's own
+/// distance, within the 0.6 m reach of the end-cut rule, plus the slat's overhang beyond
+/// it), so the solid's ends follow the blank's end cuts in angle and sign. (A saw cut square to the board cannot be flush across the thickness
+/// where the plane meets the slat obliquely.) A square or mirrored end would tilt by
+/// `w·tan α` (> 2 mm at the 3° the test requires).
+#[test]
+fn slat_ends_run_parallel_to_their_crop_planes() {
+    let t = crate::scenario::load_template("bamboo-roof").expect("template");
+    let web = crate::pipeline::strip_web(&t).expect("web");
+    let set =
+        crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+    let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+    let planes = lamella_fabrication::slats::crop_planes(set.web.crop());
+    let (mut checked, mut steep, mut worst) = (0, 0, 0.0f64);
+    for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {
+        let Some(p) = fab
+            .parts
+            .iter()
+            .find(|p| p.id == m.name && p.kind == PartKind::Slat)
+        else {
+            continue;
+        };
+        let slat = set.slats.iter().find(|s| s.id == p.source).expect("slat");
+        // End caps: the four-cornered faces without holes; corners ordered [λ0, −h],
+        // [λ1, −h], [λ1, h], [λ0, h] as the sweep writes them.
+        let caps: Vec<[Vec3; 4]> = m
+            .faces
+            .iter()
+            .filter_map(|f| match f {
+                Face::Polygon { outer, holes } if outer.len() == 4 && holes.is_empty() => {
+                    let c = |k: usize| Vec3::from(m.positions[outer[k] as usize]);
+                    Some([c(0), c(1), c(2), c(3)])
+                }
+                _ => None,
+            })
+            .collect();
+        for (k, cut) in slat.end_cuts.iter().enumerate() {
+            // Pieces of a split slat keep the slat's cut only at the slat's own ends.
+            if p.end_cuts_deg[k] != cut.angle_deg || cut.angle_deg == 0.0 {
+                continue;
+            }
+            // The cap nearest the plane, and how much its mid-thickness line tilts.
+            let (near, tilt) = planes
+                .iter()
+                .filter(|pl| pl.label == cut.along)
+                .flat_map(|pl| {
+                    let (o, n) = (Vec3::from(pl.point), Vec3::from(pl.normal).normalize());
+                    caps.iter().map(move |c| {
+                        let dist = |x: Vec3| (x - o).dot(&n);
+                        let (a, b) = ((c[0] + c[3]) * 0.5, (c[1] + c[2]) * 0.5);
+                        (dist(a).abs().min(dist(b).abs()), (dist(a) - dist(b)).abs())
+                    })
+                })
+                .fold((f64::INFINITY, 0.0), |x, y| if y.0 < x.0 { y } else { x });
+            assert!(
+                near < 0.6,
+                "{} {}: no end face near its plane ({:.3} m)",
+                p.id,
+                cut.end,
+                near
+            );
+            assert!(
+                tilt < 1e-3,
+                "{} {}: end tilts {:.2} mm against its plane",
+                p.id,
+                cut.end,
+                tilt * 1e3
+            );
+            worst = worst.max(tilt);
+            checked += 1;
+            steep += (cut.angle_deg.abs() > 3.0) as usize;
+        }
+    }
+    eprintln!(
+        "{checked} cut ends parallel to their planes, worst tilt {:.3} mm",
+        worst * 1e3
+    );
+    assert!(
+        checked > 20 && steep > 5,
+        "{checked} ends checked, {steep} steeper than 3°"
+    );
+}
+
+/// Every mid-grid bolt of the roof runs through the G slat and the whole height of the
+/// one A lamella it joins: along the node axis its shank covers the lamella's width range
+/// at that point (on the bottom or the top level) and both faces of the G slat (its head
+/// rests on one: 1 mm allowed for the A strip's axis against the G line's normal).
+#[test]
+fn mid_grid_bolts_run_through_their_lamella() {
+    let t = crate::scenario::load_template("bamboo-roof").expect("template");
+    let web = crate::pipeline::strip_web(&t).expect("web");
+    let set =
+        crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+    let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+    let groups = assembly(&t, &set, &fab);
+    let bolt = t.hardware.mid_bolt.as_ref().expect("mid bolt");
+    let g_half = 0.5 * t.sections[&t.lamellas.g.section].thickness_mm * 1e-3;
+    let mut checked = 0;
+    for id in &fab.mid_points {
+        let m = groups
+            .iter()
+            .flat_map(|g| &g.parts)
+            .find(|m| m.name == format!("R-B-{id}"))
+            .expect("a bolt at every mid-grid point");
+        let centre = m
+            .positions
+            .iter()
+            .fold(Vec3::zeros(), |c, p| c + Vec3::from(*p))
+            / m.positions.len() as f64;
+        // The A strip through the point, and where its lamella spans along the axis.
+        let (strip, f) = set
+            .slats
+            .iter()
+            .filter(|s| s.strip.contains("-A"))
+            .find_map(|s| {
+                let f = s.features.iter().find(|f| f.node == *id)?;
+                Some((set.strips.iter().find(|x| x.id == s.strip)?, f))
+            })
+            .expect("an A lamella through the point");
+        let frame = strip.side_frame(f.t).expect("frame");
+        let axis = frame.width_dir;
+        let s = (centre - frame.point).dot(&axis);
+        let half = 0.5 * bolt.length_mm * 1e-3;
+        let lam = strip.spec.boundary_offsets_m();
+        for need in [lam[0], lam[1], g_half, -g_half] {
+            assert!(
+                need >= s - half - 1e-3 && need <= s + half + 1e-3,
+                "bolt at {id} spans {:.1}..{:.1} mm, misses {:.1} mm",
+                (s - half) * 1e3,
+                (s + half) * 1e3,
+                need * 1e3
+            );
+        }
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked} mid-grid bolts");
+}
+
+/// Every slat and beam strip mesh (the glTF mesh carries no holes) encloses its flat
+/// blank's length × width × thickness within 0.1 %: the sweep neither folds near holes
+/// nor loses volume on warped facets.
+#[test]
+fn slat_meshes_hold_the_blank_volume() {
+    for name in ["bamboo-roof", "steel-glass-facade"] {
+        let t = crate::scenario::load_template(name).expect("template");
+        let web = crate::pipeline::strip_web(&t).expect("web");
+        let set =
+            crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+        let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+        let mut checked = 0;
+        for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {
+            let Some(p) = fab.parts.iter().find(|p| p.id == m.name) else {
+                continue;
+            };
+            if !matches!(p.kind, PartKind::Slat | PartKind::BeamStrip) {
+                continue;
+            }
+            let blank = p.length_mm * p.width_mm * p.thickness_mm * 1e-9;
+            let rel = mesh_volume(m) / blank - 1.0;
+            assert!(rel.abs() < 1e-3, "{name} {}: volume off by {rel:+.5}", p.id);
+            checked += 1;
+        }
+        assert!(checked > 50, "{name}: only {checked} slats checked");
+    }
+}
