@@ -118,6 +118,9 @@ fn orient(part: &Part, usable_l: f64, usable_w: f64) -> Option<(f64, f64, u32)> 
 fn slide_onto(sh: &Shelf, shape: &Shape, gap: f64, usable_l: f64) -> Option<f64> {
     let mut x = 0.0f64;
     for (p, px) in &sh.placed {
+        // Parts come sorted by height, so no part is taller than those before it on its shelf:
+        // a part cleared by its right neighbour at every height is cleared by the ones further
+        // left too, and those that end a whole part length before the shelf's end need no test.
         if px + p.l < sh.x - shape.l - 2.0 * gap {
             continue;
         }
