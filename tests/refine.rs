@@ -111,3 +111,28 @@ fn refine_command_writes_a_web_that_checks_exact() {
     assert_eq!(j["refinement"]["shifted_geodesics"], true);
     assert_eq!(j["web_type"], "AAG");
 }
+
+/// The web the roof's strips come from: refined, made exact again (shifted geodesics), with the
+/// base nodes kept on the base plane, where the edge lamella and the column are.
+#[test]
+fn the_refined_roof_web_is_exact_and_keeps_its_base_on_the_plane() {
+    let t = lamella::scenario::load_template("bamboo-roof").expect("template");
+    let web = lamella::pipeline::strip_web(&t).expect("web");
+    let r = lamella_core::residual::residuals(&web, &web.families()).expect("report");
+    assert!(r.max_residual() <= 1e-10, "residual {:e}", r.max_residual());
+    let before = lamella::scenario::web_from_template(&t).expect("web").web;
+    let mut on_base = 0;
+    for (i, j, p) in before.vertices() {
+        if p.z.abs() < 1e-9 {
+            // The refined grid doubles the indices of the original vertices.
+            let q = web.position(2 * i, 2 * j).expect("kept");
+            assert!(
+                q.z.abs() < 1e-9,
+                "base vertex ({i}, {j}) left the plane: z = {}",
+                q.z
+            );
+            on_base += 1;
+        }
+    }
+    assert!(on_base >= 5, "{on_base} base vertices");
+}

@@ -10,9 +10,10 @@
 //! continues straight along the end tangent.
 
 use lamella_core::Vec3;
-use lamella_core::strips::FeatureKind;
-use lamella_exporters::gltf::{Circle, Face, Finish, Group, MeshPart};
+use lamella_core::strips::{FeatureKind, Strip};
+use lamella_exporters::gltf::{Finish, Group, MeshPart};
 use lamella_fabrication::parts::{Part, PartKind};
+use lamella_fabrication::slats::Slat;
 use serde_json::json;
 
 use crate::fabricate::Fabrication;
@@ -20,146 +21,30 @@ use crate::pipeline::StripSet;
 use crate::sweep::{Hole3, Stretch, arc_table, orient_outward, push_quad, sweep};
 use crate::template::Template;
 
-/// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
-fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut MeshPart) {
-    let a = axis.normalize();
-    let helper = if a.x.abs() < 0.9 {
-        Vec3::x()
-    } else {
-        Vec3::y()
-    };
-    let u = a.cross(&helper).normalize();
-    let v = a.cross(&u);
-    let ring = |k: usize| {
-        let ang = std::f64::consts::TAU * k as f64 / sides as f64;
-        (u * ang.cos() + v * ang.sin(), ang)
-    };
-    let base = mesh.positions.len() as u32;
-    for k in 0..sides {
-        let (r, _) = ring(k);
-        for e in [-0.5, 0.5] {
-            let p = c + r * radius + a * (e * length);
-            mesh.positions.push([p.x, p.y, p.z]);
-            mesh.normals.push([r.x as f32, r.y as f32, r.z as f32]);
-        }
-    }
-    for k in 0..sides as u32 {
-        let j = (k + 1) % sides as u32;
-        push_quad(
-            mesh,
-            [
-                base + 2 * k,
-                base + 2 * j,
-                base + 2 * j + 1,
-                base + 2 * k + 1,
-            ],
-        );
-    }
-    for e in [-0.5f64, 0.5] {
-        let cb = mesh.positions.len() as u32;
-        let n = a * e.signum();
-        for k in 0..sides {
-            let (r, _) = ring(k);
-            let p = c + r * radius + a * (e * length);
-            mesh.positions.push([p.x, p.y, p.z]);
-            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
-        }
-        for k in 1..sides as u32 - 1 {
-            mesh.indices.extend_from_slice(&[cb, cb + k, cb + k + 1]);
-        }
-    }
-    orient_outward(mesh);
+mod solids;
+use solids::{cuboid, prism, shank_faces};
+
+/// A slat, its strip and its arc-length table `(t, s_m)`.
+type SlatView<'a, 'b> = (&'a Slat, &'a Strip, &'b [(f64, f64)]);
+
+/// The slats of a strip set by ID with their strips and arc-length tables (built once each).
+struct Slats<'a> {
+    set: &'a StripSet,
+    tables: std::collections::HashMap<String, Vec<(f64, f64)>>,
 }
 
-/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
-/// and a disc at each end (metres).
-fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
-    let a = axis.normalize();
-    let helper = if a.x.abs() < 0.9 {
-        Vec3::x()
-    } else {
-        Vec3::y()
-    };
-    let u = a.cross(&helper).normalize();
-    let first = mesh.circles.len();
-    for e in [-0.5, 0.5] {
-        let centre = c + a * (e * length);
-        mesh.circles.push(Circle {
-            centre: [centre.x, centre.y, centre.z],
-            axis: [a.x, a.y, a.z],
-            ref_dir: [u.x, u.y, u.z],
-            radius_m: radius,
-        });
+impl<'a> Slats<'a> {
+    /// Slat `id`, its strip and its arc-length table.
+    fn get(&mut self, id: &str) -> Option<SlatView<'a, '_>> {
+        let set = self.set;
+        let slat = set.slats.iter().find(|s| s.id == id)?;
+        let strip = set.strips.iter().find(|s| s.id == slat.strip)?;
+        let table = self
+            .tables
+            .entry(slat.id.clone())
+            .or_insert_with(|| arc_table(strip, slat));
+        Some((slat, strip, table.as_slice()))
     }
-    mesh.faces.push(Face::Shaft {
-        rims: [first, first + 1],
-    });
-    mesh.faces.push(Face::Disc {
-        rim: first,
-        outward_along_axis: false,
-    });
-    mesh.faces.push(Face::Disc {
-        rim: first + 1,
-        outward_along_axis: true,
-    });
-}
-
-/// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
-/// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
-/// faces; the glTF mesh stays whole).
-fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &mut MeshPart) {
-    let corner = |i: usize, j: usize, k: usize| {
-        let sign = |b: usize| if b == 0 { -1.0 } else { 1.0 };
-        c + ax[0] * (sign(i) * half[0]) + ax[1] * (sign(j) * half[1]) + ax[2] * (sign(k) * half[2])
-    };
-    let drilled = hole_radius > 0.0;
-    let mut rims = [0usize; 2];
-    if drilled {
-        for (q, e) in [-1.0, 1.0].into_iter().enumerate() {
-            let centre = c + ax[2] * (e * half[2]);
-            rims[q] = mesh.circles.len();
-            mesh.circles.push(Circle {
-                centre: [centre.x, centre.y, centre.z],
-                axis: [ax[2].x, ax[2].y, ax[2].z],
-                ref_dir: [ax[0].x, ax[0].y, ax[0].z],
-                radius_m: hole_radius,
-            });
-        }
-        mesh.faces.push(Face::Bore { rims });
-    }
-    // Each face: its corners (i, j, k bits), outward normal and the rim it carries.
-    type BoxFace = ([(usize, usize, usize); 4], Vec3, Option<usize>);
-    let faces: [BoxFace; 6] = [
-        (
-            [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)],
-            -ax[2],
-            Some(rims[0]),
-        ),
-        (
-            [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
-            ax[2],
-            Some(rims[1]),
-        ),
-        ([(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)], -ax[1], None),
-        ([(0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1)], ax[1], None),
-        ([(0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1)], -ax[0], None),
-        ([(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)], ax[0], None),
-    ];
-    for (corners, n, rim) in faces {
-        let base = mesh.positions.len() as u32;
-        for (i, j, k) in corners {
-            let p = corner(i, j, k);
-            mesh.positions.push([p.x, p.y, p.z]);
-            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
-        }
-        let q = [base, base + 1, base + 2, base + 3];
-        push_quad(mesh, q);
-        mesh.faces.push(Face::Polygon {
-            outer: q.to_vec(),
-            holes: rim.filter(|_| drilled).into_iter().collect(),
-        });
-    }
-    orient_outward(mesh);
 }
 
 fn mesh(name: &str, finish: Finish, extras: serde_json::Value) -> MeshPart {
@@ -193,19 +78,15 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut g_parts = Vec::new();
     let mut hw = Vec::new();
     let mut glass = Vec::new();
-    let slat_by_id = |id: &str| set.slats.iter().find(|s| s.id == id);
-    let strip_by_id = |id: &str| set.strips.iter().find(|s| s.id == id);
-    let mut tables: std::collections::HashMap<String, Vec<(f64, f64)>> = Default::default();
+    let mut slats = Slats {
+        set,
+        tables: Default::default(),
+    };
     for p in &fab.parts {
-        let (Some(span), Some(slat)) = (p.span_s_mm, slat_by_id(&p.source)) else {
+        let Some(span) = p.span_s_mm else { continue };
+        let Some((slat, strip, table)) = slats.get(&p.source) else {
             continue;
         };
-        let Some(strip) = strip_by_id(&slat.strip) else {
-            continue;
-        };
-        let table = tables
-            .entry(slat.id.clone())
-            .or_insert_with(|| arc_table(strip, slat));
         let is_a =
             matches!(p.kind, PartKind::Slat | PartKind::BeamStrip) && p.family.starts_with('A');
         let mut m = mesh(
@@ -274,17 +155,15 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     // Blocks between the twins of every double lamella, at each joint marked on side 1.
     let a = &t.lamellas.a;
     if let Some(block) = fab.parts.iter().find(|p| p.kind == PartKind::Block) {
-        for slat in set
+        for id in set
             .slats
             .iter()
             .filter(|s| s.id.ends_with('1') && s.strip.contains("-A"))
+            .map(|s| &s.id)
         {
-            let Some(strip) = strip_by_id(&slat.strip) else {
+            let Some((slat, strip, table)) = slats.get(id) else {
                 continue;
             };
-            let table = tables
-                .entry(slat.id.clone())
-                .or_insert_with(|| arc_table(strip, slat));
             let lam = strip.spec.boundary_offsets_m();
             for f in slat
                 .features
@@ -323,17 +202,13 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             .collect();
         for w in pieces.windows(2) {
             let (a, b) = (w[0], w[1]);
-            let (Some(sa), Some(sb), Some(slat)) =
-                (a.span_s_mm, b.span_s_mm, slat_by_id(&a.source))
+            let (Some(sa), Some(sb)) = (a.span_s_mm, b.span_s_mm) else {
+                continue;
+            };
+            let Some((slat, strip, table)) = slats.get(&a.source).filter(|_| a.source == b.source)
             else {
                 continue;
             };
-            let Some(strip) = strip_by_id(&slat.strip).filter(|_| a.source == b.source) else {
-                continue;
-            };
-            let table = tables
-                .entry(slat.id.clone())
-                .or_insert_with(|| arc_table(strip, slat));
             let cut_mm = 0.5 * (sa[1] + sb[0]);
             let side = if slat.offset_mm < 0.0 { -1.0 } else { 1.0 };
             let d =
@@ -379,15 +254,10 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             p.kind == PartKind::BeamStrip
                 && crate::fabricate::carries_spacers(&p.source, t.lamellas.a.double)
         }) {
-            let (Some(slat), Some(span)) = (slat_by_id(&p.source), p.span_s_mm) else {
+            let Some(span) = p.span_s_mm else { continue };
+            let Some((_, strip, table)) = slats.get(&p.source) else {
                 continue;
             };
-            let Some(strip) = strip_by_id(&slat.strip) else {
-                continue;
-            };
-            let table = tables
-                .entry(slat.id.clone())
-                .or_insert_with(|| arc_table(strip, slat));
             let lam = strip.spec.boundary_offsets_m();
             let (l0, l1) = (lam[0].min(lam[1]), lam[0].max(lam[1]));
             for h in p.holes.iter().filter(|h| h.feature == "spacer") {

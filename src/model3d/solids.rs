@@ -1,0 +1,162 @@
+//! Simple solids of the assembly: prisms (bolts, level spacers), round shanks as B-rep
+//! cylinders, drilled boxes (joint plates). Metres.
+
+use lamella_core::Vec3;
+use lamella_exporters::gltf::{Circle, Face, MeshPart};
+
+use crate::sweep::{orient_outward, push_quad};
+
+/// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
+pub(super) fn prism(
+    c: Vec3,
+    axis: Vec3,
+    radius: f64,
+    length: f64,
+    sides: usize,
+    mesh: &mut MeshPart,
+) {
+    let a = axis.normalize();
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let u = a.cross(&helper).normalize();
+    let v = a.cross(&u);
+    let ring = |k: usize| {
+        let ang = std::f64::consts::TAU * k as f64 / sides as f64;
+        (u * ang.cos() + v * ang.sin(), ang)
+    };
+    let base = mesh.positions.len() as u32;
+    for k in 0..sides {
+        let (r, _) = ring(k);
+        for e in [-0.5, 0.5] {
+            let p = c + r * radius + a * (e * length);
+            mesh.positions.push([p.x, p.y, p.z]);
+            mesh.normals.push([r.x as f32, r.y as f32, r.z as f32]);
+        }
+    }
+    for k in 0..sides as u32 {
+        let j = (k + 1) % sides as u32;
+        push_quad(
+            mesh,
+            [
+                base + 2 * k,
+                base + 2 * j,
+                base + 2 * j + 1,
+                base + 2 * k + 1,
+            ],
+        );
+    }
+    for e in [-0.5f64, 0.5] {
+        let cb = mesh.positions.len() as u32;
+        let n = a * e.signum();
+        for k in 0..sides {
+            let (r, _) = ring(k);
+            let p = c + r * radius + a * (e * length);
+            mesh.positions.push([p.x, p.y, p.z]);
+            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
+        }
+        for k in 1..sides as u32 - 1 {
+            mesh.indices.extend_from_slice(&[cb, cb + k, cb + k + 1]);
+        }
+    }
+    orient_outward(mesh);
+}
+
+/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
+/// and a disc at each end (metres).
+pub(super) fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
+    let a = axis.normalize();
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let u = a.cross(&helper).normalize();
+    let first = mesh.circles.len();
+    for e in [-0.5, 0.5] {
+        let centre = c + a * (e * length);
+        mesh.circles.push(Circle {
+            centre: [centre.x, centre.y, centre.z],
+            axis: [a.x, a.y, a.z],
+            ref_dir: [u.x, u.y, u.z],
+            radius_m: radius,
+        });
+    }
+    mesh.faces.push(Face::Shaft {
+        rims: [first, first + 1],
+    });
+    mesh.faces.push(Face::Disc {
+        rim: first,
+        outward_along_axis: false,
+    });
+    mesh.faces.push(Face::Disc {
+        rim: first + 1,
+        outward_along_axis: true,
+    });
+}
+
+/// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
+/// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
+/// faces; the glTF mesh stays whole).
+pub(super) fn cuboid(
+    c: Vec3,
+    ax: [Vec3; 3],
+    half: [f64; 3],
+    hole_radius: f64,
+    mesh: &mut MeshPart,
+) {
+    let corner = |i: usize, j: usize, k: usize| {
+        let sign = |b: usize| if b == 0 { -1.0 } else { 1.0 };
+        c + ax[0] * (sign(i) * half[0]) + ax[1] * (sign(j) * half[1]) + ax[2] * (sign(k) * half[2])
+    };
+    let drilled = hole_radius > 0.0;
+    let mut rims = [0usize; 2];
+    if drilled {
+        for (q, e) in [-1.0, 1.0].into_iter().enumerate() {
+            let centre = c + ax[2] * (e * half[2]);
+            rims[q] = mesh.circles.len();
+            mesh.circles.push(Circle {
+                centre: [centre.x, centre.y, centre.z],
+                axis: [ax[2].x, ax[2].y, ax[2].z],
+                ref_dir: [ax[0].x, ax[0].y, ax[0].z],
+                radius_m: hole_radius,
+            });
+        }
+        mesh.faces.push(Face::Bore { rims });
+    }
+    // Each face: its corners (i, j, k bits), outward normal and the rim it carries.
+    type BoxFace = ([(usize, usize, usize); 4], Vec3, Option<usize>);
+    let faces: [BoxFace; 6] = [
+        (
+            [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)],
+            -ax[2],
+            Some(rims[0]),
+        ),
+        (
+            [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
+            ax[2],
+            Some(rims[1]),
+        ),
+        ([(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)], -ax[1], None),
+        ([(0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1)], ax[1], None),
+        ([(0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1)], -ax[0], None),
+        ([(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)], ax[0], None),
+    ];
+    for (corners, n, rim) in faces {
+        let base = mesh.positions.len() as u32;
+        for (i, j, k) in corners {
+            let p = corner(i, j, k);
+            mesh.positions.push([p.x, p.y, p.z]);
+            mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
+        }
+        let q = [base, base + 1, base + 2, base + 3];
+        push_quad(mesh, q);
+        mesh.faces.push(Face::Polygon {
+            outer: q.to_vec(),
+            holes: rim.filter(|_| drilled).into_iter().collect(),
+        });
+    }
+    orient_outward(mesh);
+}
