@@ -186,14 +186,13 @@ fn edge_lines(
     let Some(g) = web.families().with_role(Role::G).first().copied() else {
         return Vec::new();
     };
-    let plain: Vec<LamellaLine> = lines.iter().map(|(l, _)| l.clone()).collect();
     let mut out = Vec::new();
     for label in EDGE_PLANES.iter().take(t.lamellas.g.edge_lamellas as usize) {
         let Some(pl) = web.crop().boundaries.iter().find(|p| p.label == *label) else {
             continue;
         };
         if let Some(line) = edge_line(
-            &plain,
+            lines.iter().map(|(l, _)| l),
             Vec3::from(pl.point),
             Vec3::from(pl.normal),
             ON_PLANE_M,

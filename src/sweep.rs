@@ -286,6 +286,20 @@ pub struct Stretch<'a> {
     pub holes: &'a [Hole3],
 }
 
+impl Stretch<'static> {
+    /// A square-ended stretch without holes (blocks, spacers, splice plates).
+    pub fn plain(s_m: [f64; 2], lam_m: [f64; 2], offset_m: f64, thickness_m: f64) -> Self {
+        Stretch {
+            s_m,
+            lam_m,
+            offset_m,
+            thickness_m,
+            end_cut_tan: [0.0; 2],
+            holes: &[],
+        }
+    }
+}
+
 /// Sweeps the box section of `st` along `strip` (`table`: the slat's arc lengths) into `mesh`.
 pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshPart) {
     let (s0, s1, lam, d, thickness, holes) = (

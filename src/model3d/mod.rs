@@ -177,14 +177,12 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                     sweep(
                         strip,
                         table,
-                        &Stretch {
-                            s_m: [s_a.min(s_b) * 1e-3, s_a.max(s_b) * 1e-3],
-                            lam_m: [lam[0].min(lam[1]), lam[0].max(lam[1])],
-                            offset_m: 0.0,
-                            thickness_m: a.twin_gap_mm * 1e-3,
-                            end_cut_tan: [0.0; 2],
-                            holes: &[],
-                        },
+                        &Stretch::plain(
+                            [s_a.min(s_b) * 1e-3, s_a.max(s_b) * 1e-3],
+                            [lam[0].min(lam[1]), lam[0].max(lam[1])],
+                            0.0,
+                            a.twin_gap_mm * 1e-3,
+                        ),
                         &mut m,
                     );
                     hw.push(m);
@@ -224,17 +222,15 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             sweep(
                 strip,
                 table,
-                &Stretch {
-                    s_m: [
+                &Stretch::plain(
+                    [
                         (cut_mm - 0.5 * splice.length_mm) * 1e-3,
                         (cut_mm + 0.5 * splice.length_mm) * 1e-3,
                     ],
-                    lam_m: [lam[0].min(lam[1]), lam[0].max(lam[1])],
-                    offset_m: d,
-                    thickness_m: splice.thickness_mm * 1e-3,
-                    end_cut_tan: [0.0; 2],
-                    holes: &[],
-                },
+                    [lam[0].min(lam[1]), lam[0].max(lam[1])],
+                    d,
+                    splice.thickness_mm * 1e-3,
+                ),
                 &mut m,
             );
             if is_a {
@@ -269,17 +265,15 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 sweep(
                     strip,
                     table,
-                    &Stretch {
-                        s_m: [
+                    &Stretch::plain(
+                        [
                             (s_mm - 0.5 * spacer.length_mm) * 1e-3,
                             (s_mm + 0.5 * spacer.length_mm) * 1e-3,
                         ],
-                        lam_m: [l - half, l + half],
-                        offset_m: 0.0,
-                        thickness_m: a.twin_gap_mm * 1e-3,
-                        end_cut_tan: [0.0; 2],
-                        holes: &[],
-                    },
+                        [l - half, l + half],
+                        0.0,
+                        a.twin_gap_mm * 1e-3,
+                    ),
                     &mut m,
                 );
                 hw.push(m);

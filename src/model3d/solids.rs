@@ -6,6 +6,17 @@ use lamella_exporters::gltf::{Circle, Face, MeshPart};
 
 use crate::sweep::{orient_outward, push_quad};
 
+/// A unit vector square to the unit vector `a` (the start of a prism's ring and of a shank's
+/// circles, so both begin at the same place).
+fn perpendicular(a: Vec3) -> Vec3 {
+    let helper = if a.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    a.cross(&helper).normalize()
+}
+
 /// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
 pub(super) fn prism(
     c: Vec3,
@@ -16,12 +27,7 @@ pub(super) fn prism(
     mesh: &mut MeshPart,
 ) {
     let a = axis.normalize();
-    let helper = if a.x.abs() < 0.9 {
-        Vec3::x()
-    } else {
-        Vec3::y()
-    };
-    let u = a.cross(&helper).normalize();
+    let u = perpendicular(a);
     let v = a.cross(&u);
     let ring = |k: usize| {
         let ang = std::f64::consts::TAU * k as f64 / sides as f64;
@@ -68,12 +74,7 @@ pub(super) fn prism(
 /// and a disc at each end (metres).
 pub(super) fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
     let a = axis.normalize();
-    let helper = if a.x.abs() < 0.9 {
-        Vec3::x()
-    } else {
-        Vec3::y()
-    };
-    let u = a.cross(&helper).normalize();
+    let u = perpendicular(a);
     let first = mesh.circles.len();
     for e in [-0.5, 0.5] {
         let centre = c + a * (e * length);

@@ -293,8 +293,8 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
 /// its weak axis into a band square to the boundary plane. The node order makes the band's
 /// positive side point into the web (against `normal`, which points out of it). `None` when
 /// fewer than [`MIN_LINE_NODES`] nodes lie on the plane.
-pub fn edge_line(
-    lines: &[LamellaLine],
+pub fn edge_line<'a>(
+    lines: impl IntoIterator<Item = &'a LamellaLine>,
     point: Vec3,
     normal: Vec3,
     tol_m: f64,
@@ -304,7 +304,7 @@ pub fn edge_line(
     let n = normal.normalize();
     let mut nodes: Vec<LinePoint> = Vec::new();
     for p in lines
-        .iter()
+        .into_iter()
         .filter(|l| l.role == Role::A)
         .flat_map(|l| &l.nodes)
         .filter(|p| p.feature == Some(FeatureKind::Node))

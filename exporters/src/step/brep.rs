@@ -4,7 +4,7 @@
 
 use std::collections::HashMap;
 
-use super::{Out, fmt_fixed, name, num, on_grid, unit_num};
+use super::{Out, fmt_fixed, knot_lists, name, num, on_grid, unit_num};
 use crate::gltf::{Circle, Face, MeshPart};
 
 /// A face as a welded vertex loop and its drilled holes (circle indices), with the outward
@@ -271,11 +271,12 @@ fn placement(o: &mut Out, origin: [f64; 3], axis: [f64; 3], ref_dir: [f64; 3]) -
 
 /// Multiplicities and values of a clamped degree-1 knot vector on `n` points: `0, 1, …, n−1`.
 fn uniform_knots(n: usize) -> (String, String) {
-    let mults: Vec<String> = (0..n)
-        .map(|i| if i == 0 || i + 1 == n { "2" } else { "1" }.to_string())
+    let last = n.saturating_sub(1) as f64;
+    let knots: Vec<f64> = std::iter::once(0.0)
+        .chain((0..n).map(|i| i as f64))
+        .chain(std::iter::once(last))
         .collect();
-    let values: Vec<String> = (0..n).map(|i| num(i as f64)).collect();
-    (mults.join(","), values.join(","))
+    knot_lists(&knots)
 }
 
 /// The B-rep solid of a closed mesh (metres in, millimetres out): its polygon and band faces
