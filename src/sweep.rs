@@ -228,9 +228,9 @@ fn keep_sections(cand: &[(f64, Section)]) -> Vec<Section> {
     };
     out.push(first.1);
     let mut last = 0usize;
-    let forced = |k: usize| {
-        k + 1 == cand.len() || cand[k].1.hole_start.is_some() || cand[k - 1].1.hole_start.is_some()
-    };
+    // The last section and every piece start are kept; a piece's end is kept right after
+    // its start (below).
+    let forced = |k: usize| k + 1 == cand.len() || cand[k].1.hole_start.is_some();
     let fits = |from: usize, to: usize| {
         let (a, b) = (&cand[from].1.corners, &cand[to].1.corners);
         cand[to].0 - cand[from].0 <= MAX_FACET_M

@@ -4,36 +4,22 @@
 
 use std::collections::HashMap;
 
+use lamella_core::Vec3;
+
 use super::{Out, fmt_fixed, knot_lists, name, num, on_grid, unit_num};
 use crate::gltf::{Circle, Face, MeshPart};
 
 /// A face as a welded vertex loop and its drilled holes (circle indices), with the outward
 /// normal of the mesh there.
-type Poly = (Vec<usize>, Vec<usize>, [f64; 3]);
+type Poly = (Vec<usize>, Vec<usize>, Vec3);
 
 /// A ruled band as welded vertex rows (left, right) with the outward normal at its start.
-type Band = (Vec<usize>, Vec<usize>, [f64; 3]);
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
+type Band = (Vec<usize>, Vec<usize>, Vec3);
 
 /// The B-rep of one solid under construction: welded points and the edges already written,
 /// each keyed by its vertex chain (a line between two vertices, a polyline along a band).
 struct Brep<'a> {
-    verts: &'a [[f64; 3]],
+    verts: &'a [Vec3],
     points: Vec<usize>,
     vps: Vec<Option<usize>>,
     edges: HashMap<Vec<usize>, usize>,
@@ -61,8 +47,8 @@ impl Brep<'_> {
             None => {
                 let (first, last) = (key[0], key[key.len() - 1]);
                 let curve = if key.len() == 2 {
-                    let d = sub(self.verts[last], self.verts[first]);
-                    let l = dot(d, d).sqrt();
+                    let d = self.verts[last] - self.verts[first];
+                    let l = d.norm();
                     let dir = o.add(&format!(
                         "DIRECTION('',({},{},{}))",
                         unit_num(d[0] / l),
@@ -170,8 +156,8 @@ impl Brep<'_> {
     }
 
     /// A planar face bounded by `outer` (already oriented) with circular holes.
-    fn plane_face(&mut self, o: &mut Out, outer: &[usize], holes: &[usize], n: [f64; 3]) -> usize {
-        let nl = dot(n, n).sqrt();
+    fn plane_face(&mut self, o: &mut Out, outer: &[usize], holes: &[usize], n: Vec3) -> usize {
+        let nl = n.norm();
         let oes: Vec<String> = (0..outer.len())
             .map(|q| self.oriented(o, &[outer[q], outer[(q + 1) % outer.len()]]))
             .collect();
@@ -182,10 +168,10 @@ impl Brep<'_> {
         )];
         for &c in holes {
             // An inner bound runs clockwise about the face normal.
-            let anticlockwise = dot(self.circles[c].axis, n) < 0.0;
+            let anticlockwise = Vec3::from(self.circles[c].axis).dot(&n) < 0.0;
             bounds.push(self.rim_bound(o, c, anticlockwise));
         }
-        let u = sub(self.verts[outer[1]], self.verts[outer[0]]);
+        let u = self.verts[outer[1]] - self.verts[outer[0]];
         let nd = o.add(&format!(
             "DIRECTION('',({},{},{}))",
             unit_num(n[0] / nl),
@@ -193,13 +179,13 @@ impl Brep<'_> {
             unit_num(n[2] / nl)
         ));
         // The reference direction must be perpendicular to the normal.
-        let un = dot(u, n) / nl;
+        let un = u.dot(&n) / nl;
         let r = [
             u[0] - un * n[0] / nl,
             u[1] - un * n[1] / nl,
             u[2] - un * n[2] / nl,
         ];
-        let rl = dot(r, r).sqrt().max(1e-300);
+        let rl = Vec3::from(r).norm().max(1e-300);
         let rd = o.add(&format!(
             "DIRECTION('',({},{},{}))",
             unit_num(r[0] / rl),
@@ -287,16 +273,16 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
     }
     // Weld by position.
     let mut index: HashMap<[u64; 3], usize> = HashMap::new();
-    let mut verts: Vec<[f64; 3]> = Vec::new();
+    let mut verts: Vec<Vec3> = Vec::new();
     let mut remap = Vec::with_capacity(mesh.positions.len());
     for p in &mesh.positions {
         let key = [p[0].to_bits(), p[1].to_bits(), p[2].to_bits()];
         let k = *index.entry(key).or_insert_with(|| {
-            verts.push([
+            verts.push(Vec3::new(
                 on_grid(p[0] * 1e3),
                 on_grid(p[1] * 1e3),
                 on_grid(p[2] * 1e3),
-            ]);
+            ));
             verts.len() - 1
         });
         remap.push(k);
@@ -316,7 +302,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
     let vps: Vec<Option<usize>> = vec![None; points.len()];
     let hint = |i: u32| {
         let n = mesh.normals[i as usize];
-        [f64::from(n[0]), f64::from(n[1]), f64::from(n[2])]
+        Vec3::new(f64::from(n[0]), f64::from(n[1]), f64::from(n[2]))
     };
     let welded = |l: &[u32]| -> Vec<usize> { l.iter().map(|&i| remap[i as usize]).collect() };
     let mut polys: Vec<Poly> = Vec::new();
@@ -343,7 +329,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         }
     }
     let newell = |l: &[usize]| {
-        let mut n = [0.0f64; 3];
+        let mut n = Vec3::zeros();
         for k in 0..l.len() {
             let (a, b) = (verts[l[k]], verts[l[(k + 1) % l.len()]]);
             n[0] += (a[1] - b[1]) * (a[2] + b[2]);
@@ -374,13 +360,13 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
             continue;
         }
         let mut n = newell(&outer);
-        if !(dot(n, n).sqrt() > 1e-9) {
+        if !(n.norm() > 1e-9) {
             continue;
         }
         // Outward as the mesh normals say.
-        if dot(n, hint) < 0.0 {
+        if n.dot(&hint) < 0.0 {
             outer.reverse();
-            n = [-n[0], -n[1], -n[2]];
+            n = -n;
         }
         faces.push(b.plane_face(o, &outer, &inner, n));
     }
@@ -397,8 +383,8 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         if l.len() < 2 {
             continue;
         }
-        let n = cross(sub(verts[l[1]], verts[l[0]]), sub(verts[r[0]], verts[l[0]]));
-        faces.push(if dot(n, hint) < 0.0 {
+        let n = (verts[l[1]] - verts[l[0]]).cross(&(verts[r[0]] - verts[l[0]]));
+        faces.push(if n.dot(&hint) < 0.0 {
             b.band_face(o, &r, &l)
         } else {
             b.band_face(o, &l, &r)
