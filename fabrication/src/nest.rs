@@ -81,17 +81,20 @@ struct Item {
     copy: u32,
     l: f64,
     w: f64,
-    /// The outline in the orientation the grain and the board allow, and turned by 180°.
-    shapes: [(u32, Shape); 2],
+    /// Index of the part's outlines in the packing's shape list.
+    shapes: usize,
 }
+
+/// A part's outline in the orientation the grain and the board allow, and turned by 180°.
+type Turns = [(u32, Shape); 2];
 
 struct Shelf {
     y: f64,
     h: f64,
     /// Right end of the rightmost part.
     x: f64,
-    /// The parts on the shelf: outline and x of its box.
-    placed: Vec<(Shape, f64)>,
+    /// The parts on the shelf: their outline (shape list index, turn) and x of its box.
+    placed: Vec<(usize, usize, f64)>,
 }
 
 struct Open {
@@ -115,16 +118,17 @@ fn orient(part: &Part, usable_l: f64, usable_w: f64) -> Option<(f64, f64, u32)> 
 
 /// Where `shape` goes on `sh`: the smallest x at which it keeps the gap to the parts near the
 /// shelf's right end (sliding into their end cuts or slants), if it still fits.
-fn slide_onto(sh: &Shelf, shape: &Shape, gap: f64, usable_l: f64) -> Option<f64> {
+fn slide_onto(sh: &Shelf, shapes: &[Turns], shape: &Shape, gap: f64, usable_l: f64) -> Option<f64> {
     let mut x = 0.0f64;
-    for (p, px) in &sh.placed {
+    for &(i, k, px) in &sh.placed {
+        let p = &shapes[i][k].1;
         // Parts come sorted by height, so no part is taller than those before it on its shelf:
         // a part cleared by its right neighbour at every height is cleared by the ones further
         // left too, and those that end a whole part length before the shelf's end need no test.
         if px + p.l < sh.x - shape.l - 2.0 * gap {
             continue;
         }
-        if let Some(need) = clear_x(p, *px, sh.y, shape, sh.y, gap) {
+        if let Some(need) = clear_x(p, px, sh.y, shape, sh.y, gap) {
             x = x.max(need);
         }
     }
@@ -136,23 +140,22 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
     let gap = o.part_gap_mm + o.kerf_mm;
     let (ul, uw) = (stock.length_mm - 2.0 * m, stock.width_mm - 2.0 * m);
     let mut items = Vec::new();
+    let mut shapes: Vec<Turns> = Vec::with_capacity(idx.len());
     for &p in idx {
         let part = &parts[p];
         let (l, w, rotation) = orient(part, ul, uw)?;
-        let shapes = [
+        let turned = (rotation + 180) % 360;
+        shapes.push([
             (rotation, Shape::new(part, rotation)),
-            (
-                (rotation + 180) % 360,
-                Shape::new(part, (rotation + 180) % 360),
-            ),
-        ];
+            (turned, Shape::new(part, turned)),
+        ]);
         for copy in 0..part.quantity {
             items.push(Item {
                 part: p,
                 copy,
                 l,
                 w,
-                shapes: shapes.clone(),
+                shapes: shapes.len() - 1,
             });
         }
     }
@@ -174,8 +177,8 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
                 if it.w > sh.h + 1e-9 {
                     continue;
                 }
-                for (k, (_, shape)) in it.shapes.iter().enumerate() {
-                    if let Some(x) = slide_onto(sh, shape, gap, ul) {
+                for (k, (_, shape)) in shapes[it.shapes].iter().enumerate() {
+                    if let Some(x) = slide_onto(sh, &shapes, shape, gap, ul) {
                         let left = (ul - x - shape.l) + 10.0 * (sh.h - it.w);
                         if left < best_left - 1e-9 {
                             best_left = left;
@@ -217,7 +220,7 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
             }
         };
         let sh = &mut s.shelves[hi];
-        let (rotation, shape) = &it.shapes[k];
+        let (rotation, shape) = &shapes[it.shapes][k];
         // The turned outline's box starts at (x, shelf y).
         s.placed.push(Placed {
             part: it.part,
@@ -227,7 +230,7 @@ fn pack(parts: &[Part], idx: &[usize], stock: &SheetType, o: &NestOptions) -> Op
             dy_mm: m + sh.y - shape.min.1,
         });
         sh.x = sh.x.max(x + shape.l);
-        sh.placed.push((shape.clone(), x));
+        sh.placed.push((it.shapes, k, x));
     }
     Some(sheets)
 }
