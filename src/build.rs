@@ -127,6 +127,27 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
 }
 
 /// Runs the pipeline for an already loaded template (`text` is hashed into the manifest).
+/// Nests the fabrication's sheet parts on the template's boards with its gap, margin and kerf.
+pub fn nest_parts(t: &Template, fab: &Fabrication) -> Result<Vec<Sheet>, CliError> {
+    let stock: Vec<SheetType> = t
+        .stock
+        .boards
+        .iter()
+        .map(|b| SheetType {
+            material: b.material.clone(),
+            thickness_mm: b.thickness_mm,
+            length_mm: b.length_mm,
+            width_mm: b.width_mm,
+        })
+        .collect();
+    let nest_opts = NestOptions {
+        part_gap_mm: t.nesting.part_gap_mm,
+        sheet_margin_mm: t.nesting.sheet_margin_mm,
+        kerf_mm: t.nesting.kerf_mm,
+    };
+    Ok(nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?)
+}
+
 pub fn build_template(
     name: &str,
     text: &str,
@@ -145,23 +166,7 @@ pub fn build_template(
     progress.stage("parts");
     let fab = fabricate(&t, &set)?;
     progress.stage("nesting");
-    let stock: Vec<SheetType> = t
-        .stock
-        .boards
-        .iter()
-        .map(|b| SheetType {
-            material: b.material.clone(),
-            thickness_mm: b.thickness_mm,
-            length_mm: b.length_mm,
-            width_mm: b.width_mm,
-        })
-        .collect();
-    let nest_opts = NestOptions {
-        part_gap_mm: t.nesting.part_gap_mm,
-        sheet_margin_mm: t.nesting.sheet_margin_mm,
-        kerf_mm: t.nesting.kerf_mm,
-    };
-    let sheets = nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?;
+    let sheets = nest_parts(&t, &fab)?;
     progress.stage("files");
     let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
     if want("json") {

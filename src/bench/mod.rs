@@ -6,7 +6,10 @@
 //! seconds per iteration and in total; the fastest of `repeat` runs counts.
 //!
 //! A second table times strips and slats (curves, boundaries, unrolling; files not written) of
-//! the propagation web and of both scenarios' strip webs.
+//! the propagation web and of both scenarios' strip webs, a third whole builds, and a fourth
+//! the nests (see [`nest`]).
+
+mod nest;
 
 use std::path::PathBuf;
 
@@ -117,7 +120,8 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         );
     }
     strips_table(&cases, repeat)?;
-    build_table(repeat)
+    build_table(repeat)?;
+    nest::nest_table(repeat)
 }
 
 /// End-to-end builds (every output, in memory) of both scenarios and of the roof at about two
