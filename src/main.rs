@@ -448,7 +448,7 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
     let path = std::path::Path::new(&a.web);
     let (web, template) =
         if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
-            (load(path, a.types.request()?)?.web, None)
+            (load(path, a.types.request()?)?.web.into(), None)
         } else {
             let t = scenario::load_template(&a.web)?;
             (strip_web(&t)?, Some(t))
@@ -474,7 +474,7 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
         a.web,
         set.strips.len(),
         set.slats.len(),
-        web.vertex_count(),
+        web.web.vertex_count(),
         worst_dev * 1e3,
         warnings,
         web_s,

@@ -56,6 +56,21 @@ pub fn parse_template(text: &str, origin: &str) -> Result<Template, CliError> {
 /// Generates the web a template describes: the rotational web, optimized with the template's
 /// edit when it has one.
 pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
+    web_grown(t, 0.0)
+}
+
+/// The same rotational web with its plan square grown by `grow_m` metres on every side and
+/// its top level raised as much: the surface beyond the square's edges, where the A lamellas
+/// are continued to the plan edge. `None` without a square crop or with a design edit (an
+/// edited web has no surroundings to speak of).
+pub fn surround_from_template(t: &Template, grow_m: f64) -> Result<Option<Web>, CliError> {
+    if t.web.edit.is_some() || t.web.crop.as_ref().is_none_or(|c| c.square.is_none()) {
+        return Ok(None);
+    }
+    Ok(Some(web_grown(t, grow_m)?.web))
+}
+
+fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
     let WebSpec {
         kind: WebKind::Rotational,
         profile,
@@ -69,7 +84,8 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
     let mut c = Crop::default();
     if let Some(spec) = crop {
         if let Some(sq) = &spec.square {
-            c.polygon_xy = square_polygon(sq.min_xy_m, sq.size_m);
+            let min = sq.min_xy_m.map(|x| x - grow_m);
+            c.polygon_xy = square_polygon(min, sq.size_m + 2.0 * grow_m);
         }
         for p in &spec.planes {
             let len = p.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
@@ -84,7 +100,7 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
         profile: *profile,
         angle_step_deg: *angle_step_deg,
         angle_range_deg: *angle_range_deg,
-        z_range_m: *z_range_m,
+        z_range_m: [z_range_m[0], z_range_m[1] + grow_m],
         first_step_m: *first_step_m,
         crop: c,
     };

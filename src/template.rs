@@ -221,6 +221,14 @@ impl Bolt {
             self.standard, self.thread, self.length_mm, self.grade
         )
     }
+
+    /// Nominal shank diameter (mm) from the metric thread name (`M8` → 8; 8 if unreadable).
+    pub fn diameter_mm(&self) -> f64 {
+        self.thread
+            .trim_start_matches(['M', 'm'])
+            .parse()
+            .unwrap_or(8.0)
+    }
 }
 
 #[derive(Debug, Clone, Deserialize)]

@@ -314,6 +314,64 @@ fn roof_topology() -> (u32, u32, u32, u32) {
     (nodes, mids, a_features, base)
 }
 
+/// A lamella ends continued to the roof's plan edges, from the coarse grids alone: the same
+/// web generated on a larger square shares the roof's nodes, so the vertex after an A
+/// lamella's end there lies past the 4 m square's far edges (x or y beyond 4 m) exactly when
+/// the lamella is continued to that edge (a vertex still inside means it ends on a side).
+fn roof_edge_ends() -> u32 {
+    let text = lamella::scenario::template_text("bamboo-roof")
+        .expect("text")
+        .0;
+    let t = lamella::scenario::parse_template(&text, "roof").expect("template");
+    let small = lamella::scenario::web_from_template(&t).expect("web").web;
+    let grown = text
+        .replace("size_m = 4.0", "size_m = 6.0")
+        .replace("z_range_m = [0.0, 2.8]", "z_range_m = [0.0, 3.6]");
+    assert_ne!(
+        grown, text,
+        "the template's square and range changed: update this test"
+    );
+    let tb = lamella::scenario::parse_template(&grown, "grown").expect("grown");
+    let big = lamella::scenario::web_from_template(&tb).expect("web").web;
+    let (i0, j0, p0) = small.vertices().next().expect("a vertex");
+    let (bi, bj, _) = big
+        .vertices()
+        .find(|(_, _, q)| (q - p0).norm() < 1e-9)
+        .expect("shared node");
+    let (oi, oj) = (bi as i64 - i0 as i64, bj as i64 - j0 as i64);
+    let mut ends = 0;
+    for (i, j, _) in small.vertices() {
+        for fam in [Family::U, Family::V] {
+            if run_len(&small, i, j, fam, &|_, _| true) < 3 {
+                continue;
+            }
+            let (di, dj) = fam.step();
+            for dir in [1i64, -1] {
+                // An end of the lamella: no vertex after it in this direction.
+                if small
+                    .offset(i, j, di * dir, dj * dir)
+                    .and_then(|(a, b)| small.position(a, b))
+                    .is_some()
+                {
+                    continue;
+                }
+                let next = big
+                    .offset(
+                        (i as i64 + oi) as usize,
+                        (j as i64 + oj) as usize,
+                        di * dir,
+                        dj * dir,
+                    )
+                    .and_then(|(a, b)| big.position(a, b));
+                if next.is_some_and(|q| q.x > 4.0 + 1e-9 || q.y > 4.0 + 1e-9) {
+                    ends += 1;
+                }
+            }
+        }
+    }
+    ends
+}
+
 #[test]
 fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
     let dir = tempfile::tempdir().expect("tmp");
@@ -332,11 +390,16 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
     check_documents(&out);
     check_gltf(&out, "R");
     check_step(&out);
-    let (nodes, mids, a_features, base) = roof_topology();
+    let (nodes, grid_mids, grid_a_features, base) = roof_topology();
+    let edge_ends = roof_edge_ends();
     eprintln!(
-        "topology: {nodes} nodes ({base} on the base plane), {mids} mid-grid connections, \
-         {a_features} A joints"
+        "topology: {nodes} nodes ({base} on the base plane), {grid_mids} mid-grid connections, \
+         {grid_a_features} A joints, {edge_ends} A lamella ends on the plan edges"
     );
+    assert!(edge_ends >= 6, "{edge_ends} lamella ends on the top edge");
+    // Each A lamella end on a plan edge is joined to the top edge lamella like a mid-grid
+    // point: a pair of blocks on the lamella and a half-length bolt.
+    let (mids, a_features) = (grid_mids + edge_ends, grid_a_features + edge_ends);
     assert!(nodes > 50 && mids > 50);
     assert_eq!(hardware_count(&out, "node bolt"), nodes);
     assert_eq!(hardware_count(&out, "mid-grid bolt"), mids);
@@ -356,10 +419,18 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
         .collect();
     assert_eq!(
         edge.len(),
-        1,
-        "one edge lamella (the top edge has no nodes on a plane)"
+        3,
+        "the bottom edge lamella and one along each far side of the square"
     );
-    assert_eq!(edge[0]["hole_count"].parse::<u32>().expect("count"), base);
+    let holes = |id: &str| -> u32 {
+        edge.iter()
+            .find(|r| r["id"] == id)
+            .unwrap_or_else(|| panic!("{id} missing"))["hole_count"]
+            .parse()
+            .expect("count")
+    };
+    assert_eq!(holes("R-E-001-C"), base);
+    assert_eq!(holes("R-E-002-C") + holes("R-E-003-C"), edge_ends);
     let strips: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("strips.json")).expect("strips"))
             .expect("json");
@@ -386,6 +457,39 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
             cp[2].as_f64().expect("z").abs() < 1e-9,
             "edge curve leaves the base plane"
         );
+    }
+    // The top edge lamellas: each the band over the roof's section by one far side of the
+    // square (x = 4 m or y = 4 m), its rulings square to that plane, so its curve lies in the
+    // plane and its boundaries 40 mm either side of it.
+    for id in ["R-E-002", "R-E-003"] {
+        let e = strips["strips"]
+            .as_array()
+            .expect("strips")
+            .iter()
+            .find(|s| s["id"] == id)
+            .expect("top edge strip");
+        let coord = |cp: &serde_json::Value, k: usize| cp[k].as_f64().expect("coordinate");
+        let centre = e["centre"]["control_points"].as_array().expect("points");
+        let axis = if centre.iter().all(|cp| (coord(cp, 0) - 4.0).abs() < 1e-6) {
+            0
+        } else {
+            1
+        };
+        for cp in centre {
+            assert!(
+                (coord(cp, axis) - 4.0).abs() < 1e-6,
+                "{id}: centre curve leaves its plan edge"
+            );
+        }
+        for b in e["boundaries"].as_array().expect("boundaries") {
+            for cp in b["control_points"].as_array().expect("points") {
+                let off = (coord(cp, axis) - 4.0).abs();
+                assert!(
+                    (off - 0.04).abs() < 1e-5,
+                    "{id}: boundary {off} m off the plane"
+                );
+            }
+        }
     }
     // Two blocks per joint of a double lamella: every node on each of its two A lamellas and
     // every mid-grid point on its A lamella.
@@ -427,7 +531,7 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
     check_gltf(&out, "F");
     check_step(&out);
     let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
-    let web = lamella::pipeline::strip_web(&t).expect("web");
+    let web = lamella::pipeline::strip_web(&t).expect("web").web;
     let any = |_: usize, _: usize| true;
     let mut nodes = 0;
     let mut segments = 0;

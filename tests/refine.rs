@@ -117,7 +117,7 @@ fn refine_command_writes_a_web_that_checks_exact() {
 #[test]
 fn the_refined_roof_web_is_exact_and_keeps_its_base_on_the_plane() {
     let t = lamella::scenario::load_template("bamboo-roof").expect("template");
-    let web = lamella::pipeline::strip_web(&t).expect("web");
+    let web = lamella::pipeline::strip_web(&t).expect("web").web;
     let r = lamella_core::residual::residuals(&web, &web.families()).expect("report");
     assert!(r.max_residual() <= 1e-10, "residual {:e}", r.max_residual());
     let before = lamella::scenario::web_from_template(&t).expect("web").web;

@@ -23,7 +23,7 @@ fn real_aag() -> Option<StripSet> {
     let web = lamella_core::load::load_web(&path, lamella_core::load::TypeRequest::Auto)
         .expect("loads")
         .web;
-    Some(strips_and_slats(&web, None, &StripOptions::default()).expect("strips"))
+    Some(strips_and_slats(&web.into(), None, &StripOptions::default()).expect("strips"))
 }
 
 /// Nodes ≤ 1e-9 m, relative C3 jumps ≤ 1e-6, osculating planes ≤ 0.01°.
@@ -311,4 +311,102 @@ fn strips_command_writes_both_contract_files() {
             "{f} differs between runs"
         );
     }
+}
+
+/// The roof's A lamellas that stop inside the square's far sides are continued to them: the
+/// lamella ends on the plan edge's plane (its last feature, an `edge` point at the slat's end),
+/// and the continued span stays on the surrounding web's own curve for that line (the same
+/// surface, refined and made exact in one piece) within 1 mm: the two fits differ only by the
+/// cropped line's end conditions.
+#[test]
+fn roof_a_lamellas_reach_the_plan_edges_along_the_surrounding_surface() {
+    use lamella_core::Role;
+    use lamella_core::strip_curve::fit_strip_curve;
+    use lamella_core::strips::FeatureKind;
+    let t = load_template("bamboo-roof").expect("template");
+    let sw = strip_web(&t).expect("web");
+    let set = strips_and_slats(&sw, Some(&t), &StripOptions::default()).expect("strips");
+    let s = sw
+        .surround
+        .as_ref()
+        .expect("a surrounding web for a square crop");
+    let mut continued = 0;
+    let mut worst: f64 = 0.0;
+    for strip in set.strips.iter().filter(|x| x.line.role == Role::A) {
+        let nodes = &strip.line.nodes;
+        let Some(end) = nodes
+            .last()
+            .filter(|p| p.feature == Some(FeatureKind::Edge))
+        else {
+            assert!(
+                nodes.iter().all(|p| p.feature != Some(FeatureKind::Edge)),
+                "{}: an edge point that is not an end",
+                strip.id
+            );
+            continue;
+        };
+        continued += 1;
+        // On the far side x = 4 m or y = 4 m.
+        let off = (end.position.x - 4.0)
+            .abs()
+            .min((end.position.y - 4.0).abs());
+        assert!(off < 1e-9, "{}: end {off:e} m off the plan edge", strip.id);
+        for slat in set.slats.iter().filter(|x| x.strip == strip.id) {
+            let f = slat.features.last().expect("features");
+            assert_eq!(f.kind, FeatureKind::Edge, "{}", slat.id);
+            assert!((f.s_mm - slat.length_mm).abs() < 1e-6, "{}", slat.id);
+            assert!(
+                slat.end_cuts[1].along.starts_with("plan edge"),
+                "{}",
+                slat.id
+            );
+        }
+        // The same line in the surrounding web and its own curve.
+        let last = &nodes[nodes.len() - 2];
+        let v = (
+            (last.vertex.0 as i64 + s.offset.0) as usize,
+            (last.vertex.1 as i64 + s.offset.1) as usize,
+        );
+        let line = s
+            .lines
+            .iter()
+            .find(|l| l.family == strip.line.family && l.nodes.iter().any(|p| p.vertex == v))
+            .expect("the line in the surrounding web");
+        let pos: Vec<Vec3> = line.nodes.iter().map(|p| p.position).collect();
+        let nrm: Vec<Vec3> = line.nodes.iter().map(|p| p.normal).collect();
+        let c = fit_strip_curve(&pos, &nrm, Role::A, &line.in_between(), &Default::default())
+            .expect("curve");
+        let (a, b) = c.spline.domain();
+        let n = 4_000;
+        let at = |k: usize| a + (b - a) * k as f64 / n as f64;
+        let dense: Vec<Vec3> = (0..=n).map(|k| c.spline.point(at(k))).collect();
+        let u = &strip.curve.node_params;
+        let (t0, t1) = (u[u.len() - 2], u[u.len() - 1]);
+        for k in 0..=50 {
+            let p = strip.curve.spline.point(t0 + (t1 - t0) * k as f64 / 50.0);
+            // Nearest sample, then the closest point by ternary search around it.
+            let k = (0..=n)
+                .min_by(|&x, &y| (dense[x] - p).norm().total_cmp(&(dense[y] - p).norm()))
+                .expect("samples");
+            let (mut lo, mut hi) = (at(k.saturating_sub(1)), at((k + 1).min(n)));
+            let dist = |t: f64| (c.spline.point(t) - p).norm();
+            for _ in 0..100 {
+                let (m1, m2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+                if dist(m1) < dist(m2) {
+                    hi = m2;
+                } else {
+                    lo = m1;
+                }
+            }
+            worst = worst.max(dist(0.5 * (lo + hi)));
+        }
+    }
+    eprintln!(
+        "{continued} lamellas continued, worst distance to the surrounding curve {worst:e} m"
+    );
+    assert!(continued >= 6, "{continued} continued lamellas");
+    assert!(
+        worst < 1e-3,
+        "continued span {worst:e} m off the surrounding curve"
+    );
 }

@@ -46,8 +46,16 @@ fn a_240_degree_base_arc_is_taken_in_order_with_inward_normals() {
             nodes,
         });
     }
-    let e =
-        edge_line(&lines, Vec3::zeros(), -Vec3::z(), 1e-9, Family::Anti, 0).expect("an edge line");
+    let e = edge_line(
+        &lines,
+        Vec3::zeros(),
+        -Vec3::z(),
+        1e-9,
+        Family::Anti,
+        0,
+        &[FeatureKind::Node],
+    )
+    .expect("an edge line");
     assert_eq!(e.role, Role::G);
     assert_eq!(e.nodes.len(), n);
     let ids: Vec<&str> = e.nodes.iter().map(|p| p.id.as_str()).collect();
@@ -75,7 +83,8 @@ fn a_240_degree_base_arc_is_taken_in_order_with_inward_normals() {
             Vec3::z(),
             1e-9,
             Family::Anti,
-            0
+            0,
+            &[FeatureKind::Node]
         )
         .is_none()
     );

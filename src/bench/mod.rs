@@ -182,9 +182,13 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
 fn strips_table(cases: &[(String, Web)], repeat: usize) -> Result<(), CliError> {
     use crate::pipeline::{strip_web, strips_and_slats};
     use lamella_core::strips::StripOptions;
-    let mut rows: Vec<(String, Web, Option<crate::template::Template>)> = Vec::new();
+    let mut rows: Vec<(
+        String,
+        crate::pipeline::StripWeb,
+        Option<crate::template::Template>,
+    )> = Vec::new();
     if let Some((_, w)) = cases.iter().find(|(n, _)| n.starts_with("propagation")) {
-        rows.push(("propagation-aag".into(), w.clone(), None));
+        rows.push(("propagation-aag".into(), w.clone().into(), None));
     }
     for name in ["bamboo-roof", "steel-glass-facade"] {
         let t = crate::scenario::load_template(name)?;
@@ -212,7 +216,7 @@ fn strips_table(cases: &[(String, Web)], repeat: usize) -> Result<(), CliError> 
         crate::outln!(
             "{:<30} {:>8} {:>7} {:>7} {:>10.1} {:>12.3}",
             name,
-            web.vertex_count(),
+            web.web.vertex_count(),
             counts.0,
             counts.1,
             best * 1e3,

@@ -62,6 +62,45 @@ pub struct Fabrication {
     pub warnings: Vec<String>,
 }
 
+/// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the mid-grid bolts
+/// through edge slat `slat` where they cross it off square, and the largest tilt (degrees).
+/// The bolt at an A lamella's end follows that lamella's node axis (the web normal), while a
+/// straight band along a plane curve has the curve's principal normal as its face normal: a
+/// bolt of diameter d tilted by θ through a board of thickness h needs d / cos θ + h · tan θ,
+/// plus the clearance of a square hole.
+fn edge_hole_mm(
+    set: &StripSet,
+    slat: &lamella_fabrication::slats::Slat,
+    hole_d: f64,
+    t: &Template,
+) -> (f64, f64) {
+    let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
+        return (hole_d, 0.0);
+    };
+    let bolt_d = t
+        .hardware
+        .mid_bolt
+        .as_ref()
+        .unwrap_or(&t.hardware.node_bolt)
+        .diameter_mm();
+    let mut tilt: f64 = 0.0;
+    for f in &slat.features {
+        let axis = set
+            .strips
+            .iter()
+            .filter(|s| s.line.role == lamella_core::Role::A)
+            .flat_map(|s| &s.line.nodes)
+            .find(|p| p.id == f.node && p.feature == Some(FeatureKind::Edge));
+        if let (Some(a), Some(frame)) = (axis, strip.side_frame(f.t)) {
+            let c = a.normal.normalize().dot(&frame.across).abs().min(1.0);
+            tilt = tilt.max(c.acos());
+        }
+    }
+    let need = bolt_d / tilt.cos() + slat.thickness_mm * tilt.tan() + (hole_d - bolt_d);
+    let d = ((need - 1e-9) * 2.0).ceil() / 2.0;
+    (d.max(hole_d), tilt.to_degrees())
+}
+
 /// The parts and hardware of `set` as the template describes them.
 pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> {
     let a = &t.lamellas.a;
@@ -96,7 +135,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 (true, FeatureKind::Node) => {
                     nodes.insert(f.node.clone());
                 }
-                (true, FeatureKind::Mid) => {
+                (true, FeatureKind::Mid | FeatureKind::Edge) => {
                     a_mids.insert(f.node.clone());
                 }
                 (false, _) => {
@@ -223,6 +262,19 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             }
             continue;
         }
+        let edge_hole = if is_edge {
+            let (d, tilt) = edge_hole_mm(set, slat, hole_d, t);
+            if d > hole_d {
+                warnings.push(format!(
+                    "edge lamella {}: its bolts run along the A lamellas' node axes, up to \
+                     {tilt:.1}° off square to the band, so its holes are Ø{d}",
+                    slat.id
+                ));
+            }
+            (d, tilt)
+        } else {
+            (hole_d, 0.0)
+        };
         let usable = usable_length(t, &mat, slat.thickness_mm).ok_or_else(|| {
             CliError::Input(format!(
                 "part {}: no {mat} stock {} mm thick",
@@ -322,7 +374,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                         id: format!("{}-H{:02}", p.id, n),
                         x_mm: x,
                         y_mm: y,
-                        diameter_mm: hole_d,
+                        diameter_mm: if is_edge { edge_hole.0 } else { hole_d },
                         feature: f.id.clone(),
                     });
                 }
@@ -344,16 +396,8 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         .filter(|f| f.kind == FeatureKind::Node && nodes.contains(&f.node))
         .map(|f| f.node.clone())
         .collect();
-    let edges_built = set.strips.iter().filter(|s| is_edge_strip(&s.id)).count();
-    for label in crate::pipeline::EDGE_PLANES
-        .iter()
-        .take(t.lamellas.g.edge_lamellas as usize)
-        .skip(edges_built)
-    {
-        warnings.push(format!(
-            "edge lamella along the {label} plane not built: fewer than three web nodes lie on it"
-        ));
-    }
+    warnings.extend(set.missing_edges.iter().cloned());
+    warnings.extend(set.notes.iter().cloned());
     let mid_count = mids.len() as u32;
     if let Some(bs) = &a.block_section {
         let bs = sec(bs)?;

@@ -68,10 +68,6 @@ fn extras(p: &Part) -> serde_json::Value {
     })
 }
 
-fn thread_mm(thread: &str) -> f64 {
-    thread.trim_start_matches(['M', 'm']).parse().unwrap_or(8.0)
-}
-
 /// The assembly as mesh groups (A families, G, hardware, glass).
 pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut a_parts = Vec::new();
@@ -287,6 +283,16 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut mids = Vec::new();
     // Each A–A node with the direction of the first A line through it.
     let mut node_dirs: Vec<(&lamella_core::strips::LinePoint, Vec3)> = Vec::new();
+    // A lamella ends on an edge lamella: their bolts run along the A lamella's node axis (the
+    // web normal there), not square to the edge band (see the fabrication's edge holes).
+    let a_ends: std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint> = set
+        .strips
+        .iter()
+        .filter(|s| s.line.role == lamella_core::Role::A)
+        .flat_map(|s| &s.line.nodes)
+        .filter(|p| p.feature == Some(FeatureKind::Edge))
+        .map(|p| (p.id.as_str(), p))
+        .collect();
     for strip in &set.strips {
         let line = &strip.line.nodes;
         for (i, p) in line.iter().enumerate() {
@@ -302,7 +308,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                     node_dirs.push((p, b.position - a.position));
                     nodes.push(p)
                 } else {
-                    mids.push(p)
+                    mids.push(a_ends.get(p.id.as_str()).copied().unwrap_or(p))
                 }
             }
         }
@@ -315,7 +321,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 Finish::Hardware,
                 json!({"kind": "bolt", "designation": bolt.designation()}),
             );
-            let radius = 0.5 * thread_mm(&bolt.thread) * 1e-3;
+            let radius = 0.5 * bolt.diameter_mm() * 1e-3;
             let c = p.position + p.normal.normalize() * shift;
             prism(c, p.normal, radius, bolt.length_mm * 1e-3, 12, &mut m);
             shank_faces(c, p.normal, radius, bolt.length_mm * 1e-3, &mut m);

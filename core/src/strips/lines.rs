@@ -24,6 +24,9 @@ pub enum FeatureKind {
     Mid,
     /// A crossing with an A lamella, on a G lamella.
     Crossing,
+    /// Where an A lamella continued past the web meets a plan edge: its end, joined to the
+    /// edge lamella running along that edge.
+    Edge,
 }
 
 impl FeatureKind {
@@ -33,6 +36,7 @@ impl FeatureKind {
             FeatureKind::Node => "node",
             FeatureKind::Mid => "mid",
             FeatureKind::Crossing => "crossing",
+            FeatureKind::Edge => "edge",
         }
     }
 }
@@ -40,7 +44,8 @@ impl FeatureKind {
 /// A point of a lamella line with its web normal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinePoint {
-    /// Grid indices in the web the line was taken from.
+    /// Grid indices in the web the line was taken from (for a point continued past the web,
+    /// those of the vertex it was continued from).
     pub vertex: (usize, usize),
     /// Node ID in the original (unrefined) numbering: `N017-042`, midpoints `N017-042-u`.
     pub id: String,
@@ -285,8 +290,9 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
     out
 }
 
-/// The edge line along a boundary plane: the A–A nodes of `lines` within `tol_m` of the plane
-/// through `point` with unit `normal`, ordered along the boundary, as a G-role line whose
+/// The edge line along a boundary plane: the points of the A lines in `lines` whose feature is
+/// one of `kinds` (A–A nodes, A ends on a plan edge) within `tol_m` of the plane through `point`
+/// with unit `normal`, ordered along the boundary, as a G-role line whose
 /// point normals are the boundary's own curvature directions in the plane. Its strip is then
 /// the rectifying developable of that planar curve: the rulings run along the plane normal
 /// (the binormal of a planar curve), so an edge lamella is a straight flat slat bent about
@@ -300,6 +306,7 @@ pub fn edge_line<'a>(
     tol_m: f64,
     family: Family,
     index: usize,
+    kinds: &[FeatureKind],
 ) -> Option<LamellaLine> {
     let n = normal.normalize();
     let mut nodes: Vec<LinePoint> = Vec::new();
@@ -307,7 +314,7 @@ pub fn edge_line<'a>(
         .into_iter()
         .filter(|l| l.role == Role::A)
         .flat_map(|l| &l.nodes)
-        .filter(|p| p.feature == Some(FeatureKind::Node))
+        .filter(|p| p.feature.is_some_and(|k| kinds.contains(&k)))
     {
         if (p.position - point).dot(&n).abs() <= tol_m && !nodes.iter().any(|q| q.id == p.id) {
             nodes.push(p.clone());
@@ -363,7 +370,10 @@ pub fn edge_line<'a>(
         .collect();
     for (p, c) in nodes.iter_mut().zip(&bend) {
         p.normal = *c;
-        p.feature = Some(FeatureKind::Node);
+        // A web node stays a node; an A lamella's end is a crossing on the edge lamella.
+        if p.feature != Some(FeatureKind::Node) {
+            p.feature = Some(FeatureKind::Crossing);
+        }
         p.asymptotic_dirs.clear();
     }
     // A G strip's width runs along normal × tangent: point it into the web.

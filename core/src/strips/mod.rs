@@ -342,6 +342,27 @@ impl RunCollector {
     }
 }
 
+/// Where the developable's rulings cross each other inside the strip's width, if they do:
+/// between two consecutive frames the boundary point `point + λ·ruling` moves backwards along
+/// the tangent for some offset λ of the strip (the edge of regression lies inside the strip,
+/// and a slat swept along those rulings would fold onto itself).
+fn ruling_fold(frames: &[(usize, f64, SideFrame)], offsets: &[f64]) -> Option<f64> {
+    frames.windows(2).find_map(|w| {
+        let ((_, t0, f0), (_, t1, f1)) = (&w[0], &w[1]);
+        let step = (f1.point - f0.point).norm();
+        if step <= 1e-12 {
+            return None;
+        }
+        offsets
+            .iter()
+            .any(|&lam| {
+                let d = (f1.point + f1.ruling * lam) - (f0.point + f0.ruling * lam);
+                d.dot(&f0.t) <= 0.0
+            })
+            .then_some(0.5 * (t0 + t1))
+    })
+}
+
 /// Builds the strip of one lamella line.
 pub fn build_strip(
     id: &str,
@@ -395,7 +416,8 @@ pub fn build_strip(
             frames.push((span_index, a + (b - a) * q as f64 / n as f64, f));
         }
     }
-    let model = if max_angle > opts.max_ruling_deg {
+    let fold = ruling_fold(&frames, &offsets);
+    let model = if max_angle > opts.max_ruling_deg || fold.is_some() {
         StripModel::Twisted
     } else {
         StripModel::Developable
@@ -429,7 +451,21 @@ pub fn build_strip(
         .into_iter()
         .flatten()
         .collect();
-    if model == StripModel::Twisted {
+    if let (Some(t), true) = (fold, max_angle <= opts.max_ruling_deg) {
+        let (a, b) = curve.spline.domain();
+        warnings.push(StripWarning {
+            kind: WarningKind::Warping,
+            t_start: a,
+            t_end: b,
+            worst: max_angle,
+            message: format!(
+                "the developable's rulings cross within the strip's width near node {} (its \
+                 edge of regression enters the slat): modelled as a twisted slat with rulings \
+                 along the binormal",
+                nearest_node(&curve, line, t)
+            ),
+        });
+    } else if model == StripModel::Twisted {
         let (a, b) = curve.spline.domain();
         warnings.push(StripWarning {
             kind: WarningKind::Warping,

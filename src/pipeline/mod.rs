@@ -7,11 +7,16 @@
 //! negative side of the slat's plane, `2` on the positive side): `R-A1-017-T2`; segments of a
 //! segmented lamella append `-s03`. Edge lamellas along boundary planes are `<prefix>-E-001`, ….
 
+mod extend;
+
+pub use extend::Surround;
+
 use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
-    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, edge_line, lamella_lines,
+    FeatureKind, LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, edge_line,
+    lamella_lines,
 };
-use lamella_core::{Family, Role, Vec3, Web};
+use lamella_core::{CropPlane, Family, Role, Vec3, Web};
 use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
 
 use crate::error::CliError;
@@ -29,23 +34,40 @@ pub struct StripSet {
     pub web: Web,
     pub strips: Vec<Strip>,
     pub slats: Vec<Slat>,
+    /// Edges of [`EDGE_PLANES`] the template asks a lamella for that got none, with why.
+    pub missing_edges: Vec<String>,
+    /// A lines that end inside a plan edge but could not be continued to it.
+    pub notes: Vec<String>,
 }
 
-/// The web a template's strips come from: the scenario web, refined 2 × 2 and re-optimized
-/// when its G lamellas are shifted to the A-edge midpoints.
-pub fn strip_web(t: &Template) -> Result<Web, CliError> {
-    let web = scenario::web_from_template(t)?.web;
-    if !t.lamellas.g.shifted {
-        return Ok(web);
+/// The web strips are taken from, with the web around it when it is cut from a larger one
+/// by a square in plan (its A lines are continued to the square's edges).
+#[derive(Debug, Clone)]
+pub struct StripWeb {
+    pub web: Web,
+    pub surround: Option<Surround>,
+}
+
+impl From<Web> for StripWeb {
+    fn from(web: Web) -> Self {
+        StripWeb {
+            web,
+            surround: None,
+        }
     }
-    let refined = lamella_core::refine::subdivide(&web, true)
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
-    // Vertices on a boundary plane (a base slab, a side) stay on it while the refined web is
-    // made exact: supports and edge lamellas are built on those planes.
+}
+
+/// How far (in mean coarse edges) the surrounding web reaches past the square: one span is
+/// all a continuation crosses, the second keeps the curve fit's end away from it.
+const SURROUND_EDGES: f64 = 2.0;
+
+/// Glides for the vertices of `web` on its boundary planes (base slab, sides): supports and
+/// edge lamellas are built on those planes, so they stay on them while the web is made exact.
+fn boundary_glides(web: &Web) -> Edits {
     let mut edits = Edits::default();
-    for pl in &refined.crop().boundaries {
+    for pl in &web.crop().boundaries {
         let (o, n) = (Vec3::from(pl.point), Vec3::from(pl.normal).normalize());
-        let nodes: Vec<(usize, usize)> = refined
+        let nodes: Vec<(usize, usize)> = web
             .vertices()
             .filter(|(_, _, p)| (p - o).dot(&n).abs() <= ON_PLANE_M)
             .map(|(i, j, _)| (i, j))
@@ -59,9 +81,92 @@ pub fn strip_web(t: &Template) -> Result<Web, CliError> {
             });
         }
     }
-    let (out, _) = optimize(&refined, &edits, &OptimizeOptions::default())
-        .map_err(|e| CliError::Input(format!("scenario `{}`: refinement: {e}", t.scenario.name)))?;
+    edits
+}
+
+/// `coarse` refined 2 × 2 and made exact with its shifted geodesics.
+fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, CliError> {
+    let refined = lamella_core::refine::subdivide(coarse, true)
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let (out, _) = optimize(
+        &refined,
+        &boundary_glides(&refined),
+        &OptimizeOptions::default(),
+    )
+    .map_err(|e| CliError::Input(format!("scenario `{}`: refinement: {e}", t.scenario.name)))?;
     Ok(out)
+}
+
+/// Grid offset from `small`'s indices to `big`'s, when every vertex of `small` is a vertex of
+/// `big` at one common offset (a rotational web and its grown version share their nodes).
+fn grid_offset(small: &Web, big: &Web) -> Option<(i64, i64)> {
+    let (i0, j0, p0) = small.vertices().next()?;
+    let (bi, bj, _) = big
+        .vertices()
+        .find(|(_, _, q)| (q - p0).norm() <= ON_PLANE_M)?;
+    let off = (bi as i64 - i0 as i64, bj as i64 - j0 as i64);
+    let same = small.vertices().all(|(i, j, p)| {
+        let (a, b) = (i as i64 + off.0, j as i64 + off.1);
+        a >= 0
+            && b >= 0
+            && big
+                .position(a as usize, b as usize)
+                .is_some_and(|q| (q - p).norm() <= ON_PLANE_M)
+    });
+    same.then_some(off)
+}
+
+/// The web a template's strips come from: the scenario web, refined 2 × 2 and re-optimized
+/// when its G lamellas are shifted to the A-edge midpoints. With a square crop the web around
+/// it is generated as well (grown by [`SURROUND_EDGES`] edges, refined and made exact in one
+/// piece), and the cropped web takes its positions from it: the two agree where they overlap,
+/// so its A lines continue smoothly to the plan edges.
+pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
+    let coarse = scenario::web_from_template(t)?.web;
+    let grown = scenario::surround_from_template(t, SURROUND_EDGES * coarse.mean_edge_length())?;
+    let around = grown.and_then(|g| grid_offset(&coarse, &g).map(|off| (g, off)));
+    if !t.lamellas.g.shifted {
+        let surround = around.map(|(web, offset)| Surround {
+            lines: lamella_lines(&web),
+            web,
+            offset,
+        });
+        return Ok(StripWeb {
+            web: coarse,
+            surround,
+        });
+    }
+    let Some((big, off)) = around else {
+        return Ok(refined_exact(t, &coarse)?.into());
+    };
+    let big = refined_exact(t, &big)?;
+    let offset = (2 * off.0, 2 * off.1);
+    let small = lamella_core::refine::subdivide(&coarse, true)
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let positions = small
+        .vertices()
+        .map(|(i, j, _)| {
+            big.position(
+                (i as i64 + offset.0) as usize,
+                (j as i64 + offset.1) as usize,
+            )
+            .ok_or_else(|| {
+                CliError::Input(format!(
+                    "scenario `{}`: the surrounding web lacks refined vertex ({i}, {j})",
+                    t.scenario.name
+                ))
+            })
+        })
+        .collect::<Result<Vec<Vec3>, CliError>>()?;
+    let web = small.with_vertex_positions(&positions)?;
+    Ok(StripWeb {
+        web,
+        surround: Some(Surround {
+            lines: lamella_lines(&big),
+            web: big,
+            offset,
+        }),
+    })
 }
 
 fn family_labels(web: &Web) -> Vec<(Family, String)> {
@@ -174,51 +279,95 @@ pub const EDGE_PLANES: [&str; 2] = ["bottom", "top"];
 /// boundary nodes on their planes to rounding.
 const ON_PLANE_M: f64 = 1e-6;
 
-/// The template's edge lamellas (`lamellas.g.edge_lamellas`, at most one per plane of
-/// [`EDGE_PLANES`]) along the boundary planes that carry at least three nodes, with their IDs
-/// (`<prefix>-E-001`, …). Edges the web has no nodes on are left to the fabrication report.
+/// Whether a crop plane is one of the vertical planes through a plan polygon's edges.
+fn is_plan_edge(pl: &CropPlane) -> bool {
+    pl.label.starts_with("plan edge")
+}
+
+/// The template's edge lamellas (`lamellas.g.edge_lamellas`: the first that many edges of
+/// [`EDGE_PLANES`]) with their IDs (`<prefix>-E-001`, …), and the edges that got none. The
+/// bottom edge runs along the `bottom` boundary plane through the web nodes on it; the top edge
+/// along the `top` plane through its nodes, or (a square crop in plan) along each plan edge
+/// through the A lamella ends continued to it, one lamella per edge of the square. A lamella
+/// needs at least three points on its plane.
 fn edge_lines(
     web: &Web,
     t: Option<&Template>,
     lines: &[(LamellaLine, String)],
-) -> Vec<(LamellaLine, String)> {
-    let Some(t) = t else { return Vec::new() };
+) -> (Vec<(LamellaLine, String)>, Vec<String>) {
+    let Some(t) = t else {
+        return Default::default();
+    };
     let Some(g) = web.families().with_role(Role::G).first().copied() else {
-        return Vec::new();
+        return Default::default();
     };
     let mut out = Vec::new();
+    let mut missing = Vec::new();
     for label in EDGE_PLANES.iter().take(t.lamellas.g.edge_lamellas as usize) {
-        let Some(pl) = web.crop().boundaries.iter().find(|p| p.label == *label) else {
-            continue;
-        };
-        if let Some(line) = edge_line(
-            lines.iter().map(|(l, _)| l),
-            Vec3::from(pl.point),
-            Vec3::from(pl.normal),
-            ON_PLANE_M,
-            g,
-            out.len(),
-        ) {
-            let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.len() + 1);
-            out.push((line, id));
+        let mut planes: Vec<(CropPlane, &[FeatureKind])> = web
+            .crop()
+            .boundaries
+            .iter()
+            .filter(|p| p.label == *label)
+            .map(|p| (p.clone(), &[FeatureKind::Node][..]))
+            .collect();
+        if *label == "top" {
+            planes.extend(
+                crop_planes(web.crop())
+                    .into_iter()
+                    .filter(is_plan_edge)
+                    .map(|p| (p, &[FeatureKind::Edge][..])),
+            );
+        }
+        let before = out.len();
+        for (pl, kinds) in planes {
+            if let Some(line) = edge_line(
+                lines.iter().map(|(l, _)| l),
+                Vec3::from(pl.point),
+                Vec3::from(pl.normal),
+                ON_PLANE_M,
+                g,
+                out.len(),
+                kinds,
+            ) {
+                let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.len() + 1);
+                out.push((line, id));
+            }
+        }
+        if out.len() == before {
+            missing.push(format!(
+                "edge lamella along the {label} edge not built: fewer than three web nodes or \
+                 lamella ends lie on any of its planes"
+            ));
         }
     }
-    out
+    (out, missing)
 }
 
 /// Builds every strip and slat of `web`, with the template's sections and levels when given.
+/// With a surrounding web, A lines that end inside a plan edge are continued to it first.
 pub fn strips_and_slats(
-    web: &Web,
+    sw: &StripWeb,
     t: Option<&Template>,
     opts: &StripOptions,
 ) -> Result<StripSet, CliError> {
+    let web = &sw.web;
     lamella_fabrication::ensure_fabricable(web).map_err(|e| CliError::Input(e.to_string()))?;
     let prefix = t.map_or("W", |t| t.scenario.id_prefix.as_str());
     let labels = family_labels(web);
     let planes = crop_planes(web.crop());
     let reach = 1.5 * web.mean_edge_length() * if web.refinement().is_some() { 2.0 } else { 1.0 };
     let a_families: Vec<Family> = web.families().with_role(Role::A);
-    let mut lines: Vec<(LamellaLine, String)> = lamella_lines(web)
+    let mut found = lamella_lines(web);
+    let notes = match &sw.surround {
+        Some(s) => {
+            let edges: Vec<CropPlane> =
+                planes.iter().filter(|p| is_plan_edge(p)).cloned().collect();
+            extend::continue_to_plan_edges(&mut found, s, &edges, &opts.curve)
+        }
+        None => Vec::new(),
+    };
+    let mut lines: Vec<(LamellaLine, String)> = found
         .into_iter()
         .map(|line| {
             let label = labels
@@ -229,7 +378,7 @@ pub fn strips_and_slats(
             (line, id)
         })
         .collect();
-    let edges = edge_lines(web, t, &lines);
+    let (edges, missing_edges) = edge_lines(web, t, &lines);
     lines.extend(edges);
     let build = |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), CliError> {
         let id = id.clone();
@@ -264,6 +413,8 @@ pub fn strips_and_slats(
         web: web.clone(),
         strips,
         slats,
+        missing_edges,
+        notes,
     })
 }
 
