@@ -10,7 +10,8 @@
 //!
 //! Cold bending: the panel is bent along its mullions to their curvature κ (turning angle over
 //! edge length of the G polylines at its corners); the bending stress is `E·(t/2)·κ`, against
-//! the template's limit.
+//! the template's limit, with t the ply thickness of a laminated panel (its plies bend on
+//! their own) or the panel's.
 
 use lamella_core::{Role, Vec3};
 use lamella_fabrication::parts::{Grain, Part, PartKind, Vertex, polygon_area};
@@ -187,7 +188,8 @@ pub fn glass_panels(
                 kappa = kappa.max(turning_curvature(gpos(v, -1), p, gpos(v, 1)));
             }
         }
-        let stress = e_mpa * 0.5 * spec.thickness_mm * 1e-3 * kappa;
+        let bending_mm = spec.ply_thickness_mm.unwrap_or(spec.thickness_mm);
+        let stress = e_mpa * 0.5 * bending_mm * 1e-3 * kappa;
         let ok = stress <= spec.max_bending_stress_mpa;
         if !ok {
             warnings.push(format!(

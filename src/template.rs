@@ -338,6 +338,12 @@ impl Default for Output {
 pub struct Panels {
     pub material: String,
     pub thickness_mm: f64,
+    /// Thickness of one ply of a laminated panel (mm; omitted = monolithic). Cold bending is
+    /// permanent and the interlayer creeps under it, so the plies are taken to bend about
+    /// their own mid-planes without shear coupling: the bending stress uses the ply's
+    /// half-thickness, not the panel's.
+    #[serde(default)]
+    pub ply_thickness_mm: Option<f64>,
     /// Largest bending stress allowed by cold bending (MPa): sets the smallest radius.
     pub max_bending_stress_mpa: f64,
     /// Clearance from the panel edge to the mullion axis (mm).
@@ -464,6 +470,15 @@ impl Template {
             material("panels.material", &p.material)?;
             positive("panels.thickness_mm", p.thickness_mm)?;
             positive("panels.max_bending_stress_mpa", p.max_bending_stress_mpa)?;
+            if let Some(ply) = p.ply_thickness_mm {
+                positive("panels.ply_thickness_mm", ply)?;
+                if ply > p.thickness_mm {
+                    return Err(issue(
+                        "panels.ply_thickness_mm",
+                        format!("{ply} is thicker than the panel ({} mm)", p.thickness_mm),
+                    ));
+                }
+            }
             non_negative("panels.edge_clearance_mm", p.edge_clearance_mm)?;
         }
         let WebSpec {

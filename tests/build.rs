@@ -572,6 +572,19 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
         3 * nodes
     );
     assert_eq!(csv(&out, "panels.csv").len() as u32, panels);
+    // Cold bending of the laminated panels: each 6 mm ply bends on its own to the mullions'
+    // radius, σ = E · (t_ply / 2) / R with E = 70 GPa, within the 20 MPa limit.
+    for r in csv(&out, "panels.csv") {
+        let radius: f64 = r["bend_radius_m"].parse().expect("radius");
+        let stress: f64 = r["bend_stress_mpa"].parse().expect("stress");
+        let expected = 70e3 * 0.5 * 6e-3 / radius;
+        assert!(
+            (stress - expected).abs() <= 0.01 + expected * 1e-3,
+            "{}: {stress} MPa, expected {expected:.2}",
+            r["id"]
+        );
+        assert_eq!(r["bend_ok"], "yes", "{}: {stress} MPa", r["id"]);
+    }
 }
 
 #[test]
@@ -595,6 +608,12 @@ fn bad_template_values_are_refused_and_nothing_is_written() {
             "length_mm = 4000.0",
             "length_mm = 1000.0",
             "longer than every bamboo board",
+        ),
+        (
+            "mesh_tolerance_mm = 0.5",
+            "mesh_tolerance_mm = 0.5\n\n[panels]\nmaterial = \"bamboo\"\nthickness_mm = 8.0\n\
+             ply_thickness_mm = 9.0\nmax_bending_stress_mpa = 20.0\nedge_clearance_mm = 5.0\n",
+            "panels.ply_thickness_mm",
         ),
     ];
     for (from, to, fragment) in cases {
