@@ -148,6 +148,44 @@ pub fn nest_parts(t: &Template, fab: &Fabrication) -> Result<Vec<Sheet>, CliErro
     Ok(nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?)
 }
 
+/// Utilization of `sheets` (Σ nested part area / Σ sheet area) and how close their count comes
+/// to its lower bound: Σ over stock types of ⌈Σ part area / sheet area⌉ sheets, as a share of
+/// the sheet area used.
+pub fn utilization_and_bound(fab: &Fabrication, sheets: &[Sheet]) -> (f64, f64) {
+    let part_area: f64 = fab
+        .parts
+        .iter()
+        .filter(|p| p.nested)
+        .map(|p| p.area_mm2() * p.quantity as f64)
+        .sum();
+    let sheet_area: f64 = sheets.iter().map(Sheet::area_mm2).sum();
+    let mut bound_area = 0.0;
+    let mut seen: Vec<String> = Vec::new();
+    for s in sheets {
+        let key = format!("{}|{}", s.stock.material, s.stock.thickness_mm);
+        if seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        let area: f64 = fab
+            .parts
+            .iter()
+            .filter(|p| {
+                p.nested
+                    && p.material == s.stock.material
+                    && (p.thickness_mm - s.stock.thickness_mm).abs() < 1e-9
+            })
+            .map(|p| p.area_mm2() * p.quantity as f64)
+            .sum();
+        let one = s.area_mm2();
+        bound_area += (area / one).ceil() * one;
+    }
+    (
+        part_area / sheet_area.max(1e-9),
+        bound_area / sheet_area.max(1e-9),
+    )
+}
+
 pub fn build_template(
     name: &str,
     text: &str,
@@ -213,40 +251,7 @@ pub fn build_template(
             );
         }
     }
-    let part_area: f64 = fab
-        .parts
-        .iter()
-        .filter(|p| p.nested)
-        .map(|p| p.area_mm2() * p.quantity as f64)
-        .sum();
-    let sheet_area: f64 = sheets
-        .iter()
-        .map(|s| s.stock.length_mm * s.stock.width_mm)
-        .sum();
-    let utilization = part_area / sheet_area.max(1e-9);
-    // Lower bound on the sheet count per stock type: ⌈Σ part area / sheet area⌉.
-    let mut bound_area = 0.0;
-    let mut seen: Vec<String> = Vec::new();
-    for s in &sheets {
-        let key = format!("{}|{}", s.stock.material, s.stock.thickness_mm);
-        if seen.contains(&key) {
-            continue;
-        }
-        seen.push(key);
-        let area: f64 = fab
-            .parts
-            .iter()
-            .filter(|p| {
-                p.nested
-                    && p.material == s.stock.material
-                    && (p.thickness_mm - s.stock.thickness_mm).abs() < 1e-9
-            })
-            .map(|p| p.area_mm2() * p.quantity as f64)
-            .sum();
-        let one = s.stock.length_mm * s.stock.width_mm;
-        bound_area += (area / one).ceil() * one;
-    }
-    let lower_bound_ratio = bound_area / sheet_area.max(1e-9);
+    let (utilization, lower_bound_ratio) = utilization_and_bound(&fab, &sheets);
     let mut warnings = fab.warnings.clone();
     for s in &set.strips {
         for w in &s.warnings {

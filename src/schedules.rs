@@ -201,14 +201,8 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                     && f(s.stock.length_mm, 0) == k.3
             })
             .collect();
-        let sheet_area: f64 = group
-            .iter()
-            .map(|s| s.stock.length_mm * s.stock.width_mm)
-            .sum();
-        let used: f64 = group
-            .iter()
-            .map(|s| s.utilization * s.stock.length_mm * s.stock.width_mm)
-            .sum();
+        let sheet_area: f64 = group.iter().map(|s| s.area_mm2()).sum();
+        let used: f64 = group.iter().map(|s| s.part_area_mm2()).sum();
         mat_rows.push(vec![
             k.0.clone(),
             "sheet".into(),

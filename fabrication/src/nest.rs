@@ -76,6 +76,18 @@ pub struct Sheet {
     pub utilization: f64,
 }
 
+impl Sheet {
+    /// Area of the stock sheet (mm²).
+    pub fn area_mm2(&self) -> f64 {
+        self.stock.length_mm * self.stock.width_mm
+    }
+
+    /// Area of the parts on it (mm²).
+    pub fn part_area_mm2(&self) -> f64 {
+        self.utilization * self.area_mm2()
+    }
+}
+
 struct Item {
     part: usize,
     copy: u32,

@@ -153,41 +153,14 @@ pub fn nest_table(repeat: usize) -> Result<(), CliError> {
             best = best.min(start.elapsed().as_secs_f64());
         }
         let pieces: u32 = sheets.iter().map(|s| s.placed.len() as u32).sum();
-        let sheet_area: f64 = sheets
-            .iter()
-            .map(|s| s.stock.length_mm * s.stock.width_mm)
-            .sum();
-        let part_area: f64 = sheets
-            .iter()
-            .map(|s| s.utilization * s.stock.length_mm * s.stock.width_mm)
-            .sum();
-        // Lower bound on the sheet count: Σ part area over the largest sheet of each material.
-        let mut bound = 0usize;
-        let mut mats: Vec<(&str, f64)> = Vec::new();
-        for s in &sheets {
-            let a = s.utilization * s.stock.length_mm * s.stock.width_mm;
-            match mats.iter_mut().find(|m| m.0 == s.stock.material) {
-                Some(m) => m.1 += a,
-                None => mats.push((&s.stock.material, a)),
-            }
-        }
-        for (m, a) in &mats {
-            let largest = t
-                .stock
-                .boards
-                .iter()
-                .filter(|b| b.material == *m)
-                .map(|b| b.length_mm * b.width_mm)
-                .fold(0.0, f64::max);
-            bound += (a / largest.max(1.0)).ceil() as usize;
-        }
+        let (utilization, bound) = crate::build::utilization_and_bound(&fab, &sheets);
         crate::outln!(
             "{:<34} {:>6} {:>10} {:>10} {:>8.1} {:>9.1}",
             name,
             pieces,
             format!("{} sheets", sheets.len()),
-            format!("{bound} sheets"),
-            100.0 * part_area / sheet_area.max(1.0),
+            format!("{:.1} %", 100.0 * bound),
+            100.0 * utilization,
             best * 1e3
         );
     }

@@ -451,32 +451,27 @@ pub fn build_strip(
         .into_iter()
         .flatten()
         .collect();
-    if let (Some(t), true) = (fold, max_angle <= opts.max_ruling_deg) {
-        let (a, b) = curve.spline.domain();
-        warnings.push(StripWarning {
-            kind: WarningKind::Warping,
-            t_start: a,
-            t_end: b,
-            worst: max_angle,
-            message: format!(
-                "the developable's rulings cross within the strip's width near node {} (its \
-                 edge of regression enters the slat): modelled as a twisted slat with rulings \
-                 along the binormal",
-                nearest_node(&curve, line, t)
-            ),
-        });
-    } else if model == StripModel::Twisted {
-        let (a, b) = curve.spline.domain();
-        warnings.push(StripWarning {
-            kind: WarningKind::Warping,
-            t_start: a,
-            t_end: b,
-            worst: max_angle,
-            message: format!(
-                "rulings up to {max_angle:.1}° from the binormal (limit {:.0}°): modelled as a \
-                 twisted slat with rulings along the binormal",
+    let twisted_why = match fold {
+        Some(t) if max_angle <= opts.max_ruling_deg => Some(format!(
+            "the developable's rulings cross within the strip's width near node {} (its edge \
+             of regression enters the slat)",
+            nearest_node(&curve, line, t)
+        )),
+        _ => (model == StripModel::Twisted).then(|| {
+            format!(
+                "rulings up to {max_angle:.1}° from the binormal (limit {:.0}°)",
                 opts.max_ruling_deg
-            ),
+            )
+        }),
+    };
+    if let Some(why) = twisted_why {
+        let (a, b) = curve.spline.domain();
+        warnings.push(StripWarning {
+            kind: WarningKind::Warping,
+            t_start: a,
+            t_end: b,
+            worst: max_angle,
+            message: format!("{why}: modelled as a twisted slat with rulings along the binormal"),
         });
     }
     if line.role == Role::G {
