@@ -104,9 +104,12 @@ fn section(
 ) -> Option<Section> {
     let (t, beyond) = t_at(table, s);
     let f = strip.side_frame(t)?;
-    let dir = match strip.model {
-        StripModel::Developable => f.ruling,
-        StripModel::Twisted => f.width_dir,
+    // A straight piece around a hole is square to the slat, as the flat blank is there (its
+    // hole sits `λ` across, not along a leaning ruling); a ruling section next to it that
+    // reaches behind its end is dropped by the fold guard.
+    let dir = match (strip.model, shift != 0.0) {
+        (StripModel::Developable, false) => f.ruling,
+        _ => f.width_dir,
     };
     let c = f.point + f.t * (beyond + shift);
     let corner = |l: f64, e: f64| c + dir * l + f.across * (d + e);

@@ -417,18 +417,23 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
         .into_iter()
         .filter(|r| r["family"] == "E")
         .collect();
-    assert_eq!(
-        edge.len(),
-        3,
+    // Holes of an edge lamella over its pieces (a 4 m top band is spliced).
+    let holes = |id: &str| -> u32 {
+        let rows: Vec<_> = edge
+            .iter()
+            .filter(|r| r["id"] == id || r["id"].starts_with(&format!("{id}-p")))
+            .collect();
+        assert!(!rows.is_empty(), "{id} missing");
+        rows.iter()
+            .map(|r| r["hole_count"].parse::<u32>().expect("count"))
+            .sum()
+    };
+    assert!(
+        edge.iter().all(|r| ["R-E-001", "R-E-002", "R-E-003"]
+            .iter()
+            .any(|e| r["id"].starts_with(e))),
         "the bottom edge lamella and one along each far side of the square"
     );
-    let holes = |id: &str| -> u32 {
-        edge.iter()
-            .find(|r| r["id"] == id)
-            .unwrap_or_else(|| panic!("{id} missing"))["hole_count"]
-            .parse()
-            .expect("count")
-    };
     assert_eq!(holes("R-E-001-C"), base);
     assert_eq!(holes("R-E-002-C") + holes("R-E-003-C"), edge_ends);
     let strips: serde_json::Value =
@@ -490,6 +495,45 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
                 );
             }
         }
+        // It runs the whole side: from the side plane between modules to the square's corner,
+        // where it meets the other band in a mitre.
+        let other = 1 - axis;
+        let ends = [&centre[0], &centre[centre.len() - 1]];
+        let mut along: Vec<f64> = ends.iter().map(|cp| coord(cp, other)).collect();
+        along.sort_by(f64::total_cmp);
+        assert!(
+            along[0].abs() < 1e-9,
+            "{id}: starts {} m off the side plane",
+            along[0]
+        );
+        assert!(
+            (along[1] - 4.0).abs() < 1e-9,
+            "{id}: ends {} m off the corner",
+            along[1]
+        );
+    }
+    let slats: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("slats.json")).expect("slats"))
+            .expect("json");
+    for id in ["R-E-002-C", "R-E-003-C"] {
+        let s = slats["slats"]
+            .as_array()
+            .expect("slats")
+            .iter()
+            .find(|s| s["id"] == id)
+            .expect("top band slat");
+        let cuts = s["end_cuts"].as_array().expect("cuts");
+        let mitre = cuts
+            .iter()
+            .find(|c| c["along"].as_str().expect("along").starts_with("mitre"))
+            .expect("a mitred end");
+        let angle = mitre["angle_deg"].as_f64().expect("angle").abs();
+        assert!((40.0..50.0).contains(&angle), "{id}: mitre at {angle}°");
+        assert!(
+            cuts.iter()
+                .any(|c| c["along"] == "plan edge 1" || c["along"] == "plan edge 4"),
+            "{id}: no end on the side plane"
+        );
     }
     // Two blocks per joint of a double lamella: every node on each of its two A lamellas and
     // every mid-grid point on its A lamella.

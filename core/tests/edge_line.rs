@@ -1,7 +1,7 @@
 //! The edge line along a boundary plane: which nodes, in which order, with which normals.
 
 use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint, edge_line};
-use lamella_core::{Family, Role, Vec3};
+use lamella_core::{CropPlane, Family, Role, Vec3};
 
 fn point(id: &str, p: Vec3) -> LinePoint {
     LinePoint {
@@ -48,12 +48,16 @@ fn a_240_degree_base_arc_is_taken_in_order_with_inward_normals() {
     }
     let e = edge_line(
         &lines,
-        Vec3::zeros(),
-        -Vec3::z(),
+        &CropPlane {
+            point: [0.0; 3],
+            normal: [0.0, 0.0, -1.0],
+            label: String::new(),
+        },
         1e-9,
         Family::Anti,
         0,
         &[FeatureKind::Node],
+        &[],
     )
     .expect("an edge line");
     assert_eq!(e.role, Role::G);
@@ -79,12 +83,16 @@ fn a_240_degree_base_arc_is_taken_in_order_with_inward_normals() {
     assert!(
         edge_line(
             &lines,
-            Vec3::new(0.0, 0.0, 0.5),
-            Vec3::z(),
+            &CropPlane {
+                point: [0.0, 0.0, 0.5],
+                normal: [0.0, 0.0, 1.0],
+                label: String::new(),
+            },
             1e-9,
             Family::Anti,
             0,
-            &[FeatureKind::Node]
+            &[FeatureKind::Node],
+            &[]
         )
         .is_none()
     );

@@ -289,30 +289,36 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 .map(|c| c.angle_deg.to_radians().tan().abs())
                 .fold(0.0, f64::max);
         let usable = usable - lean;
+        // The overhang holds a joint's blocks or a hole's edge distance: a slat end with no
+        // feature (an edge lamella cut on a neighbouring boundary) ends where its strip does.
+        let bare = |s_mm: f64| slat.features.iter().all(|f| (f.s_mm - s_mm).abs() > 1e-3);
+        let overhang = [
+            if bare(0.0) { 0.0 } else { overhang },
+            if bare(slat.length_mm) { 0.0 } else { overhang },
+        ];
+        let total = slat.length_mm + overhang[0] + overhang[1];
         let cuts = if t.stock.allow_splice {
             split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
                 CliError::Input(format!(
                     "part {}: {:.0} mm cannot be split between its features into pieces of at \
                      most {usable:.0} mm",
-                    slat.id,
-                    slat.length_mm + 2.0 * overhang
+                    slat.id, total
                 ))
             })?
-        } else if slat.length_mm + 2.0 * overhang > usable {
+        } else if total > usable {
             return Err(CliError::Input(format!(
                 "part {}: {:.0} mm is longer than every {mat} board ({usable:.0} mm usable) \
                  and the template forbids splices",
-                slat.id,
-                slat.length_mm + 2.0 * overhang
+                slat.id, total
             )));
         } else {
             Vec::new()
         };
         splice_count += cuts.len() as u32;
         // Pieces between the cuts: [start, end] along the slat from its first feature.
-        let mut bounds = vec![-overhang];
+        let mut bounds = vec![-overhang[0]];
         bounds.extend(cuts.iter().copied());
-        bounds.push(slat.length_mm + overhang);
+        bounds.push(slat.length_mm + overhang[1]);
         let n_pieces = bounds.len() - 1;
         for k in 0..n_pieces {
             let (s0, s1) = (bounds[k], bounds[k + 1]);

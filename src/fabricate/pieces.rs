@@ -67,24 +67,24 @@ pub(super) fn slat_part(
     }
 }
 
-/// Splits a slat of `total` mm (datum to datum plus overhangs) into pieces no longer than
+/// Splits a slat (datum to datum plus the overhang at its start and end) into pieces no longer than
 /// `usable` mm, cutting midway between two features: the positions along the slat (from the
 /// first feature) where it is cut.
 pub(super) fn split_points(
     slat: &Slat,
-    overhang: f64,
+    overhang: [f64; 2],
     usable: f64,
     splice: f64,
 ) -> Option<Vec<f64>> {
-    let total = slat.length_mm + 2.0 * overhang;
+    let total = slat.length_mm + overhang[0] + overhang[1];
     if total <= usable {
         return Some(Vec::new());
     }
     let s: Vec<f64> = slat.features.iter().map(|f| f.s_mm).collect();
     let mut cuts = Vec::new();
-    let mut start = -overhang;
+    let mut start = -overhang[0];
     loop {
-        if slat.length_mm + overhang - start <= usable {
+        if slat.length_mm + overhang[1] - start <= usable {
             return Some(cuts);
         }
         // The last feature gap whose midpoint keeps the piece within the board.

@@ -27,7 +27,9 @@ fn slat_ends_run_parallel_to_their_crop_planes() {
     let set =
         crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
     let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
-    let planes = lamella_fabrication::slats::crop_planes(set.web.crop());
+    // The crop planes, and the mitres where two edge lamellas meet at a corner.
+    let mut planes = lamella_fabrication::slats::crop_planes(set.web.crop());
+    planes.extend(set.end_planes.values().flatten().cloned());
     let (mut checked, mut steep, mut worst) = (0, 0, 0.0f64);
     for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {
         let Some(p) = fab

@@ -7,14 +7,14 @@
 //! negative side of the slat's plane, `2` on the positive side): `R-A1-017-T2`; segments of a
 //! segmented lamella append `-s03`. Edge lamellas along boundary planes are `<prefix>-E-001`, ….
 
+mod edges;
 mod extend;
 
 pub use extend::Surround;
 
 use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
-    FeatureKind, LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, edge_line,
-    lamella_lines,
+    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
 };
 use lamella_core::{CropPlane, Family, Role, Vec3, Web};
 use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
@@ -38,6 +38,9 @@ pub struct StripSet {
     pub missing_edges: Vec<String>,
     /// A lines that end inside a plan edge but could not be continued to it.
     pub notes: Vec<String>,
+    /// The planes an edge lamella that runs on to its neighbouring boundaries ends on (theirs,
+    /// or a corner's mitre), by strip ID.
+    pub end_planes: std::collections::BTreeMap<String, Vec<lamella_core::CropPlane>>,
 }
 
 /// The web strips are taken from, with the web around it when it is cut from a larger one
@@ -59,7 +62,7 @@ impl From<Web> for StripWeb {
 
 /// How far (in mean coarse edges) the surrounding web reaches past the square: one span is
 /// all a continuation crosses, the second keeps the curve fit's end away from it.
-const SURROUND_EDGES: f64 = 2.0;
+const SURROUND_EDGES: f64 = 4.0;
 
 /// Glides for the vertices of `web` on its boundary planes (base slab, sides): supports and
 /// edge lamellas are built on those planes, so they stay on them while the web is made exact.
@@ -277,72 +280,7 @@ pub const EDGE_PLANES: [&str; 2] = ["bottom", "top"];
 
 /// How far (metres) a node may lie from a boundary plane to count as on it: the generators put
 /// boundary nodes on their planes to rounding.
-const ON_PLANE_M: f64 = 1e-6;
-
-/// Whether a crop plane is one of the vertical planes through a plan polygon's edges.
-fn is_plan_edge(pl: &CropPlane) -> bool {
-    pl.label.starts_with("plan edge")
-}
-
-/// The template's edge lamellas (`lamellas.g.edge_lamellas`: the first that many edges of
-/// [`EDGE_PLANES`]) with their IDs (`<prefix>-E-001`, …), and the edges that got none. The
-/// bottom edge runs along the `bottom` boundary plane through the web nodes on it; the top edge
-/// along the `top` plane through its nodes, or (a square crop in plan) along each plan edge
-/// through the A lamella ends continued to it, one lamella per edge of the square. A lamella
-/// needs at least three points on its plane.
-fn edge_lines(
-    web: &Web,
-    t: Option<&Template>,
-    lines: &[(LamellaLine, String)],
-) -> (Vec<(LamellaLine, String)>, Vec<String>) {
-    let Some(t) = t else {
-        return Default::default();
-    };
-    let Some(g) = web.families().with_role(Role::G).first().copied() else {
-        return Default::default();
-    };
-    let mut out = Vec::new();
-    let mut missing = Vec::new();
-    for label in EDGE_PLANES.iter().take(t.lamellas.g.edge_lamellas as usize) {
-        let mut planes: Vec<(CropPlane, &[FeatureKind])> = web
-            .crop()
-            .boundaries
-            .iter()
-            .filter(|p| p.label == *label)
-            .map(|p| (p.clone(), &[FeatureKind::Node][..]))
-            .collect();
-        if *label == "top" {
-            planes.extend(
-                crop_planes(web.crop())
-                    .into_iter()
-                    .filter(is_plan_edge)
-                    .map(|p| (p, &[FeatureKind::Edge][..])),
-            );
-        }
-        let before = out.len();
-        for (pl, kinds) in planes {
-            if let Some(line) = edge_line(
-                lines.iter().map(|(l, _)| l),
-                Vec3::from(pl.point),
-                Vec3::from(pl.normal),
-                ON_PLANE_M,
-                g,
-                out.len(),
-                kinds,
-            ) {
-                let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.len() + 1);
-                out.push((line, id));
-            }
-        }
-        if out.len() == before {
-            missing.push(format!(
-                "edge lamella along the {label} edge not built: fewer than three web nodes or \
-                 lamella ends lie on any of its planes"
-            ));
-        }
-    }
-    (out, missing)
-}
+pub(super) const ON_PLANE_M: f64 = 1e-6;
 
 /// Builds every strip and slat of `web`, with the template's sections and levels when given.
 /// With a surrounding web, A lines that end inside a plan edge are continued to it first.
@@ -361,8 +299,11 @@ pub fn strips_and_slats(
     let mut found = lamella_lines(web);
     let notes = match &sw.surround {
         Some(s) => {
-            let edges: Vec<CropPlane> =
-                planes.iter().filter(|p| is_plan_edge(p)).cloned().collect();
+            let edges: Vec<CropPlane> = planes
+                .iter()
+                .filter(|p| edges::is_plan_edge(p))
+                .cloned()
+                .collect();
             extend::continue_to_plan_edges(&mut found, s, &edges, &opts.curve)
         }
         None => Vec::new(),
@@ -378,8 +319,11 @@ pub fn strips_and_slats(
             (line, id)
         })
         .collect();
-    let (edges, missing_edges) = edge_lines(web, t, &lines);
-    lines.extend(edges);
+    let top_curve = sw.surround.as_ref().map(|s| (s, &opts.curve));
+    let edges = edges::edge_lines(web, t, &lines, top_curve);
+    let missing_edges = edges.missing;
+    let end_planes = edges.end_planes;
+    lines.extend(edges.lines);
     let build = |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), CliError> {
         let id = id.clone();
         let a_rank = a_families
@@ -390,9 +334,11 @@ pub fn strips_and_slats(
         let strip =
             build_strip(&id, line, &spec, opts).map_err(|e| CliError::Input(e.to_string()))?;
         let mut slats = Vec::new();
+        // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
+        let ends = end_planes.get(&id).unwrap_or(&planes);
         for s in &slat_specs {
             slats.extend(
-                unroll(&strip, s, &planes, reach).map_err(|e| CliError::Input(e.to_string()))?,
+                unroll(&strip, s, ends, reach).map_err(|e| CliError::Input(e.to_string()))?,
             );
         }
         Ok((strip, slats))
@@ -415,6 +361,7 @@ pub fn strips_and_slats(
         slats,
         missing_edges,
         notes,
+        end_planes,
     })
 }
 

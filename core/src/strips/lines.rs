@@ -9,6 +9,7 @@
 //! diagonals on which the geodesic constraint holds (through the midpoints when shifted, every
 //! vertex a node; through the nodes otherwise, face centres in between).
 
+use crate::crop::CropPlane;
 use crate::families::{Family, Role};
 use crate::residual::{bisector_normal, star_normal};
 use crate::strip_curve::InBetween;
@@ -291,24 +292,27 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
 }
 
 /// The edge line along a boundary plane: the points of the A lines in `lines` whose feature is
-/// one of `kinds` (A–A nodes, A ends on a plan edge) within `tol_m` of the plane through `point`
-/// with unit `normal`, ordered along the boundary, as a G-role line whose
-/// point normals are the boundary's own curvature directions in the plane. Its strip is then
+/// one of `kinds` (A–A nodes, A ends on a plan edge) within `tol_m` of `plane` (its normal
+/// pointing out of the web), and the featureless `extra` points on it (where the lamella runs
+/// on past the last of them), ordered along the boundary, as a G-role line whose point normals are the boundary's own curvature directions in the plane. Its strip is then
 /// the rectifying developable of that planar curve: the rulings run along the plane normal
 /// (the binormal of a planar curve), so an edge lamella is a straight flat slat bent about
 /// its weak axis into a band square to the boundary plane. The node order makes the band's
-/// positive side point into the web (against `normal`, which points out of it). `None` when
+/// positive side point into the web (against the plane's normal). `None` when
 /// fewer than [`MIN_LINE_NODES`] nodes lie on the plane.
 pub fn edge_line<'a>(
     lines: impl IntoIterator<Item = &'a LamellaLine>,
-    point: Vec3,
-    normal: Vec3,
+    plane: &CropPlane,
     tol_m: f64,
     family: Family,
     index: usize,
     kinds: &[FeatureKind],
+    extra: &[LinePoint],
 ) -> Option<LamellaLine> {
-    let n = normal.normalize();
+    let (point, n) = (
+        Vec3::from(plane.point),
+        Vec3::from(plane.normal).normalize(),
+    );
     let mut nodes: Vec<LinePoint> = Vec::new();
     for p in lines
         .into_iter()
@@ -323,6 +327,7 @@ pub fn edge_line<'a>(
     if nodes.len() < MIN_LINE_NODES {
         return None;
     }
+    nodes.extend(extra.iter().cloned());
     // Order along the boundary: from the node farthest from the nodes' centroid (an end of an
     // open arc, even one bent past a half circle), always on to the nearest node not yet taken.
     let centroid = nodes.iter().fold(Vec3::zeros(), |c, p| c + p.position) / nodes.len() as f64;
@@ -371,7 +376,7 @@ pub fn edge_line<'a>(
     for (p, c) in nodes.iter_mut().zip(&bend) {
         p.normal = *c;
         // A web node stays a node; an A lamella's end is a crossing on the edge lamella.
-        if p.feature != Some(FeatureKind::Node) {
+        if p.feature == Some(FeatureKind::Edge) {
             p.feature = Some(FeatureKind::Crossing);
         }
         p.asymptotic_dirs.clear();
