@@ -80,10 +80,14 @@ impl NormalSystem {
         pair_start.push(pair_slots.len());
         let nnz = row_idx.len();
         let pattern = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
-        // faer's own choice between simplicial and supernodal factorization (threshold 1):
-        // forcing supernodal measured faster on some webs and slower on others here.
+        // Always supernodal (threshold 0), with faer's default supernode relaxation: the
+        // normal matrix couples 3-vectors (vertices, normals, binormals) in dense blocks, so
+        // dense supernodal kernels win although faer's flop-ratio heuristic picks the
+        // simplicial factorization at ~800 vertices. Measured (bench, interleaved runs): 853
+        // vertices 2.8 ms per iteration instead of 5.4–6.4, 1512 vertices 10.4–11.5 instead of
+        // 12.5–13, 3868 vertices 26.4–26.9 instead of 27.3–29.5.
         let params = CholeskySymbolicParams {
-            supernodal_flop_ratio_threshold: SupernodalThreshold(1.0),
+            supernodal_flop_ratio_threshold: SupernodalThreshold(0.0),
             ..Default::default()
         };
         // AMD: a grid nested dissection (two-line separators, halves recursively) measured
