@@ -1,7 +1,8 @@
 //! `lamella bench`: the optimizer on reference webs, measured (not a test).
 //!
 //! Cases: the published propagation AAG web (polish from its printed 6 digits), and exact
-//! rotational webs of about 800 and 4000 vertices with 1 % seeded noise. Each case reports
+//! rotational webs of about 800 and 4000 vertices and a cylindrical AGG web of about 1060 (the
+//! size of the authors' GGA reference), all with 1 % seeded noise. Each case reports
 //! vertices, variables, nonzeros of the normal matrix, iterations to the tolerance (1e-12),
 //! seconds per iteration and in total; the fastest of `repeat` runs counts.
 //!
@@ -89,6 +90,20 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
     cases.push((
         "rotational ~4000, 1 % noise".into(),
         noisy(&rotational(2.0, 11.0)?, 0.01)?,
+    ));
+    // The size of the authors' GGA reference (1060 vertices): the cylindrical AGG web.
+    cases.push((
+        "cylinder AGG ~1060, 1 % noise".into(),
+        noisy(
+            &lamella_core::cylinder::cylinder_agg(&lamella_core::cylinder::CylinderAggOptions {
+                radius_m: 5.0,
+                arc_step_m: 0.3,
+                height_step_m: 0.3,
+                rows: 33,
+                cols: 33,
+            })?,
+            0.01,
+        )?,
     ));
     crate::outln!(
         "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9} {:>10} {:>9} {:>9}",
