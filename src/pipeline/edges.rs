@@ -106,11 +106,11 @@ pub(super) fn edge_lines(
         let before = out.lines.len();
         for (pl, kind, edge) in planes {
             let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.lines.len() + 1);
-            let (extra, ends) = match (edge, top) {
+            let (extra, ends, short) = match (edge, top) {
                 (Some(k), Some((s, curve))) if banded[k] => {
                     run_on(&plan_edges, &banded, k, &a_points(&pl, kind), s, curve)
                 }
-                _ => (Vec::new(), Vec::new()),
+                _ => Default::default(),
             };
             if let Some(line) = edge_line(
                 lines.iter().map(|(l, _)| l),
@@ -123,6 +123,14 @@ pub(super) fn edge_lines(
             ) {
                 if !ends.is_empty() {
                     out.end_planes.insert(id.clone(), ends);
+                }
+                for b in short {
+                    out.missing.push(format!(
+                        "edge lamella {id}: its end towards {b} stays at the last lamella end \
+                         (neither the surrounding web's section within {:.2} m of that plane \
+                         nor the web's boundary on it gives a point to end on)",
+                        MAX_EXTRAPOLATION_M
+                    ));
                 }
                 out.lines.push((line, id));
             }
@@ -176,9 +184,10 @@ fn section_points(s: &Surround, pl: &CropPlane, curve: &StripCurveOptions) -> Ve
 }
 
 /// The featureless points that carry the band along plan edge `k` on past its lamella ends
-/// `ends` to the neighbouring plan edges, and the planes it then ends on (the neighbour's, or
-/// the corner's bisector where the neighbour has a band too). Ends that cannot be placed
-/// safely (no section point near the neighbouring plane) are left where the lamella ends are.
+/// `ends` to the neighbouring plan edges, the planes it then ends on (the neighbour's, or the
+/// corner's bisector where the neighbour has a band too), and the neighbours it could not be
+/// carried to safely (no section point near that plane and no web boundary on it): there it
+/// ends at its last lamella end.
 fn run_on(
     plan_edges: &[CropPlane],
     banded: &[bool],
@@ -186,12 +195,13 @@ fn run_on(
     ends: &[Vec3],
     s: &Surround,
     curve: &StripCurveOptions,
-) -> (Vec<LinePoint>, Vec<CropPlane>) {
+) -> (Vec<LinePoint>, Vec<CropPlane>, Vec<String>) {
     let n = plan_edges.len();
     let own = &plan_edges[k];
     let section = section_points(s, own, curve);
     let mut extra = Vec::new();
     let mut planes = Vec::new();
+    let mut short = Vec::new();
     for nb in [(k + n - 1) % n, (k + 1) % n] {
         let b = &plan_edges[nb];
         // Section points by their distance to the neighbouring plane (negative inside).
@@ -212,10 +222,13 @@ fn run_on(
         pts.sort_by(|x, y| x.0.abs().total_cmp(&y.0.abs()));
         pts.truncate(4);
         let beyond = pts.iter().any(|q| q.0 >= 0.0);
-        if pts.len() < 2 || !beyond && pts[0].0.abs() > MAX_EXTRAPOLATION_M {
-            continue;
-        }
-        let Some(end) = lagrange_at_zero(&pts) else {
+        let end = if pts.len() < 2 || !beyond && pts[0].0.abs() > MAX_EXTRAPOLATION_M {
+            boundary_point(&s.web, own, b)
+        } else {
+            lagrange_at_zero(&pts)
+        };
+        let Some(end) = end else {
+            short.push(b.label.clone());
             continue;
         };
         // Section points between the last lamella end and the new end shape the band there.
@@ -241,7 +254,25 @@ fn run_on(
             b.clone()
         });
     }
-    (extra, planes)
+    (extra, planes, short)
+}
+
+/// Where the web's boundary on plane `b` (its vertices glided onto it, e.g. a side plane
+/// between modules) meets plane `own`: interpolated from the four boundary vertices nearest to
+/// `own`, which must straddle it. `None` when `b` carries too few vertices there.
+fn boundary_point(web: &Web, own: &CropPlane, b: &CropPlane) -> Option<Vec3> {
+    let mut pts: Vec<(f64, Vec3)> = web
+        .vertices()
+        .filter(|(_, _, p)| signed(b, p).abs() <= ON_PLANE_M)
+        .map(|(_, _, p)| (signed(own, &p), p))
+        .collect();
+    pts.sort_by(|x, y| x.0.abs().total_cmp(&y.0.abs()));
+    pts.truncate(4);
+    let straddles = pts.iter().any(|q| q.0 >= 0.0) && pts.iter().any(|q| q.0 < 0.0);
+    if pts.len() < 2 || !straddles {
+        return None;
+    }
+    lagrange_at_zero(&pts)
 }
 
 /// The point at distance 0 of the cubic (or lower) through `pts` (distance, point), if the
