@@ -414,7 +414,29 @@ fn run_refine(a: RefineArgs) -> Result<(), CliError> {
     let web = if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
         load(path, a.types.request()?)?.web
     } else {
-        scenario::web_from_template(&scenario::load_template(&a.web)?)?.web
+        let t = scenario::load_template(&a.web)?;
+        if t.lamellas.g.shifted && !a.through_nodes {
+            // The web the scenario's strips come from (boundary glides, surrounding web).
+            let start = std::time::Instant::now();
+            let coarse = scenario::web_from_template(&t)?.web;
+            let out = lamella::pipeline::strip_web(&t)?.web;
+            let before = lamella_core::residual::residuals(&coarse, &coarse.families())?;
+            let after = lamella_core::residual::residuals(&out, &out.families())?;
+            output::write_atomic(&a.output, webjson::to_json(&out).as_bytes())?;
+            lamella::outln!(
+                "{}: {} -> {} vertices (geodesics shifted to the A-edge midpoints, as the \
+                 build refines it), residual {:.3e} -> {:.3e} in {:.2} s -> {}",
+                a.web,
+                coarse.vertex_count(),
+                out.vertex_count(),
+                before.max_residual(),
+                after.max_residual(),
+                start.elapsed().as_secs_f64(),
+                a.output.display()
+            );
+            return Ok(());
+        }
+        scenario::web_from_template(&t)?.web
     };
     let refined = lamella_core::refine::subdivide(&web, !a.through_nodes)
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
