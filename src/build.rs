@@ -127,6 +127,9 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
 }
 
 /// Runs the pipeline for an already loaded template (`text` is hashed into the manifest).
+/// Warnings listed on the book's summary page (all of them go to `warnings.txt`).
+const BOOK_WARNINGS: usize = 40;
+
 /// Nests the fabrication's sheet parts on the template's boards with its gap, margin and kerf.
 pub fn nest_parts(t: &Template, fab: &Fabrication) -> Result<Vec<Sheet>, CliError> {
     let stock: Vec<SheetType> = t
@@ -295,8 +298,25 @@ pub fn build_template(
         )
     }))
     .chain(std::iter::once(String::new()))
-    .chain(warnings.iter().take(40).map(|w| format!("! {w}")))
+    .chain(
+        warnings
+            .iter()
+            .take(BOOK_WARNINGS)
+            .map(|w| format!("! {w}")),
+    )
+    .chain((warnings.len() > BOOK_WARNINGS).then(|| {
+        format!(
+            "... and {} more: all in warnings.txt",
+            warnings.len() - BOOK_WARNINGS
+        )
+    }))
     .collect::<Vec<_>>();
+    // Every warning, one per line: the book's summary page only has room for the first ones.
+    let mut wtext: String = warnings.iter().map(|w| format!("{w}\n")).collect();
+    if wtext.is_empty() {
+        wtext.push_str("(no warnings)\n");
+    }
+    files.insert("warnings.txt".into(), wtext.into_bytes());
     if want("pdf") {
         files.insert(
             "book.pdf".into(),
@@ -392,6 +412,7 @@ pub fn build_template(
             "mid_grid_connections": fab.mid_count,
             "model_solids": model_solids,
             "model_hardware_solids": hardware_solids,
+            "warnings": warnings.len(),
         },
         "utilization": (utilization * 1e6).round() / 1e6,
         "files": listed,

@@ -545,6 +545,13 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
         serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
             .expect("json");
     assert_eq!(m["counts"]["nodes"], nodes);
+    // Every warning is in warnings.txt (the book lists only the first ones).
+    let warnings = std::fs::read_to_string(out.join("warnings.txt")).expect("warnings.txt");
+    assert_eq!(
+        warnings.lines().count() as u64,
+        m["counts"]["warnings"].as_u64().expect("count").max(1)
+    );
+    assert!(warnings.contains("edge lamella R-E-002-C"), "{warnings}");
     for f in m["files"].as_array().expect("files") {
         let p = out.join(f["path"].as_str().expect("path"));
         assert_eq!(
