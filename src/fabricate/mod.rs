@@ -153,6 +153,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         f.kind == FeatureKind::Node || mids.contains(&f.node)
     };
     let mut spacer_count = 0u32;
+    let mut side_overhangs: Vec<f64> = Vec::new();
     let mut block_count = 0u32;
     let mut splice_count = 0u32;
     for slat in &set.slats {
@@ -315,6 +316,12 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             Vec::new()
         };
         splice_count += cuts.len() as u32;
+        // Ends that run on past a side plane between modules (their end node lies on it).
+        for (k, cut) in slat.end_cuts.iter().enumerate() {
+            if cut.along.starts_with("side") && overhang[k] > 0.0 {
+                side_overhangs.push(overhang[k]);
+            }
+        }
         // Pieces between the cuts: [start, end] along the slat from its first feature.
         let mut bounds = vec![-overhang[0]];
         bounds.extend(cuts.iter().copied());
@@ -402,6 +409,14 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         .filter(|f| f.kind == FeatureKind::Node && nodes.contains(&f.node))
         .map(|f| f.node.clone())
         .collect();
+    if let Some(most) = side_overhangs.iter().copied().reduce(f64::max) {
+        warnings.push(format!(
+            "{} slat ends run up to {most:.0} mm past a side plane between modules (room for \
+             the joint at their end node): where modules meet, neighbouring lamellas would \
+             overlap there; the module junction is not detailed",
+            side_overhangs.len()
+        ));
+    }
     warnings.extend(set.missing_edges.iter().cloned());
     warnings.extend(set.notes.iter().cloned());
     let mid_count = mids.len() as u32;
