@@ -1,0 +1,267 @@
+//! Readers of a `lamella build` folder for the integration tests: the schedules as rows, the
+//! cut files through ezdxf/shapely, the model through the Khronos validator and OCCT, the
+//! documents through rsvg-convert, qpdf and pdftoppm; and grid runs for topology counts.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::process::Command;
+
+use lamella_core::{Family, Web};
+
+use super::*;
+
+pub fn build(scenario: &str, out: &Path) {
+    let o = lamella(&[
+        "build",
+        scenario,
+        "-o",
+        out.to_str().expect("utf8"),
+        "--quiet",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+}
+
+pub fn csv(out: &Path, name: &str) -> Vec<BTreeMap<String, String>> {
+    let text = std::fs::read_to_string(out.join("schedules").join(name)).expect("csv");
+    let mut lines = text.lines();
+    let header: Vec<String> = lines
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    lines
+        .map(|l| {
+            // Designations hold no commas in these schedules; quoted fields are not expected.
+            header
+                .iter()
+                .cloned()
+                .zip(l.split(',').map(String::from))
+                .collect()
+        })
+        .collect()
+}
+
+pub fn hardware_count(out: &Path, item: &str) -> u32 {
+    csv(out, "hardware.csv")
+        .iter()
+        .find(|r| r["item"] == item)
+        .map_or(0, |r| r["count"].parse().expect("count"))
+}
+
+pub fn part_quantity(
+    out: &Path,
+    file: &str,
+    pred: impl Fn(&BTreeMap<String, String>) -> bool,
+) -> u32 {
+    csv(out, file)
+        .iter()
+        .filter(|r| pred(r))
+        .map(|r| r["quantity"].parse::<u32>().expect("qty"))
+        .sum()
+}
+
+/// Runs the ezdxf/shapely checks of `tests/validators/check_cutfiles.py`.
+pub fn check_cut_files(out: &Path, margin_mm: f64) {
+    let Some(py) = validator_python() else { return };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/check_cutfiles.py");
+    let o = Command::new(py)
+        .arg(script)
+        .arg(out)
+        .arg(margin_mm.to_string())
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "cut files rejected: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+}
+
+/// The Khronos validator on `model/assembly.glb`: no errors, no warnings, and every mesh node
+/// named by a part ID of the schedules (or a bolt `<prefix>-B-<node>`); every slat is there.
+pub fn check_gltf(out: &Path, prefix: &str) {
+    let Some(nm) = validator_node_modules() else {
+        return;
+    };
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/validate_gltf.js");
+    let o = Command::new("node")
+        .env("NODE_PATH", &nm)
+        .arg(script)
+        .arg(out.join("model/assembly.glb"))
+        .output()
+        .expect("node runs");
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).expect("report");
+    assert_eq!(r["errors"], 0, "glTF errors: {}", r["messages"]);
+    assert_eq!(r["warnings"], 0, "glTF warnings: {}", r["messages"]);
+    let mut ids: std::collections::BTreeSet<String> = Default::default();
+    for f in [
+        "parts.csv",
+        "blocks_spacers.csv",
+        "cutlist.csv",
+        "panels.csv",
+    ] {
+        ids.extend(csv(out, f).into_iter().map(|r| r["id"].clone()));
+    }
+    let names: Vec<String> = r["mesh_nodes"]
+        .as_array()
+        .expect("names")
+        .iter()
+        .map(|v| v.as_str().expect("name").to_string())
+        .collect();
+    for n in &names {
+        assert!(
+            ids.contains(n) || n.starts_with(&format!("{prefix}-B-N")),
+            "mesh node {n} is not a part ID"
+        );
+    }
+    for r in csv(out, "parts.csv")
+        .iter()
+        .filter(|r| r["kind"] == "slat" || r["kind"] == "beam strip")
+    {
+        assert!(names.contains(&r["id"]), "{} has no mesh", r["id"]);
+    }
+}
+
+/// OpenCASCADE (XDE) on `model/assembly.step`: every solid valid, one per schedule piece named
+/// with its ID (their number is the manifest's part count) and the bolts besides, coloured; slat volumes against length × width × thickness
+/// minus their holes (which are built into the solids), within the 0.1 % the 3D hand-off asks
+/// (measured 0.043 % on the roof: the twisted A slats, whose blanks are measured along their
+/// mid-width line).
+pub fn check_step(out: &Path) {
+    let Some(py) = validator_python() else { return };
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
+            .expect("json");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/check_step.py");
+    let o = Command::new(py)
+        .arg(script)
+        .arg(out)
+        .arg("1e-3")
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "STEP rejected: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+    // strips.step: the centre curve and both boundaries of every strip, and its surface.
+    let strips = m["counts"]["strips"].as_u64().expect("strips");
+    let script = "import sys\n\
+                  from OCP.STEPControl import STEPControl_Reader\n\
+                  from OCP.TopExp import TopExp_Explorer\n\
+                  from OCP.TopAbs import TopAbs_EDGE\n\
+                  from OCP.IFSelect import IFSelect_RetDone\n\
+                  r = STEPControl_Reader()\n\
+                  assert r.ReadFile(sys.argv[1]) == IFSelect_RetDone\n\
+                  r.TransferRoots()\n\
+                  from OCP.TopAbs import TopAbs_FACE\n\
+                  from OCP.BRepCheck import BRepCheck_Analyzer\n\
+                  s = r.OneShape()\n\
+                  assert BRepCheck_Analyzer(s).IsValid()\n\
+                  def count(kind):\n\
+                  \x20   e = TopExp_Explorer(s, kind)\n\
+                  \x20   n = 0\n\
+                  \x20   while e.More():\n\
+                  \x20       n += 1\n\
+                  \x20       e.Next()\n\
+                  \x20   return n\n\
+                  print(count(TopAbs_FACE), count(TopAbs_EDGE))\n";
+    let Some(py) = validator_python() else { return };
+    let o = Command::new(py)
+        .args(["-c", script])
+        .arg(out.join("model/strips.step"))
+        .output()
+        .expect("python runs");
+    assert!(
+        o.status.success(),
+        "strips.step: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let counts: Vec<u64> = String::from_utf8_lossy(&o.stdout)
+        .split_whitespace()
+        .map(|v| v.parse().expect("count"))
+        .collect();
+    // One ruled surface per strip; its three curves plus the surface's own four edges.
+    assert_eq!(counts[0], strips, "strips.step surfaces");
+    assert_eq!(counts[1], 7 * strips, "strips.step edges");
+}
+
+pub fn check_documents(out: &Path) {
+    if validator_python().is_none() {
+        return;
+    }
+    let mut svgs = 0;
+    for e in std::fs::read_dir(out.join("sheets")).expect("sheets") {
+        let p = e.expect("entry").path();
+        if p.extension().and_then(|e| e.to_str()) == Some("svg") {
+            let png = out.join("check.png");
+            // A small raster: at its default 90 dpi a 3 m sheet is a 10000-pixel image.
+            let o = Command::new("rsvg-convert")
+                .args(["-w", "600", "--keep-aspect-ratio"])
+                .arg(&p)
+                .arg("-o")
+                .arg(&png)
+                .output()
+                .expect("rsvg-convert runs");
+            assert!(
+                o.status.success(),
+                "{}: {}",
+                p.display(),
+                String::from_utf8_lossy(&o.stderr)
+            );
+            svgs += 1;
+        }
+    }
+    assert!(svgs > 0);
+    let book = out.join("book.pdf");
+    let o = Command::new("qpdf")
+        .arg("--check")
+        .arg(&book)
+        .output()
+        .expect("qpdf runs");
+    assert!(
+        o.status.success(),
+        "qpdf: {}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let o = Command::new("pdftoppm")
+        .args(["-r", "30", "-png", "-f", "1", "-l", "3"])
+        .arg(&book)
+        .arg(out.join("page"))
+        .output()
+        .expect("pdftoppm runs");
+    assert!(
+        o.status.success(),
+        "pdftoppm: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// Runs of present vertices along `family` through `(i, j)` (the vertex included).
+pub fn run_len(
+    web: &Web,
+    i: usize,
+    j: usize,
+    family: Family,
+    keep: &dyn Fn(usize, usize) -> bool,
+) -> usize {
+    let (di, dj) = family.step();
+    let mut n = 1;
+    for dir in [1i64, -1] {
+        let (mut a, mut b) = (i, j);
+        while let Some((x, y)) = web.offset(a, b, di * dir, dj * dir) {
+            if web.position(x, y).is_none() {
+                break;
+            }
+            if keep(x, y) {
+                n += 1;
+            }
+            (a, b) = (x, y);
+        }
+    }
+    n
+}
