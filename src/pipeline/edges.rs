@@ -40,7 +40,7 @@ const BISECTION_STEPS: usize = 60;
 pub(super) struct EdgeLines {
     /// Lines with their IDs (`<prefix>-E-001`, …).
     pub lines: Vec<(LamellaLine, String)>,
-    /// Edges asked for that got no lamella, with why.
+    /// Edges asked for that got no lamella, and band ends not run on, with why.
     pub missing: Vec<String>,
     /// The planes a band that runs on to its neighbouring boundaries ends on, by strip ID.
     pub end_planes: BTreeMap<String, Vec<CropPlane>>,

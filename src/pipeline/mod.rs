@@ -34,7 +34,8 @@ pub struct StripSet {
     pub web: Web,
     pub strips: Vec<Strip>,
     pub slats: Vec<Slat>,
-    /// Edges of [`EDGE_PLANES`] the template asks a lamella for that got none, with why.
+    /// Edges of [`EDGE_PLANES`] the template asks a lamella for that got none, and edge
+    /// lamella ends that could not be run on to their neighbouring boundary, with why.
     pub missing_edges: Vec<String>,
     /// A lines that end inside a plan edge but could not be continued to it.
     pub notes: Vec<String>,
