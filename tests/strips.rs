@@ -368,7 +368,7 @@ fn roof_a_lamellas_reach_the_plan_edges_along_the_surrounding_surface() {
             (last.vertex.1 as i64 + s.offset.1) as usize,
         );
         let line = s
-            .lines
+            .lines()
             .iter()
             .find(|l| l.family == strip.line.family && l.nodes.iter().any(|p| p.vertex == v))
             .expect("the line in the surrounding web");

@@ -149,7 +149,7 @@ pub(super) fn edge_lines(
 /// per crossing of a surrounding A line's strip curve with the plane.
 fn section_points(s: &Surround, pl: &CropPlane, curve: &StripCurveOptions) -> Vec<Vec3> {
     let mut out = Vec::new();
-    for line in s.lines.iter().filter(|l| l.role == Role::A) {
+    for line in s.lines().iter().filter(|l| l.role == Role::A) {
         let d: Vec<f64> = line.nodes.iter().map(|p| signed(pl, &p.position)).collect();
         if !d.windows(2).any(|w| (w[0] < 0.0) != (w[1] < 0.0)) {
             continue;

@@ -30,8 +30,23 @@ const BISECTION_STEPS: usize = 60;
 pub struct Surround {
     pub web: Web,
     pub offset: (i64, i64),
-    /// Its lamella lines, to continue the cropped web's lines along.
-    pub lines: Vec<LamellaLine>,
+    /// Its lamella lines (taken once: every continuation and band end looks along them).
+    lines: Vec<LamellaLine>,
+}
+
+impl Surround {
+    pub fn new(web: Web, offset: (i64, i64)) -> Self {
+        Surround {
+            lines: lamella_core::strips::lamella_lines(&web),
+            web,
+            offset,
+        }
+    }
+
+    /// The lamella lines of the surrounding web.
+    pub fn lines(&self) -> &[LamellaLine] {
+        &self.lines
+    }
 }
 
 /// Continues the A lines of `lines` (taken from the cropped web) that end short of a plan

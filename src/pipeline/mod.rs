@@ -130,11 +130,7 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
     let grown = scenario::surround_from_template(t, SURROUND_EDGES * coarse.mean_edge_length())?;
     let around = grown.and_then(|g| grid_offset(&coarse, &g).map(|off| (g, off)));
     if !t.lamellas.g.shifted {
-        let surround = around.map(|(web, offset)| Surround {
-            lines: lamella_lines(&web),
-            web,
-            offset,
-        });
+        let surround = around.map(|(web, offset)| Surround::new(web, offset));
         return Ok(StripWeb {
             web: coarse,
             surround,
@@ -165,11 +161,7 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
     let web = small.with_vertex_positions(&positions)?;
     Ok(StripWeb {
         web,
-        surround: Some(Surround {
-            lines: lamella_lines(&big),
-            web: big,
-            offset,
-        }),
+        surround: Some(Surround::new(big, offset)),
     })
 }
 
