@@ -301,6 +301,26 @@ impl Stretch<'static> {
             holes: &[],
         }
     }
+
+    /// A square-ended stretch `length_mm` long centred at slat distance `at_mm` (splice
+    /// plates over a cut, spacers at a hole).
+    pub fn centred(
+        at_mm: f64,
+        length_mm: f64,
+        lam_m: [f64; 2],
+        offset_m: f64,
+        thickness_m: f64,
+    ) -> Self {
+        Stretch::plain(
+            [
+                (at_mm - 0.5 * length_mm) * 1e-3,
+                (at_mm + 0.5 * length_mm) * 1e-3,
+            ],
+            lam_m,
+            offset_m,
+            thickness_m,
+        )
+    }
 }
 
 /// Sweeps the box section of `st` along `strip` (`table`: the slat's arc lengths) into `mesh`.

@@ -218,11 +218,9 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             sweep(
                 strip,
                 table,
-                &Stretch::plain(
-                    [
-                        (cut_mm - 0.5 * splice.length_mm) * 1e-3,
-                        (cut_mm + 0.5 * splice.length_mm) * 1e-3,
-                    ],
+                &Stretch::centred(
+                    cut_mm,
+                    splice.length_mm,
                     [lam[0].min(lam[1]), lam[0].max(lam[1])],
                     d,
                     splice.thickness_mm * 1e-3,
@@ -261,11 +259,9 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 sweep(
                     strip,
                     table,
-                    &Stretch::plain(
-                        [
-                            (s_mm - 0.5 * spacer.length_mm) * 1e-3,
-                            (s_mm + 0.5 * spacer.length_mm) * 1e-3,
-                        ],
+                    &Stretch::centred(
+                        s_mm,
+                        spacer.length_mm,
                         [l - half, l + half],
                         0.0,
                         a.twin_gap_mm * 1e-3,
