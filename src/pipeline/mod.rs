@@ -127,7 +127,11 @@ fn grid_offset(small: &Web, big: &Web) -> Option<(i64, i64)> {
 /// so its A lines continue smoothly to the plan edges.
 pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
     let coarse = scenario::web_from_template(t)?.web;
-    let grown = scenario::surround_from_template(t, SURROUND_EDGES * coarse.mean_edge_length())?;
+    // A surface that cannot be grown (its profile ends past the top level, say) only loses
+    // the continuation to the plan edges: the build then reports the top edge as not built.
+    let grown = scenario::surround_from_template(t, SURROUND_EDGES * coarse.mean_edge_length())
+        .ok()
+        .flatten();
     let around = grown.and_then(|g| grid_offset(&coarse, &g).map(|off| (g, off)));
     if !t.lamellas.g.shifted {
         let surround = around.map(|(web, offset)| Surround::new(web, offset));
@@ -136,30 +140,28 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
             surround,
         });
     }
-    let Some((big, off)) = around else {
-        return Ok(refined_exact(t, &coarse)?.into());
-    };
-    let big = refined_exact(t, &big)?;
+    match around.and_then(|(big, off)| refined_inside(t, &coarse, &big, off)) {
+        Some(sw) => Ok(sw),
+        None => Ok(refined_exact(t, &coarse)?.into()),
+    }
+}
+
+/// `coarse` refined and made exact inside its grown copy `big` (grid offset `off`): the
+/// refined copy is optimized in one piece and `coarse`'s refined vertices take their positions
+/// from it. `None` when that fails (the caller refines `coarse` alone).
+fn refined_inside(t: &Template, coarse: &Web, big: &Web, off: (i64, i64)) -> Option<StripWeb> {
+    let big = refined_exact(t, big).ok()?;
     let offset = (2 * off.0, 2 * off.1);
-    let small = lamella_core::refine::subdivide(&coarse, true)
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let small = lamella_core::refine::subdivide(coarse, true).ok()?;
     let positions = small
         .vertices()
         .map(|(i, j, _)| {
-            big.position(
-                (i as i64 + offset.0) as usize,
-                (j as i64 + offset.1) as usize,
-            )
-            .ok_or_else(|| {
-                CliError::Input(format!(
-                    "scenario `{}`: the surrounding web lacks refined vertex ({i}, {j})",
-                    t.scenario.name
-                ))
-            })
+            let (a, b) = (i as i64 + offset.0, j as i64 + offset.1);
+            big.position(usize::try_from(a).ok()?, usize::try_from(b).ok()?)
         })
-        .collect::<Result<Vec<Vec3>, CliError>>()?;
-    let web = small.with_vertex_positions(&positions)?;
-    Ok(StripWeb {
+        .collect::<Option<Vec<Vec3>>>()?;
+    let web = small.with_vertex_positions(&positions).ok()?;
+    Some(StripWeb {
         web,
         surround: Some(Surround::new(big, offset)),
     })
