@@ -50,11 +50,14 @@ pub struct OptimizeOptions {
     pub settle_iterations: usize,
     /// Residual (relative to the mean edge) at which polishing stops (default 1e-12).
     pub tolerance: f64,
-    /// Regularisation of the polishing phase (default 1e-9): ε shrinks tenfold per polishing
+    /// Regularisation of the polishing phase (default 1e-12): ε shrinks tenfold per polishing
     /// iteration down to this value. With ε = 1e-3 the last digits come at ~17 % per
-    /// iteration (measured on a noisy rotational web), and the nearly square AGG system stalls
-    /// near 1e-6 with ε = 1e-6; near the manifold the steps are tiny, so the smaller ε costs no
-    /// stability and gives Gauss–Newton convergence.
+    /// iteration (measured on a noisy rotational web), and the overdetermined AGG system
+    /// stalls near 1e-6 with ε = 1e-6 and creeps from 1e-8 at ~1 % per iteration with 1e-9
+    /// (a 1089-vertex cylinder from 1 % noise: 3.4e-9 after 50 iterations, 7.9e-13 after 21
+    /// with 1e-12); near the manifold the steps are tiny, so the smaller ε costs no stability
+    /// and gives Gauss–Newton convergence. A factorization that fails at so small an ε (a
+    /// rank-deficient normal matrix) is redone with ε a thousand times larger.
     pub polish_epsilon: f64,
     /// Without edits, a web whose hard constraints are all below this value at the start is
     /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
@@ -82,7 +85,7 @@ impl Default for OptimizeOptions {
             design_iterations: 25,
             settle_iterations: 2,
             tolerance: 1e-12,
-            polish_epsilon: 1e-9,
+            polish_epsilon: 1e-12,
             polish_only_below: 2e-3,
             reuse_factorization: true,
             handle_ramp_iterations: 10,
@@ -243,7 +246,14 @@ pub fn optimize(
                     rhs[v as usize] -= w * c * g[k];
                 }
             }
-            system.factorize()?;
+            if let Err(e) = system.factorize() {
+                // Too small a regularisation for a rank-deficient system: retry with more.
+                if eps < opts.epsilon {
+                    eps = (eps * 1e3).min(opts.epsilon);
+                    continue;
+                }
+                return Err(e);
+            }
             factorizations += 1;
             refactor_at = Some(it);
             system.solve(&mut rhs);
