@@ -5,6 +5,7 @@ use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
 use lamella_core::optimize::{Edits, Handle, OptimizeOptions, optimize};
 use lamella_core::residual::{ResidualKind, residuals};
 use lamella_core::{Family, Vec3, Web};
+mod common;
 
 fn cylinder() -> Web {
     cylinder_agg(&CylinderAggOptions {
@@ -82,4 +83,40 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
     assert!(r.max_residual() <= 1e-8, "residual {:e}", r.max_residual());
     assert!(r.max_turning_deg() < 120.0);
     assert!(ruling_bow(&out) > 1e-3, "the rulings stayed straight");
+}
+
+/// A cylindrical AGG web with 1 % noise (seeded) of the mean edge converges back to ≤ 1e-10:
+/// the overdetermined system (four rows per vertex, three unknowns) needs the small polishing
+/// regularisation; with a floor of 1e-9 it crept at ~1 % per iteration from ~1e-8 (3.4e-9
+/// after 50 iterations on the bench's 1089-vertex cylinder). Smaller webs like this one level
+/// off at a few 1e-11 (the least-squares floor) and use the iterations up.
+#[test]
+fn noisy_cylindrical_agg_web_converges_back() {
+    let exact = cylinder_agg(&CylinderAggOptions {
+        radius_m: 5.0,
+        arc_step_m: 0.3,
+        height_step_m: 0.3,
+        rows: 20,
+        cols: 20,
+    })
+    .expect("web");
+    let noisy = common::with_noise(&exact, 0.01, 7);
+    let before = residuals(&noisy, &noisy.families()).expect("report");
+    assert!(before.max_residual() > 1e-3, "the noise did something");
+    let (out, rep) =
+        optimize(&noisy, &Edits::default(), &OptimizeOptions::default()).expect("optimizes");
+    let after = residuals(&out, &out.families()).expect("report");
+    eprintln!(
+        "{} iterations, {:.2e} -> {:.2e}",
+        rep.iterations,
+        rep.residual_initial,
+        after.max_residual()
+    );
+    assert!(
+        after.max_residual() <= 1e-10,
+        "residual {:e} after {} iterations",
+        after.max_residual(),
+        rep.iterations
+    );
+    assert!(after.max_turning_deg() < 120.0, "folded");
 }
