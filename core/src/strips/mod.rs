@@ -348,9 +348,11 @@ impl RunCollector {
 /// and a slat swept along those rulings would fold onto itself).
 fn ruling_fold(frames: &[(usize, f64, SideFrame)], offsets: &[f64]) -> Option<f64> {
     frames.windows(2).find_map(|w| {
-        let ((_, t0, f0), (_, t1, f1)) = (&w[0], &w[1]);
-        let step = (f1.point - f0.point).norm();
-        if step <= 1e-12 {
+        let ((s0, t0, f0), (s1, t1, f1)) = (&w[0], &w[1]);
+        // The last sample of a span and the first of the next sit a few 1e-9 of the span
+        // apart on either side of the knot: there rounding in the ruling outweighs the step
+        // (spurious folds on the straight-ruled top edge bands). A real fold spans many samples.
+        if s0 != s1 || (f1.point - f0.point).norm() <= 1e-12 {
             return None;
         }
         offsets
