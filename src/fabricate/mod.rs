@@ -63,7 +63,8 @@ pub struct Fabrication {
 }
 
 /// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the mid-grid bolts
-/// through edge slat `slat` where they cross it off square, and the largest tilt (degrees).
+/// through edge slat `slat` where they cross it off square (A lamella ends `a_ends`), and the
+/// largest tilt (degrees).
 /// The bolt at an A lamella's end follows that lamella's node axis (the web normal), while a
 /// straight band along a plane curve has the curve's principal normal as its face normal: a
 /// bolt of diameter d tilted by θ through a board of thickness h needs d / cos θ + h · tan θ,
@@ -71,6 +72,7 @@ pub struct Fabrication {
 fn edge_hole_mm(
     set: &StripSet,
     slat: &lamella_fabrication::slats::Slat,
+    a_ends: &std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint>,
     hole_d: f64,
     t: &Template,
 ) -> (f64, f64) {
@@ -85,13 +87,7 @@ fn edge_hole_mm(
         .diameter_mm();
     let mut tilt: f64 = 0.0;
     for f in &slat.features {
-        let axis = set
-            .strips
-            .iter()
-            .filter(|s| s.line.role == lamella_core::Role::A)
-            .flat_map(|s| &s.line.nodes)
-            .find(|p| p.id == f.node && p.feature == Some(FeatureKind::Edge));
-        if let (Some(a), Some(frame)) = (axis, strip.side_frame(f.t)) {
+        if let (Some(a), Some(frame)) = (a_ends.get(f.node.as_str()), strip.side_frame(f.t)) {
             let c = a.normal.normalize().dot(&frame.across).abs().min(1.0);
             tilt = tilt.max(c.acos());
         }
@@ -152,6 +148,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
     let joint = |f: &lamella_fabrication::slats::Feature| {
         f.kind == FeatureKind::Node || mids.contains(&f.node)
     };
+    let a_ends = set.a_lamella_ends();
     let mut spacer_count = 0u32;
     let mut side_overhangs: Vec<f64> = Vec::new();
     let mut block_count = 0u32;
@@ -263,8 +260,8 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             }
             continue;
         }
-        let edge_hole = if is_edge {
-            let (d, tilt) = edge_hole_mm(set, slat, hole_d, t);
+        let g_hole_d = if is_edge {
+            let (d, tilt) = edge_hole_mm(set, slat, &a_ends, hole_d, t);
             if d > hole_d {
                 warnings.push(format!(
                     "edge lamella {}: its bolts run along the A lamellas' node axes, up to \
@@ -272,9 +269,9 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                     slat.id
                 ));
             }
-            (d, tilt)
+            d
         } else {
-            (hole_d, 0.0)
+            hole_d
         };
         let usable = usable_length(t, &mat, slat.thickness_mm).ok_or_else(|| {
             CliError::Input(format!(
@@ -387,7 +384,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                         id: format!("{}-H{:02}", p.id, n),
                         x_mm: x,
                         y_mm: y,
-                        diameter_mm: if is_edge { edge_hole.0 } else { hole_d },
+                        diameter_mm: g_hole_d,
                         feature: f.id.clone(),
                     });
                 }

@@ -281,14 +281,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut node_dirs: Vec<(&lamella_core::strips::LinePoint, Vec3)> = Vec::new();
     // A lamella ends on an edge lamella: their bolts run along the A lamella's node axis (the
     // web normal there), not square to the edge band (see the fabrication's edge holes).
-    let a_ends: std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint> = set
-        .strips
-        .iter()
-        .filter(|s| s.line.role == lamella_core::Role::A)
-        .flat_map(|s| &s.line.nodes)
-        .filter(|p| p.feature == Some(FeatureKind::Edge))
-        .map(|p| (p.id.as_str(), p))
-        .collect();
+    let a_ends = set.a_lamella_ends();
     for strip in &set.strips {
         let line = &strip.line.nodes;
         for (i, p) in line.iter().enumerate() {

@@ -11,11 +11,12 @@
 
 use std::collections::BTreeMap;
 
-use lamella_core::strip_curve::{StripCurveOptions, fit_strip_curve};
+use lamella_core::strip_curve::StripCurveOptions;
 use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint, edge_line};
 use lamella_core::{CropPlane, Role, Vec3, Web};
 use lamella_fabrication::slats::crop_planes;
 
+use super::extend::{a_curve, plane_crossing, signed};
 use super::{EDGE_PLANES, ON_PLANE_M, Surround};
 use crate::template::Template;
 
@@ -32,9 +33,6 @@ const MAX_EXTRAPOLATION_M: f64 = 0.25;
 /// ones would make a needlessly short curve span.
 const MIN_POINT_GAP_M: f64 = 0.05;
 
-/// Bisection steps for a curve's crossing with a plane (to rounding).
-const BISECTION_STEPS: usize = 60;
-
 /// The edge lines of a web and what goes with them.
 #[derive(Debug, Default)]
 pub(super) struct EdgeLines {
@@ -44,10 +42,6 @@ pub(super) struct EdgeLines {
     pub missing: Vec<String>,
     /// The planes a band that runs on to its neighbouring boundaries ends on, by strip ID.
     pub end_planes: BTreeMap<String, Vec<CropPlane>>,
-}
-
-fn signed(pl: &CropPlane, p: &Vec3) -> f64 {
-    (p - Vec3::from(pl.point)).dot(&Vec3::from(pl.normal))
 }
 
 /// The template's edge lamellas (`lamellas.g.edge_lamellas`: the first that many edges of
@@ -154,30 +148,16 @@ fn section_points(s: &Surround, pl: &CropPlane, curve: &StripCurveOptions) -> Ve
         if !d.windows(2).any(|w| (w[0] < 0.0) != (w[1] < 0.0)) {
             continue;
         }
-        let pos: Vec<Vec3> = line.nodes.iter().map(|p| p.position).collect();
-        let nrm: Vec<Vec3> = line.nodes.iter().map(|p| p.normal).collect();
-        let Ok(c) = fit_strip_curve(&pos, &nrm, Role::A, &line.in_between(), curve) else {
+        let Ok(c) = a_curve(line, curve) else {
             continue;
         };
         for (k, w) in d.windows(2).enumerate() {
             if (w[0] < 0.0) == (w[1] < 0.0) {
                 continue;
             }
-            let f = |t: f64| signed(pl, &c.spline.point(t));
-            let (mut lo, mut hi) = (c.node_params[k], c.node_params[k + 1]);
-            if (f(lo) < 0.0) == (f(hi) < 0.0) {
-                continue;
+            if let Some(t) = plane_crossing(&c, pl, c.node_params[k], c.node_params[k + 1]) {
+                out.push(c.spline.point(t));
             }
-            let neg_lo = f(lo) < 0.0;
-            for _ in 0..BISECTION_STEPS {
-                let mid = 0.5 * (lo + hi);
-                if (f(mid) < 0.0) == neg_lo {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            out.push(c.spline.point(0.5 * (lo + hi)));
         }
     }
     out

@@ -8,7 +8,7 @@
 //! line's last node with feature [`FeatureKind::Edge`]: an A lamella end bolted to the edge
 //! lamella that runs along the plan edge.
 
-use lamella_core::strip_curve::{StripCurveOptions, fit_strip_curve};
+use lamella_core::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve};
 use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint};
 use lamella_core::{CropPlane, Role, Vec3, VertexTag, Web};
 
@@ -81,8 +81,39 @@ fn reverse(line: &mut LamellaLine) {
     line.between.reverse();
 }
 
-fn signed(pl: &CropPlane, p: &Vec3) -> f64 {
+/// Distance (metres) of `p` from `pl`, positive on the side its normal points to.
+pub(super) fn signed(pl: &CropPlane, p: &Vec3) -> f64 {
     (p - Vec3::from(pl.point)).dot(&Vec3::from(pl.normal))
+}
+
+/// The C3 strip curve of an A line (of the surrounding web).
+pub(super) fn a_curve(
+    line: &LamellaLine,
+    curve: &StripCurveOptions,
+) -> Result<StripCurve, lamella_core::WebError> {
+    let pos: Vec<Vec3> = line.nodes.iter().map(|n| n.position).collect();
+    let nrm: Vec<Vec3> = line.nodes.iter().map(|n| n.normal).collect();
+    fit_strip_curve(&pos, &nrm, Role::A, &line.in_between(), curve)
+}
+
+/// The parameter in `[a, b]` where curve `c` crosses `pl`, when `c(a)` and `c(b)` lie on
+/// opposite sides of it (bisection to rounding).
+pub(super) fn plane_crossing(c: &StripCurve, pl: &CropPlane, a: f64, b: f64) -> Option<f64> {
+    let f = |t: f64| signed(pl, &c.spline.point(t));
+    let neg_a = f(a) < 0.0;
+    if neg_a == (f(b) < 0.0) {
+        return None;
+    }
+    let (mut lo, mut hi) = (a, b);
+    for _ in 0..BISECTION_STEPS {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) < 0.0) == neg_a {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(0.5 * (lo + hi))
 }
 
 /// Continues the line at its last node. `Err(None)`: nothing to continue (the line ends on
@@ -156,28 +187,15 @@ fn continue_end(
     } else {
         return Err(Some("the surrounding web ends before the plan edge".into()));
     };
-    let pos: Vec<Vec3> = sl.nodes.iter().map(|n| n.position).collect();
-    let nrm: Vec<Vec3> = sl.nodes.iter().map(|n| n.normal).collect();
-    let c = fit_strip_curve(&pos, &nrm, Role::A, &sl.in_between(), curve)
-        .map_err(|e| Some(format!("surrounding curve: {e}")))?;
+    let c = a_curve(sl, curve).map_err(|e| Some(format!("surrounding curve: {e}")))?;
     let (ta, tb) = (c.node_params[k], c.node_params[k1]);
-    let f = |t: f64| signed(plane, &c.spline.point(t));
-    let (mut lo, mut hi) = (ta, tb);
-    if !(f(lo) < 0.0 && f(hi) > 0.0) {
-        return Err(Some(format!(
+    // The end node lies inside the square (see above), so a crossing leaves it.
+    let t = plane_crossing(&c, plane, ta, tb).ok_or_else(|| {
+        Some(format!(
             "its curve does not cross the {} plane in the last span",
             plane.label
-        )));
-    }
-    for _ in 0..BISECTION_STEPS {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let t = 0.5 * (lo + hi);
+        ))
+    })?;
     let w = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
     let normal = (sl.nodes[k].normal * (1.0 - w) + sl.nodes[k1].normal * w).normalize();
     // The A-edge midpoint of that span, when it lies before the crossing, shapes the curve

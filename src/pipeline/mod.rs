@@ -44,6 +44,24 @@ pub struct StripSet {
     pub end_planes: std::collections::BTreeMap<String, Vec<lamella_core::CropPlane>>,
 }
 
+impl StripSet {
+    /// The A lamellas' ends continued to a plan edge ([`FeatureKind::Edge`] points), by ID:
+    /// where an edge lamella is bolted to them along their node axes.
+    ///
+    /// [`FeatureKind::Edge`]: lamella_core::strips::FeatureKind::Edge
+    pub fn a_lamella_ends(
+        &self,
+    ) -> std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint> {
+        self.strips
+            .iter()
+            .filter(|s| s.line.role == Role::A)
+            .flat_map(|s| &s.line.nodes)
+            .filter(|p| p.feature == Some(lamella_core::strips::FeatureKind::Edge))
+            .map(|p| (p.id.as_str(), p))
+            .collect()
+    }
+}
+
 /// The web strips are taken from, with the web around it when it is cut from a larger one
 /// by a square in plan (its A lines are continued to the square's edges).
 #[derive(Debug, Clone)]
