@@ -415,6 +415,7 @@ pub fn build_template(
             "warnings": warnings.len(),
         },
         "utilization": (utilization * 1e6).round() / 1e6,
+        "node_joint": fab.joint.as_ref().map(joint_json),
         "files": listed,
     });
     let mut mtext = serde_json::to_string_pretty(&manifest).unwrap_or_default();
@@ -483,4 +484,25 @@ pub fn write_folder(out: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(),
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
+}
+
+/// The node joint's layout and fit for the manifest (mm, degrees), six decimals.
+fn joint_json(j: &crate::fabricate::JointReport) -> serde_json::Value {
+    let r = |v: f64| (v * 1e6).round() / 1e6;
+    let (l, f) = (&j.layout, &j.fit);
+    json!({
+        "nodes": j.joints.len(),
+        "beam_ends": j.joints.iter().map(|n| n.ends.len()).sum::<usize>(),
+        "smallest_line_angle_deg": r(l.smallest_angle_deg),
+        "web_inner_mm": r(l.web_inner_mm),
+        "web_reach_mm": r(l.web_reach_mm),
+        "packer_mm": r(l.packer_mm),
+        "holes_placed": f.holes_placed,
+        "max_hole_misfit_mm": r(f.max_misfit_mm),
+        "allowed_hole_misfit_mm": r(f.allowed_misfit_mm),
+        "max_hole_move_mm": r(f.max_hole_move_mm),
+        "worst_hole_move": f.worst_hole_move,
+        "max_side_shift_mm": r(f.max_side_shift_mm),
+        "worst_side_shift": f.worst_side_shift,
+    })
 }

@@ -1,7 +1,7 @@
 //! Hardware of a scenario: the bolts at nodes and mid-grid connections, a nut and the
 //! template's washers on each, with the spare allowance (percent, rounded up).
 
-use crate::template::Hardware;
+use crate::template::{Bolt, Hardware};
 
 /// A hardware line of the schedule.
 #[derive(Debug, Clone, PartialEq)]
@@ -16,14 +16,21 @@ fn spare(count: u32, percent: f64) -> u32 {
     (count as f64 * percent / 100.0).ceil() as u32
 }
 
-/// The hardware lines for `nodes` node bolts and `mids` mid-grid bolts.
-pub fn hardware_lines(hw: &Hardware, nodes: u32, mids: u32) -> Vec<HardwareLine> {
+/// The hardware lines for `nodes` node bolts, `mids` mid-grid bolts and `joint` bolts of the
+/// beams' node joints (bolt and count).
+pub fn hardware_lines(
+    hw: &Hardware,
+    nodes: u32,
+    mids: u32,
+    joint: Option<(&Bolt, u32)>,
+) -> Vec<HardwareLine> {
     let sp = hw.spare_percent;
     let mut out = Vec::new();
     let mut bolts = 0;
     for (item, bolt, n) in [
         ("node bolt", Some(&hw.node_bolt), nodes),
         ("mid-grid bolt", hw.mid_bolt.as_ref(), mids),
+        ("joint bolt", joint.map(|j| j.0), joint.map_or(0, |j| j.1)),
     ] {
         if let (Some(b), true) = (bolt, n > 0) {
             out.push(HardwareLine {
@@ -48,4 +55,43 @@ pub fn hardware_lines(hw: &Hardware, nodes: u32, mids: u32) -> Vec<HardwareLine>
         });
     }
     out
+}
+
+/// Dimensions of the metric nut and washer on a bolt (mm): ISO 4032 nut height, ISO 7089
+/// washer thickness and outer diameter, coarse thread pitch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NutAndWasher {
+    pub nut_height_mm: f64,
+    pub washer_thickness_mm: f64,
+    pub washer_outer_mm: f64,
+    pub pitch_mm: f64,
+}
+
+/// [`NutAndWasher`] for thread diameter `d_mm` (M8–M24), `None` for other sizes.
+pub fn nut_and_washer(d_mm: f64) -> Option<NutAndWasher> {
+    // d, nut m, washer h, washer d2, pitch.
+    const TABLE: [[f64; 5]; 6] = [
+        [8.0, 6.8, 1.6, 16.0, 1.25],
+        [10.0, 8.4, 2.0, 20.0, 1.5],
+        [12.0, 10.8, 2.5, 24.0, 1.75],
+        [16.0, 14.8, 3.0, 30.0, 2.0],
+        [20.0, 18.0, 3.0, 37.0, 2.5],
+        [24.0, 21.5, 4.0, 44.0, 3.0],
+    ];
+    TABLE
+        .iter()
+        .find(|r| (r[0] - d_mm).abs() < 1e-9)
+        .map(|r| NutAndWasher {
+            nut_height_mm: r[1],
+            washer_thickness_mm: r[2],
+            washer_outer_mm: r[3],
+            pitch_mm: r[4],
+        })
+}
+
+/// Shortest bolt (mm) that clamps `grip_mm` with `washers` washers and a nut, and shows two
+/// thread pitches past the nut; `None` for a thread size not in [`nut_and_washer`].
+pub fn bolt_length_needed_mm(d_mm: f64, grip_mm: f64, washers: u32) -> Option<f64> {
+    let f = nut_and_washer(d_mm)?;
+    Some(grip_mm + washers as f64 * f.washer_thickness_mm + f.nut_height_mm + 2.0 * f.pitch_mm)
 }

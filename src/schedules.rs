@@ -81,7 +81,12 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         .filter(|p| {
             matches!(
                 p.kind,
-                PartKind::Block | PartKind::Spacer | PartKind::SplicePlate | PartKind::JointPlate
+                PartKind::Block
+                    | PartKind::Spacer
+                    | PartKind::SplicePlate
+                    | PartKind::JointPlate
+                    | PartKind::Packer
+                    | PartKind::Sleeve
             )
         })
         .collect();

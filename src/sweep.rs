@@ -80,6 +80,25 @@ fn t_at(table: &[(f64, f64)], s: f64) -> (f64, f64) {
     (a.0 + (b.0 - a.0) * (s - a.1) / (b.1 - a.1), 0.0)
 }
 
+/// Centre of a hole drilled square to the slat at slat distance `s_m` (metres from the slat
+/// start), `lambda_m` across the strip, on the mid-plane of a slat offset `offset_m`: where the
+/// bolt axis meets that slat in the assembly ([`sweep`] builds the straight piece around a hole
+/// the same way). `None` only where the strip has no frame.
+pub fn hole_centre(
+    strip: &Strip,
+    table: &[(f64, f64)],
+    s_m: f64,
+    lambda_m: f64,
+    offset_m: f64,
+) -> Option<(Vec3, lamella_core::strips::SideFrame)> {
+    let (t, beyond) = t_at(table, s_m);
+    let f = strip.side_frame(t)?;
+    Some((
+        f.point + f.t * beyond + f.width_dir * lambda_m + f.across * offset_m,
+        f,
+    ))
+}
+
 /// One section: its corners (`[λ0, −h]`, `[λ1, −h]`, `[λ1, h]`, `[λ0, h]`), the tangent, the
 /// strip directions, and the hole whose straight piece starts here.
 #[derive(Clone, Copy)]
@@ -334,14 +353,27 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
         st.holes,
     );
     let h = 0.5 * thickness;
-    // The straight pieces around the holes, as slat-distance intervals.
-    let pieces: Vec<(f64, f64)> = holes
-        .iter()
-        .map(|hh| {
-            let a = hh.radius_m + 0.003;
-            (hh.s_m - a, hh.s_m + a)
-        })
-        .collect();
+    // The straight pieces around the holes, as slat-distance intervals; holes whose pieces
+    // overlap (two across the slat at one place) share one piece.
+    let mut order: Vec<usize> = (0..holes.len()).collect();
+    order.sort_by(|&x, &y| holes[x].s_m.total_cmp(&holes[y].s_m));
+    let mut pieces: Vec<(f64, f64)> = Vec::new();
+    let mut piece_holes: Vec<Vec<usize>> = Vec::new();
+    for k in order {
+        let hh = holes[k];
+        let a = hh.radius_m + 0.003;
+        let (lo, hi) = (hh.s_m - a, hh.s_m + a);
+        match pieces.last_mut() {
+            Some(last) if lo < last.1 => {
+                last.1 = last.1.max(hi);
+                piece_holes.last_mut().expect("piece").push(k);
+            }
+            _ => {
+                pieces.push((lo, hi));
+                piece_holes.push(vec![k]);
+            }
+        }
+    }
     let inside = |s: f64| pieces.iter().any(|&(a, b)| s > a - 1e-6 && s < b + 1e-6);
     let n = (((s1 - s0) / CANDIDATE_STEP_M).ceil() as usize).max(1);
     let mut cand: Vec<(f64, Section)> = Vec::with_capacity(n + 1 + 2 * holes.len());
@@ -354,12 +386,13 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
             cand.push((s, sec));
         }
     }
-    let mut ends: Vec<(Section, Section)> = Vec::with_capacity(holes.len());
-    for (k, (hh, &(a, b))) in holes.iter().zip(&pieces).enumerate() {
-        // Both ends of the straight piece from the hole's own section.
+    let mut ends: Vec<(Section, Section)> = Vec::with_capacity(pieces.len());
+    for (k, (ks, &(a, b))) in piece_holes.iter().zip(&pieces).enumerate() {
+        // Both ends of the straight piece from the section at its holes (their mean place).
+        let at = ks.iter().map(|&i| holes[i].s_m).sum::<f64>() / ks.len() as f64;
         if let (Some(mut p0), Some(p1)) = (
-            section(strip, table, hh.s_m, a - hh.s_m, lam, d, h),
-            section(strip, table, hh.s_m, b - hh.s_m, lam, d, h),
+            section(strip, table, at, a - at, lam, d, h),
+            section(strip, table, at, b - at, lam, d, h),
         ) {
             p0.hole_start = Some(k);
             cand.push((a, p0));
@@ -389,27 +422,35 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
     if sections.len() < 2 {
         return;
     }
-    // Every hole's two rims (at e = −h, then +h, on the axis across the slat) and its wall.
+    // Every hole's two rims (at e = −h, then +h, on the axis across the slat) and its wall,
+    // by piece: the piece is straight along its start section's tangent.
     let mut rims = vec![0usize; holes.len()];
     for (k, sec) in sections.iter().enumerate() {
-        let (Some(hi), Some(next)) = (sec.hole_start, sections.get(k + 1)) else {
+        let (Some(pi), Some(next)) = (sec.hole_start, sections.get(k + 1)) else {
             continue;
         };
-        let hh = holes[hi];
-        let mid = (sec.centre + next.centre) * 0.5 + sec.dir * hh.lambda_m + sec.across * d;
-        rims[hi] = mesh.circles.len();
-        for e in [-h, h] {
-            let c = mid + sec.across * e;
-            mesh.circles.push(Circle {
-                centre: [c.x, c.y, c.z],
-                axis: [sec.across.x, sec.across.y, sec.across.z],
-                ref_dir: [sec.t.x, sec.t.y, sec.t.z],
-                radius_m: hh.radius_m,
+        for &hi in &piece_holes[pi] {
+            let hh = holes[hi];
+            let along = if piece_holes[pi].len() == 1 {
+                (next.centre - sec.centre) * 0.5
+            } else {
+                sec.t * (hh.s_m - pieces[pi].0)
+            };
+            let mid = sec.centre + along + sec.dir * hh.lambda_m + sec.across * d;
+            rims[hi] = mesh.circles.len();
+            for e in [-h, h] {
+                let c = mid + sec.across * e;
+                mesh.circles.push(Circle {
+                    centre: [c.x, c.y, c.z],
+                    axis: [sec.across.x, sec.across.y, sec.across.z],
+                    ref_dir: [sec.t.x, sec.t.y, sec.t.z],
+                    radius_m: hh.radius_m,
+                });
+            }
+            mesh.faces.push(Face::Bore {
+                rims: [rims[hi], rims[hi] + 1],
             });
         }
-        mesh.faces.push(Face::Bore {
-            rims: [rims[hi], rims[hi] + 1],
-        });
     }
     // Four long faces, each with its own vertices (sharp edges), normals from the section.
     for side in 0..4 {
@@ -446,7 +487,7 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
                 [b, c, e, a]
             };
             push_quad(mesh, quad);
-            let Some(hi) = sec.hole_start else {
+            let Some(pi) = sec.hole_start else {
                 continue;
             };
             if k > run_start {
@@ -460,10 +501,12 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
                 });
                 continue;
             }
-            let rim = rims[hi];
             mesh.faces.push(Face::Polygon {
                 outer: vec![a, b, c, e],
-                holes: vec![if side == 0 { rim } else { rim + 1 }],
+                holes: piece_holes[pi]
+                    .iter()
+                    .map(|&hi| if side == 0 { rims[hi] } else { rims[hi] + 1 })
+                    .collect(),
             });
         }
         if sections.len() - 1 > run_start {

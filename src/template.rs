@@ -28,6 +28,9 @@ pub struct Template {
     /// Glass panels between geodesic mullions (facade only).
     #[serde(default)]
     pub panels: Option<Panels>,
+    /// The node joint of segmented A beams (facade only; see `fabricate::joint`).
+    #[serde(default)]
+    pub joint: Option<JointSpec>,
 }
 
 /// Name and ID prefix of the scenario.
@@ -201,6 +204,37 @@ pub struct GLamellas {
     /// Outer press strip section over the G lamella (facade), if any.
     #[serde(default)]
     pub press_strip_section: Option<String>,
+    /// G lamellas lie on the outer face of a centred A level (facade mullions, resting on the
+    /// node joints) instead of on the web surface between the A levels.
+    #[serde(default)]
+    pub on_outer_face: bool,
+}
+
+/// The hinged node joint of segmented double A beams, in millimetres: three steel elements
+/// stacked on the node axis and pinned by the node bolt (one per A family at the ends of the
+/// stack, the other family's in the middle). Each element is a lying ear plate, drilled for the
+/// node bolt, with a standing web plate welded under it for every beam end of its family; the
+/// webs enter the beams' twin gaps, packers fill the rest of the gap, and joint bolts through
+/// the beam strips, packers and web make the beam end rigid. See `fabricate::joint`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointSpec {
+    pub material: String,
+    /// Web plate thickness; `(twin gap − web) / 2` is the packer either side (0: none).
+    pub web_thickness_mm: f64,
+    pub ear_thickness_mm: f64,
+    /// Ear plate length along its family and width across; it must stay clear of the beam
+    /// ends (`JOINT_CLEARANCE_MM` from the node).
+    pub ear_length_mm: f64,
+    pub ear_width_mm: f64,
+    /// How far a web reaches from the node axis.
+    pub web_reach_mm: f64,
+    /// Height of the two joint holes of a beam end above and below the beam's mid-depth.
+    pub hole_offset_mm: f64,
+    /// Clearance between the elements and between an element and a beam end.
+    pub clearance_mm: f64,
+    /// Bolt through a beam end's two strips, packers and web (one per joint hole).
+    pub bolt: Bolt,
 }
 
 /// A bolt, written in schedules as `Hexagon head bolt ISO 4014 - M8 x 200 - 8.8`.
@@ -480,6 +514,51 @@ impl Template {
                 }
             }
             non_negative("panels.edge_clearance_mm", p.edge_clearance_mm)?;
+        }
+        if self.lamellas.g.on_outer_face && a.levels != [Level::Centred; 2] {
+            return Err(issue(
+                "lamellas.g.on_outer_face",
+                "needs the A families in one centred level (lamellas.a.levels)".into(),
+            ));
+        }
+        if a.segment_at_nodes && self.joint.is_none() {
+            return Err(issue(
+                "joint",
+                "beams segmented at the nodes need a [joint] table (how they are joined)".into(),
+            ));
+        }
+        if let Some(j) = &self.joint {
+            if j.bolt.thread != h.node_bolt.thread {
+                return Err(issue(
+                    "joint.bolt.thread",
+                    format!(
+                        "{} differs from the node bolt's {}: the schedule has one nut and \
+                         washer for both",
+                        j.bolt.thread, h.node_bolt.thread
+                    ),
+                ));
+            }
+            material("joint.material", &j.material)?;
+            for (k, v) in [
+                ("web_thickness_mm", j.web_thickness_mm),
+                ("ear_thickness_mm", j.ear_thickness_mm),
+                ("ear_length_mm", j.ear_length_mm),
+                ("ear_width_mm", j.ear_width_mm),
+                ("web_reach_mm", j.web_reach_mm),
+                ("hole_offset_mm", j.hole_offset_mm),
+                ("bolt.length_mm", j.bolt.length_mm),
+            ] {
+                positive(&format!("joint.{k}"), v)?;
+            }
+            non_negative("joint.clearance_mm", j.clearance_mm)?;
+            if !self.lamellas.a.segment_at_nodes || !self.lamellas.a.double {
+                return Err(issue(
+                    "joint",
+                    "joins double A beams segmented at the nodes (lamellas.a.double and \
+                     segment_at_nodes)"
+                        .into(),
+                ));
+            }
         }
         let WebSpec {
             angle_step_deg,

@@ -335,6 +335,9 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
     let any = |_: usize, _: usize| true;
     let mut nodes = 0;
     let mut segments = 0;
+    // Segments per A family, in the order of the web's A families (A1, A2).
+    let a_fams = web.families().with_role(lamella_core::Role::A);
+    let mut family_segments = [0u32; 2];
     let mut panels = 0;
     for (i, j, _) in web.vertices() {
         let u = run_len(&web, i, j, Family::U, &any) >= 3;
@@ -350,6 +353,7 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
                     .is_some()
             {
                 segments += 1;
+                family_segments[usize::from(a_fams[0] != fam)] += 1;
             }
         }
         let g = web.families().with_role(lamella_core::Role::G)[0];
@@ -367,10 +371,25 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
         part_quantity(&out, "parts.csv", |r| r["kind"] == "beam strip"),
         2 * segments
     );
-    assert_eq!(
-        part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "joint plate"),
-        3 * nodes
-    );
+    // The node joint: three ears and two sleeves per node; each segment has two ends, each
+    // end two webs (upper and lower) in the first family and one in the second, two packers
+    // and two joint bolts.
+    let ends = [2 * family_segments[0], 2 * family_segments[1]];
+    let qty = |id: &str| part_quantity(&out, "blocks_spacers.csv", |r| r["id"] == id);
+    assert_eq!(qty("F-JNT-EAR"), 3 * nodes);
+    assert_eq!(qty("F-JNT-SLV"), 2 * nodes);
+    assert_eq!(qty("F-JNT-WU"), 2 * ends[0]);
+    assert_eq!(qty("F-JNT-WM"), ends[1]);
+    assert_eq!(qty("F-JNT-PK"), 2 * (ends[0] + ends[1]));
+    assert_eq!(hardware_count(&out, "joint bolt"), 2 * (ends[0] + ends[1]));
+    // Each beam strip: two joint holes at each end.
+    for r in csv(&out, "parts.csv")
+        .iter()
+        .filter(|r| r["kind"] == "beam strip")
+    {
+        let holes: u32 = r["hole_count"].parse().expect("holes");
+        assert!(holes >= 4, "{}: {holes} holes", r["id"]);
+    }
     assert_eq!(csv(&out, "panels.csv").len() as u32, panels);
     // Cold bending of the laminated panels: each 6 mm ply bends on its own to the mullions'
     // radius, σ = E · (t_ply / 2) / R with E = 70 GPa, within the 20 MPa limit.

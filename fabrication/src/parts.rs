@@ -13,6 +13,10 @@ pub enum PartKind {
     SplicePlate,
     BeamStrip,
     JointPlate,
+    /// Packer plate between a joint web and a beam strip.
+    Packer,
+    /// Distance sleeve on a node bolt.
+    Sleeve,
     Mullion,
     PressStrip,
     GlassPanel,
@@ -27,6 +31,8 @@ impl PartKind {
             PartKind::SplicePlate => "splice plate",
             PartKind::BeamStrip => "beam strip",
             PartKind::JointPlate => "joint plate",
+            PartKind::Packer => "packer",
+            PartKind::Sleeve => "sleeve",
             PartKind::Mullion => "mullion",
             PartKind::PressStrip => "press strip",
             PartKind::GlassPanel => "glass panel",

@@ -22,6 +22,7 @@ use crate::panels::{PanelInfo, glass_panels};
 use crate::pipeline::StripSet;
 use crate::template::Template;
 
+pub mod joint;
 mod pieces;
 use pieces::{block_part, label, slat_part, split_points, usable_length};
 
@@ -42,9 +43,6 @@ pub fn carries_spacers(slat_id: &str, double: bool) -> bool {
     !double || slat_id.contains("-C1")
 }
 
-/// Side of a square joint plate (mm).
-pub const JOINT_PLATE_MM: f64 = 260.0;
-
 /// Everything a scenario is made of.
 #[derive(Debug, Clone)]
 pub struct Fabrication {
@@ -60,6 +58,16 @@ pub struct Fabrication {
     /// spacer's place.
     pub edge_nodes: std::collections::BTreeSet<String>,
     pub warnings: Vec<String>,
+    /// The node joints of segmented beams, their layout and how the beam holes meet them.
+    pub joint: Option<JointReport>,
+}
+
+/// What [`joint`] made of the template's node joint.
+#[derive(Debug, Clone)]
+pub struct JointReport {
+    pub layout: joint::JointLayout,
+    pub fit: joint::JointFit,
+    pub joints: Vec<joint::NodeJoint>,
 }
 
 /// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the mid-grid bolts
@@ -150,6 +158,33 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
     };
     let a_ends = set.a_lamella_ends();
     let mut spacer_count = 0u32;
+    let mut joint_bolts = 0u32;
+    // The node joints first: the beams' joint holes are placed to meet them.
+    let (joint_report, beam_holes) = match &t.joint {
+        Some(js) => {
+            let joints = joint::node_joints(set);
+            let lay = joint::layout(t, js, &joints)?;
+            joint::check_node_bolt(t, &lay)?;
+            let placed = joint::place_beam_holes(t, set, &joints, &lay);
+            let fit = placed.fit.clone();
+            if fit.max_misfit_mm > 1e-3 {
+                warnings.push(format!(
+                    "node joints: a beam's joint hole could not be placed on its web hole's \
+                     axis: {:.3} mm off ({}; {:.2} mm is what the hole's clearance takes)",
+                    fit.max_misfit_mm, fit.worst_misfit, fit.allowed_misfit_mm
+                ));
+            }
+            (
+                Some(JointReport {
+                    layout: lay,
+                    fit,
+                    joints,
+                }),
+                placed.holes,
+            )
+        }
+        None => (None, Default::default()),
+    };
     let mut side_overhangs: Vec<f64> = Vec::new();
     let mut block_count = 0u32;
     let mut splice_count = 0u32;
@@ -192,18 +227,34 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             if carries_spacers(&slat.id, a.double) {
                 spacer_count += xs.len().saturating_sub(2) as u32;
             }
-            for (k, x) in xs.iter().enumerate() {
-                p.holes.push(Hole {
-                    id: format!("{}-H{:02}", p.id, k + 1),
-                    x_mm: *x,
-                    y_mm: y,
-                    diameter_mm: hole_d,
-                    feature: if k == 0 || k + 1 == xs.len() {
-                        "joint".into()
-                    } else {
-                        "spacer".into()
-                    },
-                });
+            // A joint end has two holes, above and below mid-depth (one per web of the
+            // first family's joint, both through the second family's web), where the node
+            // joint's web holes are (part x = slat distance − the clearance).
+            let mut k = 0;
+            for (i, x) in xs.iter().enumerate() {
+                let is_joint = i == 0 || i + 1 == xs.len();
+                let placed = beam_holes.get(&(slat.id.clone(), i == 0));
+                let ys: Vec<[f64; 2]> = match placed {
+                    Some(pair) if is_joint => pair
+                        .iter()
+                        .map(|h| [h[0] - JOINT_CLEARANCE_MM, h[1]])
+                        .collect(),
+                    None if is_joint && t.joint.is_some() => {
+                        let dz = t.joint.as_ref().map_or(0.0, |j| j.hole_offset_mm);
+                        vec![[*x, y - dz], [*x, y + dz]]
+                    }
+                    _ => vec![[*x, y]],
+                };
+                for [x, yy] in ys {
+                    k += 1;
+                    p.holes.push(Hole {
+                        id: format!("{}-H{:02}", p.id, k),
+                        x_mm: x,
+                        y_mm: yy,
+                        diameter_mm: hole_d,
+                        feature: if is_joint { "joint" } else { "spacer" }.into(),
+                    });
+                }
             }
             label(&mut p, label_h);
             parts.push(p);
@@ -488,38 +539,10 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 parts.push(p);
             }
         }
-        let mut plate = block_part(
-            format!("{prefix}-JNT"),
-            PartKind::JointPlate,
-            &a_sec.material,
-            a_sec.thickness_mm,
-            JOINT_PLATE_MM,
-            JOINT_PLATE_MM,
-            3 * node_count,
-            Grain::Free,
-        );
-        // Only the central bolt's hole: how the beams' joint holes (JOINT_HOLE_FROM_END_MM
-        // from each strip end, JOINT_CLEARANCE_MM + that from the node, square to the beam)
-        // meet the plates is not detailed yet, and a hole that meets nothing would be scrap.
-        let c = 0.5 * JOINT_PLATE_MM;
-        plate.holes.push(Hole {
-            id: format!("{}-H01", plate.id),
-            x_mm: c,
-            y_mm: c,
-            diameter_mm: hole_d,
-            feature: "central bolt".into(),
-        });
-        if node_count > 0 {
-            warnings.push(format!(
-                "joint plates {}: only the central bolt hole is placed; the beam connections \
-                 (joint holes {:.0} mm from the node) are not detailed",
-                plate.id,
-                JOINT_CLEARANCE_MM + JOINT_HOLE_FROM_END_MM
-            ));
-        }
-        label(&mut plate, label_h);
-        if node_count > 0 {
-            parts.push(plate);
+        if let (Some(js), Some(jr)) = (&t.joint, &joint_report) {
+            let (ps, bolts) = joint::parts(t, js, &jr.layout, &jr.joints);
+            parts.extend(ps);
+            joint_bolts = bolts;
         }
     }
     let mut panels = Vec::new();
@@ -528,7 +551,12 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         parts.extend(ps);
         panels = infos;
     }
-    let hardware = hardware_lines(&t.hardware, node_count, mid_count);
+    let hardware = hardware_lines(
+        &t.hardware,
+        node_count,
+        mid_count,
+        t.joint.as_ref().map(|j| (&j.bolt, joint_bolts)),
+    );
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,
@@ -539,5 +567,6 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         mid_points: mids,
         edge_nodes,
         warnings,
+        joint: joint_report,
     })
 }

@@ -21,8 +21,9 @@ use crate::pipeline::StripSet;
 use crate::sweep::{Hole3, Stretch, arc_table, orient_outward, push_quad, sweep};
 use crate::template::Template;
 
+mod joint;
 mod solids;
-use solids::{cuboid, prism, shank_faces};
+use solids::{prism, shank_faces};
 
 /// A slat, its strip and its arc-length table `(t, s_m)`.
 type SlatView<'a, 'b> = (&'a Slat, &'a Strip, &'b [(f64, f64)]);
@@ -102,13 +103,23 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             }
             _ => (lam[0].min(lam[1]), lam[0].max(lam[1])),
         };
+        // A press strip lies on the glass over its mullion, on the mullion's outer side (the
+        // slat plane's normal of a lying strip is against the web normal).
         let d = slat.offset_mm * 1e-3
             + if p.kind == PartKind::PressStrip {
-                0.5 * (t
-                    .sections
-                    .get(&t.lamellas.g.section)
-                    .map_or(0.0, |s| s.thickness_mm)
-                    + p.thickness_mm)
+                let outward = if t.lamellas.g.on_outer_face {
+                    -1.0
+                } else {
+                    1.0
+                };
+                let glass = t.panels.as_ref().map_or(0.0, |g| g.thickness_mm);
+                outward
+                    * (0.5
+                        * t.sections
+                            .get(&t.lamellas.g.section)
+                            .map_or(0.0, |s| s.thickness_mm)
+                        + glass
+                        + 0.5 * p.thickness_mm)
                     * 1e-3
             } else {
                 0.0
@@ -277,24 +288,17 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut seen = std::collections::BTreeSet::new();
     let mut nodes = Vec::new();
     let mut mids = Vec::new();
-    // Each A–A node with the direction of the first A line through it.
-    let mut node_dirs: Vec<(&lamella_core::strips::LinePoint, Vec3)> = Vec::new();
     // A lamella ends on an edge lamella: their bolts run along the A lamella's node axis (the
     // web normal there), not square to the edge band (see the fabrication's edge holes).
     let a_ends = set.a_lamella_ends();
     for strip in &set.strips {
         let line = &strip.line.nodes;
-        for (i, p) in line.iter().enumerate() {
+        for p in line {
             let is_node =
                 strip.line.role == lamella_core::Role::A && p.feature == Some(FeatureKind::Node);
             let is_mid = strip.line.role == lamella_core::Role::G && fab.mid_points.contains(&p.id);
             if (is_node || is_mid) && seen.insert(p.id.clone()) {
                 if is_node {
-                    let (a, b) = (
-                        &line[i.saturating_sub(1)],
-                        &line[(i + 1).min(line.len() - 1)],
-                    );
-                    node_dirs.push((p, b.position - a.position));
                     nodes.push(p)
                 } else {
                     mids.push(a_ends.get(p.id.as_str()).copied().unwrap_or(p))
@@ -316,8 +320,31 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             shank_faces(c, p.normal, radius, bolt.length_mm * 1e-3, &mut m);
             m
         };
+    // A node joint's bolt runs on the hinge axis with its head over the stack; elsewhere the
+    // bolt is centred on the node along the web normal.
+    let hinge: std::collections::BTreeMap<&str, &crate::fabricate::joint::NodeJoint> = fab
+        .joint
+        .iter()
+        .flat_map(|jr| jr.joints.iter().map(|j| (j.node.as_str(), j)))
+        .collect();
     for p in &nodes {
-        hw.push(bolt_mesh(p, &t.hardware.node_bolt, 0.0));
+        match (fab.joint.as_ref(), hinge.get(p.id.as_str())) {
+            (Some(jr), Some(j)) => {
+                let (c, axis) = joint::node_bolt_centre(t, jr, j);
+                let bolt = &t.hardware.node_bolt;
+                let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+                let mut m = mesh(
+                    &name,
+                    Finish::Hardware,
+                    json!({"kind": "bolt", "designation": bolt.designation()}),
+                );
+                let (r, len) = (0.5 * bolt.diameter_mm() * 1e-3, bolt.length_mm * 1e-3);
+                prism(c, axis, r, len, 12, &mut m);
+                shank_faces(c, axis, r, len, &mut m);
+                hw.push(m);
+            }
+            _ => hw.push(bolt_mesh(p, &t.hardware.node_bolt, 0.0)),
+        }
     }
     if let Some(mid_bolt) = &t.hardware.mid_bolt {
         // A mid-grid bolt joins the G slat to the one A lamella through that point, on the
@@ -348,35 +375,10 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             hw.push(bolt_mesh(p, mid_bolt, shift));
         }
     }
-    // Facade: the three joint plates of every node, across its axis and spread over the grip
-    // of the central bolt (both ends and the middle), drilled for it, edges along the first A
-    // line through the node. The joint itself is schematic (see the fabrication notes).
-    if let Some(plate) = fab.parts.iter().find(|p| p.kind == PartKind::JointPlate) {
-        let th = plate.thickness_mm * 1e-3;
-        let reach = 0.5 * t.hardware.node_bolt.length_mm * 1e-3 - th;
-        let bore = plate
-            .holes
-            .iter()
-            .find(|h| h.feature == "central bolt")
-            .map_or(0.0, |h| 0.5 * h.diameter_mm * 1e-3);
-        for (p, along) in &node_dirs {
-            let n = p.normal.normalize();
-            let u = (along - n * along.dot(&n)).normalize();
-            let v = n.cross(&u);
-            for e in [-1.0, 0.0, 1.0] {
-                let c = p.position + n * (e * (reach - 0.5 * th));
-                let mut m = mesh(&plate.id, Finish::Hardware, extras(plate));
-                let half = 0.5 * plate.width_mm * 1e-3;
-                cuboid(
-                    c,
-                    [u, v, n],
-                    [half, 0.5 * plate.length_mm * 1e-3, 0.5 * th],
-                    bore,
-                    &mut m,
-                );
-                hw.push(m);
-            }
-        }
+    // Facade: the node joints and the joint bolts through the beam ends.
+    if let Some(jr) = &fab.joint {
+        hw.extend(joint::joint_meshes(t, jr, &fab.parts));
+        hw.extend(joint::joint_bolts(t, jr));
     }
     // Level spacers on the node axes, between the two levels.
     if let Some(spacer) = fab
@@ -398,13 +400,33 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             hw.push(m);
         }
     }
-    // Glass: each panel over its four web corners, as a thin plate along the web normal.
+    // Glass: each panel over its four web corners, as a thin plate along the web normal; on
+    // the mullions' outer faces when they lie on the joints.
+    let lift = if t.lamellas.g.on_outer_face {
+        let sec = |name: &str| t.sections.get(name).map_or(0.0, |s| s.width_mm);
+        let g_th = t
+            .sections
+            .get(&t.lamellas.g.section)
+            .map_or(0.0, |s| s.thickness_mm);
+        let glass = t.panels.as_ref().map_or(0.0, |g| g.thickness_mm);
+        (0.5 * sec(&t.lamellas.a.section) + g_th + 0.5 * glass) * 1e-3
+    } else {
+        0.0
+    };
+    let normals = if fab.panels.is_empty() {
+        Vec::new()
+    } else {
+        lamella_core::strips::web_normals(&set.web)
+    };
     for info in &fab.panels {
         let pts: Vec<Vec3> = info
             .corners
             .iter()
             .filter_map(|id| lamella_core::webjson::parse_node_id(id))
-            .filter_map(|(i, j)| set.web.position(i, j))
+            .filter_map(|(i, j)| {
+                let n = normals.get(i * set.web.cols() + j).copied().flatten()?;
+                set.web.position(i, j).map(|p| p + n * lift)
+            })
             .collect();
         if pts.len() != 4 {
             continue;

@@ -1,0 +1,613 @@
+//! The node joint of segmented double A beams (the facade's three-part scissor joint).
+//!
+//! The two A families meet in one level and their beams stop `JOINT_CLEARANCE_MM` short of
+//! every node. The joint is three steel elements threaded on the node bolt along the node axis
+//! (the web normal `n`): an element of the first A family at the top and at the bottom of the
+//! stack, one of the second family in the middle, so the families turn against each other
+//! about the bolt like the blades of a scissor while each family stays straight through the
+//! node. An element is a lying **ear** plate (square to `n`, drilled for the node bolt) with
+//! a standing **web** plate welded under or over it for each beam end of its family: the web
+//! lies in the beam's plane at the node (spanned by `n` and the beam's tangent), enters the
+//! beam's twin gap, and is bolted through the two strips with a **packer** either side. The
+//! upper and lower elements of the first family share its beam ends (the upper joint hole goes
+//! through the upper web, the lower through the lower), the middle element takes both holes
+//! of the second family's beam ends. Distance **sleeves** on the bolt between the ears carry
+//! the clamping force and are the hinge's bearings. All of it is the same at every node: the
+//! intersection angle only turns the hinge.
+//!
+//! Heights `z` along `n` from the beam's mid-depth, `h` the beam depth, `e` the ear thickness
+//! and `c` the clearance (mm): ears at `[h/2 − e, h/2]`, `[−e/2, e/2]`, `[−h/2, −h/2 + e]`;
+//! first-family webs at `[e/2 + c, h/2 − e]` (and mirrored), second-family webs at
+//! `±(h/2 − e − c)`. A web runs from `web_inner_mm` to `web_reach_mm` from the axis: it starts
+//! far enough out that the other family's webs, at the smallest intersection angle φ of the
+//! web, pass it (`(t_w + c)/2 / tan(φ/2)`) and clear of the sleeves.
+
+use std::collections::BTreeMap;
+
+use lamella_core::Vec3;
+use lamella_core::strips::Strip;
+use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind};
+
+use super::pieces::{block_part, label};
+use super::{JOINT_CLEARANCE_MM, JOINT_HOLE_FROM_END_MM};
+use crate::error::CliError;
+use crate::hardware::{bolt_length_needed_mm, nut_and_washer};
+use crate::pipeline::StripSet;
+use crate::sweep::{arc_table, hole_centre};
+use crate::template::{JointSpec, Template};
+
+/// Smallest edge distance of a joint hole, as a multiple of its diameter (EN 1993-1-8's
+/// minimum e1, e2 = 1.2·d0).
+pub const EDGE_DISTANCE_FACTOR: f64 = 1.2;
+/// Shortest weld of a web under its ear (mm): the web's inner end to the ear's end.
+pub const MIN_WELD_MM: f64 = 50.0;
+
+/// A beam end at a node: which family, which way it leaves the node along the family's
+/// tangent there, and the joint holes of its two strips.
+#[derive(Debug, Clone)]
+pub struct BeamEnd {
+    /// 0 for the first A family (upper and lower elements), 1 for the second (middle).
+    pub family: usize,
+    /// +1 where the beam leaves along the tangent `dirs[family]`, −1 against it.
+    pub sign: f64,
+    /// Part IDs of the two beam strips ending here.
+    pub strips: Vec<String>,
+}
+
+/// Where the joint of one node sits.
+#[derive(Debug, Clone)]
+pub struct NodeJoint {
+    pub node: String,
+    pub position: Vec3,
+    /// The node axis (unit web normal).
+    pub axis: Vec3,
+    /// The A families' unit tangents at the node, square to the axis.
+    pub dirs: [Vec3; 2],
+    pub ends: Vec<BeamEnd>,
+}
+
+impl NodeJoint {
+    /// Angle between the two families' lines (degrees, 0–90).
+    pub fn line_angle_deg(&self) -> f64 {
+        let c = self.dirs[0].dot(&self.dirs[1]).abs().min(1.0);
+        c.acos().to_degrees()
+    }
+}
+
+/// The joint's dimensions, the same at every node (mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JointLayout {
+    pub beam_depth_mm: f64,
+    pub web_inner_mm: f64,
+    pub web_reach_mm: f64,
+    pub web_thickness_mm: f64,
+    /// Heights (along the axis) of the upper first-family web, of the second-family web.
+    pub upper_web_z_mm: [f64; 2],
+    pub middle_web_z_mm: [f64; 2],
+    /// Heights of the three ears, top to bottom.
+    pub ear_z_mm: [[f64; 2]; 3],
+    pub ear_length_mm: f64,
+    pub ear_width_mm: f64,
+    pub packer_mm: f64,
+    pub hole_offset_mm: f64,
+    /// Distance of a joint hole from the node axis.
+    pub hole_from_axis_mm: f64,
+    pub sleeve_outer_mm: f64,
+    pub sleeve_length_mm: f64,
+    pub smallest_angle_deg: f64,
+}
+
+/// How the beams meet the joints (mm), each figure with the beam strip and node where it is
+/// largest: the distance of a placed beam hole's centre from its web hole's axis (what is
+/// left after [`place_beam_holes`]), how far the holes moved from their nominal place in the
+/// flat strip, and how far a strip's mid-plane lies sideways from where the packer holds it
+/// (the strip is sprung that much into the joint: a beam curves sideways and twists along
+/// the 170 mm from the node to its joint holes, the webs are straight).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct JointFit {
+    pub max_misfit_mm: f64,
+    pub worst_misfit: String,
+    pub max_hole_move_mm: f64,
+    pub worst_hole_move: String,
+    pub max_side_shift_mm: f64,
+    pub worst_side_shift: String,
+    /// Misfit a bolt still passes: half the hole's clearance over the bolt.
+    pub allowed_misfit_mm: f64,
+    pub holes_placed: usize,
+}
+
+/// The joints at every node where segmented beams meet, in node order.
+pub fn node_joints(set: &StripSet) -> Vec<NodeJoint> {
+    let strips: BTreeMap<&str, &Strip> = set.strips.iter().map(|s| (s.id.as_str(), s)).collect();
+    // Family of a strip from its ID (`F-A1-…` / `F-A2-…`).
+    let family = |strip: &str| usize::from(strip.contains("-A2-"));
+    let mut out: BTreeMap<String, NodeJoint> = BTreeMap::new();
+    for slat in set.slats.iter().filter(|s| s.strip.contains("-A")) {
+        let (Some(first), Some(last)) = (slat.features.first(), slat.features.last()) else {
+            continue;
+        };
+        let Some(strip) = strips.get(slat.strip.as_str()) else {
+            continue;
+        };
+        let fam = family(&slat.strip);
+        for (f, sign) in [(first, 1.0), (last, -1.0)] {
+            let Some(p) = strip.line.nodes.iter().find(|p| p.id == f.node) else {
+                continue;
+            };
+            let Some(frame) = strip.side_frame(f.t) else {
+                continue;
+            };
+            let n = p.normal.normalize();
+            let j = out.entry(f.node.clone()).or_insert_with(|| NodeJoint {
+                node: f.node.clone(),
+                position: p.position,
+                axis: n,
+                dirs: [Vec3::zeros(); 2],
+                ends: Vec::new(),
+            });
+            j.dirs[fam] = frame.t;
+            match j
+                .ends
+                .iter_mut()
+                .find(|e| e.family == fam && e.sign == sign && same_beam(&e.strips, &slat.id))
+            {
+                Some(e) => e.strips.push(slat.id.clone()),
+                None => j.ends.push(BeamEnd {
+                    family: fam,
+                    sign,
+                    strips: vec![slat.id.clone()],
+                }),
+            }
+        }
+    }
+    // The hinge axis is square to both beams' tangents, on the web normal's side: a smooth
+    // beam through the nodes leaves a node up to ~1° out of the discrete tangent plane, which
+    // would lift its joint holes by millimetres 170 mm out.
+    out.into_values()
+        .filter_map(|mut j| {
+            let c = j.dirs[0].cross(&j.dirs[1]);
+            if !(c.norm() > 1e-6) {
+                return None;
+            }
+            let a = c.normalize();
+            j.axis = if a.dot(&j.axis) < 0.0 { -a } else { a };
+            j.dirs = j.dirs.map(|d| (d - j.axis * d.dot(&j.axis)).normalize());
+            Some(j)
+        })
+        .collect()
+}
+
+/// Whether slat `id` is the twin of the slats in `strips` (`…-C1-s03` and `…-C2-s03`).
+fn same_beam(strips: &[String], id: &str) -> bool {
+    let key = |s: &str| s.replace("-C2-", "-C1-");
+    strips.iter().any(|s| key(s) == key(id))
+}
+
+/// The joint's dimensions for `joints`, or the template key that makes it impossible.
+pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<JointLayout, CliError> {
+    let bad = |key: &str, msg: String| CliError::Input(format!("`joint.{key}`: {msg}"));
+    let a = &t.lamellas.a;
+    let h = t.sections.get(&a.section).map_or(0.0, |s| s.width_mm);
+    let (e, c, tw) = (j.ear_thickness_mm, j.clearance_mm, j.web_thickness_mm);
+    let d0 = t.hardware.hole_diameter_mm;
+    let edge = EDGE_DISTANCE_FACTOR * d0;
+    if tw > a.twin_gap_mm {
+        return Err(bad(
+            "web_thickness_mm",
+            format!(
+                "{tw} mm does not fit the beams' {} mm twin gap",
+                a.twin_gap_mm
+            ),
+        ));
+    }
+    let ear_reach = (0.5 * j.ear_length_mm).hypot(0.5 * j.ear_width_mm) + c;
+    if ear_reach > JOINT_CLEARANCE_MM {
+        return Err(bad(
+            "ear_length_mm",
+            format!(
+                "an ear {} × {} mm reaches {ear_reach:.1} mm from the axis (with the \
+                 clearance), past the beam ends at {JOINT_CLEARANCE_MM} mm",
+                j.ear_length_mm, j.ear_width_mm
+            ),
+        ));
+    }
+    let upper = [0.5 * e + c, 0.5 * h - e];
+    let middle = [-(0.5 * h - e - c), 0.5 * h - e - c];
+    let z = j.hole_offset_mm;
+    if z - upper[0] < edge || upper[1] - z < edge || middle[1] - z < edge {
+        return Err(bad(
+            "hole_offset_mm",
+            format!(
+                "holes {z} mm off mid-depth leave less than {edge:.1} mm ({EDGE_DISTANCE_FACTOR} \
+                 × Ø{d0}) to a web edge (upper web {:.1}–{:.1} mm, middle web to ±{:.1} mm)",
+                upper[0], upper[1], middle[1]
+            ),
+        ));
+    }
+    let hole_s = JOINT_CLEARANCE_MM + JOINT_HOLE_FROM_END_MM;
+    if j.web_reach_mm - hole_s < edge {
+        return Err(bad(
+            "web_reach_mm",
+            format!(
+                "{} mm leaves less than {edge:.1} mm past the joint hole at {hole_s} mm",
+                j.web_reach_mm
+            ),
+        ));
+    }
+    let bolt_d = t.hardware.node_bolt.diameter_mm();
+    let nw = nut_and_washer(bolt_d).ok_or_else(|| {
+        CliError::Input(format!(
+            "`hardware.node_bolt.thread`: no nut and washer table for {}",
+            t.hardware.node_bolt.thread
+        ))
+    })?;
+    let smallest = joints
+        .iter()
+        .map(NodeJoint::line_angle_deg)
+        .fold(90.0, f64::min);
+    let half = 0.5 * smallest.to_radians();
+    let pass = (0.5 * (tw + c)) / half.tan();
+    let inner = (pass.max(0.5 * nw.washer_outer_mm + c)).ceil();
+    if 0.5 * j.ear_length_mm - inner < MIN_WELD_MM {
+        return Err(bad(
+            "ear_length_mm",
+            format!(
+                "at the web's smallest intersection angle ({smallest:.1}°) the webs start \
+                 {inner} mm from the axis, leaving less than {MIN_WELD_MM} mm of weld under a \
+                 {} mm ear",
+                j.ear_length_mm
+            ),
+        ));
+    }
+    Ok(JointLayout {
+        beam_depth_mm: h,
+        web_inner_mm: inner,
+        web_reach_mm: j.web_reach_mm,
+        web_thickness_mm: tw,
+        upper_web_z_mm: upper,
+        middle_web_z_mm: middle,
+        ear_z_mm: [
+            [0.5 * h - e, 0.5 * h],
+            [-0.5 * e, 0.5 * e],
+            [-0.5 * h, -0.5 * h + e],
+        ],
+        ear_length_mm: j.ear_length_mm,
+        ear_width_mm: j.ear_width_mm,
+        packer_mm: 0.5 * (a.twin_gap_mm - tw),
+        hole_offset_mm: z,
+        hole_from_axis_mm: hole_s,
+        sleeve_outer_mm: nw.washer_outer_mm,
+        sleeve_length_mm: 0.5 * h - e - 0.5 * e,
+        smallest_angle_deg: smallest,
+    })
+}
+
+/// Where the beam strips' joint holes go, and how the beams meet the joints.
+#[derive(Debug, Clone, Default)]
+pub struct BeamHoles {
+    /// By beam strip ID and end (`true` at its start): the two holes as `[s_mm, y_mm]` (slat
+    /// distance from the strip's node, height across the strip from its lower edge), lower
+    /// first.
+    pub holes: BTreeMap<(String, bool), [[f64; 2]; 2]>,
+    pub fit: JointFit,
+}
+
+/// Places every beam strip's joint holes so that, in the assembly, each lies on the axis of
+/// its web hole (the joint is the same at every node; the beams are cut to measure anyway):
+/// Newton's method on the hole's slat distance and height, from the nominal place
+/// (`hole_from_axis_mm`, `hole_offset_mm` off mid-depth).
+pub fn place_beam_holes(
+    t: &Template,
+    set: &StripSet,
+    joints: &[NodeJoint],
+    lay: &JointLayout,
+) -> BeamHoles {
+    let bolt_d = t
+        .joint
+        .as_ref()
+        .map_or(t.hardware.node_bolt.diameter_mm(), |j| j.bolt.diameter_mm());
+    let mut out = BeamHoles {
+        holes: BTreeMap::new(),
+        fit: JointFit {
+            allowed_misfit_mm: 0.5 * (t.hardware.hole_diameter_mm - bolt_d),
+            ..JointFit::default()
+        },
+    };
+    let w = lay.beam_depth_mm;
+    let fit = &mut out.fit;
+    for j in joints {
+        for end in &j.ends {
+            let dir = j.dirs[end.family] * end.sign;
+            let side = j.axis.cross(&dir);
+            for id in &end.strips {
+                let Some(slat) = set.slats.iter().find(|s| &s.id == id) else {
+                    continue;
+                };
+                let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
+                    continue;
+                };
+                let table = arc_table(strip, slat);
+                let lam = strip.spec.boundary_offsets_m();
+                let (l0, span) = (lam[0].min(lam[1]), (lam[0] - lam[1]).abs());
+                let d = slat.offset_mm * 1e-3;
+                let nominal_s = if end.sign > 0.0 {
+                    lay.hole_from_axis_mm
+                } else {
+                    slat.length_mm - lay.hole_from_axis_mm
+                };
+                let mut pair = [[0.0; 2]; 2];
+                for (k, y) in [0.5 * w - lay.hole_offset_mm, 0.5 * w + lay.hole_offset_mm]
+                    .into_iter()
+                    .enumerate()
+                {
+                    let start = [nominal_s * 1e-3, l0 + span * y / w];
+                    let point =
+                        |u: [f64; 2]| hole_centre(strip, &table, u[0], u[1], d).map(|h| h.0);
+                    let Some(p0) = point(start) else {
+                        pair[k] = [nominal_s, y];
+                        continue;
+                    };
+                    // The web hole on the side of the axis this beam hole is on.
+                    let z = lay.hole_offset_mm * 1e-3 * (p0 - j.position).dot(&j.axis).signum();
+                    let q = j.position + dir * (lay.hole_from_axis_mm * 1e-3) + j.axis * z;
+                    let resid = |p: Vec3| [(p - q).dot(&dir), (p - q).dot(&j.axis)];
+                    let (u, r, p) =
+                        solve_on_axis(start, &point, &resid).unwrap_or((start, resid(p0), p0));
+                    let misfit = r[0].hypot(r[1]) * 1e3;
+                    let s_mm = u[0] * 1e3;
+                    let y_mm = (u[1] - l0) / span * w;
+                    let moved = (s_mm - nominal_s).hypot(y_mm - y);
+                    let shift = ((p - j.position).dot(&side).abs() - d.abs()).abs() * 1e3;
+                    let name = || format!("{} at {}", slat.id, j.node);
+                    fit.holes_placed += 1;
+                    if misfit > fit.max_misfit_mm {
+                        fit.max_misfit_mm = misfit;
+                        fit.worst_misfit = name();
+                    }
+                    if moved > fit.max_hole_move_mm {
+                        fit.max_hole_move_mm = moved;
+                        fit.worst_hole_move = name();
+                    }
+                    if shift > fit.max_side_shift_mm {
+                        fit.max_side_shift_mm = shift;
+                        fit.worst_side_shift = name();
+                    }
+                    pair[k] = [s_mm, y_mm];
+                }
+                pair.sort_by(|a, b| a[1].total_cmp(&b[1]));
+                out.holes.insert((slat.id.clone(), end.sign > 0.0), pair);
+            }
+        }
+    }
+    out
+}
+
+/// Newton's method on the two unknowns `u` (slat distance, height across; metres) so that the
+/// two residual components of `point(u)` vanish (to 1e-9 m); `None` if it does not converge
+/// within 12 steps or leaves the strip's frame.
+fn solve_on_axis(
+    start: [f64; 2],
+    point: &dyn Fn([f64; 2]) -> Option<Vec3>,
+    resid: &dyn Fn(Vec3) -> [f64; 2],
+) -> Option<([f64; 2], [f64; 2], Vec3)> {
+    const H: f64 = 1e-6;
+    let mut u = start;
+    for _ in 0..12 {
+        let p = point(u)?;
+        let r = resid(p);
+        if r[0].hypot(r[1]) < 1e-9 {
+            return Some((u, r, p));
+        }
+        let mut jac = [[0.0; 2]; 2];
+        for k in 0..2 {
+            let (mut a, mut b) = (u, u);
+            a[k] += H;
+            b[k] -= H;
+            let (ra, rb) = (resid(point(a)?), resid(point(b)?));
+            jac[0][k] = (ra[0] - rb[0]) / (2.0 * H);
+            jac[1][k] = (ra[1] - rb[1]) / (2.0 * H);
+        }
+        let det = jac[0][0] * jac[1][1] - jac[0][1] * jac[1][0];
+        if !(det.abs() > 1e-12) {
+            return None;
+        }
+        u[0] -= (jac[1][1] * r[0] - jac[0][1] * r[1]) / det;
+        u[1] -= (-jac[1][0] * r[0] + jac[0][0] * r[1]) / det;
+    }
+    None
+}
+
+/// The joint's parts for `joints` (ears, webs, packers, sleeves), with the joint bolt count.
+pub fn parts(
+    t: &Template,
+    j: &JointSpec,
+    lay: &JointLayout,
+    joints: &[NodeJoint],
+) -> (Vec<Part>, u32) {
+    let prefix = &t.scenario.id_prefix;
+    let label_h = t.output.label_height_mm;
+    let hole_d = t.hardware.hole_diameter_mm;
+    let nodes = joints.len() as u32;
+    let ends = |fam: usize| {
+        joints
+            .iter()
+            .flat_map(|j| &j.ends)
+            .filter(|e| e.family == fam)
+            .count() as u32
+    };
+    let (ends0, ends1) = (ends(0), ends(1));
+    let mut out = Vec::new();
+    let mat = &j.material;
+    // Ear: centred bolt hole, the web's weld lines marked either side of its axis.
+    let (el, ew) = (lay.ear_length_mm, lay.ear_width_mm);
+    let mut ear = block_part(
+        format!("{prefix}-JNT-EAR"),
+        PartKind::JointPlate,
+        mat,
+        j.ear_thickness_mm,
+        el,
+        ew,
+        3 * nodes,
+        Grain::Free,
+    );
+    ear.holes.push(Hole {
+        id: format!("{}-H01", ear.id),
+        x_mm: 0.5 * el,
+        y_mm: 0.5 * ew,
+        diameter_mm: hole_d,
+        feature: "node bolt".into(),
+    });
+    for y in [
+        0.5 * (ew - lay.web_thickness_mm),
+        0.5 * (ew + lay.web_thickness_mm),
+    ] {
+        for (a, b) in [
+            (0.0, 0.5 * el - lay.web_inner_mm),
+            (0.5 * el + lay.web_inner_mm, el),
+        ] {
+            ear.marks.push(Mark::Line {
+                a: [a, y],
+                b: [b, y],
+            });
+        }
+    }
+    label(&mut ear, label_h);
+    out.push(ear);
+    // Webs: x from the inner end (at the axis side), y up from the edge at the ear side.
+    let web_len = lay.web_reach_mm - lay.web_inner_mm;
+    let x_hole = lay.hole_from_axis_mm - lay.web_inner_mm;
+    let up = lay.upper_web_z_mm;
+    let mid = lay.middle_web_z_mm;
+    for (suffix, height, ys, qty) in [
+        (
+            "WU",
+            up[1] - up[0],
+            vec![up[1] - lay.hole_offset_mm],
+            2 * ends0,
+        ),
+        (
+            "WM",
+            mid[1] - mid[0],
+            vec![mid[1] - lay.hole_offset_mm, mid[1] + lay.hole_offset_mm],
+            ends1,
+        ),
+    ] {
+        let mut web = block_part(
+            format!("{prefix}-JNT-{suffix}"),
+            PartKind::JointPlate,
+            mat,
+            lay.web_thickness_mm,
+            web_len,
+            height,
+            qty,
+            Grain::Free,
+        );
+        for (k, y) in ys.iter().enumerate() {
+            web.holes.push(Hole {
+                id: format!("{}-H{:02}", web.id, k + 1),
+                x_mm: x_hole,
+                y_mm: *y,
+                diameter_mm: hole_d,
+                feature: "joint bolt".into(),
+            });
+        }
+        label(&mut web, label_h);
+        if qty > 0 {
+            out.push(web);
+        }
+    }
+    // Packers: from the beam end to the web's end, over both holes.
+    if lay.packer_mm > 0.0 {
+        let len = lay.web_reach_mm - JOINT_CLEARANCE_MM;
+        let height = mid[1] - mid[0];
+        let mut pk = block_part(
+            format!("{prefix}-JNT-PK"),
+            PartKind::Packer,
+            mat,
+            lay.packer_mm,
+            len,
+            height,
+            2 * (ends0 + ends1),
+            Grain::Free,
+        );
+        for (k, y) in [
+            0.5 * height - lay.hole_offset_mm,
+            0.5 * height + lay.hole_offset_mm,
+        ]
+        .iter()
+        .enumerate()
+        {
+            pk.holes.push(Hole {
+                id: format!("{}-H{:02}", pk.id, k + 1),
+                x_mm: JOINT_HOLE_FROM_END_MM,
+                y_mm: *y,
+                diameter_mm: hole_d,
+                feature: "joint bolt".into(),
+            });
+        }
+        label(&mut pk, label_h);
+        out.push(pk);
+    }
+    // Sleeves: tube pieces on the node bolt between the ears (cut list, not nested).
+    let mut sl = block_part(
+        format!("{prefix}-JNT-SLV"),
+        PartKind::Sleeve,
+        mat,
+        lay.sleeve_outer_mm,
+        lay.sleeve_length_mm,
+        lay.sleeve_outer_mm,
+        2 * nodes,
+        Grain::Free,
+    );
+    sl.nested = false;
+    out.push(sl);
+    (out, 2 * (ends0 + ends1))
+}
+
+/// Checks the node bolt's length against what it clamps: the three ears and sleeves (the
+/// beam depth), and the mullion when the G lamellas rest on the joints; a clear error names
+/// the key to change.
+pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> {
+    let hw = &t.hardware;
+    let mullion = if t.lamellas.g.on_outer_face {
+        t.sections
+            .get(&t.lamellas.g.section)
+            .map_or(0.0, |s| s.thickness_mm)
+    } else {
+        0.0
+    };
+    let joint_bolt = t.joint.as_ref().map_or(&hw.node_bolt, |j| &j.bolt);
+    let checks = [
+        (
+            "hardware.node_bolt.length_mm",
+            &hw.node_bolt,
+            lay.beam_depth_mm + mullion,
+        ),
+        (
+            "joint.bolt.length_mm",
+            joint_bolt,
+            t.lamellas.a.twin_gap_mm
+                + 2.0
+                    * t.sections
+                        .get(&t.lamellas.a.section)
+                        .map_or(0.0, |s| s.thickness_mm),
+        ),
+    ];
+    for (key, bolt, grip) in checks {
+        let d = bolt.diameter_mm();
+        let need = bolt_length_needed_mm(d, grip, hw.washers_per_bolt).ok_or_else(|| {
+            CliError::Input(format!(
+                "`{key}`: no nut and washer table for {}",
+                bolt.thread
+            ))
+        })?;
+        if bolt.length_mm < need {
+            return Err(CliError::Input(format!(
+                "`{key}`: a {} × {} mm bolt is too short: it clamps {grip:.1} mm and needs \
+                 {need:.1} mm with {} washers, the nut and two threads past it",
+                bolt.thread, bolt.length_mm, hw.washers_per_bolt
+            )));
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,152 @@
+//! The node joints of segmented beams in 3D (see `fabricate::joint`): per node three drilled
+//! ears, a web for each beam end of its family, packers either side of every web in the beam
+//! gap, two distance sleeves on the node bolt, and the joint bolts through the beam ends.
+//! Metres, in each node's hinge frame (`axis`, the family's direction, their cross product).
+
+use lamella_core::Vec3;
+use lamella_exporters::gltf::{Finish, MeshPart};
+use lamella_fabrication::parts::Part;
+use serde_json::json;
+
+use super::solids::{cuboid, prism, shank_faces};
+use super::{extras, mesh};
+use crate::fabricate::JointReport;
+use crate::fabricate::joint::NodeJoint;
+use crate::template::Template;
+
+/// Every joint's solids, each named by its part (or bolt) and carrying its part's extras.
+pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Vec<MeshPart> {
+    let l = &jr.layout;
+    let mm = 1e-3;
+    let part = |suffix: &str| {
+        let id = format!("{}-JNT-{suffix}", t.scenario.id_prefix);
+        parts.iter().find(|p| p.id == id)
+    };
+    let (ear, web_u, web_m, packer, sleeve) =
+        (part("EAR"), part("WU"), part("WM"), part("PK"), part("SLV"));
+    let bore = 0.5 * t.hardware.hole_diameter_mm * mm;
+    let mut out = Vec::new();
+    let mut solid = |p: Option<&Part>, build: &dyn Fn(&mut MeshPart)| {
+        if let Some(p) = p {
+            let mut m = mesh(&p.id, Finish::Hardware, extras(p));
+            build(&mut m);
+            out.push(m);
+        }
+    };
+    for j in &jr.joints {
+        let frame = |fam: usize, sign: f64| {
+            let d = j.dirs[fam] * sign;
+            (d, j.axis.cross(&d))
+        };
+        // Ears: top and bottom of the first family, middle of the second.
+        for (k, z) in l.ear_z_mm.iter().enumerate() {
+            let fam = usize::from(k == 1);
+            let (d, s) = frame(fam, 1.0);
+            let c = j.position + j.axis * (0.5 * (z[0] + z[1]) * mm);
+            let half = [
+                0.5 * l.ear_length_mm * mm,
+                0.5 * l.ear_width_mm * mm,
+                0.5 * (z[1] - z[0]) * mm,
+            ];
+            solid(ear, &|m| cuboid(c, [d, s, j.axis], half, bore, m));
+        }
+        for end in &j.ends {
+            let (d, s) = frame(end.family, end.sign);
+            let along = |a: f64, b: f64| (0.5 * (a + b) * mm, 0.5 * (b - a) * mm);
+            let (web_c, web_h) = along(l.web_inner_mm, l.web_reach_mm);
+            let zs: Vec<[f64; 2]> = if end.family == 0 {
+                let u = l.upper_web_z_mm;
+                vec![u, [-u[1], -u[0]]]
+            } else {
+                vec![l.middle_web_z_mm]
+            };
+            let web = if end.family == 0 { web_u } else { web_m };
+            for z in &zs {
+                let c = j.position + d * web_c + j.axis * (0.5 * (z[0] + z[1]) * mm);
+                let half = [
+                    web_h,
+                    0.5 * l.web_thickness_mm * mm,
+                    0.5 * (z[1] - z[0]) * mm,
+                ];
+                solid(web, &|m| cuboid(c, [d, s, j.axis], half, 0.0, m));
+            }
+            // Packers fill the gap either side of the web, from the beam end to the web's end.
+            let (pk_c, pk_h) = along(crate::fabricate::JOINT_CLEARANCE_MM, l.web_reach_mm);
+            let z = l.middle_web_z_mm;
+            for e in [-1.0, 1.0] {
+                let c = j.position
+                    + d * pk_c
+                    + s * (e * 0.5 * (l.web_thickness_mm + l.packer_mm) * mm)
+                    + j.axis * (0.5 * (z[0] + z[1]) * mm);
+                let half = [pk_h, 0.5 * l.packer_mm * mm, 0.5 * (z[1] - z[0]) * mm];
+                solid(packer, &|m| cuboid(c, [d, s, j.axis], half, 0.0, m));
+            }
+        }
+        // Sleeves between the ears, on the bolt.
+        for k in 0..2 {
+            let (a, b) = (l.ear_z_mm[k + 1][1], l.ear_z_mm[k][0]);
+            let c = j.position + j.axis * (0.5 * (a + b) * mm);
+            solid(sleeve, &|m| {
+                prism(c, j.axis, 0.5 * l.sleeve_outer_mm * mm, (b - a) * mm, 12, m)
+            });
+        }
+    }
+    out
+}
+
+/// The joint bolts through the beam ends: one per placed hole pair, on the web hole's axis
+/// (square to the web), centred on the web.
+pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
+    let Some(spec) = &t.joint else {
+        return Vec::new();
+    };
+    let l = &jr.layout;
+    let mm = 1e-3;
+    let radius = 0.5 * spec.bolt.diameter_mm() * mm;
+    let len = spec.bolt.length_mm * mm;
+    let mut out = Vec::new();
+    for j in &jr.joints {
+        for (k, end) in j.ends.iter().enumerate() {
+            let d = j.dirs[end.family] * end.sign;
+            let s = j.axis.cross(&d);
+            for (h, z) in [-l.hole_offset_mm, l.hole_offset_mm].iter().enumerate() {
+                let c = j.position + d * (l.hole_from_axis_mm * mm) + j.axis * (z * mm);
+                let name = format!(
+                    "{}-B-{}-J{}{}",
+                    t.scenario.id_prefix,
+                    j.node,
+                    k + 1,
+                    ["L", "U"][h]
+                );
+                let mut m = mesh(
+                    &name,
+                    Finish::Hardware,
+                    json!({"kind": "bolt", "designation": spec.bolt.designation()}),
+                );
+                prism(c, s, radius, len, 12, &mut m);
+                shank_faces(c, s, radius, len, &mut m);
+                out.push(m);
+            }
+        }
+    }
+    out
+}
+
+/// Where the node bolt of joint `j` sits: its centre and axis, head on the washer over the
+/// mullion (or the top ear) so the shank runs down through the stack.
+pub(super) fn node_bolt_centre(t: &Template, jr: &JointReport, j: &NodeJoint) -> (Vec3, Vec3) {
+    let mm = 1e-3;
+    let top = jr.layout.beam_depth_mm * 0.5
+        + if t.lamellas.g.on_outer_face {
+            t.sections
+                .get(&t.lamellas.g.section)
+                .map_or(0.0, |s| s.thickness_mm)
+        } else {
+            0.0
+        };
+    let washer = crate::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm())
+        .map_or(0.0, |f| f.washer_thickness_mm);
+    let head_face = top + washer;
+    let c = j.position + j.axis * ((head_face - 0.5 * t.hardware.node_bolt.length_mm) * mm);
+    (c, j.axis)
+}
