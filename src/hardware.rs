@@ -57,10 +57,11 @@ pub fn hardware_lines(
     out
 }
 
-/// Dimensions of the metric nut and washer on a bolt (mm): ISO 4032 nut height, ISO 7089
-/// washer thickness and outer diameter, coarse thread pitch.
+/// Dimensions of the metric nut and washer on a bolt (mm): ISO 4014 head height, ISO 4032 nut
+/// height, ISO 7089 washer thickness and outer diameter, coarse thread pitch.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NutAndWasher {
+    pub head_height_mm: f64,
     pub nut_height_mm: f64,
     pub washer_thickness_mm: f64,
     pub washer_outer_mm: f64,
@@ -69,19 +70,20 @@ pub struct NutAndWasher {
 
 /// [`NutAndWasher`] for thread diameter `d_mm` (M8–M24), `None` for other sizes.
 pub fn nut_and_washer(d_mm: f64) -> Option<NutAndWasher> {
-    // d, nut m, washer h, washer d2, pitch.
-    const TABLE: [[f64; 5]; 6] = [
-        [8.0, 6.8, 1.6, 16.0, 1.25],
-        [10.0, 8.4, 2.0, 20.0, 1.5],
-        [12.0, 10.8, 2.5, 24.0, 1.75],
-        [16.0, 14.8, 3.0, 30.0, 2.0],
-        [20.0, 18.0, 3.0, 37.0, 2.5],
-        [24.0, 21.5, 4.0, 44.0, 3.0],
+    // d, nut m, washer h, washer d2, pitch, head k.
+    const TABLE: [[f64; 6]; 6] = [
+        [8.0, 6.8, 1.6, 16.0, 1.25, 5.3],
+        [10.0, 8.4, 2.0, 20.0, 1.5, 6.4],
+        [12.0, 10.8, 2.5, 24.0, 1.75, 7.5],
+        [16.0, 14.8, 3.0, 30.0, 2.0, 10.0],
+        [20.0, 18.0, 3.0, 37.0, 2.5, 12.5],
+        [24.0, 21.5, 4.0, 44.0, 3.0, 15.0],
     ];
     TABLE
         .iter()
         .find(|r| (r[0] - d_mm).abs() < 1e-9)
         .map(|r| NutAndWasher {
+            head_height_mm: r[5],
             nut_height_mm: r[1],
             washer_thickness_mm: r[2],
             washer_outer_mm: r[3],

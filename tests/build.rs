@@ -461,6 +461,60 @@ fn bad_template_values_are_refused_and_nothing_is_written() {
 }
 
 #[test]
+fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
+    let base = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/steel-glass-facade.toml"),
+    )
+    .expect("template");
+    let joint_start = base.find("[joint]").expect("joint table");
+    let joint_end = joint_start + base[joint_start..].find("\n\n").expect("table end");
+    let without_joint = format!("{}{}", &base[..joint_start], &base[joint_end..]);
+    let cases = [
+        (
+            base.replace("length_mm = 280.0", "length_mm = 160.0"),
+            "too short",
+        ),
+        (
+            base.replace("ear_length_mm = 220.0", "ear_length_mm = 260.0"),
+            "past the beam ends",
+        ),
+        (
+            base.replace("web_thickness_mm = 30.0", "web_thickness_mm = 45.0"),
+            "does not fit the beams' 40 mm twin gap",
+        ),
+        (
+            base.replace("hole_offset_mm = 45.0", "hole_offset_mm = 70.0"),
+            "joint.hole_offset_mm",
+        ),
+        (
+            base.replace(
+                "thread = \"M16\", length_mm = 80.0",
+                "thread = \"M12\", length_mm = 80.0",
+            ),
+            "differs from the node bolt",
+        ),
+        (without_joint, "need a [joint] table"),
+    ];
+    for (text, fragment) in cases {
+        assert_ne!(text, base, "{fragment}: the case changes nothing");
+        let dir = tempfile::tempdir().expect("tmp");
+        let file = dir.path().join("bad.toml");
+        std::fs::write(&file, text).expect("write");
+        let out = dir.path().join("o");
+        assert_refused(
+            &[
+                "build",
+                file.to_str().expect("utf8"),
+                "-o",
+                out.to_str().expect("utf8"),
+            ],
+            dir.path(),
+            fragment,
+        );
+    }
+}
+
+#[test]
 fn a_killed_build_leaves_no_output_folder() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("o");

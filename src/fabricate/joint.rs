@@ -41,6 +41,15 @@ use crate::template::{JointSpec, Template};
 pub const EDGE_DISTANCE_FACTOR: f64 = 1.2;
 /// Shortest weld of a web under its ear (mm): the web's inner end to the ear's end.
 pub const MIN_WELD_MM: f64 = 50.0;
+/// Radial clearance around the node bolt's head washer (mm): to the glass edges, and in the
+/// press strip's hole over it.
+pub const HEAD_CLEARANCE_MM: f64 = 1.0;
+
+/// Diameter (mm) of the press strip's hole over a node bolt's head and washer.
+pub fn press_strip_hole_mm(t: &Template) -> Option<f64> {
+    nut_and_washer(t.hardware.node_bolt.diameter_mm())
+        .map(|f| f.washer_outer_mm + 2.0 * HEAD_CLEARANCE_MM)
+}
 
 /// A beam end at a node: which family, which way it leaves the node along the family's
 /// tangent there, and the joint holes of its two strips.
@@ -593,6 +602,39 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> 
                         .map_or(0.0, |s| s.thickness_mm),
         ),
     ];
+    // The head sits on its washer on the mullion's outer face, between the glass edges and
+    // under the press strip (which is drilled for it).
+    if let (true, Some(p)) = (t.lamellas.g.on_outer_face, &t.panels) {
+        let f = nut_and_washer(hw.node_bolt.diameter_mm()).ok_or_else(|| {
+            CliError::Input(format!(
+                "`hardware.node_bolt.thread`: no nut and washer table for {}",
+                hw.node_bolt.thread
+            ))
+        })?;
+        let need = 0.5 * f.washer_outer_mm + HEAD_CLEARANCE_MM;
+        if p.edge_clearance_mm < need {
+            return Err(CliError::Input(format!(
+                "`panels.edge_clearance_mm`: {} mm leaves the node bolt's Ø{} washer on the \
+                 mullion against the glass edges; at least {need} mm",
+                p.edge_clearance_mm, f.washer_outer_mm
+            )));
+        }
+        let press = t
+            .lamellas
+            .g
+            .press_strip_section
+            .as_ref()
+            .and_then(|s| t.sections.get(s))
+            .map_or(0.0, |s| s.thickness_mm);
+        let head = f.washer_thickness_mm + f.head_height_mm;
+        if head > p.thickness_mm + press {
+            return Err(CliError::Input(format!(
+                "`hardware.node_bolt`: its head and washer ({head:.1} mm) stand higher than the \
+                 glass and the press strip over the mullion ({:.1} mm)",
+                p.thickness_mm + press
+            )));
+        }
+    }
     for (key, bolt, grip) in checks {
         let d = bolt.diameter_mm();
         let need = bolt_length_needed_mm(d, grip, hw.washers_per_bolt).ok_or_else(|| {

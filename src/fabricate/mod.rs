@@ -305,7 +305,20 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                     p.thickness_mm = ps.thickness_mm;
                     p.width_mm = ps.width_mm;
                     p.outline = rectangle(len, ps.width_mm);
-                    p.holes.clear();
+                    // Over a node joint the press strip clears the node bolt's head.
+                    let head_hole = joint::press_strip_hole_mm(t)
+                        .filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
+                    match head_hole {
+                        Some(d) => {
+                            let (id, y) = (p.id.clone(), 0.5 * ps.width_mm);
+                            for (k, h) in p.holes.iter_mut().enumerate() {
+                                h.id = format!("{id}-H{:02}", k + 1);
+                                h.diameter_mm = d;
+                                h.y_mm = y;
+                            }
+                        }
+                        None => p.holes.clear(),
+                    }
                     parts.push(p);
                 }
             }

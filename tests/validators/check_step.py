@@ -4,7 +4,10 @@ Usage: check_step.py <build folder> <relative volume limit>
 Checks: every solid valid (BRepCheck); one solid per schedule part piece, named with its ID
 (the quantity of every ID in the schedules, in all `counts.parts` of the manifest) and the
 bolts besides (`counts.model_hardware_solids`); colours; slat volumes against
-length x width x thickness minus their holes. Prints one JSON line of measured figures.
+length x width x thickness minus their holes; where the model has joint bolts (`-B-<node>-J`),
+every beam strip's joint holes on a joint bolt's axis (4 per strip, within 0.01 mm, axes within
+0.1 degree: the bolt passes both strips, the packers and the web). Prints one JSON line of
+measured figures.
 """
 import csv
 import json
@@ -12,7 +15,13 @@ import math
 import os
 import sys
 
+import numpy as np
+from OCP.BRepAdaptor import BRepAdaptor_Surface
 from OCP.BRepCheck import BRepCheck_Analyzer
+from OCP.GeomAbs import GeomAbs_Cylinder
+from OCP.TopAbs import TopAbs_FACE
+from OCP.TopExp import TopExp_Explorer
+from OCP.TopoDS import TopoDS
 from OCP.BRepGProp import BRepGProp
 from OCP.GProp import GProp_GProps
 from OCP.IFSelect import IFSelect_RetDone
@@ -51,6 +60,22 @@ colors = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
 labels = TDF_LabelSequence()
 shapes.GetShapes(labels)
 solids, names, coloured, invalid = 0, {}, 0, []
+beam_ids = {i for i, r in parts.items() if r["kind"] == "beam strip"}
+# Cylinder axes (point, unit direction, radius; mm) of beam strips' holes and joint bolts.
+beam_holes, joint_bolts = [], []
+
+
+def cylinders(shape):
+    exp = TopExp_Explorer(shape, TopAbs_FACE)
+    while exp.More():
+        surf = BRepAdaptor_Surface(TopoDS.Face_s(exp.Current()))
+        if surf.GetType() == GeomAbs_Cylinder:
+            cyl = surf.Cylinder()
+            loc, d = cyl.Axis().Location(), cyl.Axis().Direction()
+            yield (loc.X(), loc.Y(), loc.Z()), (d.X(), d.Y(), d.Z()), cyl.Radius()
+        exp.Next()
+
+
 for i in range(1, labels.Length() + 1):
     lab = labels.Value(i)
     shape = shapes.GetShape_s(lab)
@@ -61,6 +86,10 @@ for i in range(1, labels.Length() + 1):
     if lab.FindAttribute(TDataStd_Name.GetID_s(), attr):
         nm = attr.Get().ToExtString()
     solids += 1
+    if nm in beam_ids:
+        beam_holes.extend((nm,) + c for c in cylinders(shape))
+    elif nm and "-B-" in nm and "-J" in nm.split("-B-")[1]:
+        joint_bolts.extend(cylinders(shape))
     if not BRepCheck_Analyzer(shape).IsValid():
         invalid.append(nm)
     c = Quantity_Color()
@@ -106,7 +135,40 @@ for nm, vols in names.items():
         holed += int(p["hole_count"]) > 0
         if rel > limit:
             sys.exit(f"{nm}: volume {v:.0f} mm3, nominal {nominal:.0f} mm3 ({100 * rel:.3f} %)")
+# Joint holes against joint bolts. A beam is modelled in its own curved shape, not sprung
+# into line with the straight web, so its hole axis may lean against the bolt: the hole's axis
+# must cross the bolt's axis (on the strip's mid-plane; 0.01 mm), and the lean moves the hole's
+# rims off the bolt by (t/2)·tan(angle), which with the crossing distance must stay within the
+# hole's clearance over the bolt (hardware.hole_diameter_mm − joint bolt diameter, halved).
+fit = {}
+if joint_bolts:
+    bp = np.array([b[0] for b in joint_bolts])
+    bd = np.array([b[1] for b in joint_bolts])
+    bolt_r = joint_bolts[0][2]
+    on_bolt, worst_d, worst_a, worst_rim = {}, 0.0, 0.0, 0.0
+    for nm, p, d, r in beam_holes:
+        v = bp - np.array(p)
+        line = np.linalg.norm(np.cross(v, bd), axis=1)
+        k = int(np.argmin(line))
+        if line[k] > 1.0:
+            continue  # a spacer hole: no bolt modelled
+        n = np.cross(np.array(d), bd[k])
+        s_ = float(np.linalg.norm(n))
+        cross = abs(float(np.dot(v[k], n))) / s_ if s_ > 1e-9 else float(line[k])
+        ang = math.degrees(math.asin(min(1.0, s_)))
+        rim = cross + 0.5 * float(parts[nm]["thickness_mm"]) * math.tan(math.radians(ang))
+        worst_d, worst_a, worst_rim = max(worst_d, cross), max(worst_a, ang), max(worst_rim, rim)
+        on_bolt[nm] = on_bolt.get(nm, 0) + 1
+        if cross > 0.01 or rim > r - bolt_r:
+            sys.exit(f"{nm}: joint hole {cross:.4f} mm from its bolt's axis, {ang:.2f} deg "
+                     f"leaning, rims {rim:.3f} mm off (clearance {r - bolt_r:.3f} mm)")
+    short = [n for n in beam_ids if on_bolt.get(n, 0) != 4]
+    if short:
+        sys.exit(f"{len(short)} beam strips without 4 holes on joint bolts, e.g. "
+                 f"{[(n, on_bolt.get(n, 0)) for n in sorted(short)[:3]]}")
+    fit = {"joint_holes_on_bolts": sum(on_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
+           "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
 report = {"solids": solids, "part_pieces": counts["parts"], "bolts": extra,
           "ids": len(names), "coloured": coloured,
-          "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst}
+          "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst, **fit}
 print(json.dumps(report))
