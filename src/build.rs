@@ -297,6 +297,7 @@ pub fn build_template(
             h.count, h.item, h.spare, h.designation
         )
     }))
+    .chain(fab.joint.iter().flat_map(joint_summary))
     .chain(std::iter::once(String::new()))
     .chain(
         warnings
@@ -486,6 +487,46 @@ pub fn write_folder(out: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(),
     result
 }
 
+/// The node joint's summary lines for the book: what it is made of, how the beams meet it.
+fn joint_summary(j: &crate::fabricate::JointReport) -> Vec<String> {
+    let (l, f) = (&j.layout, &j.fit);
+    let mm = |v: f64| fmt_fixed(v, 2);
+    vec![
+        String::new(),
+        "Node joint (the same at every node; for the engineer's review):".into(),
+        format!(
+            "  3 ears {} x {} mm on the node bolt; webs {} mm thick from {} to {} mm off the \
+             axis; packers {} mm",
+            mm(l.ear_length_mm),
+            mm(l.ear_width_mm),
+            mm(l.web_thickness_mm),
+            mm(l.web_inner_mm),
+            mm(l.web_reach_mm),
+            mm(l.packer_mm)
+        ),
+        format!(
+            "  joint holes {} mm from the node, {} mm above and below mid-depth; smallest \
+             intersection angle {} deg",
+            mm(l.hole_from_axis_mm),
+            mm(l.hole_offset_mm),
+            fmt_fixed(l.smallest_angle_deg, 1)
+        ),
+        format!(
+            "  {} beam holes placed on their web holes' axes (within {} mm), moved up to {} mm \
+             from nominal ({})",
+            f.holes_placed,
+            fmt_fixed(f.max_misfit_mm, 4),
+            mm(f.max_hole_move_mm),
+            f.worst_hole_move
+        ),
+        format!(
+            "  beam strips sprung into line up to {} mm at their joint holes ({})",
+            mm(f.max_side_shift_mm),
+            f.worst_side_shift
+        ),
+    ]
+}
+
 /// The node joint's layout and fit for the manifest (mm, degrees), six decimals.
 fn joint_json(j: &crate::fabricate::JointReport) -> serde_json::Value {
     let r = |v: f64| (v * 1e6).round() / 1e6;
@@ -494,6 +535,7 @@ fn joint_json(j: &crate::fabricate::JointReport) -> serde_json::Value {
         "nodes": j.joints.len(),
         "beam_ends": j.joints.iter().map(|n| n.ends.len()).sum::<usize>(),
         "smallest_line_angle_deg": r(l.smallest_angle_deg),
+        "smallest_line_angle_node": l.smallest_angle_node,
         "web_inner_mm": r(l.web_inner_mm),
         "web_reach_mm": r(l.web_reach_mm),
         "packer_mm": r(l.packer_mm),

@@ -233,6 +233,11 @@ pub struct JointSpec {
     pub hole_offset_mm: f64,
     /// Clearance between the elements and between an element and a beam end.
     pub clearance_mm: f64,
+    /// Square seat plate on the top ear under a mullion resting on the joint (0: none): the
+    /// hinge axis is up to ~1° off the web normal the mullion follows, so a mullion lying
+    /// on the 220 mm ear would dig into it by ~2 mm at the ear's ends.
+    #[serde(default)]
+    pub seat_thickness_mm: f64,
     /// Bolt through a beam end's two strips, packers and web (one per joint hole).
     pub bolt: Bolt,
 }
@@ -398,6 +403,20 @@ impl std::fmt::Display for TemplateIssue {
 }
 
 impl Template {
+    /// Heights (mm, along the web normal from the web surface) of the G lamellas' inner and
+    /// outer faces when they rest on the outer face of a centred A level
+    /// (`lamellas.g.on_outer_face`): above half the A depth and the joint's seat plate.
+    pub fn g_outer_faces_mm(&self) -> Option<[f64; 2]> {
+        if !self.lamellas.g.on_outer_face {
+            return None;
+        }
+        let depth = self.sections.get(&self.lamellas.a.section)?.width_mm;
+        let g = self.sections.get(&self.lamellas.g.section)?.thickness_mm;
+        let seat = self.joint.as_ref().map_or(0.0, |j| j.seat_thickness_mm);
+        let base = 0.5 * depth + seat;
+        Some([base, base + g])
+    }
+
     /// Parses TOML text; unknown keys and wrong types are errors that name the key.
     pub fn from_toml(text: &str) -> Result<Template, String> {
         toml::from_str(text).map_err(|e| e.to_string())
@@ -551,6 +570,7 @@ impl Template {
                 positive(&format!("joint.{k}"), v)?;
             }
             non_negative("joint.clearance_mm", j.clearance_mm)?;
+            non_negative("joint.seat_thickness_mm", j.seat_thickness_mm)?;
             if !self.lamellas.a.segment_at_nodes || !self.lamellas.a.double {
                 return Err(issue(
                     "joint",

@@ -371,15 +371,17 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
         part_quantity(&out, "parts.csv", |r| r["kind"] == "beam strip"),
         2 * segments
     );
-    // The node joint: three ears and two sleeves per node; each segment has two ends, each
-    // end two webs (upper and lower) in the first family and one in the second, two packers
-    // and two joint bolts.
+    // The node joint: three ears, two sleeves and a mullion seat per node; each segment has
+    // two ends, each end two webs (upper and lower), two packers and two joint bolts.
     let ends = [2 * family_segments[0], 2 * family_segments[1]];
     let qty = |id: &str| part_quantity(&out, "blocks_spacers.csv", |r| r["id"] == id);
     assert_eq!(qty("F-JNT-EAR"), 3 * nodes);
     assert_eq!(qty("F-JNT-SLV"), 2 * nodes);
-    assert_eq!(qty("F-JNT-WU"), 2 * ends[0]);
-    assert_eq!(qty("F-JNT-WM"), ends[1]);
+    assert_eq!(qty("F-JNT-SEAT"), nodes);
+    assert_eq!(
+        qty("F-JNT-W") + qty("F-JNT-WU") + qty("F-JNT-WM"),
+        2 * (ends[0] + ends[1])
+    );
     assert_eq!(qty("F-JNT-PK"), 2 * (ends[0] + ends[1]));
     assert_eq!(hardware_count(&out, "joint bolt"), 2 * (ends[0] + ends[1]));
     // Each beam strip: two joint holes at each end.

@@ -41,6 +41,9 @@ use crate::template::{JointSpec, Template};
 pub const EDGE_DISTANCE_FACTOR: f64 = 1.2;
 /// Shortest weld of a web under its ear (mm): the web's inner end to the ear's end.
 pub const MIN_WELD_MM: f64 = 50.0;
+/// Side of the square seat plate under a mullion (mm): its corners (28.3 mm off the bolt)
+/// stay under a 60 mm mullion and on a 60 mm ear whatever the angle between them.
+pub const SEAT_SIDE_MM: f64 = 40.0;
 /// Radial clearance around the node bolt's head washer (mm): to the glass edges, and in the
 /// press strip's hole over it.
 pub const HEAD_CLEARANCE_MM: f64 = 1.0;
@@ -84,15 +87,19 @@ impl NodeJoint {
 }
 
 /// The joint's dimensions, the same at every node (mm).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct JointLayout {
     pub beam_depth_mm: f64,
     pub web_inner_mm: f64,
     pub web_reach_mm: f64,
     pub web_thickness_mm: f64,
-    /// Heights (along the axis) of the upper first-family web, of the second-family web.
+    /// Heights (along the axis) of the upper first-family web (welded under the top ear; the
+    /// lower one is its mirror) and of the second family's upper web (welded on the middle
+    /// ear; another under it, mirrored).
     pub upper_web_z_mm: [f64; 2],
     pub middle_web_z_mm: [f64; 2],
+    /// Heights of the packers, over both joint holes.
+    pub packer_z_mm: [f64; 2],
     /// Heights of the three ears, top to bottom.
     pub ear_z_mm: [[f64; 2]; 3],
     pub ear_length_mm: f64,
@@ -104,6 +111,8 @@ pub struct JointLayout {
     pub sleeve_outer_mm: f64,
     pub sleeve_length_mm: f64,
     pub smallest_angle_deg: f64,
+    /// The node where the two families meet at that angle.
+    pub smallest_angle_node: String,
 }
 
 /// How the beams meet the joints (mm), each figure with the beam strip and node where it is
@@ -221,15 +230,18 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
         ));
     }
     let upper = [0.5 * e + c, 0.5 * h - e];
-    let middle = [-(0.5 * h - e - c), 0.5 * h - e - c];
+    let middle = [0.5 * e, 0.5 * h - e - c];
     let z = j.hole_offset_mm;
-    if z - upper[0] < edge || upper[1] - z < edge || middle[1] - z < edge {
+    if [upper, middle]
+        .iter()
+        .any(|w| z - w[0] < edge || w[1] - z < edge)
+    {
         return Err(bad(
             "hole_offset_mm",
             format!(
                 "holes {z} mm off mid-depth leave less than {edge:.1} mm ({EDGE_DISTANCE_FACTOR} \
-                 × Ø{d0}) to a web edge (upper web {:.1}–{:.1} mm, middle web to ±{:.1} mm)",
-                upper[0], upper[1], middle[1]
+                 × Ø{d0}) to a web edge (outer webs {:.1}–{:.1} mm, middle webs {:.1}–{:.1} mm)",
+                upper[0], upper[1], middle[0], middle[1]
             ),
         ));
     }
@@ -250,10 +262,10 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
             t.hardware.node_bolt.thread
         ))
     })?;
-    let smallest = joints
+    let (smallest, smallest_node) = joints
         .iter()
-        .map(NodeJoint::line_angle_deg)
-        .fold(90.0, f64::min);
+        .map(|j| (j.line_angle_deg(), j.node.as_str()))
+        .fold((90.0, ""), |a, b| if b.0 < a.0 { b } else { a });
     let half = 0.5 * smallest.to_radians();
     let pass = (0.5 * (tw + c)) / half.tan();
     let inner = (pass.max(0.5 * nw.washer_outer_mm + c)).ceil();
@@ -275,6 +287,7 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
         web_thickness_mm: tw,
         upper_web_z_mm: upper,
         middle_web_z_mm: middle,
+        packer_z_mm: [-middle[1], middle[1]],
         ear_z_mm: [
             [0.5 * h - e, 0.5 * h],
             [-0.5 * e, 0.5 * e],
@@ -288,6 +301,7 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
         sleeve_outer_mm: nw.washer_outer_mm,
         sleeve_length_mm: 0.5 * h - e - 0.5 * e,
         smallest_angle_deg: smallest,
+        smallest_angle_node: smallest_node.to_string(),
     })
 }
 
@@ -485,22 +499,19 @@ pub fn parts(
     // Webs: x from the inner end (at the axis side), y up from the edge at the ear side.
     let web_len = lay.web_reach_mm - lay.web_inner_mm;
     let x_hole = lay.hole_from_axis_mm - lay.web_inner_mm;
-    let up = lay.upper_web_z_mm;
-    let mid = lay.middle_web_z_mm;
-    for (suffix, height, ys, qty) in [
-        (
-            "WU",
-            up[1] - up[0],
-            vec![up[1] - lay.hole_offset_mm],
-            2 * ends0,
-        ),
-        (
-            "WM",
-            mid[1] - mid[0],
-            vec![mid[1] - lay.hole_offset_mm, mid[1] + lay.hole_offset_mm],
-            ends1,
-        ),
-    ] {
+    // Every web carries one hole, measured from its edge at the ear; the outer and the
+    // middle elements' webs are one part where that distance is the same.
+    let (up, mid) = (lay.upper_web_z_mm, lay.middle_web_z_mm);
+    let (y_up, y_mid) = (up[1] - lay.hole_offset_mm, lay.hole_offset_mm - mid[0]);
+    let webs = if (y_up - y_mid).abs() < 1e-9 && (up[1] - up[0] - (mid[1] - mid[0])).abs() < 1e-9 {
+        vec![("W", up[1] - up[0], y_up, 2 * (ends0 + ends1))]
+    } else {
+        vec![
+            ("WU", up[1] - up[0], y_up, 2 * ends0),
+            ("WM", mid[1] - mid[0], y_mid, 2 * ends1),
+        ]
+    };
+    for (suffix, height, y, qty) in webs {
         let mut web = block_part(
             format!("{prefix}-JNT-{suffix}"),
             PartKind::JointPlate,
@@ -511,15 +522,13 @@ pub fn parts(
             qty,
             Grain::Free,
         );
-        for (k, y) in ys.iter().enumerate() {
-            web.holes.push(Hole {
-                id: format!("{}-H{:02}", web.id, k + 1),
-                x_mm: x_hole,
-                y_mm: *y,
-                diameter_mm: hole_d,
-                feature: "joint bolt".into(),
-            });
-        }
+        web.holes.push(Hole {
+            id: format!("{}-H01", web.id),
+            x_mm: x_hole,
+            y_mm: y,
+            diameter_mm: hole_d,
+            feature: "joint bolt".into(),
+        });
         label(&mut web, label_h);
         if qty > 0 {
             out.push(web);
@@ -528,7 +537,7 @@ pub fn parts(
     // Packers: from the beam end to the web's end, over both holes.
     if lay.packer_mm > 0.0 {
         let len = lay.web_reach_mm - JOINT_CLEARANCE_MM;
-        let height = mid[1] - mid[0];
+        let height = lay.packer_z_mm[1] - lay.packer_z_mm[0];
         let mut pk = block_part(
             format!("{prefix}-JNT-PK"),
             PartKind::Packer,
@@ -557,6 +566,29 @@ pub fn parts(
         label(&mut pk, label_h);
         out.push(pk);
     }
+    // Seat: a square plate on the top ear under the mullion, drilled for the node bolt.
+    if j.seat_thickness_mm > 0.0 && t.lamellas.g.on_outer_face {
+        let side = SEAT_SIDE_MM;
+        let mut seat = block_part(
+            format!("{prefix}-JNT-SEAT"),
+            PartKind::Packer,
+            mat,
+            j.seat_thickness_mm,
+            side,
+            side,
+            nodes,
+            Grain::Free,
+        );
+        seat.holes.push(Hole {
+            id: format!("{}-H01", seat.id),
+            x_mm: 0.5 * side,
+            y_mm: 0.5 * side,
+            diameter_mm: hole_d,
+            feature: "node bolt".into(),
+        });
+        label(&mut seat, label_h);
+        out.push(seat);
+    }
     // Sleeves: tube pieces on the node bolt between the ears (cut list, not nested).
     let mut sl = block_part(
         format!("{prefix}-JNT-SLV"),
@@ -578,13 +610,10 @@ pub fn parts(
 /// the key to change.
 pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> {
     let hw = &t.hardware;
-    let mullion = if t.lamellas.g.on_outer_face {
-        t.sections
-            .get(&t.lamellas.g.section)
-            .map_or(0.0, |s| s.thickness_mm)
-    } else {
-        0.0
-    };
+    // The seat plate and the mullion over the top ear, when the mullions rest on the joints.
+    let mullion = t
+        .g_outer_faces_mm()
+        .map_or(0.0, |f| f[1] - 0.5 * lay.beam_depth_mm);
     let joint_bolt = t.joint.as_ref().map_or(&hw.node_bolt, |j| &j.bolt);
     let checks = [
         (

@@ -22,8 +22,14 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
         let id = format!("{}-JNT-{suffix}", t.scenario.id_prefix);
         parts.iter().find(|p| p.id == id)
     };
-    let (ear, web_u, web_m, packer, sleeve) =
-        (part("EAR"), part("WU"), part("WM"), part("PK"), part("SLV"));
+    let (ear, web_u, web_m, packer, sleeve, seat) = (
+        part("EAR"),
+        part("WU").or(part("W")),
+        part("WM").or(part("W")),
+        part("PK"),
+        part("SLV"),
+        part("SEAT"),
+    );
     let bore = 0.5 * t.hardware.hole_diameter_mm * mm;
     let mut out = Vec::new();
     let mut solid = |p: Option<&Part>, build: &dyn Fn(&mut MeshPart)| {
@@ -54,12 +60,12 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
             let (d, s) = frame(end.family, end.sign);
             let along = |a: f64, b: f64| (0.5 * (a + b) * mm, 0.5 * (b - a) * mm);
             let (web_c, web_h) = along(l.web_inner_mm, l.web_reach_mm);
-            let zs: Vec<[f64; 2]> = if end.family == 0 {
-                let u = l.upper_web_z_mm;
-                vec![u, [-u[1], -u[0]]]
+            let u = if end.family == 0 {
+                l.upper_web_z_mm
             } else {
-                vec![l.middle_web_z_mm]
+                l.middle_web_z_mm
             };
+            let zs = [u, [-u[1], -u[0]]];
             let web = if end.family == 0 { web_u } else { web_m };
             for z in &zs {
                 let c = j.position + d * web_c + j.axis * (0.5 * (z[0] + z[1]) * mm);
@@ -72,7 +78,7 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
             }
             // Packers fill the gap either side of the web, from the beam end to the web's end.
             let (pk_c, pk_h) = along(crate::fabricate::JOINT_CLEARANCE_MM, l.web_reach_mm);
-            let z = l.middle_web_z_mm;
+            let z = l.packer_z_mm;
             for e in [-1.0, 1.0] {
                 let c = j.position
                     + d * pk_c
@@ -81,6 +87,18 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
                 let half = [pk_h, 0.5 * l.packer_mm * mm, 0.5 * (z[1] - z[0]) * mm];
                 solid(packer, &|m| cuboid(c, [d, s, j.axis], half, 0.0, m));
             }
+        }
+        // The seat plate on the top ear, under the mullion.
+        if let Some(p) = seat {
+            let (d, s) = frame(0, 1.0);
+            let z0 = l.ear_z_mm[0][1];
+            let c = j.position + j.axis * ((z0 + 0.5 * p.thickness_mm) * mm);
+            let half = [
+                0.5 * p.length_mm * mm,
+                0.5 * p.width_mm * mm,
+                0.5 * p.thickness_mm * mm,
+            ];
+            solid(Some(p), &|m| cuboid(c, [d, s, j.axis], half, bore, m));
         }
         // Sleeves between the ears, on the bolt.
         for k in 0..2 {
@@ -136,14 +154,9 @@ pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
 /// mullion (or the top ear) so the shank runs down through the stack.
 pub(super) fn node_bolt_centre(t: &Template, jr: &JointReport, j: &NodeJoint) -> (Vec3, Vec3) {
     let mm = 1e-3;
-    let top = jr.layout.beam_depth_mm * 0.5
-        + if t.lamellas.g.on_outer_face {
-            t.sections
-                .get(&t.lamellas.g.section)
-                .map_or(0.0, |s| s.thickness_mm)
-        } else {
-            0.0
-        };
+    let top = t
+        .g_outer_faces_mm()
+        .map_or(jr.layout.beam_depth_mm * 0.5, |f| f[1]);
     let washer = crate::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm())
         .map_or(0.0, |f| f.washer_thickness_mm);
     let head_face = top + washer;

@@ -402,17 +402,9 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     }
     // Glass: each panel over its four web corners, as a thin plate along the web normal; on
     // the mullions' outer faces when they lie on the joints.
-    let lift = if t.lamellas.g.on_outer_face {
-        let sec = |name: &str| t.sections.get(name).map_or(0.0, |s| s.width_mm);
-        let g_th = t
-            .sections
-            .get(&t.lamellas.g.section)
-            .map_or(0.0, |s| s.thickness_mm);
-        let glass = t.panels.as_ref().map_or(0.0, |g| g.thickness_mm);
-        (0.5 * sec(&t.lamellas.a.section) + g_th + 0.5 * glass) * 1e-3
-    } else {
-        0.0
-    };
+    let lift = t.g_outer_faces_mm().map_or(0.0, |f| {
+        (f[1] + 0.5 * t.panels.as_ref().map_or(0.0, |g| g.thickness_mm)) * 1e-3
+    });
     let normals = if fab.panels.is_empty() {
         Vec::new()
     } else {

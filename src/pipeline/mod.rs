@@ -285,12 +285,11 @@ fn specs(
             let g = &t.lamellas.g;
             let sec = section(&g.section)?;
             let (spec, mut slats) = centred(strip_id, sec.width_mm, sec.thickness_mm);
-            if g.on_outer_face {
+            if let Some(faces) = t.g_outer_faces_mm() {
                 // On the outer face of the centred A level: the slat plane's normal of a
                 // lying strip is the principal normal, against the web normal.
-                let a_depth = section(&t.lamellas.a.section)?.width_mm;
                 for s in &mut slats {
-                    s.offset_m = -0.5 * (a_depth + sec.thickness_mm) * 1e-3;
+                    s.offset_m = -0.5 * (faces[0] + faces[1]) * 1e-3;
                 }
             }
             Ok((spec, slats))

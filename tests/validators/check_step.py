@@ -17,6 +17,9 @@ import sys
 
 import numpy as np
 from OCP.BRepAdaptor import BRepAdaptor_Surface
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
+from OCP.BRepBndLib import BRepBndLib
+from OCP.Bnd import Bnd_Box
 from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.GeomAbs import GeomAbs_Cylinder
 from OCP.TopAbs import TopAbs_FACE
@@ -63,6 +66,14 @@ solids, names, coloured, invalid = 0, {}, 0, []
 beam_ids = {i for i, r in parts.items() if r["kind"] == "beam strip"}
 # Cylinder axes (point, unit direction, radius; mm) of beam strips' holes and joint bolts.
 beam_holes, joint_bolts = [], []
+# Solids of the node joints and the mullions, and the node bolts (by node), for the clash
+# check at the joints the manifest names.
+joint_solids, node_bolts = [], {}
+kinds = {i: r["kind"] for i, r in parts.items()}
+for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv"))):
+    kinds[r["id"]] = r["kind"]
+for r in csv.DictReader(open(os.path.join(sched, "blocks_spacers.csv"))):
+    kinds[r["id"]] = r["kind"]
 
 
 def cylinders(shape):
@@ -88,6 +99,10 @@ for i in range(1, labels.Length() + 1):
     solids += 1
     if nm in beam_ids:
         beam_holes.extend((nm,) + c for c in cylinders(shape))
+    if kinds.get(nm) in ("joint plate", "packer", "sleeve", "mullion"):
+        joint_solids.append((nm, shape))
+    if nm and "-B-" in nm and "-J" not in nm.split("-B-")[1]:
+        node_bolts[nm.split("-B-")[1]] = shape
     elif nm and "-B-" in nm and "-J" in nm.split("-B-")[1]:
         joint_bolts.extend(cylinders(shape))
     if not BRepCheck_Analyzer(shape).IsValid():
@@ -168,6 +183,50 @@ if joint_bolts:
                  f"{[(n, on_bolt.get(n, 0)) for n in sorted(short)[:3]]}")
     fit = {"joint_holes_on_bolts": sum(on_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
            "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
+# Clashes at the named joints: no two of the joint's plates, packers and sleeves and the
+# mullions resting on it may share volume (touching faces share none); the bolts pass
+# through bores and the beams are drawn unsprung, so neither takes part. A mullion bears on
+# its seat plate, which lies square to the hinge axis while the mullion follows the web
+# normal (up to ~1 degree apart): that one contact is reported, not refused.
+
+
+def box(shape):
+    b = Bnd_Box()
+    BRepBndLib.Add_s(shape, b)
+    return b
+
+
+nj = manifest.get("node_joint") or {}
+clash_nodes = [n for n in (nj.get("smallest_line_angle_node"),
+                           (nj.get("worst_side_shift") or " at ").split(" at ")[-1]) if n]
+checked_pairs, worst_clash, worst_seat = 0, 0.0, 0.0
+for node in clash_nodes:
+    bolt = node_bolts.get(node)
+    if bolt is None:
+        sys.exit(f"no node bolt solid for {node}")
+    bb = box(bolt)
+    # Grow the bolt's box to the joint's reach so every element of this node is taken.
+    bb.Enlarge(250.0)
+    near = [(nm, sh) for nm, sh in joint_solids if not box(sh).IsOut(bb)]
+    for a in range(len(near)):
+        for b in range(a + 1, len(near)):
+            if box(near[a][1]).IsOut(box(near[b][1])):
+                continue
+            common = BRepAlgoAPI_Common(near[a][1], near[b][1])
+            props = GProp_GProps()
+            BRepGProp.VolumeProperties_s(common.Shape(), props)
+            v = props.Mass()
+            checked_pairs += 1
+            pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}
+            if "mullion" in pair and "-JNT-SEAT" in near[a][0] + near[b][0]:
+                worst_seat = max(worst_seat, v)
+                continue
+            worst_clash = max(worst_clash, v)
+            if v > 1.0:
+                sys.exit(f"at {node}: {near[a][0]} and {near[b][0]} share {v:.1f} mm3")
+if clash_nodes:
+    fit.update({"clash_nodes": clash_nodes, "clash_pairs_checked": checked_pairs,
+                "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat})
 report = {"solids": solids, "part_pieces": counts["parts"], "bolts": extra,
           "ids": len(names), "coloured": coloured,
           "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst, **fit}
