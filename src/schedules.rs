@@ -156,7 +156,16 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 p.kind.name().into(),
                 p.quantity.to_string(),
                 p.material.clone(),
-                format!("{} x {}", f(p.width_mm, 1), f(p.thickness_mm, 1)),
+                if p.kind == PartKind::Sleeve {
+                    // A sleeve is cut from tube: outer diameter, bored for its bolt.
+                    format!(
+                        "tube Ø{} bore Ø{}",
+                        f(p.width_mm, 1),
+                        f(t.hardware.hole_diameter_mm, 1)
+                    )
+                } else {
+                    format!("{} x {}", f(p.width_mm, 1), f(p.thickness_mm, 1))
+                },
                 f(p.length_mm, 1),
                 f(p.end_cuts_deg[0], 2),
                 f(p.end_cuts_deg[1], 2),
@@ -220,11 +229,12 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             f(100.0 * used / sheet_area.max(1e-9), 1),
         ]);
     }
-    let mut bar_groups: Vec<(String, f64, f64, Vec<f64>)> = Vec::new();
+    let mut bar_groups: Vec<(String, f64, f64, Vec<f64>, bool)> = Vec::new();
     for p in &cut {
-        let g = bar_groups
-            .iter_mut()
-            .find(|g| g.0 == p.material && g.1 == p.width_mm && g.2 == p.thickness_mm);
+        let tube = p.kind == PartKind::Sleeve;
+        let g = bar_groups.iter_mut().find(|g| {
+            g.0 == p.material && g.1 == p.width_mm && g.2 == p.thickness_mm && g.4 == tube
+        });
         let lens = std::iter::repeat_n(p.length_mm, p.quantity as usize);
         match g {
             Some(g) => g.3.extend(lens),
@@ -233,10 +243,11 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 p.width_mm,
                 p.thickness_mm,
                 lens.collect(),
+                tube,
             )),
         }
     }
-    for (m, w, th, mut lens) in bar_groups {
+    for (m, w, th, mut lens, tube) in bar_groups {
         let bar = t
             .stock
             .boards
@@ -252,7 +263,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         };
         mat_rows.push(vec![
             m,
-            "bar".into(),
+            if tube { "tube" } else { "bar" }.into(),
             f(th, 1),
             f(w, 0),
             f(bar, 0),
