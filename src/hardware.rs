@@ -91,9 +91,24 @@ pub fn nut_and_washer(d_mm: f64) -> Option<NutAndWasher> {
         })
 }
 
-/// Shortest bolt (mm) that clamps `grip_mm` with `washers` washers and a nut, and shows two
-/// thread pitches past the nut; `None` for a thread size not in [`nut_and_washer`].
+/// Shortest bolt (mm) that clamps `grip_mm` with `washers` washers and a nut and projects one
+/// thread pitch past the nut (EN 1090-2); `None` for a thread size not in [`nut_and_washer`].
 pub fn bolt_length_needed_mm(d_mm: f64, grip_mm: f64, washers: u32) -> Option<f64> {
     let f = nut_and_washer(d_mm)?;
-    Some(grip_mm + washers as f64 * f.washer_thickness_mm + f.nut_height_mm + 2.0 * f.pitch_mm)
+    Some(grip_mm + washers as f64 * f.washer_thickness_mm + f.nut_height_mm + f.pitch_mm)
+}
+
+/// `Err` with a message naming template key `key` when `bolt` is too short for `grip_mm`
+/// (see [`bolt_length_needed_mm`]) or its thread has no nut and washer table.
+pub fn check_bolt_length(key: &str, bolt: &Bolt, grip_mm: f64, washers: u32) -> Result<(), String> {
+    let need = bolt_length_needed_mm(bolt.diameter_mm(), grip_mm, washers)
+        .ok_or_else(|| format!("`{key}`: no nut and washer table for {}", bolt.thread))?;
+    if bolt.length_mm < need {
+        return Err(format!(
+            "`{key}`: a {} × {} mm bolt is too short: it clamps {grip_mm:.1} mm and needs \
+             {need:.1} mm with {washers} washers, the nut and a thread pitch past it",
+            bolt.thread, bolt.length_mm
+        ));
+    }
+    Ok(())
 }

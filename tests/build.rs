@@ -431,6 +431,11 @@ fn bad_template_values_are_refused_and_nothing_is_written() {
             "longer than every bamboo board",
         ),
         (
+            "thread = \"M8\", length_mm = 100.0",
+            "thread = \"M8\", length_mm = 90.0",
+            "`hardware.mid_bolt.length_mm`: a M8 × 90 mm bolt is too short: it clamps 88.0 mm",
+        ),
+        (
             "mesh_tolerance_mm = 0.5",
             "mesh_tolerance_mm = 0.5\n\n[panels]\nmaterial = \"bamboo\"\nthickness_mm = 8.0\n\
              ply_thickness_mm = 9.0\nmax_bending_stress_mpa = 20.0\nedge_clearance_mm = 5.0\n",

@@ -558,6 +558,32 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             joint_bolts = bolts;
         }
     }
+    // Bolts through two standing A levels: the node bolt through both lamellas and the level
+    // spacer, a mid-grid bolt through the G slat and one lamella.
+    if !a.levels.contains(&crate::template::Level::Centred) {
+        let spacer = a
+            .level_spacer_section
+            .as_ref()
+            .and_then(|s| t.sections.get(s))
+            .map_or(0.0, |s| s.thickness_mm);
+        let w = t.hardware.washers_per_bolt;
+        crate::hardware::check_bolt_length(
+            "hardware.node_bolt.length_mm",
+            &t.hardware.node_bolt,
+            2.0 * a_sec.width_mm + spacer,
+            w,
+        )
+        .map_err(CliError::Input)?;
+        if let (Some(b), true) = (&t.hardware.mid_bolt, mid_count > 0) {
+            crate::hardware::check_bolt_length(
+                "hardware.mid_bolt.length_mm",
+                b,
+                g_sec.thickness_mm + a_sec.width_mm,
+                w,
+            )
+            .map_err(CliError::Input)?;
+        }
+    }
     let mut panels = Vec::new();
     if let Some(pspec) = &t.panels {
         let (ps, infos) = glass_panels(t, pspec, set, &mut warnings)?;

@@ -31,7 +31,7 @@ use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind};
 use super::pieces::{block_part, label};
 use super::{JOINT_CLEARANCE_MM, JOINT_HOLE_FROM_END_MM};
 use crate::error::CliError;
-use crate::hardware::{bolt_length_needed_mm, nut_and_washer};
+use crate::hardware::{check_bolt_length, nut_and_washer};
 use crate::pipeline::StripSet;
 use crate::template::{JointSpec, Template};
 
@@ -513,20 +513,7 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> 
         }
     }
     for (key, bolt, grip) in checks {
-        let d = bolt.diameter_mm();
-        let need = bolt_length_needed_mm(d, grip, hw.washers_per_bolt).ok_or_else(|| {
-            CliError::Input(format!(
-                "`{key}`: no nut and washer table for {}",
-                bolt.thread
-            ))
-        })?;
-        if bolt.length_mm < need {
-            return Err(CliError::Input(format!(
-                "`{key}`: a {} × {} mm bolt is too short: it clamps {grip:.1} mm and needs \
-                 {need:.1} mm with {} washers, the nut and two threads past it",
-                bolt.thread, bolt.length_mm, hw.washers_per_bolt
-            )));
-        }
+        check_bolt_length(key, bolt, grip, hw.washers_per_bolt).map_err(CliError::Input)?;
     }
     Ok(())
 }
