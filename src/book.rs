@@ -212,6 +212,140 @@ fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
     }
 }
 
+/// Scale of the node joint drawing (1 : `JOINT_SCALE`).
+const JOINT_SCALE: f64 = 3.0;
+
+/// The node joint drawn to scale: each family's elements in that family's plane (the ears,
+/// the webs welded to them, sleeves, seat and mullion on the node axis, the beam strips' ends
+/// and the joint holes), with the figures the welder and the fitter need.
+fn joint_page(pg: &mut Page, t: &Template, jr: &crate::fabricate::JointReport) {
+    let l = &jr.layout;
+    let k = 1.0 / JOINT_SCALE;
+    let clear = crate::fabricate::JOINT_CLEARANCE_MM;
+    let mullion = t.g_outer_faces_mm();
+    for (view, origin) in [(0usize, [105.0, 150.0]), (1, [305.0, 150.0])] {
+        let at = |s: f64, z: f64| [origin[0] + s * k, origin[1] + z * k];
+        let rect = |pg: &mut Page, s: [f64; 2], z: [f64; 2]| {
+            pg.polyline(
+                &[
+                    at(s[0], z[0]),
+                    at(s[1], z[0]),
+                    at(s[1], z[1]),
+                    at(s[0], z[1]),
+                ],
+                true,
+            );
+        };
+        let title = if view == 0 {
+            "First A family: top and bottom elements"
+        } else {
+            "Second A family: middle element"
+        };
+        pg.text([origin[0] - 95.0, 245.0], 4.0, Font::Sans, title);
+        // Beam strips beyond the clearance, both sides (grey), and the packers.
+        pg.pen(GREY, 0.2);
+        let h = 0.5 * l.beam_depth_mm;
+        for sign in [-1.0, 1.0] {
+            let s = [sign * clear, sign * (l.web_reach_mm + 40.0)];
+            rect(pg, [s[0].min(s[1]), s[0].max(s[1])], [-h, h]);
+        }
+        if let Some(f) = mullion {
+            rect(
+                pg,
+                [-l.web_reach_mm - 40.0, l.web_reach_mm + 40.0],
+                [f[0], f[1]],
+            );
+            pg.text(
+                at(l.web_reach_mm - 30.0, f[1] + 4.0),
+                2.5,
+                Font::Sans,
+                "mullion",
+            );
+            rect(pg, [-20.0, 20.0], [h, f[0]]);
+        }
+        // Ears and webs of this family (red: cut parts).
+        pg.pen(RED, 0.35);
+        let (ears, webs): (Vec<usize>, [f64; 2]) = if view == 0 {
+            (vec![0, 2], l.upper_web_z_mm)
+        } else {
+            (vec![1], l.middle_web_z_mm)
+        };
+        for e in &ears {
+            let z = l.ear_z_mm[*e];
+            rect(pg, [-0.5 * l.ear_length_mm, 0.5 * l.ear_length_mm], z);
+        }
+        for zz in [webs, [-webs[1], -webs[0]]] {
+            for sign in [-1.0f64, 1.0] {
+                let s = [sign * l.web_inner_mm, sign * l.web_reach_mm];
+                rect(pg, [s[0].min(s[1]), s[0].max(s[1])], zz);
+            }
+        }
+        // The other family's ear(s), sleeves and the node bolt on the axis (grey).
+        pg.pen(GREY, 0.2);
+        for e in 0..3 {
+            if !ears.contains(&e) {
+                let z = l.ear_z_mm[e];
+                rect(pg, [-0.5 * l.ear_width_mm, 0.5 * l.ear_width_mm], z);
+            }
+        }
+        for s in 0..2 {
+            let z = [l.ear_z_mm[s + 1][1], l.ear_z_mm[s][0]];
+            rect(pg, [-0.5 * l.sleeve_outer_mm, 0.5 * l.sleeve_outer_mm], z);
+        }
+        pg.pen(BLACK, 0.25);
+        let top = mullion.map_or(h, |f| f[1]);
+        pg.line(at(0.0, -h - 25.0), at(0.0, top + 15.0));
+        for sign in [-1.0, 1.0] {
+            for z in [-l.hole_offset_mm, l.hole_offset_mm] {
+                let r = 0.5 * t.hardware.hole_diameter_mm;
+                pg.circle(at(sign * l.hole_from_axis_mm, z), r * k);
+            }
+        }
+        // Figures.
+        let f = |v: f64| fmt_fixed(v, 0);
+        pg.text(
+            at(-l.web_reach_mm, -h - 18.0),
+            2.5,
+            Font::Sans,
+            &format!(
+                "webs {}-{} mm from the axis; joint holes {} mm out, +/-{} mm; beam ends at {} mm",
+                f(l.web_inner_mm),
+                f(l.web_reach_mm),
+                f(l.hole_from_axis_mm),
+                f(l.hole_offset_mm),
+                f(clear)
+            ),
+        );
+    }
+    let lines = [
+        format!(
+            "Scale 1:{JOINT_SCALE}. Red: the element's cut parts in its family's plane (ears {} x {} x {} mm, webs {} mm thick).",
+            fmt_fixed(l.ear_length_mm, 0),
+            fmt_fixed(l.ear_width_mm, 0),
+            fmt_fixed(l.ear_z_mm[0][1] - l.ear_z_mm[0][0], 0),
+            fmt_fixed(l.web_thickness_mm, 0)
+        ),
+        "Grey: beam strips (two per beam, the webs between them with a packer either side), the other family's ear(s),".into(),
+        "sleeves, the seat and the mullion. Black: the node bolt's axis and the joint holes.".into(),
+        "Weld every web to its ear's face along the marked lines (both sides), square to the ear; the same three".into(),
+        format!(
+            "elements at every node. Smallest angle between the families {} deg (at {}); packers {} mm.",
+            fmt_fixed(l.smallest_angle_deg, 1),
+            l.smallest_angle_node,
+            fmt_fixed(l.packer_mm, 1)
+        ),
+        format!(
+            "Beam joint holes placed on the web holes' axes ({} holes); beam strips sprung up to {} mm into line ({}).",
+            jr.fit.holes_placed,
+            fmt_fixed(jr.fit.max_side_shift_mm, 1),
+            jr.fit.worst_side_shift
+        ),
+    ];
+    for (r, line) in lines.iter().enumerate() {
+        pg.text([15.0, 60.0 - 6.0 * r as f64], 3.2, Font::Sans, line);
+    }
+}
+
 /// The book as PDF bytes. `schedules` are the CSV files (name, bytes).
 pub fn book(
     t: &Template,
@@ -234,6 +368,12 @@ pub fn book(
         let mut pg = Page::new();
         header(&mut pg, &format!("Sheet {}", s.id), &sub, pages.len() + 1);
         sheet_page(&mut pg, s, &fab.parts);
+        pages.push(pg);
+    }
+    if let Some(jr) = &fab.joint {
+        let mut pg = Page::new();
+        header(&mut pg, "Node joint", &sub, pages.len() + 1);
+        joint_page(&mut pg, t, jr);
         pages.push(pg);
     }
     let slats: Vec<&Part> = fab
