@@ -450,20 +450,7 @@ fn bad_template_values_are_refused_and_nothing_is_written() {
                 .replace("length_mm = 2440.0", "length_mm = 1000.0")
                 .replace("allow_splice = true", "allow_splice = false");
         }
-        let dir = tempfile::tempdir().expect("tmp");
-        let file = dir.path().join("bad.toml");
-        std::fs::write(&file, text).expect("write");
-        let out = dir.path().join("o");
-        assert_refused(
-            &[
-                "build",
-                file.to_str().expect("utf8"),
-                "-o",
-                out.to_str().expect("utf8"),
-            ],
-            dir.path(),
-            fragment,
-        );
+        refuse_template(&text, fragment);
     }
 }
 
@@ -504,21 +491,26 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
     ];
     for (text, fragment) in cases {
         assert_ne!(text, base, "{fragment}: the case changes nothing");
-        let dir = tempfile::tempdir().expect("tmp");
-        let file = dir.path().join("bad.toml");
-        std::fs::write(&file, text).expect("write");
-        let out = dir.path().join("o");
-        assert_refused(
-            &[
-                "build",
-                file.to_str().expect("utf8"),
-                "-o",
-                out.to_str().expect("utf8"),
-            ],
-            dir.path(),
-            fragment,
-        );
+        refuse_template(&text, fragment);
     }
+}
+
+/// `build` of template text `text` exits 2 with `fragment` in its message and writes nothing.
+fn refuse_template(text: &str, fragment: &str) {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text).expect("write");
+    let out = dir.path().join("o");
+    assert_refused(
+        &[
+            "build",
+            file.to_str().expect("utf8"),
+            "-o",
+            out.to_str().expect("utf8"),
+        ],
+        dir.path(),
+        fragment,
+    );
 }
 
 #[test]

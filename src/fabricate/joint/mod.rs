@@ -311,23 +311,34 @@ pub fn parts(
     let mat = &j.material;
     // Ear: centred bolt hole, the web's weld lines marked either side of its axis.
     let (el, ew) = (lay.ear_length_mm, lay.ear_width_mm);
-    let mut ear = block_part(
-        format!("{prefix}-JNT-EAR"),
+    let bolt_plate = |suffix: &str, kind, th, l, w, qty| {
+        let mut p = block_part(
+            format!("{prefix}-JNT-{suffix}"),
+            kind,
+            mat,
+            th,
+            l,
+            w,
+            qty,
+            Grain::Free,
+        );
+        p.holes.push(Hole {
+            id: format!("{}-H01", p.id),
+            x_mm: 0.5 * l,
+            y_mm: 0.5 * w,
+            diameter_mm: hole_d,
+            feature: "node bolt".into(),
+        });
+        p
+    };
+    let mut ear = bolt_plate(
+        "EAR",
         PartKind::JointPlate,
-        mat,
         j.ear_thickness_mm,
         el,
         ew,
         3 * nodes,
-        Grain::Free,
     );
-    ear.holes.push(Hole {
-        id: format!("{}-H01", ear.id),
-        x_mm: 0.5 * el,
-        y_mm: 0.5 * ew,
-        diameter_mm: hole_d,
-        feature: "node bolt".into(),
-    });
     for y in [
         0.5 * (ew - lay.web_thickness_mm),
         0.5 * (ew + lay.web_thickness_mm),
@@ -417,23 +428,14 @@ pub fn parts(
     // Seat: a square plate on the top ear under the mullion, drilled for the node bolt.
     if j.seat_thickness_mm > 0.0 && t.lamellas.g.on_outer_face {
         let side = SEAT_SIDE_MM;
-        let mut seat = block_part(
-            format!("{prefix}-JNT-SEAT"),
+        let mut seat = bolt_plate(
+            "SEAT",
             PartKind::Packer,
-            mat,
             j.seat_thickness_mm,
             side,
             side,
             nodes,
-            Grain::Free,
         );
-        seat.holes.push(Hole {
-            id: format!("{}-H01", seat.id),
-            x_mm: 0.5 * side,
-            y_mm: 0.5 * side,
-            diameter_mm: hole_d,
-            feature: "node bolt".into(),
-        });
         label(&mut seat, label_h);
         out.push(seat);
     }
