@@ -99,7 +99,7 @@ for i in range(1, labels.Length() + 1):
     solids += 1
     if nm in beam_ids:
         beam_holes.extend((nm,) + c for c in cylinders(shape))
-    if kinds.get(nm) in ("joint plate", "packer", "sleeve", "mullion"):
+    if kinds.get(nm) in ("joint plate", "packer", "sleeve", "mullion", "beam strip"):
         joint_solids.append((nm, shape))
     if nm and "-B-" in nm and "-J" not in nm.split("-B-")[1]:
         node_bolts[nm.split("-B-")[1]] = shape
@@ -183,8 +183,8 @@ if joint_bolts:
                  f"{[(n, on_bolt.get(n, 0)) for n in sorted(short)[:3]]}")
     fit = {"joint_holes_on_bolts": sum(on_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
            "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
-# Clashes at the named joints: no two of the joint's plates, packers and sleeves and the
-# mullions resting on it may share volume (touching faces share none); the bolts pass
+# Clashes at the named joints: no two of the joint's plates, packers and sleeves, the
+# mullions resting on it and the beam strips ending there may share volume (touching faces share none); the bolts pass
 # through bores and the beams are drawn unsprung, so neither takes part. A mullion bears on
 # its seat plate, which lies square to the hinge axis while the mullion follows the web
 # normal (up to ~1 degree apart): that one contact is reported, not refused.
@@ -218,6 +218,10 @@ for node in clash_nodes:
             v = props.Mass()
             checked_pairs += 1
             pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}
+            # A beam is drawn in its own shape, not sprung into the joint: only its clearance
+            # to the mullions over it (and to the other beams) counts.
+            if "beam strip" in pair and pair & {"joint plate", "packer", "sleeve"}:
+                continue
             if "mullion" in pair and "-JNT-SEAT" in near[a][0] + near[b][0]:
                 worst_seat = max(worst_seat, v)
                 continue
