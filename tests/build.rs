@@ -393,6 +393,31 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
         assert!(holes >= 4, "{}: {holes} holes", r["id"]);
     }
     assert_eq!(csv(&out, "panels.csv").len() as u32, panels);
+    // Mullions: one hole at every node of every G line (each vertex lies on one), none nearer
+    // a piece's end than 1.2 hole diameters, every piece within the 6 m bar.
+    let g = web.families().with_role(lamella_core::Role::G)[0];
+    let g_nodes = web
+        .vertices()
+        .filter(|&(i, j, _)| run_len(&web, i, j, g, &any) >= 2)
+        .count();
+    let mut mullion_holes = 0;
+    for r in csv(&out, "cutlist.csv")
+        .iter()
+        .filter(|r| r["kind"] == "mullion")
+    {
+        let len: f64 = r["length_mm"].parse().expect("length");
+        assert!(len <= 6000.0, "{}: {len} mm", r["id"]);
+        for x in r["holes_at_mm"].split_whitespace() {
+            let x: f64 = x.parse().expect("hole");
+            assert!(
+                x >= 1.2 * 17.5 && x <= len - 1.2 * 17.5,
+                "{}: hole at {x} of {len} mm",
+                r["id"]
+            );
+            mullion_holes += 1;
+        }
+    }
+    assert_eq!(mullion_holes, g_nodes);
     // Cold bending of the laminated panels: each 6 mm ply bends on its own to the mullions'
     // radius, σ = E · (t_ply / 2) / R with E = 70 GPa, within the 20 MPa limit.
     for r in csv(&out, "panels.csv") {

@@ -10,7 +10,7 @@
 //! Steel–glass facade: the A beams are cut at every node into segments of two strips, each
 //! ending `JOINT_CLEARANCE_MM` short of the node with a joint hole near each end and spacer
 //! holes at the template's interval; three joint plates and a central bolt per node; geodesic
-//! mullions and press strips cut to length node to node (cut list); glass panels between
+//! mullions and press strips cut from bars, butted between nodes (cut list); glass panels between
 //! neighbouring mullions, developed flat (see `panels`).
 
 use lamella_core::strips::FeatureKind;
@@ -269,9 +269,31 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             (g_sec.material.clone(), G_OVERHANG_MM)
         };
         if !is_a && a.segment_at_nodes {
-            // Facade mullions and press strips: cut list pieces node to node.
-            for (k, w) in slat.features.windows(2).enumerate() {
-                let len = w[1].s_mm - w[0].s_mm;
+            // Facade mullions and press strips: cut list pieces as long as the bar allows,
+            // butted midway between nodes, drilled at every node they pass; past a line's end
+            // node they run on by the overhang so its hole keeps its edge distance.
+            let usable =
+                usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
+                    CliError::Input(format!(
+                        "part {}: no {} bar {} mm thick",
+                        slat.id, g_sec.material, g_sec.thickness_mm
+                    ))
+                })?;
+            let over = [G_OVERHANG_MM; 2];
+            let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| {
+                CliError::Input(format!(
+                    "part {}: {:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
+                    slat.id,
+                    slat.length_mm + 2.0 * G_OVERHANG_MM,
+                    g_sec.material
+                ))
+            })?;
+            let mut bounds = vec![-over[0]];
+            bounds.extend(cuts.iter().copied());
+            bounds.push(slat.length_mm + over[1]);
+            for (k, w) in bounds.windows(2).enumerate() {
+                let (s0, s1) = (w[0], w[1]);
+                let len = s1 - s0;
                 let id = format!("{}-m{:02}", slat.strip, k + 1);
                 let mut m = slat_part(
                     id.clone(),
@@ -285,11 +307,13 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 );
                 m.nested = false;
                 m.thickness_mm = g_sec.thickness_mm;
-                m.span_s_mm = Some([w[0].s_mm, w[1].s_mm]);
-                for (h, (x, f)) in [(0.0, &w[0]), (len, &w[1])].iter().enumerate() {
+                m.datum_x_mm = -s0;
+                m.span_s_mm = Some([s0, s1]);
+                let inside = slat.features.iter().filter(|f| f.s_mm > s0 && f.s_mm < s1);
+                for (h, f) in inside.enumerate() {
                     m.holes.push(Hole {
                         id: format!("{id}-H{:02}", h + 1),
-                        x_mm: *x,
+                        x_mm: f.s_mm - s0,
                         y_mm: 0.5 * slat.width_mm,
                         diameter_mm: hole_d,
                         feature: f.node.clone(),
