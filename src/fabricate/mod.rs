@@ -8,8 +8,8 @@
 //! plate, or refused when the template forbids splicing.
 //!
 //! Steel–glass facade: the A beams are cut at every node into segments of two strips, each
-//! ending `JOINT_CLEARANCE_MM` short of the node with a joint hole near each end and spacer
-//! holes at the template's interval; three joint plates and a central bolt per node; geodesic
+//! ending `JOINT_CLEARANCE_MM` short of the node with two joint holes near each end and spacer
+//! holes at the template's interval; the node joint of `joint` and its bolts at every node; geodesic
 //! mullions and press strips cut from bars, butted between nodes (cut list); glass panels between
 //! neighbouring mullions, developed flat (see `panels`).
 
