@@ -256,10 +256,14 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
         return Err(bad(
             "ear_length_mm",
             format!(
-                "at the web's smallest intersection angle ({smallest:.1}°) the webs start \
-                 {inner} mm from the axis, leaving less than {MIN_WELD_MM} mm of weld under a \
-                 {} mm ear",
-                j.ear_length_mm
+                "at the web's smallest intersection angle ({smallest:.1}° at {smallest_node}) \
+                 the webs start {inner} mm from the axis, leaving less than {MIN_WELD_MM} mm of \
+                 weld under a {} mm ear (it may reach {:.0} mm; thinner webs, \
+                 joint.web_thickness_mm, start nearer the axis)",
+                j.ear_length_mm,
+                2.0 * ((JOINT_CLEARANCE_MM - c).powi(2) - (0.5 * j.ear_width_mm).powi(2))
+                    .max(0.0)
+                    .sqrt()
             ),
         ));
     }
