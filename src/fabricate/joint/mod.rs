@@ -315,7 +315,8 @@ pub fn parts(
     let mat = &j.material;
     // Ear: centred bolt hole, the web's weld lines marked either side of its axis.
     let (el, ew) = (lay.ear_length_mm, lay.ear_width_mm);
-    let bolt_plate = |suffix: &str, kind, th, l, w, qty| {
+    // A rectangular plate `l × w × th` with one hole at `at` (mm from its lower left).
+    let plate = |suffix: &str, kind, [th, l, w]: [f64; 3], qty, at: [f64; 2], feature: &str| {
         let mut p = block_part(
             format!("{prefix}-JNT-{suffix}"),
             kind,
@@ -328,20 +329,20 @@ pub fn parts(
         );
         p.holes.push(Hole {
             id: format!("{}-H01", p.id),
-            x_mm: 0.5 * l,
-            y_mm: 0.5 * w,
+            x_mm: at[0],
+            y_mm: at[1],
             diameter_mm: hole_d,
-            feature: "node bolt".into(),
+            feature: feature.into(),
         });
         p
     };
-    let mut ear = bolt_plate(
+    let mut ear = plate(
         "EAR",
         PartKind::JointPlate,
-        j.ear_thickness_mm,
-        el,
-        ew,
+        [j.ear_thickness_mm, el, ew],
         3 * nodes,
+        [0.5 * el, 0.5 * ew],
+        "node bolt",
     );
     for y in [
         0.5 * (ew - lay.web_thickness_mm),
@@ -375,23 +376,14 @@ pub fn parts(
         ]
     };
     for (suffix, height, y, qty) in webs {
-        let mut web = block_part(
-            format!("{prefix}-JNT-{suffix}"),
+        let mut web = plate(
+            suffix,
             PartKind::JointPlate,
-            mat,
-            lay.web_thickness_mm,
-            web_len,
-            height,
+            [lay.web_thickness_mm, web_len, height],
             qty,
-            Grain::Free,
+            [x_hole, y],
+            "joint bolt",
         );
-        web.holes.push(Hole {
-            id: format!("{}-H01", web.id),
-            x_mm: x_hole,
-            y_mm: y,
-            diameter_mm: hole_d,
-            feature: "joint bolt".into(),
-        });
         label(&mut web, label_h);
         if qty > 0 {
             out.push(web);
@@ -432,13 +424,13 @@ pub fn parts(
     // Seat: a square plate on the top ear under the mullion, drilled for the node bolt.
     if j.seat_thickness_mm > 0.0 && t.lamellas.g.on_outer_face {
         let side = SEAT_SIDE_MM;
-        let mut seat = bolt_plate(
+        let mut seat = plate(
             "SEAT",
             PartKind::Packer,
-            j.seat_thickness_mm,
-            side,
-            side,
+            [j.seat_thickness_mm, side, side],
             nodes,
+            [0.5 * side, 0.5 * side],
+            "node bolt",
         );
         label(&mut seat, label_h);
         out.push(seat);
