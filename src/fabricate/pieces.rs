@@ -5,17 +5,73 @@ use lamella_fabrication::slats::Slat;
 
 use crate::template::Template;
 
+/// Clearance of an engraved label from the outline and from every hole (mm).
+const LABEL_CLEARANCE_MM: f64 = 1.0;
+
+/// Engraves the part's ID where it stays on the part and off its holes: the first place from
+/// the left, along the mid-height line (then at a quarter and an eighth from either edge), where the
+/// text box with `LABEL_CLEARANCE_MM` all round lies inside the outline and clear of every
+/// hole; as high as `height` allows, shrinking to a quarter of it on small parts. (Engraving
+/// over a drill hole, or past the blank onto its neighbour, is scrap or a wrong label.)
 pub(super) fn label(part: &mut Part, height: f64) {
     let b = part.bbox();
+    let text = part.id.clone();
+    let c = LABEL_CLEARANCE_MM;
+    let inside = |x: f64, y: f64| point_in_outline(&part.outline, x, y);
+    let fits = |x: f64, y: f64, h: f64| {
+        let w = lamella_exporters::font::text_width(&text, h);
+        let (x0, y0, x1, y1) = (x - c, y - c, x + w + c, y + h + c);
+        let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
+        corners.iter().all(|&(px, py)| inside(px, py))
+            && part.holes.iter().all(|hl| {
+                // Distance from the hole's centre to the box.
+                let dx = (x0 - hl.x_mm).max(0.0).max(hl.x_mm - x1);
+                let dy = (y0 - hl.y_mm).max(0.0).max(hl.y_mm - y1);
+                dx.hypot(dy) > 0.5 * hl.diameter_mm
+            })
+    };
+    let mut h = height.min(0.5 * (b[3] - b[1]));
+    while h >= 0.25 * height {
+        for frac in [0.5, 0.25, 0.75, 0.125, 0.875] {
+            let y = b[1] + frac * (b[3] - b[1]) - 0.5 * h;
+            let mut x = b[0] + c;
+            while x < b[2] {
+                if fits(x, y, h) {
+                    part.marks.push(Mark::Text {
+                        at: [x, y],
+                        height_mm: h,
+                        text,
+                    });
+                    return;
+                }
+                x += 1.0;
+            }
+        }
+        h *= 0.8;
+    }
+    // No free place (not met on the built-in scenarios): the ID at the left, centred.
     let h = height.min(0.5 * (b[3] - b[1]));
     part.marks.push(Mark::Text {
-        at: [
-            b[0] + 0.5 * (b[2] - b[0]).min(3.0 * h).max(h),
-            b[1] + 0.5 * (b[3] - b[1] - h),
-        ],
+        at: [b[0] + h, b[1] + 0.5 * (b[3] - b[1] - h)],
         height_mm: h,
-        text: part.id.clone(),
+        text,
     });
+}
+
+/// Whether `(x, y)` lies inside the outline's polygon (its vertices; arcs taken as chords).
+fn point_in_outline(outline: &[lamella_fabrication::parts::Vertex], x: f64, y: f64) -> bool {
+    let n = outline.len();
+    let mut inside = false;
+    for k in 0..n {
+        let (a, b) = (&outline[k], &outline[(k + 1) % n]);
+        if (a.y_mm > y) != (b.y_mm > y) {
+            let t = (y - a.y_mm) / (b.y_mm - a.y_mm);
+            if x < a.x_mm + t * (b.x_mm - a.x_mm) {
+                inside = !inside;
+            }
+        }
+    }
+    inside
 }
 
 pub(super) fn family_of(strip: &str) -> String {

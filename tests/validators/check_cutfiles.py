@@ -65,6 +65,21 @@ for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
         if not any(p.contains(c) for p in polys):
             fail(f"{path}: hole at ({x:.3f}, {y:.3f}) is not inside a part")
     report["holes"] += len(holes)
+    if "/parts/" in path:
+        # The engraved ID stays on the part and off its holes (engraving over a hole, or
+        # onto the neighbouring part, is a wrong mark).
+        strokes = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "MARK_TEXT"]
+        pts = [(q[0], q[1]) for e in strokes for q in e.get_points("xy")]
+        if pts and polys:
+            xs, ys = [q[0] for q in pts], [q[1] for q in pts]
+            box = Polygon([(min(xs), min(ys)), (max(xs), min(ys)), (max(xs), max(ys)),
+                           (min(xs), max(ys))]).buffer(0.01)
+            if not any(p.contains(box) for p in polys):
+                fail(f"{path}: its label leaves the part: {box.bounds}")
+            for (x, y, r, _) in holes:
+                if box.intersects(Point(x, y).buffer(r, 64)):
+                    fail(f"{path}: its label runs over the hole at ({x:.1f}, {y:.1f})")
+            report["labels_checked"] = report.get("labels_checked", 0) + 1
     if "/sheets/" in path:
         report["sheets"] += 1
         sheet = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "SHEET"]
