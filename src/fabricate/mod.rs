@@ -163,6 +163,17 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
     let (joint_report, beam_holes) = match &t.joint {
         Some(js) => {
             let joints = joint::node_joints(set);
+            let jointless: Vec<&String> = nodes
+                .iter()
+                .filter(|n| joints.binary_search_by(|j| j.node.cmp(n)).is_err())
+                .collect();
+            if let Some(first) = jointless.first() {
+                warnings.push(format!(
+                    "node joints: {} node(s) where the two A families do not cross get no joint \
+                     (first {first}); their beam ends keep the nominal joint holes",
+                    jointless.len()
+                ));
+            }
             let lay = joint::layout(t, js, &joints)?;
             joint::check_node_bolt(t, &lay)?;
             let placed = joint::place_beam_holes(t, set, &joints, &lay);
