@@ -14,7 +14,7 @@
 //! neighbouring mullions, developed flat (see `panels`).
 
 use lamella_core::strips::FeatureKind;
-use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind, rectangle};
+use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind};
 
 use crate::error::CliError;
 use crate::hardware::{HardwareLine, hardware_lines};
@@ -23,6 +23,7 @@ use crate::pipeline::StripSet;
 use crate::template::Template;
 
 pub mod joint;
+mod mullions;
 mod pieces;
 use pieces::{block_part, label, slat_part, split_points, usable_length};
 
@@ -280,83 +281,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             (g_sec.material.clone(), G_OVERHANG_MM)
         };
         if !is_a && a.segment_at_nodes {
-            // Facade mullions and press strips: cut list pieces as long as the bar allows,
-            // butted midway between nodes, drilled at every node they pass; past a line's end
-            // node they run on by the overhang so its hole keeps its edge distance.
-            let usable =
-                usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
-                    CliError::Input(format!(
-                        "part {}: no {} bar {} mm thick",
-                        slat.id, g_sec.material, g_sec.thickness_mm
-                    ))
-                })?;
-            let over = [G_OVERHANG_MM; 2];
-            let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| {
-                CliError::Input(format!(
-                    "part {}: {:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
-                    slat.id,
-                    slat.length_mm + 2.0 * G_OVERHANG_MM,
-                    g_sec.material
-                ))
-            })?;
-            let mut bounds = vec![-over[0]];
-            bounds.extend(cuts.iter().copied());
-            bounds.push(slat.length_mm + over[1]);
-            for (k, w) in bounds.windows(2).enumerate() {
-                let (s0, s1) = (w[0], w[1]);
-                let len = s1 - s0;
-                let id = format!("{}-m{:02}", slat.strip, k + 1);
-                let mut m = slat_part(
-                    id.clone(),
-                    slat,
-                    &g_sec.material,
-                    0.0,
-                    len,
-                    [0.0, 0.0],
-                    PartKind::Mullion,
-                    Grain::Free,
-                );
-                m.nested = false;
-                m.thickness_mm = g_sec.thickness_mm;
-                m.datum_x_mm = -s0;
-                m.span_s_mm = Some([s0, s1]);
-                let inside = slat.features.iter().filter(|f| f.s_mm > s0 && f.s_mm < s1);
-                for (h, f) in inside.enumerate() {
-                    m.holes.push(Hole {
-                        id: format!("{id}-H{:02}", h + 1),
-                        x_mm: f.s_mm - s0,
-                        y_mm: 0.5 * slat.width_mm,
-                        diameter_mm: hole_d,
-                        feature: f.node.clone(),
-                    });
-                }
-                parts.push(m.clone());
-                if let Some(ps) = &t.lamellas.g.press_strip_section {
-                    let ps = sec(ps)?;
-                    let mut p = m;
-                    p.id = format!("{}-p{:02}", slat.strip, k + 1);
-                    p.kind = PartKind::PressStrip;
-                    p.material = ps.material.clone();
-                    p.thickness_mm = ps.thickness_mm;
-                    p.width_mm = ps.width_mm;
-                    p.outline = rectangle(len, ps.width_mm);
-                    // Over a node joint the press strip clears the node bolt's head.
-                    let head_hole = joint::press_strip_hole_mm(t)
-                        .filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
-                    match head_hole {
-                        Some(d) => {
-                            let (id, y) = (p.id.clone(), 0.5 * ps.width_mm);
-                            for (k, h) in p.holes.iter_mut().enumerate() {
-                                h.id = format!("{id}-H{:02}", k + 1);
-                                h.diameter_mm = d;
-                                h.y_mm = y;
-                            }
-                        }
-                        None => p.holes.clear(),
-                    }
-                    parts.push(p);
-                }
-            }
+            mullions::mullion_pieces(t, slat, g_sec, hole_d, &mut parts)?;
             continue;
         }
         let g_hole_d = if is_edge {

@@ -1,0 +1,100 @@
+//! The facade's geodesic mullions and press strips: cut-list pieces from aluminium bars.
+
+use lamella_fabrication::parts::{Grain, Hole, Part, PartKind, rectangle};
+use lamella_fabrication::slats::Slat;
+
+use super::pieces::{slat_part, split_points, usable_length};
+use super::{G_OVERHANG_MM, joint};
+use crate::error::CliError;
+use crate::template::{Section, Template};
+
+/// The mullion pieces of G slat `slat` (section `g_sec`, holes of diameter `hole_d` at its
+/// nodes) and the press strips over them, pushed onto `parts`.
+pub(super) fn mullion_pieces(
+    t: &Template,
+    slat: &Slat,
+    g_sec: &Section,
+    hole_d: f64,
+    parts: &mut Vec<Part>,
+) -> Result<(), CliError> {
+    // Facade mullions and press strips: cut list pieces as long as the bar allows,
+    // butted midway between nodes, drilled at every node they pass; past a line's end
+    // node they run on by the overhang so its hole keeps its edge distance.
+    let usable = usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
+        CliError::Input(format!(
+            "part {}: no {} bar {} mm thick",
+            slat.id, g_sec.material, g_sec.thickness_mm
+        ))
+    })?;
+    let over = [G_OVERHANG_MM; 2];
+    let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| {
+        CliError::Input(format!(
+            "part {}: {:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
+            slat.id,
+            slat.length_mm + 2.0 * G_OVERHANG_MM,
+            g_sec.material
+        ))
+    })?;
+    let mut bounds = vec![-over[0]];
+    bounds.extend(cuts.iter().copied());
+    bounds.push(slat.length_mm + over[1]);
+    for (k, w) in bounds.windows(2).enumerate() {
+        let (s0, s1) = (w[0], w[1]);
+        let len = s1 - s0;
+        let id = format!("{}-m{:02}", slat.strip, k + 1);
+        let mut m = slat_part(
+            id.clone(),
+            slat,
+            &g_sec.material,
+            0.0,
+            len,
+            [0.0, 0.0],
+            PartKind::Mullion,
+            Grain::Free,
+        );
+        m.nested = false;
+        m.thickness_mm = g_sec.thickness_mm;
+        m.datum_x_mm = -s0;
+        m.span_s_mm = Some([s0, s1]);
+        let inside = slat.features.iter().filter(|f| f.s_mm > s0 && f.s_mm < s1);
+        for (h, f) in inside.enumerate() {
+            m.holes.push(Hole {
+                id: format!("{id}-H{:02}", h + 1),
+                x_mm: f.s_mm - s0,
+                y_mm: 0.5 * slat.width_mm,
+                diameter_mm: hole_d,
+                feature: f.node.clone(),
+            });
+        }
+        parts.push(m.clone());
+        if let Some(ps) = &t.lamellas.g.press_strip_section {
+            let ps = t
+                .sections
+                .get(ps)
+                .ok_or_else(|| CliError::Input(format!("unknown section `{ps}`")))?;
+            let mut p = m;
+            p.id = format!("{}-p{:02}", slat.strip, k + 1);
+            p.kind = PartKind::PressStrip;
+            p.material = ps.material.clone();
+            p.thickness_mm = ps.thickness_mm;
+            p.width_mm = ps.width_mm;
+            p.outline = rectangle(len, ps.width_mm);
+            // Over a node joint the press strip clears the node bolt's head.
+            let head_hole = joint::press_strip_hole_mm(t)
+                .filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
+            match head_hole {
+                Some(d) => {
+                    let (id, y) = (p.id.clone(), 0.5 * ps.width_mm);
+                    for (k, h) in p.holes.iter_mut().enumerate() {
+                        h.id = format!("{id}-H{:02}", k + 1);
+                        h.diameter_mm = d;
+                        h.y_mm = y;
+                    }
+                }
+                None => p.holes.clear(),
+            }
+            parts.push(p);
+        }
+    }
+    Ok(())
+}
