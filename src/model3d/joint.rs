@@ -6,9 +6,8 @@
 use lamella_core::Vec3;
 use lamella_exporters::gltf::{Finish, MeshPart};
 use lamella_fabrication::parts::Part;
-use serde_json::json;
 
-use super::solids::{cuboid, prism, shank_faces};
+use super::solids::{cuboid, prism};
 use super::{extras, mesh};
 use crate::fabricate::JointReport;
 use crate::fabricate::joint::NodeJoint;
@@ -120,8 +119,6 @@ pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
     };
     let l = &jr.layout;
     let mm = 1e-3;
-    let radius = 0.5 * spec.bolt.diameter_mm() * mm;
-    let len = spec.bolt.length_mm * mm;
     let mut out = Vec::new();
     for j in &jr.joints {
         for (k, end) in j.ends.iter().enumerate() {
@@ -136,14 +133,7 @@ pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
                     k + 1,
                     ["L", "U"][h]
                 );
-                let mut m = mesh(
-                    &name,
-                    Finish::Hardware,
-                    json!({"kind": "bolt", "designation": spec.bolt.designation()}),
-                );
-                prism(c, s, radius, len, 12, &mut m);
-                shank_faces(c, s, radius, len, &mut m);
-                out.push(m);
+                out.push(super::bolt_solid(&name, &spec.bolt, c, s));
             }
         }
     }

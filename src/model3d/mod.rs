@@ -69,6 +69,20 @@ fn extras(p: &Part) -> serde_json::Value {
     })
 }
 
+/// A bolt's solid named `name`: a 12-sided prism of its shank (a true cylinder in STEP) of
+/// its length, centred at `c` along `axis` (metres).
+fn bolt_solid(name: &str, bolt: &crate::template::Bolt, c: Vec3, axis: Vec3) -> MeshPart {
+    let mut m = mesh(
+        name,
+        Finish::Hardware,
+        json!({"kind": "bolt", "designation": bolt.designation()}),
+    );
+    let (r, len) = (0.5 * bolt.diameter_mm() * 1e-3, bolt.length_mm * 1e-3);
+    prism(c, axis, r, len, 12, &mut m);
+    shank_faces(c, axis, r, len, &mut m);
+    m
+}
+
 /// The assembly as mesh groups (A families, G, hardware, glass).
 pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut a_parts = Vec::new();
@@ -309,16 +323,8 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let bolt_mesh =
         |p: &lamella_core::strips::LinePoint, bolt: &crate::template::Bolt, shift: f64| {
             let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-            let mut m = mesh(
-                &name,
-                Finish::Hardware,
-                json!({"kind": "bolt", "designation": bolt.designation()}),
-            );
-            let radius = 0.5 * bolt.diameter_mm() * 1e-3;
             let c = p.position + p.normal.normalize() * shift;
-            prism(c, p.normal, radius, bolt.length_mm * 1e-3, 12, &mut m);
-            shank_faces(c, p.normal, radius, bolt.length_mm * 1e-3, &mut m);
-            m
+            bolt_solid(&name, bolt, c, p.normal)
         };
     // A node joint's bolt runs on the hinge axis with its head over the stack; elsewhere the
     // bolt is centred on the node along the web normal.
@@ -331,17 +337,8 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         match (fab.joint.as_ref(), hinge.get(p.id.as_str())) {
             (Some(jr), Some(j)) => {
                 let (c, axis) = joint::node_bolt_centre(t, jr, j);
-                let bolt = &t.hardware.node_bolt;
                 let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-                let mut m = mesh(
-                    &name,
-                    Finish::Hardware,
-                    json!({"kind": "bolt", "designation": bolt.designation()}),
-                );
-                let (r, len) = (0.5 * bolt.diameter_mm() * 1e-3, bolt.length_mm * 1e-3);
-                prism(c, axis, r, len, 12, &mut m);
-                shank_faces(c, axis, r, len, &mut m);
-                hw.push(m);
+                hw.push(bolt_solid(&name, &t.hardware.node_bolt, c, axis));
             }
             _ => hw.push(bolt_mesh(p, &t.hardware.node_bolt, 0.0)),
         }
