@@ -62,18 +62,26 @@ pub fn place_beam_holes(
     };
     let w = lay.beam_depth_mm;
     let fit = &mut out.fit;
+    let slats: BTreeMap<&str, &lamella_fabrication::slats::Slat> =
+        set.slats.iter().map(|s| (s.id.as_str(), s)).collect();
+    let strips: BTreeMap<&str, &lamella_core::strips::Strip> =
+        set.strips.iter().map(|s| (s.id.as_str(), s)).collect();
+    // A beam strip's arc-length table serves the holes at both its ends.
+    let mut tables: BTreeMap<&str, Vec<(f64, f64)>> = BTreeMap::new();
     for j in joints {
         for end in &j.ends {
             let dir = j.dirs[end.family] * end.sign;
             let side = j.axis.cross(&dir);
             for id in &end.strips {
-                let Some(slat) = set.slats.iter().find(|s| &s.id == id) else {
+                let Some(&slat) = slats.get(id.as_str()) else {
                     continue;
                 };
-                let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
+                let Some(&strip) = strips.get(slat.strip.as_str()) else {
                     continue;
                 };
-                let table = arc_table(strip, slat);
+                let table = tables
+                    .entry(slat.id.as_str())
+                    .or_insert_with(|| arc_table(strip, slat));
                 let lam = strip.spec.boundary_offsets_m();
                 let (l0, span) = (lam[0].min(lam[1]), (lam[0] - lam[1]).abs());
                 let d = slat.offset_mm * 1e-3;
@@ -88,8 +96,7 @@ pub fn place_beam_holes(
                     .enumerate()
                 {
                     let start = [nominal_s * 1e-3, l0 + span * y / w];
-                    let point =
-                        |u: [f64; 2]| hole_centre(strip, &table, u[0], u[1], d).map(|h| h.0);
+                    let point = |u: [f64; 2]| hole_centre(strip, table, u[0], u[1], d).map(|h| h.0);
                     let Some(p0) = point(start) else {
                         pair[k] = [nominal_s, y];
                         continue;
