@@ -1,8 +1,8 @@
-//! `lamella build` for both scenarios, read back by the third-party readers: ezdxf (audit,
-//! units, closed outlines, margins, overlaps with shapely, holes inside parts and at the slat
-//! feature positions), rsvg-convert for every SVG, qpdf and pdftoppm for the book; schedule
-//! counts against counts derived here from the web topology; bad templates refused with
-//! nothing written; byte-identical rebuilds; a killed build leaves no folder. The readers are
+//! `lamella build` of the bamboo roof (the facade is in `facade.rs`), read back by the
+//! third-party readers: ezdxf (audit, units, closed outlines, margins, overlaps with shapely,
+//! holes inside parts and at the slat feature positions), rsvg-convert for every SVG, qpdf and
+//! pdftoppm for the book; schedule counts against counts derived here from the web topology;
+//! bad templates refused with nothing written; byte-identical rebuilds; a killed build leaves no folder. The readers are
 //! in `common::outputs`.
 
 mod common;
@@ -322,118 +322,6 @@ fn bamboo_roof_build_is_read_by_the_real_readers_and_counts_match_the_topology()
 }
 
 #[test]
-fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
-    let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("facade");
-    build("steel-glass-facade", &out);
-    check_cut_files(&out, 15.0);
-    check_documents(&out);
-    check_gltf(&out, "F");
-    check_step(&out);
-    let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
-    let web = lamella::pipeline::strip_web(&t).expect("web").web;
-    let any = |_: usize, _: usize| true;
-    let mut nodes = 0;
-    let mut segments = 0;
-    // Segments per A family, in the order of the web's A families (A1, A2).
-    let a_fams = web.families().with_role(lamella_core::Role::A);
-    let mut family_segments = [0u32; 2];
-    let mut panels = 0;
-    for (i, j, _) in web.vertices() {
-        let u = run_len(&web, i, j, Family::U, &any) >= 3;
-        let v = run_len(&web, i, j, Family::V, &any) >= 3;
-        nodes += (u && v) as u32;
-        // A segment starts at every vertex of an A lamella that has a successor on it.
-        for (fam, on) in [(Family::U, u), (Family::V, v)] {
-            let (di, dj) = fam.step();
-            if on
-                && web
-                    .offset(i, j, di, dj)
-                    .and_then(|(a, b)| web.position(a, b))
-                    .is_some()
-            {
-                segments += 1;
-                family_segments[usize::from(a_fams[0] != fam)] += 1;
-            }
-        }
-        let g = web.families().with_role(lamella_core::Role::G)[0];
-        let (gi, gj) = g.step();
-        let corner = |di: i64, dj: i64| {
-            web.offset(i, j, di, dj)
-                .and_then(|(a, b)| web.position(a, b))
-                .is_some()
-        };
-        panels += (corner(gi, gj) && corner(1, 0) && corner(gi + 1, gj)) as u32;
-    }
-    eprintln!("facade topology: {nodes} nodes, {segments} A segments, {panels} panels");
-    assert_eq!(hardware_count(&out, "node bolt"), nodes);
-    assert_eq!(
-        part_quantity(&out, "parts.csv", |r| r["kind"] == "beam strip"),
-        2 * segments
-    );
-    // The node joint: three ears, two sleeves and a mullion seat per node; each segment has
-    // two ends, each end two webs (upper and lower), two packers and two joint bolts.
-    let ends = [2 * family_segments[0], 2 * family_segments[1]];
-    let qty = |id: &str| part_quantity(&out, "blocks_spacers.csv", |r| r["id"] == id);
-    assert_eq!(qty("F-JNT-EAR"), 3 * nodes);
-    assert_eq!(qty("F-JNT-SLV"), 2 * nodes);
-    assert_eq!(qty("F-JNT-SEAT"), nodes);
-    assert_eq!(
-        qty("F-JNT-W") + qty("F-JNT-WU") + qty("F-JNT-WM"),
-        2 * (ends[0] + ends[1])
-    );
-    assert_eq!(qty("F-JNT-PK"), 2 * (ends[0] + ends[1]));
-    assert_eq!(hardware_count(&out, "joint bolt"), 2 * (ends[0] + ends[1]));
-    // Each beam strip: two joint holes at each end.
-    for r in csv(&out, "parts.csv")
-        .iter()
-        .filter(|r| r["kind"] == "beam strip")
-    {
-        let holes: u32 = r["hole_count"].parse().expect("holes");
-        assert!(holes >= 4, "{}: {holes} holes", r["id"]);
-    }
-    assert_eq!(csv(&out, "panels.csv").len() as u32, panels);
-    // Mullions: one hole at every node of every G line (each vertex lies on one), none nearer
-    // a piece's end than 1.2 hole diameters, every piece within the 6 m bar.
-    let g = web.families().with_role(lamella_core::Role::G)[0];
-    let g_nodes = web
-        .vertices()
-        .filter(|&(i, j, _)| run_len(&web, i, j, g, &any) >= 2)
-        .count();
-    let mut mullion_holes = 0;
-    for r in csv(&out, "cutlist.csv")
-        .iter()
-        .filter(|r| r["kind"] == "mullion")
-    {
-        let len: f64 = r["length_mm"].parse().expect("length");
-        assert!(len <= 6000.0, "{}: {len} mm", r["id"]);
-        for x in r["holes_at_mm"].split_whitespace() {
-            let x: f64 = x.parse().expect("hole");
-            assert!(
-                x >= 1.2 * 17.5 && x <= len - 1.2 * 17.5,
-                "{}: hole at {x} of {len} mm",
-                r["id"]
-            );
-            mullion_holes += 1;
-        }
-    }
-    assert_eq!(mullion_holes, g_nodes);
-    // Cold bending of the laminated panels: each 6 mm ply bends on its own to the mullions'
-    // radius, σ = E · (t_ply / 2) / R with E = 70 GPa, within the 20 MPa limit.
-    for r in csv(&out, "panels.csv") {
-        let radius: f64 = r["bend_radius_m"].parse().expect("radius");
-        let stress: f64 = r["bend_stress_mpa"].parse().expect("stress");
-        let expected = 70e3 * 0.5 * 6e-3 / radius;
-        assert!(
-            (stress - expected).abs() <= 0.01 + expected * 1e-3,
-            "{}: {stress} MPa, expected {expected:.2}",
-            r["id"]
-        );
-        assert_eq!(r["bend_ok"], "yes", "{}: {stress} MPa", r["id"]);
-    }
-}
-
-#[test]
 fn bad_template_values_are_refused_and_nothing_is_written() {
     let base = std::fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
@@ -477,65 +365,6 @@ fn bad_template_values_are_refused_and_nothing_is_written() {
         }
         refuse_template(&text, fragment);
     }
-}
-
-#[test]
-fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
-    let base = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/steel-glass-facade.toml"),
-    )
-    .expect("template");
-    let joint_start = base.find("[joint]").expect("joint table");
-    let joint_end = joint_start + base[joint_start..].find("\n\n").expect("table end");
-    let without_joint = format!("{}{}", &base[..joint_start], &base[joint_end..]);
-    let cases = [
-        (
-            base.replace("length_mm = 280.0", "length_mm = 160.0"),
-            "too short",
-        ),
-        (
-            base.replace("ear_length_mm = 220.0", "ear_length_mm = 260.0"),
-            "past the beam ends",
-        ),
-        (
-            base.replace("web_thickness_mm = 30.0", "web_thickness_mm = 45.0"),
-            "does not fit the beams' 40 mm twin gap",
-        ),
-        (
-            base.replace("hole_offset_mm = 45.0", "hole_offset_mm = 70.0"),
-            "joint.hole_offset_mm",
-        ),
-        (
-            base.replace(
-                "thread = \"M16\", length_mm = 80.0",
-                "thread = \"M12\", length_mm = 80.0",
-            ),
-            "differs from the node bolt",
-        ),
-        (without_joint, "need a [joint] table"),
-    ];
-    for (text, fragment) in cases {
-        assert_ne!(text, base, "{fragment}: the case changes nothing");
-        refuse_template(&text, fragment);
-    }
-}
-
-/// `build` of template text `text` exits 2 with `fragment` in its message and writes nothing.
-fn refuse_template(text: &str, fragment: &str) {
-    let dir = tempfile::tempdir().expect("tmp");
-    let file = dir.path().join("bad.toml");
-    std::fs::write(&file, text).expect("write");
-    let out = dir.path().join("o");
-    assert_refused(
-        &[
-            "build",
-            file.to_str().expect("utf8"),
-            "-o",
-            out.to_str().expect("utf8"),
-        ],
-        dir.path(),
-        fragment,
-    );
 }
 
 #[test]

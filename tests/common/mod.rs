@@ -97,3 +97,21 @@ pub fn assert_refused(args: &[&str], dir: &Path, fragment: &str) {
     );
     assert!(!dir.join("o").exists(), "{fragment}: something was written");
 }
+
+/// `build` of template text `text` exits 2 with `fragment` in its message and writes nothing.
+pub fn refuse_template(text: &str, fragment: &str) {
+    let dir = tempfile::tempdir().expect("tmp");
+    let file = dir.path().join("bad.toml");
+    std::fs::write(&file, text).expect("write");
+    let out = dir.path().join("o");
+    assert_refused(
+        &[
+            "build",
+            file.to_str().expect("utf8"),
+            "-o",
+            out.to_str().expect("utf8"),
+        ],
+        dir.path(),
+        fragment,
+    );
+}
