@@ -18,6 +18,33 @@ pub enum WebError {
     /// A coordinate that is NaN or infinite.
     #[error("non-finite coordinate at {0}")]
     NonFinite(String),
+    /// A coordinate farther than [`crate::web::MAX_COORD_M`] from the origin: squared lengths
+    /// and normals of such a web overflow or lose every digit.
+    #[error(
+        "coordinate {value:e} at {at} is outside the ±{limit:e} m range a web may span \
+         (positions are in metres; larger values overflow the residuals)"
+    )]
+    CoordinateRange { at: String, value: f64, limit: f64 },
+    /// A quantity computed from the web (mean edge, normal, residual, turning angle) that came
+    /// out NaN or infinite: never reported as a pass.
+    #[error(
+        "{quantity} is not finite ({value}){}",
+        .at.as_ref().map_or(String::new(), |a| format!(" at {a}"))
+    )]
+    NonFiniteResult {
+        quantity: String,
+        value: f64,
+        at: Option<String>,
+    },
+    /// A web or scenario larger than what Lamella processes in its stated time budget.
+    #[error("{what} has {count} {unit}, more than the limit of {limit} {unit} ({why})")]
+    TooLarge {
+        what: String,
+        count: usize,
+        limit: usize,
+        unit: &'static str,
+        why: String,
+    },
     /// Grid indices, duplicates, isolated vertices or disconnected pieces.
     #[error("invalid grid: {0}")]
     Grid(String),
@@ -30,6 +57,10 @@ pub enum WebError {
     /// Generator parameters that do not describe a valid surface or web.
     #[error("generator: {0}")]
     Generator(String),
+    /// Guided projection failed or its edits cannot be set up (a sentence, never solver
+    /// internals).
+    #[error("optimizer: {0}")]
+    Optimize(String),
     /// A strip that cannot be built (degenerate ruling, too few nodes), named by its ID.
     #[error("strip {strip}: {message}")]
     Strip { strip: String, message: String },

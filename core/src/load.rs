@@ -5,7 +5,7 @@ use std::path::Path;
 use crate::detect::{Detection, detect};
 use crate::error::WebError;
 use crate::gridify::grid_from_mesh;
-use crate::obj::parse_obj;
+use crate::obj::parse_obj_bytes;
 use crate::web::{Families, Family, Role, Web, WebType};
 use crate::webjson::from_json;
 
@@ -50,21 +50,17 @@ pub fn read_web_file(path: &Path) -> Result<(Web, Vec<String>), WebError> {
         )));
     }
     let bytes = std::fs::read(path).map_err(io)?;
-    let text = String::from_utf8(bytes).map_err(|e| WebError::Io {
-        path: path.display().to_string(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
-    })?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("obj") => {
-            let mesh = parse_obj(&text)?;
+            let mesh = parse_obj_bytes(&bytes)?;
             let g = grid_from_mesh(&mesh)?;
             Ok((g.web, g.warnings))
         }
-        Some("json") => Ok((from_json(&text)?, Vec::new())),
+        Some("json") => Ok((from_json(utf8_text(&bytes)?)?, Vec::new())),
         _ => Err(WebError::Io {
             path: path.display().to_string(),
             source: std::io::Error::new(
@@ -73,6 +69,19 @@ pub fn read_web_file(path: &Path) -> Result<(Web, Vec<String>), WebError> {
             ),
         }),
     }
+}
+
+/// The text of a UTF-8 file; an error names the line and column of the first byte that is not
+/// UTF-8.
+fn utf8_text(bytes: &[u8]) -> Result<&str, WebError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let good = &bytes[..e.valid_up_to()];
+        let line = good.iter().filter(|&&b| b == b'\n').count() + 1;
+        let col = good.len() - good.iter().rposition(|&b| b == b'\n').map_or(0, |p| p + 1) + 1;
+        WebError::Json(format!(
+            "invalid utf-8 at line {line} column {col}: a web file is UTF-8 text"
+        ))
+    })
 }
 
 /// Reads a web file and settles its families according to `request`.

@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use crate::error::WebError;
-use crate::web::{Vec3, Web};
+use crate::web::{MAX_WEB_VERTICES, Vec3, Web, check_position, check_vertex_count};
 
 /// A parsed OBJ mesh: positions (metres, as written) and quad faces as 0-based vertex indices.
 #[derive(Debug, Clone, Default)]
@@ -43,10 +43,30 @@ impl ObjMesh {
 /// coordinates, groups, objects, smoothing and materials. Everything else is an error: a web
 /// file with lines or free-form curves in it is not what the user meant to send.
 pub fn parse_obj(text: &str) -> Result<ObjMesh, WebError> {
+    parse_obj_bytes(text.as_bytes())
+}
+
+/// [`parse_obj`] on the bytes of a file: a UTF-8 byte order mark is skipped, lines end with
+/// LF, CR LF or a lone CR, and comments (`#` to the end of the line) may hold any bytes
+/// (a Latin-1 `ü` from an old exporter); the rest of a line must be UTF-8.
+pub fn parse_obj_bytes(bytes: &[u8]) -> Result<ObjMesh, WebError> {
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     let mut mesh = ObjMesh::default();
-    for (k, raw) in text.lines().enumerate() {
+    for (k, raw) in split_lines(bytes).enumerate() {
         let line = k + 1;
-        let content = raw.split('#').next().unwrap_or("").trim();
+        let content = raw.split(|&b| b == b'#').next().unwrap_or(&[]);
+        let content = std::str::from_utf8(content).map_err(|e| {
+            let col = e.valid_up_to() + 1;
+            let byte = content.get(e.valid_up_to()).copied().unwrap_or(0);
+            syntax(
+                line,
+                format!(
+                    "invalid utf-8 (byte 0x{byte:02x} at column {col}); outside comments an \
+                     OBJ web must be UTF-8 text"
+                ),
+            )
+        })?;
+        let content = content.trim();
         if content.is_empty() {
             continue;
         }
@@ -60,22 +80,28 @@ pub fn parse_obj(text: &str) -> Result<ObjMesh, WebError> {
                 if !matches!(rest.len(), 3 | 4 | 6 | 7) {
                     return Err(syntax(
                         line,
-                        format!("vertex has {} numbers, expected 3 coordinates", rest.len()),
+                        format!(
+                            "vertex has {} numbers, expected 3 coordinates (and optionally a \
+                             weight or an RGB colour)",
+                            rest.len()
+                        ),
                     ));
                 }
-                let mut c = [0.0; 3];
+                let mut c = [0.0; 7];
                 for (slot, tok) in c.iter_mut().zip(&rest) {
                     *slot = tok
                         .parse::<f64>()
                         .map_err(|_| syntax(line, format!("`{tok}` is not a number")))?;
                 }
-                if c.iter().any(|x| !x.is_finite()) {
-                    return Err(WebError::NonFinite(format!(
-                        "vertex {} (line {line})",
-                        mesh.positions.len() + 1
-                    )));
+                let p = Vec3::new(c[0], c[1], c[2]);
+                check_position(&p, || {
+                    format!("vertex {} (line {line})", mesh.positions.len() + 1)
+                })?;
+                if mesh.positions.len() == MAX_WEB_VERTICES {
+                    let total = mesh.positions.len() + 1 + count_vertex_lines(bytes, k + 1);
+                    check_vertex_count("the OBJ file", total)?;
                 }
-                mesh.positions.push(Vec3::new(c[0], c[1], c[2]));
+                mesh.positions.push(p);
                 mesh.vertex_lines.push(line);
             }
             "f" => {
@@ -129,6 +155,39 @@ pub fn parse_obj(text: &str) -> Result<ObjMesh, WebError> {
         return Err(WebError::ObjTopology("the file has no faces".into()));
     }
     Ok(mesh)
+}
+
+/// Lines of `bytes`, ended by LF, CR LF or a lone CR (without the ending).
+fn split_lines(bytes: &[u8]) -> impl Iterator<Item = &[u8]> {
+    let mut rest = bytes;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        let end = rest
+            .iter()
+            .position(|&b| b == b'\n' || b == b'\r')
+            .unwrap_or(rest.len());
+        let line = &rest[..end];
+        let skip = match rest.get(end..end + 2) {
+            Some(b"\r\n") => 2,
+            _ if end < rest.len() => 1,
+            _ => 0,
+        };
+        rest = &rest[end + skip..];
+        Some(line)
+    })
+}
+
+/// Vertex lines (`v ...`) after the first `skip` lines, for the size message.
+fn count_vertex_lines(bytes: &[u8], skip: usize) -> usize {
+    split_lines(bytes)
+        .skip(skip)
+        .filter(|l| {
+            let t = l.trim_ascii_start();
+            t.starts_with(b"v ") || t.starts_with(b"v\t")
+        })
+        .count()
 }
 
 fn syntax(line: usize, message: impl Into<String>) -> WebError {

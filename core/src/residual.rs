@@ -263,6 +263,13 @@ pub fn residuals(web: &Web, families: &Families) -> Result<ResidualReport, WebEr
         )));
     }
     let l = web.mean_edge_length();
+    if !l.is_finite() {
+        return Err(WebError::NonFiniteResult {
+            quantity: "the mean edge length".into(),
+            value: l,
+            at: None,
+        });
+    }
     if !(l > 0.0) {
         return Err(WebError::Grid(
             "the web has no edge of positive length".into(),
@@ -350,11 +357,32 @@ pub fn residuals(web: &Web, families: &Families) -> Result<ResidualReport, WebEr
             stat: other_acc[k].stat(),
         });
     }
-    let turning = families
+    let turning: Vec<Turning> = families
         .assigned()
         .into_iter()
         .map(|(f, _)| turning(web, f))
         .collect();
+    let at = |w: Option<(usize, usize)>| w.map(|(i, j)| format!("vertex {}", node_id(i, j)));
+    for r in &out {
+        for value in [r.stat.max, r.stat.rms] {
+            if !value.is_finite() {
+                return Err(WebError::NonFiniteResult {
+                    quantity: format!("the {} residual", r.kind.key()),
+                    value,
+                    at: at(r.stat.worst),
+                });
+            }
+        }
+    }
+    for t in &turning {
+        if !t.max_deg.is_finite() {
+            return Err(WebError::NonFiniteResult {
+                quantity: format!("the turning angle along {}", t.family.name()),
+                value: t.max_deg,
+                at: at(t.worst),
+            });
+        }
+    }
     Ok(ResidualReport {
         mean_edge_m: l,
         residuals: out,
@@ -382,7 +410,7 @@ pub fn turning(web: &Web, family: Family) -> Turning {
             continue;
         }
         let ang = (a.dot(&b) / denom).clamp(-1.0, 1.0).acos().to_degrees();
-        if best.worst.is_none() || ang > best.max_deg {
+        if best.worst.is_none() || ang > best.max_deg || ang.is_nan() {
             best.max_deg = ang;
             best.worst = Some((i, j));
         }

@@ -71,9 +71,7 @@ impl Web {
                     "vertex ({i}, {j}) lies outside the {rows} x {cols} grid"
                 )));
             }
-            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
-                return Err(WebError::NonFinite(format!("vertex {}", node_id(i, j))));
-            }
+            check_position(&p, || format!("vertex {}", node_id(i, j)))?;
             let slot = &mut positions[i * cols + j];
             if slot.is_some() {
                 return Err(WebError::Grid(format!(
@@ -125,12 +123,9 @@ impl Web {
         for (k, slot) in out.positions.iter_mut().enumerate() {
             if slot.is_some() {
                 let p = *it.next().unwrap_or(&Vec3::zeros());
-                if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
-                    return Err(WebError::NonFinite(format!(
-                        "vertex {}",
-                        node_id(k / self.cols, k % self.cols)
-                    )));
-                }
+                check_position(&p, || {
+                    format!("vertex {}", node_id(k / self.cols, k % self.cols))
+                })?;
                 *slot = Some(p);
             }
         }
@@ -427,6 +422,45 @@ impl Web {
 /// Largest grid (rows × cols) accepted, about 2000 × 2000: protects against absurd sizes in
 /// hand-written files (the presence mask is allocated for the whole grid).
 pub const MAX_GRID_CELLS: usize = 4_000_000;
+
+/// Largest distance of a coordinate from the origin (metres), 1000 km: far beyond any
+/// building, and small enough that squared lengths (~1e13) and the cross products of the
+/// residuals (~1e25) keep their digits. Beyond it residuals overflow to infinity or NaN.
+pub const MAX_COORD_M: f64 = 1e6;
+
+/// Most vertices a web read from a file may have (`check`, `import`, `optimize`): `check` of
+/// a 500 × 500 grid takes about 7 s on two cores, a 2000 × 2000 grid took minutes and 2.6 GB.
+pub const MAX_WEB_VERTICES: usize = 250_000;
+
+/// `Ok` when every coordinate of `p` is finite and within [`MAX_COORD_M`]; `at` names the
+/// vertex for the message.
+pub fn check_position(p: &Vec3, at: impl FnOnce() -> String) -> Result<(), WebError> {
+    if p.iter().any(|x| !x.is_finite()) {
+        return Err(WebError::NonFinite(at()));
+    }
+    if let Some(&value) = p.iter().find(|x| x.abs() > MAX_COORD_M) {
+        return Err(WebError::CoordinateRange {
+            at: at(),
+            value,
+            limit: MAX_COORD_M,
+        });
+    }
+    Ok(())
+}
+
+/// `Ok` when a web of `count` vertices is within [`MAX_WEB_VERTICES`]; `what` names it.
+pub fn check_vertex_count(what: &str, count: usize) -> Result<(), WebError> {
+    if count <= MAX_WEB_VERTICES {
+        return Ok(());
+    }
+    Err(WebError::TooLarge {
+        what: what.to_string(),
+        count,
+        limit: MAX_WEB_VERTICES,
+        unit: "vertices",
+        why: "the limit of the web readers, see README: Size limits".into(),
+    })
+}
 
 /// Shortest grid edge accepted (metres): a nanometre, far below any printed coordinate.
 pub const MIN_EDGE_M: f64 = 1e-9;

@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::WebError;
 use crate::web::{
-    Closure, Crop, Families, Family, Refinement, Role, Vec3, VertexTag, Web, node_id,
+    Closure, Crop, Families, Family, Refinement, Role, Vec3, VertexTag, Web, check_position,
+    check_vertex_count, node_id,
 };
 
 /// The `format` tag of a web file.
@@ -116,8 +117,11 @@ pub fn to_json(web: &Web) -> String {
 }
 
 /// Parses and validates `web.json` text.
+/// A UTF-8 byte order mark before the document is skipped.
 pub fn from_json(text: &str) -> Result<Web, WebError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let doc: WebJson = serde_json::from_str(text).map_err(|e| WebError::Json(e.to_string()))?;
+    check_vertex_count("the web", doc.vertices.len())?;
     if doc.format != FORMAT {
         return Err(WebError::Json(format!(
             "`format` is `{}`, expected `{FORMAT}`",
@@ -149,10 +153,9 @@ pub fn from_json(text: &str) -> Result<Web, WebError> {
         let (i, j) = (v.i as usize, v.j as usize);
         rows = rows.max(i + 1);
         cols = cols.max(j + 1);
-        if v.p.iter().any(|x| !x.is_finite()) {
-            return Err(WebError::NonFinite(format!("vertices[{k}] ({i}, {j})")));
-        }
-        verts.push((i, j, Vec3::new(v.p[0], v.p[1], v.p[2])));
+        let p = Vec3::new(v.p[0], v.p[1], v.p[2]);
+        check_position(&p, || format!("vertices[{k}] ({})", node_id(i, j)))?;
+        verts.push((i, j, p));
     }
     let closure = match &doc.grid {
         Some(g) => {
@@ -190,7 +193,10 @@ pub fn from_json(text: &str) -> Result<Web, WebError> {
     }
     let web = Web::try_new(rows, cols, closure, verts)?.with_families(families);
     let web = match doc.crop {
-        Some(c) => web.with_crop(c),
+        Some(c) => {
+            check_crop(&c)?;
+            web.with_crop(c)
+        }
         None => web,
     };
     let Some(refinement) = doc.refinement else {
@@ -212,6 +218,29 @@ pub fn from_json(text: &str) -> Result<Web, WebError> {
         tags[v.i as usize * cols + v.j as usize] = Some(tag);
     }
     web.with_refinement(refinement, tags)
+}
+
+/// Crop planes need a point within the coordinate range and a finite, non-zero normal; plan
+/// polygon corners within the range.
+fn check_crop(c: &Crop) -> Result<(), WebError> {
+    for (list, planes) in [("planes", &c.planes), ("boundaries", &c.boundaries)] {
+        for (k, pl) in planes.iter().enumerate() {
+            let at = || format!("crop.{list}[{k}].point");
+            check_position(&Vec3::from(pl.point), at)?;
+            let n = Vec3::from(pl.normal);
+            if !(n.norm().is_finite() && n.norm() > 0.0) {
+                return Err(WebError::Json(format!(
+                    "crop.{list}[{k}].normal must be a finite, non-zero vector"
+                )));
+            }
+        }
+    }
+    for (k, xy) in c.polygon_xy.iter().enumerate() {
+        check_position(&Vec3::new(xy[0], xy[1], 0.0), || {
+            format!("crop.polygon_xy[{k}]")
+        })?;
+    }
+    Ok(())
 }
 
 /// Parses `N017-042` into `(17, 42)`.

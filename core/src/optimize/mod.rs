@@ -130,12 +130,25 @@ pub struct OptimizeReport {
     pub history: Vec<IterationInfo>,
 }
 
+/// Most vertices [`optimize`] takes (a refined web counts all its vertices): a 20,534-vertex
+/// web takes 3.2 s per iteration on two cores.
+pub const MAX_OPTIMIZE_VERTICES: usize = 20_000;
+
 /// Runs guided projection on `web` (its families must be set) with optional design edits.
 pub fn optimize(
     web: &Web,
     edits: &Edits,
     opts: &OptimizeOptions,
 ) -> Result<(Web, OptimizeReport), WebError> {
+    if web.vertex_count() > MAX_OPTIMIZE_VERTICES {
+        return Err(WebError::TooLarge {
+            what: "the web to optimize".into(),
+            count: web.vertex_count(),
+            limit: MAX_OPTIMIZE_VERTICES,
+            unit: "vertices",
+            why: "about 3 s per iteration at the limit on two cores, up to 50 iterations".into(),
+        });
+    }
     let families = web.families();
     let initial = residuals(web, &families)?;
     let start = Instant::now();
@@ -264,7 +277,7 @@ pub fn optimize(
                     rejected += 1;
                     eps *= 10.0;
                     if rejected > 6 {
-                        return Err(WebError::Generator(format!(
+                        return Err(WebError::Optimize(format!(
                             "optimization stopped at iteration {it}: every step folds the web \
                              ({what})"
                         )));

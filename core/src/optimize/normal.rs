@@ -98,14 +98,19 @@ impl NormalSystem {
             SymmetricOrdering::Amd,
             params,
         )
-        .map_err(|e| WebError::Generator(format!("symbolic factorization failed: {e:?}")))?;
+        .map_err(|_| {
+            WebError::Optimize(
+                "the normal equations are too large to factorize (out of index range or memory)"
+                    .into(),
+            )
+        })?;
         let factor = vec![0.0; symbolic.len_val()];
         let req = StackReq::any_of(&[
             symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
             symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
         ]);
         let work = MemBuffer::try_new(req)
-            .map_err(|_| WebError::Generator("out of memory for the factorization".into()))?;
+            .map_err(|_| WebError::Optimize("out of memory for the factorization".into()))?;
         Ok(NormalSystem {
             n,
             pattern,
@@ -163,7 +168,14 @@ impl NormalSystem {
                 stack,
                 Default::default(),
             )
-            .map_err(|e| WebError::Generator(format!("normal equations not positive: {e:?}")))?;
+            .map_err(|_| {
+                WebError::Optimize(
+                    "the linearised constraints cannot be solved even with the largest \
+                     regularisation: some value is out of range (a huge weight or target) or \
+                     the edits contradict each other"
+                        .into(),
+                )
+            })?;
         Ok(())
     }
 

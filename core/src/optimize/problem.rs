@@ -182,7 +182,7 @@ impl Problem {
                 continue;
             };
             if !(h.weight.is_finite() && h.weight > 0.0) {
-                return Err(WebError::Generator(format!(
+                return Err(WebError::Optimize(format!(
                     "handle {}: weight {} must be positive",
                     node_id(h.node.0, h.node.1),
                     h.weight
@@ -205,7 +205,7 @@ impl Problem {
         for pl in &edits.planes {
             let len = pl.normal.norm();
             if !(len > 0.0 && len.is_finite()) {
-                return Err(WebError::Generator(format!(
+                return Err(WebError::Optimize(format!(
                     "plane `{}` has no normal",
                     pl.label
                 )));
@@ -231,7 +231,7 @@ impl Problem {
         let mut curves = Vec::new();
         for (ci, c) in edits.curves.iter().enumerate() {
             if c.points_m.len() < 2 || !(c.weight.is_finite() && c.weight > 0.0) {
-                return Err(WebError::Generator(format!(
+                return Err(WebError::Optimize(format!(
                     "curve {ci}: needs at least two points and a positive weight"
                 )));
             }
@@ -260,9 +260,7 @@ impl Problem {
         let mut surfaces = Vec::new();
         for (si, sf) in edits.surfaces.iter().enumerate() {
             if sf.triangles.is_empty() {
-                return Err(WebError::Generator(format!(
-                    "surface {si} has no triangles"
-                )));
+                return Err(WebError::Optimize(format!("surface {si} has no triangles")));
             }
             surfaces.push(sf.triangles.iter().map(|t| t.map(|p| p / scale)).collect());
             let nodes: Vec<(usize, usize)> = if sf.nodes.is_empty() {
@@ -296,7 +294,7 @@ impl Problem {
                 .into_iter()
                 .find(|l| l.contains(&kl.node))
             else {
-                return Err(WebError::Generator(format!(
+                return Err(WebError::Optimize(format!(
                     "keep-length: no {} polyline through {}",
                     kl.family.name(),
                     node_id(kl.node.0, kl.node.1)
@@ -304,7 +302,7 @@ impl Problem {
             };
             let ids: Vec<u32> = line.iter().filter_map(|&(i, j)| base(i, j)).collect();
             if ids.len() < 2 || !(kl.weight.is_finite() && kl.weight > 0.0) {
-                return Err(WebError::Generator(format!(
+                return Err(WebError::Optimize(format!(
                     "keep-length through {}: the polyline is a single vertex or the weight is \
                      not positive",
                     node_id(kl.node.0, kl.node.1)
@@ -318,7 +316,7 @@ impl Problem {
         }
         if let Some(na) = edits.node_angle {
             if a.len() < 2 || !(na.weight.is_finite() && na.weight > 0.0) {
-                return Err(WebError::Generator(
+                return Err(WebError::Optimize(
                     "a node angle needs two A families and a positive weight".into(),
                 ));
             }
@@ -490,7 +488,7 @@ fn base_checked(
 ) -> Result<Option<u32>, WebError> {
     let (i, j) = node;
     if i >= web.rows() || j >= web.cols() || vid[i * web.cols() + j].is_none() {
-        return Err(WebError::Generator(format!(
+        return Err(WebError::Optimize(format!(
             "edit names vertex {} which the web does not have",
             node_id(i, j)
         )));
