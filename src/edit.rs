@@ -65,6 +65,7 @@ pub struct EditSpec {
 #[serde(deny_unknown_fields)]
 pub struct CurveSpec {
     pub nodes: Vec<String>,
+    #[serde(deserialize_with = "crate::template::exact_vec")]
     pub points_m: Vec<[f64; 3]>,
     #[serde(default = "one")]
     pub weight: f64,
@@ -109,11 +110,11 @@ fn tenth() -> f64 {
 pub struct HandleSpec {
     #[serde(default)]
     pub node: Option<String>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::template::exact_opt")]
     pub near_m: Option<[f64; 3]>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::template::exact_opt")]
     pub target_m: Option<[f64; 3]>,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::template::exact_opt")]
     pub offset_m: Option<[f64; 3]>,
     #[serde(default = "one")]
     pub weight: f64,
@@ -138,8 +139,9 @@ pub enum Select {
 pub struct PlaneSpec {
     #[serde(default)]
     pub label: String,
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::template::exact_opt")]
     pub point_m: Option<[f64; 3]>,
+    #[serde(deserialize_with = "crate::template::exact")]
     pub normal: [f64; 3],
     #[serde(default)]
     pub select: Option<Select>,
@@ -149,7 +151,9 @@ pub struct PlaneSpec {
 
 impl EditSpec {
     /// Parses an edit file.
+    /// A UTF-8 byte order mark before the text is skipped.
     pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, CliError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         toml::from_str(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))
     }
 
@@ -178,11 +182,16 @@ impl EditSpec {
                     )));
                 }
             };
-            if !(h.weight.is_finite() && h.weight > 0.0 && target.iter().all(|v| v.is_finite())) {
-                return Err(CliError::Input(format!(
-                    "{key}: weight and target must be finite, weight positive"
-                )));
+            if let Some(p) = h.near_m {
+                in_range(&format!("{key}.near_m"), &p)?;
             }
+            let what = if h.target_m.is_some() {
+                "target_m"
+            } else {
+                "offset_m"
+            };
+            in_range(&format!("{key}.{what}"), &[target.x, target.y, target.z])?;
+            weight(&format!("{key}.weight"), h.weight)?;
             edits.handles.push(Handle {
                 node,
                 target_m: target,
@@ -210,9 +219,7 @@ impl EditSpec {
                     )));
                 }
             };
-            if !point.iter().all(|v| v.is_finite()) {
-                return Err(CliError::Input(format!("{key}: point is not finite")));
-            }
+            in_range(&format!("{key}: point_m"), &[point.x, point.y, point.z])?;
             let mut nodes = Vec::new();
             if pl.select.is_some() {
                 nodes.extend(
@@ -238,11 +245,13 @@ impl EditSpec {
             let key = format!("curve[{k}]");
             let nodes = parse_nodes(web, &c.nodes, &key)?;
             let pts: Vec<Vec3> = c.points_m.iter().map(|p| Vec3::from(*p)).collect();
-            if pts.len() < 2 || pts.iter().any(|p| !p.iter().all(|v| v.is_finite())) {
-                return Err(CliError::Input(format!(
-                    "{key}: needs at least two finite points"
-                )));
+            if pts.len() < 2 {
+                return Err(CliError::Input(format!("{key}: needs at least two points")));
             }
+            for (m, p) in c.points_m.iter().enumerate() {
+                in_range(&format!("{key}.points_m[{m}]"), p)?;
+            }
+            weight(&format!("{key}.weight"), c.weight)?;
             edits.curves.push(CurveGlide {
                 nodes,
                 points_m: pts,
@@ -267,6 +276,7 @@ impl EditSpec {
                     kl.family
                 ))
             })?;
+            weight(&format!("{key}.weight"), kl.weight)?;
             edits.lengths.push(KeepLength {
                 family,
                 node: parse_node(web, &kl.node, &key)?,
@@ -274,11 +284,13 @@ impl EditSpec {
             });
         }
         if let Some(na) = &self.node_angle {
-            if !(na.degrees > 0.0 && na.degrees < 180.0 && na.weight > 0.0) {
-                return Err(CliError::Input(
-                    "node_angle: degrees in (0, 180) and a positive weight".into(),
-                ));
+            if !(na.degrees > 0.0 && na.degrees < 180.0) {
+                return Err(CliError::Input(format!(
+                    "node_angle.degrees: {} must lie strictly between 0 and 180",
+                    na.degrees
+                )));
             }
+            weight("node_angle.weight", na.weight)?;
             edits.node_angle = Some(NodeAngle {
                 degrees: na.degrees,
                 weight: na.weight,
@@ -286,6 +298,26 @@ impl EditSpec {
         }
         Ok(edits)
     }
+}
+
+/// Largest weight of an edit, relative to the hard constraints (weight 1): beyond it the
+/// normal equations lose the constraints' digits.
+pub const MAX_EDIT_WEIGHT: f64 = 1e3;
+
+/// `Ok` for a weight in (0, [`MAX_EDIT_WEIGHT`]], else an error naming `key`.
+fn weight(key: &str, w: f64) -> Result<(), CliError> {
+    if w > 0.0 && w <= MAX_EDIT_WEIGHT {
+        return Ok(());
+    }
+    Err(CliError::Input(format!(
+        "{key}: {w} must be positive and at most {MAX_EDIT_WEIGHT:e}"
+    )))
+}
+
+/// `Ok` for a point whose coordinates are finite and within the web's coordinate range.
+fn in_range(key: &str, p: &[f64; 3]) -> Result<(), CliError> {
+    lamella_core::web::check_position(&Vec3::from(*p), || key.to_string())
+        .map_err(|e| CliError::Input(e.to_string()))
 }
 
 /// Triangles of an OBJ mesh (faces fanned), for reference surfaces.
@@ -296,11 +328,17 @@ fn obj_triangles(text: &str) -> Result<Vec<[Vec3; 3]>, String> {
         let mut t = line.split_whitespace();
         match t.next() {
             Some("v") => {
-                let c: Vec<f64> = t.take(3).filter_map(|x| x.parse().ok()).collect();
-                if c.len() != 3 || c.iter().any(|x| !x.is_finite()) {
-                    return Err(format!("line {}: bad vertex", k + 1));
+                let c: Vec<f64> = t
+                    .map(|x| x.parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| format!("line {}: bad vertex (not a number)", k + 1))?;
+                if !matches!(c.len(), 3 | 4 | 6 | 7) {
+                    return Err(format!("line {}: a vertex needs 3 coordinates", k + 1));
                 }
-                v.push(Vec3::new(c[0], c[1], c[2]));
+                let p = Vec3::new(c[0], c[1], c[2]);
+                lamella_core::web::check_position(&p, || format!("line {}", k + 1))
+                    .map_err(|e| e.to_string())?;
+                v.push(p);
             }
             Some("f") => {
                 let idx: Vec<usize> = t

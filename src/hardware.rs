@@ -12,21 +12,31 @@ pub struct HardwareLine {
     pub spare: u32,
 }
 
-fn spare(count: u32, percent: f64) -> u32 {
-    (count as f64 * percent / 100.0).ceil() as u32
+/// `percent` of `count`, rounded up, in exact integer arithmetic on hundredths of a percent
+/// (the template keeps `spare_percent` within 0–100, so the spare never exceeds the count).
+fn spare(count: u32, percent: f64) -> Result<u32, String> {
+    let hundredths = (percent * 100.0).round();
+    if !(0.0..=1e4).contains(&hundredths) {
+        return Err(format!(
+            "`hardware.spare_percent`: {percent} is outside the range 0–100 %"
+        ));
+    }
+    let s = (u64::from(count) * hundredths as u64).div_ceil(10_000);
+    u32::try_from(s).map_err(|_| format!("spare count {s} does not fit the schedule"))
 }
 
 /// The hardware lines for `nodes` node bolts, `mids` mid-grid bolts and `joint` bolts of the
-/// beams' node joints (bolt and count).
+/// beams' node joints (bolt and count). Counts are added and multiplied with overflow checks.
 pub fn hardware_lines(
     hw: &Hardware,
     nodes: u32,
     mids: u32,
     joint: Option<(&Bolt, u32)>,
-) -> Vec<HardwareLine> {
+) -> Result<Vec<HardwareLine>, String> {
+    let overflow = |what: &str| format!("the {what} count overflows the schedule");
     let sp = hw.spare_percent;
     let mut out = Vec::new();
-    let mut bolts = 0;
+    let mut bolts: u32 = 0;
     for (item, bolt, n) in [
         ("node bolt", Some(&hw.node_bolt), nodes),
         ("mid-grid bolt", hw.mid_bolt.as_ref(), mids),
@@ -37,12 +47,14 @@ pub fn hardware_lines(
                 item: item.into(),
                 designation: b.designation(),
                 count: n,
-                spare: spare(n, sp),
+                spare: spare(n, sp)?,
             });
-            bolts += n;
+            bolts = bolts.checked_add(n).ok_or_else(|| overflow("bolt"))?;
         }
     }
-    let washers = bolts * hw.washers_per_bolt;
+    let washers = bolts
+        .checked_mul(hw.washers_per_bolt)
+        .ok_or_else(|| overflow("washer"))?;
     for (item, designation, n) in [
         ("nut", format!("Hexagon nut {}", hw.nut), bolts),
         ("washer", format!("Plain washer {}", hw.washer), washers),
@@ -51,10 +63,10 @@ pub fn hardware_lines(
             item: item.into(),
             designation,
             count: n,
-            spare: spare(n, sp),
+            spare: spare(n, sp)?,
         });
     }
-    out
+    Ok(out)
 }
 
 /// Dimensions of the metric nut and washer on a bolt (mm): ISO 4014 head height, ISO 4032 nut

@@ -106,6 +106,12 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
     };
     let web = rotational_aag(&opts)
         .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    if grow_m == 0.0 {
+        check_node_budget(
+            &format!("scenario `{}`", t.scenario.name),
+            web.vertex_count(),
+        )?;
+    }
     let Some(edit) = edit else {
         return Ok(ScenarioWeb {
             web,
@@ -113,13 +119,36 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
         });
     };
     let edits = edit.resolve(&web, std::path::Path::new("."))?;
-    let (out, report) = optimize(&web, &edits, &OptimizeOptions::default()).map_err(|e| {
-        CliError::Input(format!("scenario `{}`: optimization: {e}", t.scenario.name))
-    })?;
+    let (out, report) = optimize(&web, &edits, &OptimizeOptions::default())
+        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
     Ok(ScenarioWeb {
         web: out,
         optimized: Some((edits, report)),
     })
+}
+
+/// Most nodes a scenario web may have for `web`, `refine`, `strips` and `build` (and a web
+/// file for `strips`): the build's time grows faster than its node count (a roof of 97 nodes
+/// builds in 0.9 s, 844 in 15 s, 2,316 in 53 s and 1.1 GB on two cores).
+pub const MAX_BUILD_NODES: usize = 2_500;
+
+/// `Ok` when `nodes` is within [`MAX_BUILD_NODES`], else bad input naming `what`.
+pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), CliError> {
+    if nodes <= MAX_BUILD_NODES {
+        return Ok(());
+    }
+    Err(CliError::Input(
+        lamella_core::WebError::TooLarge {
+            what: what.to_string(),
+            count: nodes,
+            limit: MAX_BUILD_NODES,
+            unit: "nodes",
+            why: "the build's budget, about a minute on two cores; use a coarser grid \
+                  (a larger angle_step_deg) or a smaller range"
+                .into(),
+        }
+        .to_string(),
+    ))
 }
 
 /// A scenario's web, with the optimization that made it when the template has an edit.

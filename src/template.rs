@@ -1,12 +1,15 @@
 //! Scenario templates (TOML): the web to generate, and the materials, sections, hardware,
 //! stock, nesting and output options that fabrication needs.
 //!
-//! Every table rejects unknown keys (the message names the key and its line), and
-//! [`Template::validate`] checks values and cross-references, naming the key path.
+//! Every table rejects unknown keys (the message names the key and its line), arrays must
+//! have exactly their number of items, and [`Template::validate`] (in `validate.rs`) checks
+//! every value against its documented range and the cross-references, naming the key path.
+
+mod validate;
 
 use std::collections::BTreeMap;
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
 
 use lamella_core::rotational::Profile;
 
@@ -65,8 +68,10 @@ pub struct WebSpec {
     /// Angular step between a node and its A-neighbours (degrees).
     pub angle_step_deg: f64,
     /// First and last meridian angle (degrees, counter-clockwise from +x).
+    #[serde(deserialize_with = "exact")]
     pub angle_range_deg: [f64; 2],
     /// Lowest and highest level height (metres).
+    #[serde(deserialize_with = "exact")]
     pub z_range_m: [f64; 2],
     /// Height of the first level step; omitted = the smooth asymptotic slope.
     #[serde(default)]
@@ -93,6 +98,7 @@ pub struct CropSpec {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SquareCrop {
+    #[serde(deserialize_with = "exact")]
     pub min_xy_m: [f64; 2],
     pub size_m: f64,
 }
@@ -100,7 +106,9 @@ pub struct SquareCrop {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlaneSpec {
+    #[serde(deserialize_with = "exact")]
     pub point_m: [f64; 3],
+    #[serde(deserialize_with = "exact")]
     pub normal: [f64; 3],
     #[serde(default)]
     pub label: String,
@@ -169,6 +177,7 @@ pub struct ALamellas {
     pub section: String,
     /// Level of the first and second A family (`bottom`/`top` on two levels, `centred` for one
     /// level where both families meet).
+    #[serde(deserialize_with = "exact")]
     pub levels: [Level; 2],
     /// Two slats per lamella, coupled by blocks or spacers.
     pub double: bool,
@@ -320,7 +329,7 @@ pub struct Stock {
     pub splice_length_mm: f64,
 }
 
-/// Nesting options. Defaults: 6 mm between parts, 10 mm sheet margin, no kerf, 5 s.
+/// Nesting options. Defaults: 6 mm between parts, 10 mm sheet margin, no kerf.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Nesting {
@@ -328,7 +337,9 @@ pub struct Nesting {
     pub sheet_margin_mm: f64,
     /// Kerf compensation (mm); 0 = nominal geometry, as cut files are by default.
     pub kerf_mm: f64,
-    pub time_limit_s: f64,
+    /// Removed: nesting is deterministic and was never timed (the key was parsed and ignored).
+    /// Kept only to refuse old templates with a message saying so.
+    pub time_limit_s: Option<toml::Value>,
 }
 
 impl Default for Nesting {
@@ -337,7 +348,7 @@ impl Default for Nesting {
             part_gap_mm: 6.0,
             sheet_margin_mm: 10.0,
             kerf_mm: 0.0,
-            time_limit_s: 5.0,
+            time_limit_s: None,
         }
     }
 }
@@ -417,206 +428,51 @@ impl Template {
         Some([base, base + g])
     }
 
-    /// Parses TOML text; unknown keys and wrong types are errors that name the key.
+    /// Parses TOML text; unknown keys and wrong types are errors that name the key. A UTF-8
+    /// byte order mark before the text is skipped.
     pub fn from_toml(text: &str) -> Result<Template, String> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         toml::from_str(text).map_err(|e| e.to_string())
-    }
-
-    /// Checks values and cross-references; the first problem found, with its key path.
-    pub fn validate(&self) -> Result<(), TemplateIssue> {
-        let issue = |key: &str, message: String| TemplateIssue {
-            key: key.to_string(),
-            message,
-        };
-        let positive = |key: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(issue(key, format!("{v} must be a positive number")))
-            }
-        };
-        let non_negative = |key: &str, v: f64| {
-            if v.is_finite() && v >= 0.0 {
-                Ok(())
-            } else {
-                Err(issue(key, format!("{v} must be zero or positive")))
-            }
-        };
-        if self.scenario.id_prefix.is_empty()
-            || !self
-                .scenario
-                .id_prefix
-                .chars()
-                .all(|c| c.is_ascii_uppercase())
-        {
-            return Err(issue(
-                "scenario.id_prefix",
-                "must be one or more capital letters A-Z".into(),
-            ));
-        }
-        for (name, m) in &self.materials {
-            positive(&format!("materials.{name}.density_kg_m3"), m.density_kg_m3)?;
-            if let Some(e) = m.youngs_modulus_gpa {
-                positive(&format!("materials.{name}.youngs_modulus_gpa"), e)?;
-            }
-        }
-        let material = |key: &str, name: &str| known(key, name, "material", &self.materials);
-        for (name, s) in &self.sections {
-            material(&format!("sections.{name}.material"), &s.material)?;
-            positive(&format!("sections.{name}.width_mm"), s.width_mm)?;
-            positive(&format!("sections.{name}.thickness_mm"), s.thickness_mm)?;
-        }
-        let section = |key: &str, name: &str| known(key, name, "section", &self.sections);
-        let a = &self.lamellas.a;
-        section("lamellas.a.section", &a.section)?;
-        non_negative("lamellas.a.twin_gap_mm", a.twin_gap_mm)?;
-        non_negative("lamellas.a.block_length_mm", a.block_length_mm)?;
-        non_negative("lamellas.a.spacer_interval_mm", a.spacer_interval_mm)?;
-        if a.double {
-            positive("lamellas.a.twin_gap_mm", a.twin_gap_mm)?;
-        }
-        if let Some(b) = &a.block_section {
-            section("lamellas.a.block_section", b)?;
-            positive("lamellas.a.block_length_mm", a.block_length_mm)?;
-        }
-        if let Some(s) = &a.level_spacer_section {
-            section("lamellas.a.level_spacer_section", s)?;
-        }
-        section("lamellas.g.section", &self.lamellas.g.section)?;
-        if let Some(s) = &self.lamellas.g.press_strip_section {
-            section("lamellas.g.press_strip_section", s)?;
-        }
-        let h = &self.hardware;
-        positive("hardware.node_bolt.length_mm", h.node_bolt.length_mm)?;
-        if let Some(b) = &h.mid_bolt {
-            positive("hardware.mid_bolt.length_mm", b.length_mm)?;
-        }
-        if self.lamellas.g.shifted && h.mid_bolt.is_none() {
-            return Err(issue(
-                "hardware.mid_bolt",
-                "shifted G lamellas connect off the nodes and need a mid_bolt".into(),
-            ));
-        }
-        positive("hardware.hole_diameter_mm", h.hole_diameter_mm)?;
-        non_negative("hardware.spare_percent", h.spare_percent)?;
-        if self.stock.boards.is_empty() {
-            return Err(issue("stock.boards", "at least one board is needed".into()));
-        }
-        for (k, b) in self.stock.boards.iter().enumerate() {
-            let key = |f: &str| format!("stock.boards[{k}].{f}");
-            material(&key("material"), &b.material)?;
-            positive(&key("thickness_mm"), b.thickness_mm)?;
-            positive(&key("width_mm"), b.width_mm)?;
-            positive(&key("length_mm"), b.length_mm)?;
-        }
-        non_negative("stock.splice_length_mm", self.stock.splice_length_mm)?;
-        let n = &self.nesting;
-        non_negative("nesting.part_gap_mm", n.part_gap_mm)?;
-        non_negative("nesting.sheet_margin_mm", n.sheet_margin_mm)?;
-        non_negative("nesting.kerf_mm", n.kerf_mm)?;
-        positive("nesting.time_limit_s", n.time_limit_s)?;
-        let o = &self.output;
-        positive("output.label_height_mm", o.label_height_mm)?;
-        positive("output.boundary_tolerance_mm", o.boundary_tolerance_mm)?;
-        positive("output.mesh_tolerance_mm", o.mesh_tolerance_mm)?;
-        if let Some(p) = &self.panels {
-            material("panels.material", &p.material)?;
-            positive("panels.thickness_mm", p.thickness_mm)?;
-            positive("panels.max_bending_stress_mpa", p.max_bending_stress_mpa)?;
-            if let Some(ply) = p.ply_thickness_mm {
-                positive("panels.ply_thickness_mm", ply)?;
-                if ply > p.thickness_mm {
-                    return Err(issue(
-                        "panels.ply_thickness_mm",
-                        format!("{ply} is thicker than the panel ({} mm)", p.thickness_mm),
-                    ));
-                }
-            }
-            non_negative("panels.edge_clearance_mm", p.edge_clearance_mm)?;
-        }
-        if self.lamellas.g.on_outer_face && a.levels != [Level::Centred; 2] {
-            return Err(issue(
-                "lamellas.g.on_outer_face",
-                "needs the A families in one centred level (lamellas.a.levels)".into(),
-            ));
-        }
-        if a.segment_at_nodes && self.joint.is_none() {
-            return Err(issue(
-                "joint",
-                "beams segmented at the nodes need a [joint] table (how they are joined)".into(),
-            ));
-        }
-        if let Some(j) = &self.joint {
-            if j.bolt.thread != h.node_bolt.thread {
-                return Err(issue(
-                    "joint.bolt.thread",
-                    format!(
-                        "{} differs from the node bolt's {}: the schedule has one nut and \
-                         washer for both",
-                        j.bolt.thread, h.node_bolt.thread
-                    ),
-                ));
-            }
-            material("joint.material", &j.material)?;
-            for (k, v) in [
-                ("web_thickness_mm", j.web_thickness_mm),
-                ("ear_thickness_mm", j.ear_thickness_mm),
-                ("ear_length_mm", j.ear_length_mm),
-                ("ear_width_mm", j.ear_width_mm),
-                ("web_reach_mm", j.web_reach_mm),
-                ("hole_offset_mm", j.hole_offset_mm),
-                ("bolt.length_mm", j.bolt.length_mm),
-            ] {
-                positive(&format!("joint.{k}"), v)?;
-            }
-            non_negative("joint.clearance_mm", j.clearance_mm)?;
-            non_negative("joint.seat_thickness_mm", j.seat_thickness_mm)?;
-            if !self.lamellas.a.segment_at_nodes || !self.lamellas.a.double {
-                return Err(issue(
-                    "joint",
-                    "joins double A beams segmented at the nodes (lamellas.a.double and \
-                     segment_at_nodes)"
-                        .into(),
-                ));
-            }
-        }
-        let WebSpec {
-            angle_step_deg,
-            crop,
-            ..
-        } = &self.web;
-        positive("web.angle_step_deg", *angle_step_deg)?;
-        if let Some(sq) = crop.as_ref().and_then(|c| c.square.as_ref()) {
-            positive("web.crop.square.size_m", sq.size_m)?;
-        }
-        for (k, p) in crop.iter().flat_map(|c| c.planes.iter()).enumerate() {
-            let len = p.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if !(len.is_finite() && len > 0.0) || p.point_m.iter().any(|x| !x.is_finite()) {
-                return Err(issue(
-                    &format!("web.crop.planes[{k}]"),
-                    "needs a finite point and a non-zero normal".into(),
-                ));
-            }
-        }
-        Ok(())
     }
 }
 
-/// `Ok` if `name` is a key of `defined`, else an issue at `key` listing what is defined.
-fn known<T>(
-    key: &str,
-    name: &str,
-    what: &str,
-    defined: &BTreeMap<String, T>,
-) -> Result<(), TemplateIssue> {
-    if defined.contains_key(name) {
-        return Ok(());
-    }
-    Err(TemplateIssue {
-        key: key.to_string(),
-        message: format!(
-            "unknown {what} `{name}` (defined: {})",
-            defined.keys().cloned().collect::<Vec<_>>().join(", ")
-        ),
+/// Deserializes a fixed-size array that must have exactly `N` items (serde's own array impl
+/// would silently drop extra ones from a TOML array).
+pub(crate) fn exact<'de, D, T, const N: usize>(d: D) -> Result<[T; N], D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    let v = Vec::<T>::deserialize(d)?;
+    let n = v.len();
+    v.try_into().map_err(|_| {
+        serde::de::Error::invalid_length(n, &format!("an array of exactly {N} items").as_str())
     })
+}
+
+/// [`exact`] for an optional array.
+pub(crate) fn exact_opt<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    #[derive(Deserialize)]
+    #[serde(bound = "T: Deserialize<'de>")]
+    struct W<T, const N: usize>(#[serde(deserialize_with = "exact")] [T; N]);
+    Ok(Option::<W<T, N>>::deserialize(d)?.map(|w| w.0))
+}
+
+/// [`exact`] for every item of a list of arrays.
+pub(crate) fn exact_vec<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
+where
+    D: Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    #[derive(Deserialize)]
+    #[serde(bound = "T: Deserialize<'de>")]
+    struct W<T, const N: usize>(#[serde(deserialize_with = "exact")] [T; N]);
+    Ok(Vec::<W<T, N>>::deserialize(d)?
+        .into_iter()
+        .map(|w| w.0)
+        .collect())
 }

@@ -555,7 +555,8 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         node_count,
         mid_count,
         t.joint.as_ref().map(|j| (&j.bolt, joint_bolts)),
-    );
+    )
+    .map_err(CliError::Input)?;
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,

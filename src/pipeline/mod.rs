@@ -16,7 +16,7 @@ use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
     LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
 };
-use lamella_core::{CropPlane, Family, Role, Vec3, Web};
+use lamella_core::{CropPlane, Family, Role, Vec3, VertexTag, Web};
 use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
 
 use crate::error::CliError;
@@ -312,6 +312,11 @@ pub fn strips_and_slats(
     opts: &StripOptions,
 ) -> Result<StripSet, CliError> {
     let web = &sw.web;
+    let nodes = web
+        .vertices()
+        .filter(|&(i, j, _)| matches!(web.tag(i, j), None | Some(VertexTag::Node { .. })))
+        .count();
+    scenario::check_node_budget("the web", nodes)?;
     lamella_fabrication::ensure_fabricable(web).map_err(|e| CliError::Input(e.to_string()))?;
     let prefix = t.map_or("W", |t| t.scenario.id_prefix.as_str());
     let labels = family_labels(web);
