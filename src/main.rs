@@ -12,6 +12,8 @@ use lamella::{check, output, scenario};
 use lamella_core::load::{LoadedWeb, TypeRequest, load_web, parse_families};
 use lamella_core::{WebError, WebType, webjson};
 
+mod optimize_report;
+
 #[derive(Parser, Debug)]
 #[command(
     name = "lamella",
@@ -124,6 +126,16 @@ struct OptimizeArgs {
     /// Fail (exit 1) when the final residual exceeds this value (relative to the mean edge).
     #[arg(long, value_name = "X")]
     max_residual: Option<f64>,
+    /// Fail (exit 1) when a vertex moves more than X mean edges (the web is still written).
+    #[arg(long, value_name = "X")]
+    max_move: Option<f64>,
+    /// Do not hold the web near the input (the paper's plain guided projection: it may drift
+    /// along the constraints).
+    #[arg(long)]
+    free: bool,
+    /// Let boundary vertices leave the planes they lie on.
+    #[arg(long)]
+    free_boundary: bool,
 }
 
 #[derive(Args, Debug)]
@@ -332,6 +344,9 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
     if a.iterations == 0 {
         return Err(CliError::Input("--iterations must be at least 1".into()));
     }
+    if a.max_move.is_some_and(|x| !(x >= 0.0)) {
+        return Err(CliError::Input("--max-move must be a number >= 0".into()));
+    }
     let request = a.types.request()?;
     let loaded = load(&a.web, request)?;
     let edits = match &a.edit {
@@ -344,68 +359,25 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
                 .resolve(&loaded.web, base)?
         }
     };
+    let base = if a.free {
+        OptimizeOptions::default()
+    } else {
+        OptimizeOptions::near_input()
+    };
     let opts = OptimizeOptions {
         max_iterations: a.iterations,
-        ..OptimizeOptions::default()
+        keep_boundary_planes: base.keep_boundary_planes && !a.free_boundary,
+        ..base
     };
     let (web, rep) = optimize(&loaded.web, &edits, &opts)
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web.display())))?;
     output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
     if a.json {
-        let summary = serde_json::json!({
-            "iterations": rep.iterations,
-            "residual_initial": rep.residual_initial,
-            "residual_final": rep.residual_final,
-            "seconds_per_iteration": rep.seconds_per_iteration,
-            "seconds_total": rep.seconds_total,
-            "variables": rep.variables,
-            "nonzeros": rep.nonzeros,
-            "factorizations": rep.factorizations,
-            "max_turning_angle_deg": rep.max_turning_angle_deg,
-            "max_move_m": rep.max_move_m,
-            "web_type": web.web_type().map(|t| t.name()),
-            "history": rep.history.iter().map(|h| serde_json::json!({
-                "constraint_max": h.constraint_max,
-                "seconds": h.seconds,
-                "fairness": h.fairness,
-                "edits": h.edits,
-                "rejected_steps": h.rejected,
-            })).collect::<Vec<_>>(),
-        });
-        lamella::outln!("{summary}");
+        lamella::outln!("{}", optimize_report::json(&rep, &web, None));
     } else {
-        lamella::outln!("iter  constraint max  fairness  rejected  time");
-        for (k, h) in rep.history.iter().enumerate() {
-            lamella::outln!(
-                "{:>4}  {:>14.3e}  {:>8.1e}  {:>8}  {:.2} ms",
-                k + 1,
-                h.constraint_max,
-                h.fairness,
-                h.rejected,
-                h.seconds * 1e3
-            );
-        }
-        lamella::outln!(
-            "{} variables, {} nonzeros; residual {:.3e} -> {:.3e} in {} iterations ({:.2} ms \
-             per iteration); largest move {:.4} m; max turning angle {:.1} deg -> {}",
-            rep.variables,
-            rep.nonzeros,
-            rep.residual_initial,
-            rep.residual_final,
-            rep.iterations,
-            rep.seconds_per_iteration * 1e3,
-            rep.max_move_m,
-            rep.max_turning_angle_deg,
-            a.output.display()
-        );
+        optimize_report::print_text(&rep, None, &a.output);
     }
-    match a.max_residual {
-        Some(x) if !(rep.residual_final <= x) => Err(CliError::Failed(format!(
-            "final residual {:.3e} exceeds --max-residual {x:.3e}",
-            rep.residual_final
-        ))),
-        _ => Ok(()),
-    }
+    optimize_report::check_limits(&rep, a.max_residual, a.max_move)
 }
 
 fn run_refine(a: RefineArgs) -> Result<(), CliError> {

@@ -119,7 +119,18 @@ fn optimize_cli_reports_the_contract_fields() {
     ]);
     assert_eq!(code(&o), 0);
     let iterations = j["iterations"].as_u64().expect("count") as usize;
-    assert_eq!(stdout(&o).lines().count(), iterations + 2, "{}", stdout(&o));
+    let text = stdout(&o);
+    let rows = text
+        .lines()
+        .filter(|l| {
+            l.split_whitespace()
+                .next()
+                .is_some_and(|w| w.parse::<usize>().is_ok())
+                && !l.contains("variables")
+        })
+        .count();
+    assert_eq!(rows, iterations, "{text}");
+    assert!(text.contains("moved max"), "the moves are reported: {text}");
 }
 
 fn noisy(web: &lamella_core::Web) -> lamella_core::Web {

@@ -7,128 +7,26 @@
 //! symbolic Cholesky analysis is done once. Positions are scaled by the mean edge length, so
 //! weights and tolerances are relative to it.
 
+mod boundary;
 mod edits;
 mod normal;
+mod options;
 mod problem;
 mod rows;
 
 use std::time::Instant;
 
 use crate::error::WebError;
-use crate::residual::{FOLD_TURNING_LIMIT_DEG, residuals};
+use crate::residual::residuals;
 use crate::web::Web;
 
 use normal::NormalSystem;
 use problem::Problem;
 use rows::Class;
 
+pub use boundary::{MIN_PLANE_NODES, ON_PLANE_REL, boundary_planes, bounding_box_diagonal};
 pub use edits::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
-
-/// Options of the optimizer. The defaults follow §3.3 of the paper.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OptimizeOptions {
-    /// Iterations at most (default 50).
-    pub max_iterations: usize,
-    /// Regularisation ε of `ε |X − X_c|²` (default 1e-3): makes the singular `JᵀJ` positive
-    /// definite and keeps steps short.
-    pub epsilon: f64,
-    /// Fairness weight ω₁ of the design phase (default 5e-4; 5e-3 when edits are given).
-    pub fairness: f64,
-    /// Fairness weight with design edits (default 5e-3).
-    pub fairness_with_edits: f64,
-    /// Self-closeness weight ω₂ on vertices while edits are active (default 0.01).
-    pub closeness: f64,
-    /// Proximity weight ω₃ to reference surfaces, off for polishing (default 0.1).
-    pub proximity: f64,
-    /// Largest hard-constraint value (relative) below which the design phase ends and soft
-    /// terms are switched off (default 1e-6).
-    pub switch_residual: f64,
-    /// Iterations after which the design phase ends in any case (default 25). It also ends
-    /// when the residual stops falling (less than 10 % per iteration): fairness then holds it.
-    pub design_iterations: usize,
-    /// Iterations with fairness 5e-4 and no edits after the design phase (default 2).
-    pub settle_iterations: usize,
-    /// Residual (relative to the mean edge) at which polishing stops (default 1e-12).
-    pub tolerance: f64,
-    /// Regularisation of the polishing phase (default 1e-12): ε shrinks tenfold per polishing
-    /// iteration down to this value. With ε = 1e-3 the last digits come at ~17 % per
-    /// iteration (measured on a noisy rotational web), and the overdetermined AGG system
-    /// stalls near 1e-6 with ε = 1e-6 and creeps from 1e-8 at ~1 % per iteration with 1e-9
-    /// (a 1089-vertex cylinder from 1 % noise: 3.4e-9 after 50 iterations, 7.9e-13 after 21
-    /// with 1e-12); near the manifold the steps are tiny, so the smaller ε costs no stability
-    /// and gives Gauss–Newton convergence. A factorization that fails at so small an ε (a
-    /// rank-deficient normal matrix) is redone with ε a thousand times larger.
-    pub polish_epsilon: f64,
-    /// Without edits, a web whose hard constraints are all below this value at the start is
-    /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
-    /// webs printed with six digits sit at 1e-4…1e-3).
-    pub polish_only_below: f64,
-    /// Reuse the last factorization on every other polishing step while the residual falls
-    /// at least twofold per step (default true).
-    pub reuse_factorization: bool,
-    /// Iterations over which a handle moves from its start to its target (default 10).
-    pub handle_ramp_iterations: usize,
-    /// Turning angle that counts as a fold (degrees, default 120).
-    pub fold_limit_deg: f64,
-}
-
-impl Default for OptimizeOptions {
-    fn default() -> Self {
-        OptimizeOptions {
-            max_iterations: 50,
-            epsilon: 1e-3,
-            fairness: 5e-4,
-            fairness_with_edits: 5e-3,
-            closeness: 0.01,
-            proximity: 0.1,
-            switch_residual: 1e-6,
-            design_iterations: 25,
-            settle_iterations: 2,
-            tolerance: 1e-12,
-            polish_epsilon: 1e-12,
-            polish_only_below: 2e-3,
-            reuse_factorization: true,
-            handle_ramp_iterations: 10,
-            fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
-        }
-    }
-}
-
-/// One iteration as it happened.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IterationInfo {
-    /// Largest hard-constraint value after the step (relative to the mean edge).
-    pub constraint_max: f64,
-    pub seconds: f64,
-    /// Fairness weight used.
-    pub fairness: f64,
-    /// Whether edits were active.
-    pub edits: bool,
-    /// Steps rejected by the fold guard before this one was accepted.
-    pub rejected: usize,
-    /// Whether the normal matrix was factorized (false: the previous factor was reused).
-    pub refactored: bool,
-}
-
-/// What an optimization did.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OptimizeReport {
-    pub iterations: usize,
-    /// Largest residual of the residual report before and after (relative to the mean edge).
-    pub residual_initial: f64,
-    pub residual_final: f64,
-    pub seconds_per_iteration: f64,
-    pub seconds_total: f64,
-    /// Scalar unknowns and stored entries of the lower triangle of the normal matrix.
-    pub variables: usize,
-    pub nonzeros: usize,
-    pub max_turning_angle_deg: f64,
-    /// Largest vertex displacement (metres).
-    pub max_move_m: f64,
-    /// Numeric factorizations done (fewer than iterations when factors were reused).
-    pub factorizations: usize,
-    pub history: Vec<IterationInfo>,
-}
+pub use options::{IterationInfo, OptimizeOptions, OptimizeReport};
 
 /// Most vertices [`optimize`] takes (a refined web counts all its vertices): a 20,534-vertex
 /// web takes 3.2 s per iteration on two cores.
@@ -152,7 +50,27 @@ pub fn optimize(
     let families = web.families();
     let initial = residuals(web, &families)?;
     let start = Instant::now();
-    let mut problem = Problem::build(web, edits)?;
+    let kept = if opts.keep_boundary_planes {
+        boundary_planes(web)
+    } else {
+        Vec::new()
+    };
+    let mut problem = if kept.is_empty() {
+        Problem::build(web, edits)?
+    } else {
+        let mut with_planes = edits.clone();
+        with_planes.planes.extend(kept.iter().cloned());
+        Problem::build(web, &with_planes)?
+    };
+    let vv = problem.vertex_vars;
+    let near = opts.stay_near_input;
+    // The vertices the regularisation pulls towards when staying near the input.
+    let mut anchor: Vec<f64> = if near {
+        problem.fair_displacement();
+        problem.x[..vv].to_vec()
+    } else {
+        Vec::new()
+    };
     let row_vars: Vec<&[u32]> = problem.rows.iter().map(|r| r.vars.as_slice()).collect();
     let mut system = NormalSystem::new(problem.x.len(), &row_vars)?;
     let n = problem.x.len();
@@ -172,6 +90,8 @@ pub fn optimize(
     let mut prev = f64::INFINITY;
     let mut factorizations = 0usize;
     let mut refactor_at: Option<usize> = None;
+    // The ε of the last factorization, which a chord step's pull towards the anchor must use.
+    let mut factored_eps = opts.epsilon;
     for it in 0..opts.max_iterations {
         let t0 = Instant::now();
         let ramp_done = !has_edits || it >= opts.handle_ramp_iterations;
@@ -182,6 +102,12 @@ pub fn optimize(
         {
             phase = if has_edits { 1 } else { 2 };
             phase_it = 0;
+            if near && has_edits {
+                // The edits have done their part: from here on, the exact web nearest the
+                // edited one.
+                anchor.copy_from_slice(&problem.x[..vv]);
+                problem.fair_displacement();
+            }
         } else if phase == 1 && phase_it >= opts.settle_iterations {
             phase = 2;
             phase_it = 0;
@@ -189,6 +115,17 @@ pub fn optimize(
         if phase == 2 && last <= opts.tolerance && phase_it > 0 {
             break;
         }
+        // Near the manifold the pull is released: each anchored step slides the web along the
+        // manifold towards the anchor and so re-creates second-order violations (the residual
+        // then falls only ~1.3x per iteration and stalls near 3e-11 on the 6-digit propagation
+        // web), while free Gauss–Newton steps from there move O(residual) only.
+        let pull = if near
+            && !(phase == 2 && (last <= opts.near_release || (last < 1e-6 && last > 0.5 * prev)))
+        {
+            anchor.as_slice()
+        } else {
+            &[]
+        };
         let (fair, edit_on, close) = match phase {
             0 if has_edits => (opts.fairness_with_edits, true, opts.closeness),
             0 => (opts.fairness, false, 0.0),
@@ -220,6 +157,7 @@ pub fn optimize(
                         rhs[v as usize] -= row.weight * c * g[k];
                     }
                 }
+                pull_to_anchor(&mut rhs, factored_eps, &problem.x, pull);
                 system.solve(&mut rhs);
                 let before = problem.x.clone();
                 // Keep a chord step only if it at least halves the constraints; else redo the
@@ -259,6 +197,8 @@ pub fn optimize(
                     rhs[v as usize] -= w * c * g[k];
                 }
             }
+            pull_to_anchor(&mut rhs, eps, &problem.x, pull);
+            factored_eps = eps;
             if let Err(e) = system.factorize() {
                 // Too small a regularisation for a rank-deficient system: retry with more.
                 if eps < opts.epsilon {
@@ -299,10 +239,12 @@ pub fn optimize(
     }
     let out = problem.web_from_x(web)?;
     let fin = residuals(&out, &families)?;
-    let max_move_m = web
+    let moves: Vec<f64> = web
         .vertices()
         .filter_map(|(i, j, p)| out.position(i, j).map(|q| (q - p).norm()))
-        .fold(0.0, f64::max);
+        .collect();
+    let max_move_m = moves.iter().copied().fold(0.0, f64::max);
+    let rms_move_m = (moves.iter().map(|d| d * d).sum::<f64>() / moves.len().max(1) as f64).sqrt();
     let total = start.elapsed().as_secs_f64();
     let iterations = history.len();
     let report = OptimizeReport {
@@ -319,8 +261,29 @@ pub fn optimize(
         nonzeros: system.nonzeros(),
         max_turning_angle_deg: fin.max_turning_deg(),
         max_move_m,
+        rms_move_m,
+        mean_edge_m: web.mean_edge_length(),
+        bbox_diagonal_m: bounding_box_diagonal(web),
+        max_turning_angle_initial_deg: initial.max_turning_deg(),
+        boundary_planes: kept
+            .iter()
+            .map(|p| (p.label.clone(), p.nodes.len()))
+            .collect(),
+        stayed_near_input: near,
         factorizations,
         history,
     };
     Ok((out, report))
+}
+
+/// Adds the pull `−ε (x − anchor)` of the regularisation towards the anchor to the vertex
+/// entries of the right-hand side (nothing when not staying near the input: the anchor is
+/// empty and `ε |X − X_c|²` pulls towards the current iterate, which adds nothing). The
+/// self-closeness ω₂ of a design phase with edits stays a pull towards the current iterate:
+/// towards the input as well, it held a handle of weight 1 to 60 % of its offset and made a
+/// sharp bump (turning angle 14° → 46° on the roof web, 0.3 m up at N006-006).
+fn pull_to_anchor(rhs: &mut [f64], eps: f64, x: &[f64], anchor: &[f64]) {
+    for (k, &a) in anchor.iter().enumerate() {
+        rhs[k] -= eps * (x[k] - a);
+    }
 }

@@ -165,6 +165,7 @@ impl Problem {
                                 b: w[1],
                                 c: w[2],
                                 k,
+                                rest: 0.0,
                             },
                             Class::Fair,
                             1.0,
@@ -391,6 +392,19 @@ impl Problem {
                         offset: n.dot(&q),
                     };
                 }
+            }
+        }
+    }
+
+    /// Makes fairness measure the displacement from the current web instead of its shape: a
+    /// web left where it is then costs nothing, so a no-op edit moves nothing.
+    pub(crate) fn fair_displacement(&mut self) {
+        let x = &self.x;
+        for row in self.rows.iter_mut().filter(|r| r.class == Class::Fair) {
+            if let Kind::SecondDiff { a, b, c, k, .. } = row.kind {
+                let at = |v: u32| x[v as usize + k as usize];
+                let rest = at(a) - 2.0 * at(b) + at(c);
+                row.kind = Kind::SecondDiff { a, b, c, k, rest };
             }
         }
     }

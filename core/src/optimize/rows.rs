@@ -35,8 +35,16 @@ pub(crate) enum Kind {
     /// makes the two bisectors add up; it is taken at each evaluation (and held fixed for the
     /// derivative), since noise can turn a bisector of a slightly curved polyline around.
     AsymptoticG { v: u32, p: [u32; 4], a: u32 },
-    /// `x_a − 2 x_b + x_c` in coordinate `k`: fairness of a polyline.
-    SecondDiff { a: u32, b: u32, c: u32, k: u8 },
+    /// `x_a − 2 x_b + x_c − rest` in coordinate `k`: fairness of a polyline (`rest` = 0), or
+    /// of its displacement from the input when the optimizer stays near it (`rest` = the
+    /// input's second difference, so that a web left where it was costs nothing).
+    SecondDiff {
+        a: u32,
+        b: u32,
+        c: u32,
+        k: u8,
+        rest: f64,
+    },
     /// `x_s − target`: one scalar variable pulled to a value (handles, fixed points).
     Target { s: u32, target: f64 },
     /// `normal · x_v − offset`: a vertex gliding on a plane (normal of unit length). Also the
@@ -114,7 +122,7 @@ impl Row {
                 }
                 vars.extend(vec3(a));
             }
-            Kind::SecondDiff { a, b, c, k } => {
+            Kind::SecondDiff { a, b, c, k, .. } => {
                 vars.extend([a + k as u32, b + k as u32, c + k as u32]);
             }
             Kind::Target { s, .. } => vars.push(s),
@@ -258,12 +266,12 @@ impl Row {
                 }
                 val
             }
-            Kind::SecondDiff { a, b, c, k } => {
+            Kind::SecondDiff { a, b, c, k, rest } => {
                 g[0] = 1.0;
                 g[1] = -2.0;
                 g[2] = 1.0;
                 let k = k as usize;
-                x[a as usize + k] - 2.0 * x[b as usize + k] + x[c as usize + k]
+                x[a as usize + k] - 2.0 * x[b as usize + k] + x[c as usize + k] - rest
             }
             Kind::Target { s, target } => {
                 g[0] = 1.0;
