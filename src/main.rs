@@ -348,17 +348,6 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
         return Err(CliError::Input("--max-move must be a number >= 0".into()));
     }
     let request = a.types.request()?;
-    let loaded = load(&a.web, request)?;
-    let edits = match &a.edit {
-        None => Edits::default(),
-        Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
-            let base = path.parent().unwrap_or(std::path::Path::new("."));
-            lamella::edit::EditSpec::from_toml(&text, &path.display().to_string())?
-                .resolve(&loaded.web, base)?
-        }
-    };
     let base = if a.free {
         OptimizeOptions::default()
     } else {
@@ -369,13 +358,30 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
         keep_boundary_planes: base.keep_boundary_planes && !a.free_boundary,
         ..base
     };
-    let (web, rep) = optimize(&loaded.web, &edits, &opts)
-        .map_err(|e| CliError::Input(format!("{}: {e}", a.web.display())))?;
+    let (start, choice) = optimize_report::start_web(&a.web, request, &opts)?;
+    let edits = match &a.edit {
+        None => Edits::default(),
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let base = path.parent().unwrap_or(std::path::Path::new("."));
+            lamella::edit::EditSpec::from_toml(&text, &path.display().to_string())?
+                .resolve(&start, base)?
+        }
+    };
+    let (web, rep) = optimize(&start, &edits, &opts).map_err(|e| {
+        let picked = choice.as_ref().map(|c| format!(" (families picked: {c})"));
+        CliError::Input(format!(
+            "{}: {e}{}",
+            a.web.display(),
+            picked.unwrap_or_default()
+        ))
+    })?;
     output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
     if a.json {
-        lamella::outln!("{}", optimize_report::json(&rep, &web, None));
+        lamella::outln!("{}", optimize_report::json(&rep, &web, choice.as_deref()));
     } else {
-        optimize_report::print_text(&rep, None, &a.output);
+        optimize_report::print_text(&rep, choice.as_deref(), &a.output);
     }
     optimize_report::check_limits(&rep, a.max_residual, a.max_move)
 }

@@ -3,9 +3,36 @@
 //! the largest turning angle — so that a tiny residual on a web that is no longer the
 //! designer's cannot pass unnoticed (issue 17).
 
+use std::path::Path;
+
 use lamella::error::CliError;
-use lamella_core::Web;
-use lamella_core::optimize::OptimizeReport;
+use lamella_core::load::{TypeRequest, load_web, read_web_file};
+use lamella_core::optimize::{OptimizeOptions, OptimizeReport, pick_families};
+use lamella_core::{Web, WebError};
+
+/// The web to optimize with its families settled, and, when `--type` asked for a type the file
+/// does not declare, which assignment was picked and why (see [`pick_families`]).
+pub fn start_web(
+    path: &Path,
+    request: TypeRequest,
+    opts: &OptimizeOptions,
+) -> Result<(Web, Option<String>), CliError> {
+    let at = |e: WebError| match e {
+        WebError::Io { .. } => CliError::Input(e.to_string()),
+        e => CliError::Input(format!("{}: {e}", path.display())),
+    };
+    match request {
+        TypeRequest::Type(t) => {
+            let (web, _) = read_web_file(path).map_err(at)?;
+            if web.web_type() == Some(t) {
+                return Ok((web, None));
+            }
+            let choice = pick_families(&web, t, opts).map_err(at)?;
+            Ok((web.with_families(choice.families), Some(choice.reason)))
+        }
+        r => Ok((load_web(path, r).map_err(at)?.web, None)),
+    }
+}
 
 /// The moves of one run in the units a reader compares them with.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -396,3 +396,74 @@ fn the_published_aag_web_with_noise_lands_where_the_clean_one_does() {
     assert!(exact_residual(&out) <= 1e-12);
     assert!(apart <= 3.0 * 0.001 * edge, "{apart} m apart");
 }
+
+/// Issue 17, section 2. Before: `--type AAG` on the exact 21 × 21 A-net took u = A, v = G,
+/// diag = A (lowest residual RMS) and stopped with "every step folds the web". Now every AAG
+/// assignment is tried and one keeping the A-net (u = A, v = A) converges; the output says so.
+#[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
+fn type_aag_on_the_a_net_keeps_the_a_net_and_converges() {
+    let dir = tempfile::tempdir().expect("temp");
+    let src = real_web("dos-anet-21x21.obj");
+    let out = dir.path().join("out.json");
+    let o = lamella(&[
+        "optimize",
+        src.to_str().expect("utf-8"),
+        "--type",
+        "AAG",
+        "-o",
+        out.to_str().expect("utf-8"),
+        "--json",
+    ]);
+    ok(&o);
+    let web = read(&out);
+    let f = web.families();
+    assert_eq!(f.get(Family::U), Some(Role::A), "{}", f.describe());
+    assert_eq!(f.get(Family::V), Some(Role::A), "{}", f.describe());
+    assert_eq!(f.with_role(Role::G).len(), 1);
+    let res = exact_residual(&web);
+    assert!(res <= 1e-10, "residual {res:e}");
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("json");
+    let why = v["family_choice"].as_str().unwrap_or("");
+    assert!(why.contains("trial reached"), "{why}");
+    eprintln!("A-net as AAG: {why}");
+}
+
+/// Issue 17, section 2, the G-net cylinder as AGG. Every assignment is tried; none converges
+/// yet (the diagonals of the published G-net are far from asymptotic and every projection
+/// folds), and the refusal names the families tried and why — it no longer fails silently
+/// on one arbitrary pick.
+#[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
+fn type_agg_on_the_g_net_cylinder_says_what_it_tried() {
+    let dir = tempfile::tempdir().expect("temp");
+    let src = real_web("dos-gnet-21x80-cylinder.obj");
+    let out = dir.path().join("out.json");
+    let o = lamella(&[
+        "optimize",
+        src.to_str().expect("utf-8"),
+        "--type",
+        "AGG",
+        "-o",
+        out.to_str().expect("utf-8"),
+    ]);
+    let text = format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    eprintln!("G-net as AGG: {text}");
+    assert!(text.contains("u=G v=G"), "{text}");
+    match o.status.code() {
+        Some(0) => {
+            let web = read(&out);
+            assert!(exact_residual(&web) <= 1e-10);
+            assert_eq!(web.families().get(Family::U), Some(Role::G));
+        }
+        code => {
+            assert_eq!(code, Some(2), "{text}");
+            assert!(text.contains("families picked"), "{text}");
+            assert!(!out.exists(), "a refused run writes nothing");
+        }
+    }
+}

@@ -53,10 +53,15 @@ fn rotational(step_deg: f64, z_top: f64) -> Result<Web, CliError> {
     })?)
 }
 
-fn measure(name: &str, web: &Web, repeat: usize) -> Result<OptimizeReport, CliError> {
+fn measure(
+    name: &str,
+    web: &Web,
+    opts: &OptimizeOptions,
+    repeat: usize,
+) -> Result<OptimizeReport, CliError> {
     let mut best: Option<OptimizeReport> = None;
     for _ in 0..repeat.max(1) {
-        let (_, rep) = optimize(web, &Edits::default(), &OptimizeOptions::default())
+        let (_, rep) = optimize(web, &Edits::default(), opts)
             .map_err(|e| CliError::Input(format!("{name}: {e}")))?;
         if best
             .as_ref()
@@ -106,7 +111,7 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         )?,
     ));
     crate::outln!(
-        "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9} {:>10} {:>9} {:>9}",
+        "{:<38} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9} {:>10} {:>9} {:>9} {:>9}",
         "case",
         "vertices",
         "variables",
@@ -116,23 +121,33 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         "ms/iter",
         "total ms",
         "initial",
-        "final"
+        "final",
+        "move/edge"
     );
+    // Each case twice: the free projection the scenario pipelines use, and the nearest exact
+    // web `lamella optimize` computes (with its largest move in mean edges).
+    let modes = [
+        ("", OptimizeOptions::default()),
+        (" [near]", OptimizeOptions::near_input()),
+    ];
     for (name, web) in &cases {
-        let r = measure(name, web, repeat)?;
-        crate::outln!(
-            "{:<30} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9.2} {:>10.1} {:>9.2e} {:>9.2e}",
-            name,
-            web.vertex_count(),
-            r.variables,
-            r.nonzeros,
-            r.iterations,
-            r.factorizations,
-            r.seconds_per_iteration * 1e3,
-            r.seconds_total * 1e3,
-            r.residual_initial,
-            r.residual_final
-        );
+        for (tag, opts) in &modes {
+            let r = measure(name, web, opts, repeat)?;
+            crate::outln!(
+                "{:<38} {:>8} {:>9} {:>9} {:>5} {:>6} {:>9.2} {:>10.1} {:>9.2e} {:>9.2e} {:>9.2e}",
+                format!("{name}{tag}"),
+                web.vertex_count(),
+                r.variables,
+                r.nonzeros,
+                r.iterations,
+                r.factorizations,
+                r.seconds_per_iteration * 1e3,
+                r.seconds_total * 1e3,
+                r.residual_initial,
+                r.residual_final,
+                r.max_move_m / r.mean_edge_m
+            );
+        }
     }
     strips_table(&cases, repeat)?;
     build_table(repeat)?;

@@ -11,6 +11,7 @@ mod boundary;
 mod edits;
 mod normal;
 mod options;
+mod pick;
 mod problem;
 mod rows;
 
@@ -27,6 +28,10 @@ use rows::Class;
 pub use boundary::{MIN_PLANE_NODES, ON_PLANE_REL, boundary_planes, bounding_box_diagonal};
 pub use edits::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
 pub use options::{IterationInfo, OptimizeOptions, OptimizeReport};
+pub use pick::{
+    Candidate, FamilyChoice, TRIAL_CANDIDATES, TRIAL_CONVERGED, TRIAL_ITERATIONS, Trial,
+    pick_families,
+};
 
 /// Most vertices [`optimize`] takes (a refined web counts all its vertices): a 20,534-vertex
 /// web takes 3.2 s per iteration on two cores.
@@ -92,6 +97,10 @@ pub fn optimize(
     let mut refactor_at: Option<usize> = None;
     // The ε of the last factorization, which a chord step's pull towards the anchor must use.
     let mut factored_eps = opts.epsilon;
+    // Whether the pull towards the anchor has been let go for the last polishing steps.
+    let mut released = false;
+    // The best anchored polishing iterate: (constraint max, variables).
+    let mut best = (f64::INFINITY, Vec::new());
     for it in 0..opts.max_iterations {
         let t0 = Instant::now();
         let ramp_done = !has_edits || it >= opts.handle_ramp_iterations;
@@ -119,9 +128,23 @@ pub fn optimize(
         // manifold towards the anchor and so re-creates second-order violations (the residual
         // then falls only ~1.3x per iteration and stalls near 3e-11 on the 6-digit propagation
         // web), while free Gauss–Newton steps from there move O(residual) only.
-        let pull = if near
-            && !(phase == 2 && (last <= opts.near_release || (last < 1e-6 && last > 0.5 * prev)))
-        {
+        // Far from the constraints the full pull back along them can be too nonlinear: once
+        // anchored polishing has climbed tenfold above its best residual (the 21 x 21 A-net as
+        // AAG went from 2e-5 to 7e-3 and stayed there), the best iterate is polished free. A
+        // smaller rise is left alone: the 6-digit propagation web rises 1.6x, then converges.
+        if near && !released && phase == 2 {
+            if last < best.0 {
+                best = (last, problem.x.clone());
+            } else if last > 10.0 * best.0 {
+                problem.x.clone_from(&best.1);
+                last = best.0;
+                released = true;
+            }
+        }
+        if phase == 2 && (last <= opts.near_release || (last < 1e-6 && last > 0.5 * prev)) {
+            released = true;
+        }
+        let pull = if near && !released {
             anchor.as_slice()
         } else {
             &[]
