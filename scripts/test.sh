@@ -61,5 +61,5 @@ export LAMELLA_REQUIRE_VALIDATORS=1
 
 # 4. The tests.
 cd "$root"
-log "cargo test --workspace"
-cargo test --workspace
+log "cargo test --workspace -- --include-ignored"
+cargo test --workspace -- --include-ignored

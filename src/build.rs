@@ -1,13 +1,12 @@
 //! `lamella build`: the whole pipeline a template describes, written as one output folder.
 //!
 //! web → (refine) → strips and slats → parts → nesting → schedules → cut files → book →
-//! manifest. Everything is produced in memory first, written into a temporary folder beside
-//! the target and renamed into place at the end, so an interrupted or failed build leaves no
-//! output folder (and an earlier one untouched until the new one is complete).
+//! manifest. Everything is produced in memory first; [`crate::output::FolderTarget`] writes it
+//! beside the target and swaps it in at the end, so an interrupted or failed build leaves the
+//! earlier folder as it was.
 
 use std::collections::BTreeMap;
 use std::io::Write;
-use std::path::{Path, PathBuf};
 
 use lamella_core::strips::StripOptions;
 use lamella_exporters::dxf_out::{DxfVersion, part_dxf, sheet_dxf};
@@ -397,7 +396,7 @@ pub fn build_template(
         .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
         .collect();
     let manifest = json!({
-        "format": "lamella-manifest",
+        "format": crate::output::MANIFEST_FORMAT,
         "version": 1,
         "lamella_version": env!("CARGO_PKG_VERSION"),
         "scenario": t.scenario.name,
@@ -444,47 +443,25 @@ pub fn build_template(
     })
 }
 
-/// Writes `files` as the folder `out`: into a temporary sibling first, renamed at the end.
-pub fn write_folder(out: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
-    let fail = |what: &str, p: &Path, e: std::io::Error| {
-        CliError::Input(format!("cannot {what} {}: {e}", p.display()))
-    };
-    let name = out
-        .file_name()
-        .ok_or_else(|| CliError::Input(format!("{} is not a folder path", out.display())))?
-        .to_string_lossy()
-        .to_string();
-    let parent = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
-    std::fs::create_dir_all(&parent).map_err(|e| fail("create", &parent, e))?;
-    let tmp = parent.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = (|| -> Result<(), CliError> {
-        if tmp.exists() {
-            std::fs::remove_dir_all(&tmp).map_err(|e| fail("clear", &tmp, e))?;
-        }
-        for (rel, bytes) in files {
-            let p = tmp.join(rel);
-            if let Some(d) = p.parent() {
-                std::fs::create_dir_all(d).map_err(|e| fail("create", d, e))?;
-            }
-            std::fs::write(&p, bytes).map_err(|e| fail("write", &p, e))?;
-        }
-        let old = parent.join(format!(".{name}.old-{}", std::process::id()));
-        if out.exists() {
-            std::fs::rename(out, &old).map_err(|e| fail("move aside", out, e))?;
-        }
-        std::fs::rename(&tmp, out).map_err(|e| fail("rename into", out, e))?;
-        if old.exists() {
-            let _ = std::fs::remove_dir_all(&old);
-        }
-        Ok(())
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_dir_all(&tmp);
-    }
-    result
+/// Adds `manifest.json` to the files of a smaller output folder (`strips`): the command, its
+/// source and every file's hash. It marks the folder as a Lamella output that a later run may
+/// replace.
+pub fn add_manifest(files: &mut BTreeMap<String, Vec<u8>>, command: &str, source: &str) {
+    let listed: Vec<serde_json::Value> = files
+        .iter()
+        .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
+        .collect();
+    let manifest = json!({
+        "format": crate::output::MANIFEST_FORMAT,
+        "version": 1,
+        "lamella_version": env!("CARGO_PKG_VERSION"),
+        "command": command,
+        "source": source,
+        "files": listed,
+    });
+    let mut text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
+    text.push('\n');
+    files.insert("manifest.json".into(), text.into_bytes());
 }
 
 /// The node joint's summary lines for the book: what it is made of, how the beams meet it.

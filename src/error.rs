@@ -8,9 +8,13 @@ pub enum CliError {
     /// Bad input or usage: exit code 2.
     #[error("{0}")]
     Input(String),
-    /// The input was read but a check threshold failed: exit code 1.
+    /// The input was read but a check threshold failed, or warnings were denied: exit code 1.
     #[error("{0}")]
     Failed(String),
+    /// Reading or writing failed for a reason outside the input (a full disk, no permission,
+    /// a broken device): exit code 3.
+    #[error("{0}")]
+    Io(String),
 }
 
 impl CliError {
@@ -18,6 +22,7 @@ impl CliError {
         match self {
             CliError::Input(_) => 2,
             CliError::Failed(_) => 1,
+            CliError::Io(_) => 3,
         }
     }
 }

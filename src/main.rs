@@ -1,6 +1,7 @@
 //! `lamella`: from asymptotic–geodesic gridshell webs to everything a workshop needs.
 //!
-//! Exit codes: 0 success, 1 a check threshold failed, 2 bad input or usage.
+//! Exit codes: 0 ok, 1 a check failed or warnings were denied, 2 bad input or usage, 3 I/O or
+//! environment, 130/143 interrupted by SIGINT/SIGTERM.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -21,7 +22,9 @@ mod optimize_report;
     about = "Asymptotic-geodesic gridshell webs to strips, cut sheets and assembly models",
     long_about = "Lamella reads and generates AAG, AGG and AGAG gridshell webs, measures their \
                   constraint residuals and turns them into fabrication data.\n\nExit codes: 0 ok, \
-                  1 a check threshold failed, 2 bad input or usage."
+                  1 a check failed or warnings were denied, 2 bad input or usage, 3 I/O or \
+                  environment (a full disk, no permission), 130/143 interrupted by \
+                  SIGINT/SIGTERM (the partial output is removed)."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -55,9 +58,12 @@ enum Command {
 struct BuildArgs {
     /// A built-in scenario name or a template file (.toml).
     scenario: String,
-    /// Output folder (replaced as a whole when the build succeeds).
+    /// Output folder: new, empty, or an earlier Lamella output (replaced as a whole when the
+    /// build succeeds).
     #[arg(short, long, value_name = "DIR")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
     /// Only these outputs (comma separated): json, csv, dxf, svg, pdf, glb, step. The manifest is always
     /// written.
     #[arg(long, value_delimiter = ',', value_name = "KINDS")]
@@ -76,9 +82,20 @@ struct StripsArgs {
     web: String,
     #[command(flatten)]
     types: TypeArgs,
-    /// Output folder for strips.json and slats.json.
+    /// Output folder for strips.json, slats.json and manifest.json: new, empty, or an earlier
+    /// Lamella output (replaced as a whole).
     #[arg(short, long, value_name = "DIR")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
+}
+
+#[derive(Args, Debug)]
+struct ForceArg {
+    /// Replace the output even when it is not an earlier Lamella output (a folder is replaced
+    /// with everything in it). Never replaces the command's own input.
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(Args, Debug)]
@@ -93,6 +110,8 @@ struct RefineArgs {
     /// Where to write the refined web.json.
     #[arg(short, long, value_name = "web.json")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
 }
 
 #[derive(Args, Debug)]
@@ -120,6 +139,8 @@ struct OptimizeArgs {
     /// Where to write the optimized web.json.
     #[arg(short, long, value_name = "web.json")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
     /// Print one JSON summary instead of the per-iteration table.
     #[arg(long)]
     json: bool,
@@ -208,6 +229,8 @@ struct ImportArgs {
     /// Where to write web.json.
     #[arg(short, long, value_name = "web.json")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
 }
 
 #[derive(Args, Debug)]
@@ -217,10 +240,21 @@ struct WebArgs {
     /// Where to write web.json.
     #[arg(short, long, value_name = "web.json")]
     output: PathBuf,
+    #[command(flatten)]
+    force: ForceArg,
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    output::install_signal_cleanup();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // Help and version go to stdout (exit 0), usage errors to stderr (exit 2); a failed
+            // write changes neither.
+            let _ = e.print();
+            return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
+        }
+    };
     let result = match cli.command {
         Command::Check(a) => run_check(a),
         Command::Import(a) => run_import(a),
@@ -232,12 +266,19 @@ fn main() -> ExitCode {
         Command::Build(a) => run_build(a),
     };
     match result {
+        Ok(()) if output::stdout_failed() => ExitCode::from(3),
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("lamella: {e}");
+            output::say(&format!("lamella: {e}"));
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// The template file behind a scenario argument, when it is a file (not a built-in name).
+fn input_file(arg: &str) -> Vec<&std::path::Path> {
+    let p = std::path::Path::new(arg);
+    if p.is_file() { vec![p] } else { Vec::new() }
 }
 
 /// Loads a web file; errors name the file.
@@ -272,9 +313,10 @@ fn run_check(a: CheckArgs) -> Result<(), CliError> {
 
 fn run_import(a: ImportArgs) -> Result<(), CliError> {
     let request = a.types.request()?;
+    let target = output::FileTarget::prepare(&a.output, a.force.force, &[&a.web])?;
     let loaded = load(&a.web, request)?;
     for w in &loaded.warnings {
-        eprintln!("warning: {w}");
+        output::say(&format!("warning: {w}"));
     }
     if let Some(d) = &loaded.detection {
         if !d.confident {
@@ -287,7 +329,7 @@ fn run_import(a: ImportArgs) -> Result<(), CliError> {
             )));
         }
     }
-    output::write_atomic(&a.output, webjson::to_json(&loaded.web).as_bytes())?;
+    target.write(webjson::to_json(&loaded.web).as_bytes())?;
     let t = loaded.web.web_type().map_or("untyped", |t| t.name());
     lamella::outln!(
         "{}: {} vertices, {} x {} grid, {} ({}) -> {}",
@@ -303,6 +345,7 @@ fn run_import(a: ImportArgs) -> Result<(), CliError> {
 }
 
 fn run_web(a: WebArgs) -> Result<(), CliError> {
+    let target = output::FileTarget::prepare(&a.output, a.force.force, &input_file(&a.scenario))?;
     let template = scenario::load_template(&a.scenario)?;
     let made = scenario::web_from_template(&template)?;
     let web = made.web;
@@ -322,7 +365,7 @@ fn run_web(a: WebArgs) -> Result<(), CliError> {
             fit.max_deviation_m
         );
     }
-    output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
+    target.write(webjson::to_json(&web).as_bytes())?;
     let fam_count = |f| web.polylines(f).iter().filter(|l| l.len() >= 2).count();
     lamella::outln!(
         "{}: {} vertices on a {} x {} grid, lamellas u {} / v {} / anti {}, mean edge {:.3} m -> {}",
@@ -348,6 +391,9 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
         return Err(CliError::Input("--max-move must be a number >= 0".into()));
     }
     let request = a.types.request()?;
+    let mut inputs = vec![a.web.as_path()];
+    inputs.extend(a.edit.as_deref());
+    let target = output::FileTarget::prepare(&a.output, a.force.force, &inputs)?;
     let base = if a.free {
         OptimizeOptions::default()
     } else {
@@ -377,7 +423,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
             picked.unwrap_or_default()
         ))
     })?;
-    output::write_atomic(&a.output, webjson::to_json(&web).as_bytes())?;
+    target.write(webjson::to_json(&web).as_bytes())?;
     if a.json {
         lamella::outln!("{}", optimize_report::json(&rep, &web, choice.as_deref()));
     } else {
@@ -389,6 +435,7 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
 fn run_refine(a: RefineArgs) -> Result<(), CliError> {
     use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
     let path = std::path::Path::new(&a.web);
+    let target = output::FileTarget::prepare(&a.output, a.force.force, &input_file(&a.web))?;
     let web = if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
         load(path, a.types.request()?)?.web
     } else {
@@ -400,7 +447,7 @@ fn run_refine(a: RefineArgs) -> Result<(), CliError> {
             let out = lamella::pipeline::strip_web(&t)?.web;
             let before = lamella_core::residual::residuals(&coarse, &coarse.families())?;
             let after = lamella_core::residual::residuals(&out, &out.families())?;
-            output::write_atomic(&a.output, webjson::to_json(&out).as_bytes())?;
+            target.write(webjson::to_json(&out).as_bytes())?;
             lamella::outln!(
                 "{}: {} -> {} vertices (geodesics shifted to the A-edge midpoints, as the \
                  build refines it), residual {:.3e} -> {:.3e} in {:.2} s -> {}",
@@ -420,7 +467,7 @@ fn run_refine(a: RefineArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
     let (out, rep) = optimize(&refined, &Edits::default(), &OptimizeOptions::default())
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
-    output::write_atomic(&a.output, webjson::to_json(&out).as_bytes())?;
+    target.write(webjson::to_json(&out).as_bytes())?;
     lamella::outln!(
         "{}: {} -> {} vertices (geodesics {}), residual {:.3e} -> {:.3e} in {} iterations, \
          largest move {:.4} m -> {}",
@@ -446,6 +493,7 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
     use lamella_core::strips::StripOptions;
     let start = std::time::Instant::now();
     let path = std::path::Path::new(&a.web);
+    let target = output::FolderTarget::prepare(&a.output, a.force.force, &input_file(&a.web))?;
     let (web, template) =
         if path.is_file() && path.extension().and_then(|e| e.to_str()) != Some("toml") {
             (load(path, a.types.request()?)?.web.into(), None)
@@ -458,10 +506,17 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
     let set = strips_and_slats(&web, template.as_ref(), &StripOptions::default())
         .map_err(|e| CliError::Input(format!("{}: {e}", a.web)))?;
     let strips_s = t1.elapsed().as_secs_f64();
-    let strips_text = lamella::stripjson::strips_json(&set);
-    let slats_text = lamella::stripjson::slats_json(&set);
-    output::write_atomic(&a.output.join("strips.json"), strips_text.as_bytes())?;
-    output::write_atomic(&a.output.join("slats.json"), slats_text.as_bytes())?;
+    let mut files = std::collections::BTreeMap::new();
+    files.insert(
+        "strips.json".to_string(),
+        lamella::stripjson::strips_json(&set).into_bytes(),
+    );
+    files.insert(
+        "slats.json".to_string(),
+        lamella::stripjson::slats_json(&set).into_bytes(),
+    );
+    lamella::build::add_manifest(&mut files, "strips", &a.web);
+    target.write(&files)?;
     let worst_dev = set
         .strips
         .iter()
@@ -486,8 +541,9 @@ fn run_strips(a: StripsArgs) -> Result<(), CliError> {
 
 fn run_build(a: BuildArgs) -> Result<(), CliError> {
     let start = std::time::Instant::now();
+    let target = output::FolderTarget::prepare(&a.output, a.force.force, &input_file(&a.scenario))?;
     let built = lamella::build::build(&a.scenario, &a.only, a.quiet)?;
-    lamella::build::write_folder(&a.output, &built.files)?;
+    target.write(&built.files)?;
     let r = &built.report;
     lamella::outln!(
         "{}: {} strips, {} slats, {} part types ({} pieces), {} sheets at {:.1} % utilization \

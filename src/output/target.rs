@@ -1,0 +1,382 @@
+//! Output targets: the rules for what may be replaced, the atomic write, leftover cleanup.
+
+use std::collections::BTreeMap;
+use std::ffi::OsString;
+use std::io::Write;
+use std::path::{Component, Path, PathBuf};
+
+use super::guard::{lock, pause_point, remove_path};
+use super::say;
+use crate::error::CliError;
+
+/// `format` of the `manifest.json` that marks a folder as a Lamella output.
+pub const MANIFEST_FORMAT: &str = "lamella-manifest";
+/// `format` of a web.json file Lamella wrote.
+pub const WEB_FORMAT: &str = "lamella-web";
+
+fn io_err(what: &str, p: &Path, e: std::io::Error) -> CliError {
+    CliError::Io(format!("cannot {what} {}: {e}", p.display()))
+}
+
+/// True when the JSON file at `path` has `"format": format`.
+fn json_format_is(path: &Path, format: &str) -> bool {
+    let Ok(bytes) = std::fs::read(path) else {
+        return false;
+    };
+    serde_json::from_slice::<serde_json::Value>(&bytes)
+        .ok()
+        .and_then(|v| {
+            v.get("format")
+                .and_then(|f| f.as_str())
+                .map(|f| f == format)
+        })
+        .unwrap_or(false)
+}
+
+/// Splits an output path into its folder and name. An existing path is resolved first, so that
+/// `-o .` or a symlink names the real place.
+fn split(path: &Path) -> Result<(PathBuf, OsString), CliError> {
+    let resolved = match std::fs::canonicalize(path) {
+        Ok(p) => p,
+        Err(_) => path.to_path_buf(),
+    };
+    let name = resolved
+        .file_name()
+        .ok_or_else(|| {
+            CliError::Input(format!("{} does not name a file or folder", path.display()))
+        })?
+        .to_os_string();
+    let parent = resolved
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
+    Ok((parent, name))
+}
+
+/// The temporary sibling of `name` for process `pid` (`.NAME.tmp-PID`), or the previous
+/// output moved aside (`.NAME.old-PID`, only where folders cannot be exchanged atomically).
+fn sibling(parent: &Path, name: &OsString, kind: &str, pid: u32) -> PathBuf {
+    parent.join(format!(".{}.{kind}-{pid}", name.to_string_lossy()))
+}
+
+/// Removes the temporary siblings of `name` left by processes that no longer run, and puts a
+/// previous output back where a killed run had moved it aside. Says what it did on stderr.
+fn clean_leftovers(parent: &Path, name: &OsString, target: &Path) {
+    let Ok(entries) = std::fs::read_dir(parent) else {
+        return;
+    };
+    let prefix = format!(".{}.", name.to_string_lossy());
+    let me = std::process::id();
+    let mut found: Vec<(PathBuf, String, u32)> = entries
+        .filter_map(Result::ok)
+        .filter_map(|e| {
+            let file = e.file_name().to_string_lossy().to_string();
+            let rest = file.strip_prefix(&prefix)?;
+            let (kind, pid) = rest.split_once('-')?;
+            let pid: u32 = pid.parse().ok()?;
+            (matches!(kind, "tmp" | "old") && pid != me).then(|| (e.path(), kind.to_string(), pid))
+        })
+        .filter(|(_, _, pid)| !Path::new(&format!("/proc/{pid}")).exists())
+        .collect();
+    found.sort();
+    for (path, kind, pid) in found {
+        if kind == "old" && std::fs::symlink_metadata(target).is_err() {
+            if std::fs::rename(&path, target).is_ok() {
+                say(&format!(
+                    "lamella: restored {} from {} (left by process {pid}, which was killed \
+                     while replacing it)",
+                    target.display(),
+                    path.display()
+                ));
+            }
+            continue;
+        }
+        match remove_path(&path) {
+            Ok(()) => say(&format!(
+                "lamella: removed {}, left by an interrupted run (process {pid})",
+                path.display()
+            )),
+            Err(e) => say(&format!(
+                "lamella: could not remove {}, left by an interrupted run: {e}",
+                path.display()
+            )),
+        }
+    }
+}
+
+/// Refuses to replace a place that holds one of the command's inputs.
+fn refuse_inputs_inside(target: &Path, inputs: &[&Path], what: &str) -> Result<(), CliError> {
+    let Ok(t) = std::fs::canonicalize(target) else {
+        return Ok(());
+    };
+    for input in inputs {
+        if let Ok(i) = std::fs::canonicalize(input) {
+            if i.starts_with(&t) && i != t {
+                return Err(CliError::Input(format!(
+                    "the output {what} {} contains the input {}; replacing it would delete the \
+                     input (choose another -o)",
+                    target.display(),
+                    input.display()
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A folder output: checked when the command starts, written as a whole at its end.
+#[derive(Debug, Clone)]
+pub struct FolderTarget {
+    path: PathBuf,
+    parent: PathBuf,
+    name: OsString,
+    force: bool,
+    inputs: Vec<PathBuf>,
+}
+
+impl FolderTarget {
+    /// Checks that `path` may be written (see the module docs) and removes dead leftovers.
+    /// `inputs` are the files the command reads; a folder holding one is never replaced.
+    pub fn prepare(path: &Path, force: bool, inputs: &[&Path]) -> Result<Self, CliError> {
+        let (parent, name) = split(path)?;
+        let t = FolderTarget {
+            path: parent.join(&name),
+            parent,
+            name,
+            force,
+            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
+        };
+        clean_leftovers(&t.parent, &t.name, &t.path);
+        t.check(path)?;
+        Ok(t)
+    }
+
+    /// The folder the output goes to.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    fn check(&self, shown: &Path) -> Result<(), CliError> {
+        let meta = match std::fs::symlink_metadata(&self.path) {
+            Ok(m) => m,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+            Err(e) => return Err(io_err("inspect", shown, e)),
+        };
+        if !meta.is_dir() {
+            return Err(CliError::Input(format!(
+                "{} is an existing file, not a folder; refusing to replace it (choose another -o)",
+                shown.display()
+            )));
+        }
+        let inputs: Vec<&Path> = self.inputs.iter().map(PathBuf::as_path).collect();
+        refuse_inputs_inside(&self.path, &inputs, "folder")?;
+        let empty = std::fs::read_dir(&self.path)
+            .map_err(|e| io_err("read", shown, e))?
+            .next()
+            .is_none();
+        if empty || self.force || json_format_is(&self.path.join("manifest.json"), MANIFEST_FORMAT)
+        {
+            return Ok(());
+        }
+        Err(CliError::Input(format!(
+            "{} exists and is not a Lamella output folder (it is not empty and has no Lamella \
+             manifest.json); choose another folder, or pass --force to replace it with all it \
+             contains",
+            shown.display()
+        )))
+    }
+
+    /// Writes `files` (paths relative to the folder) as the whole folder: into a temporary
+    /// sibling, then swapped with the previous folder in one step, which is then removed.
+    pub fn write(&self, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
+        self.check(&self.path)?;
+        for rel in files.keys() {
+            let ok = Path::new(rel)
+                .components()
+                .all(|c| matches!(c, Component::Normal(_)));
+            if !ok || rel.is_empty() {
+                return Err(CliError::Io(format!(
+                    "internal: bad output file name `{rel}`"
+                )));
+            }
+        }
+        std::fs::create_dir_all(&self.parent).map_err(|e| io_err("create", &self.parent, e))?;
+        let tmp = sibling(&self.parent, &self.name, "tmp", std::process::id());
+        let result = self.write_into(&tmp, files);
+        if result.is_err() {
+            let mut pending = lock();
+            let _ = remove_path(&tmp);
+            pending.retain(|p| p != &tmp);
+        }
+        result
+    }
+
+    fn write_into(&self, tmp: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
+        {
+            let mut pending = lock();
+            pending.push(tmp.to_path_buf());
+            remove_path(tmp).map_err(|e| io_err("clear", tmp, e))?;
+            std::fs::create_dir(tmp).map_err(|e| io_err("create", tmp, e))?;
+        }
+        let half = files.len() / 2;
+        for (k, (rel, bytes)) in files.iter().enumerate() {
+            {
+                let _pending = lock();
+                let p = tmp.join(rel);
+                if let Some(d) = p.parent() {
+                    std::fs::create_dir_all(d).map_err(|e| io_err("create", d, e))?;
+                }
+                let mut f = std::fs::File::create(&p).map_err(|e| io_err("write", &p, e))?;
+                f.write_all(bytes).map_err(|e| io_err("write", &p, e))?;
+            }
+            if k + 1 == half {
+                pause_point("folder-half-written");
+            }
+        }
+        pause_point("folder-written");
+        let mut pending = lock();
+        let previous = match std::fs::symlink_metadata(&self.path) {
+            Err(_) => {
+                std::fs::rename(tmp, &self.path)
+                    .map_err(|e| io_err("rename into", &self.path, e))?;
+                pending.retain(|p| p != tmp);
+                None
+            }
+            Ok(_) => Some(self.swap_in(tmp, &mut pending)?),
+        };
+        drop(pending);
+        if let Some(old) = previous {
+            pause_point("folder-swapped");
+            let mut pending = lock();
+            let removed = remove_path(&old);
+            pending.retain(|p| p != &old);
+            if let Err(e) = removed {
+                say(&format!(
+                    "lamella: the new output is in place, but the previous one could not be \
+                     removed from {}: {e}",
+                    old.display()
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Puts the complete folder `tmp` in place of the existing one and returns where the
+    /// previous folder now is (registered for removal). Called with the registry lock held.
+    fn swap_in(&self, tmp: &Path, pending: &mut Vec<PathBuf>) -> Result<PathBuf, CliError> {
+        use rustix::fs::{CWD, RenameFlags, renameat_with};
+        match renameat_with(CWD, tmp, CWD, &self.path, RenameFlags::EXCHANGE) {
+            Ok(()) => return Ok(tmp.to_path_buf()),
+            Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => {}
+            Err(e) => return Err(io_err("swap in", &self.path, e.into())),
+        }
+        // No atomic exchange here: two renames back to back. A signal waits for the lock, so
+        // only SIGKILL can fall between them; the next run then restores the previous folder.
+        let old = sibling(&self.parent, &self.name, "old", std::process::id());
+        std::fs::rename(&self.path, &old).map_err(|e| io_err("move aside", &self.path, e))?;
+        if let Err(e) = std::fs::rename(tmp, &self.path) {
+            let _ = std::fs::rename(&old, &self.path);
+            return Err(io_err("rename into", &self.path, e));
+        }
+        pending.retain(|p| p != tmp);
+        pending.push(old.clone());
+        Ok(old)
+    }
+}
+
+/// A single-file output (a web.json), checked at the start and written atomically.
+#[derive(Debug, Clone)]
+pub struct FileTarget {
+    path: PathBuf,
+    parent: PathBuf,
+    name: OsString,
+    force: bool,
+    inputs: Vec<PathBuf>,
+}
+
+impl FileTarget {
+    /// Checks that `path` may be written (see the module docs) and removes dead leftovers.
+    pub fn prepare(path: &Path, force: bool, inputs: &[&Path]) -> Result<Self, CliError> {
+        let (parent, name) = split(path)?;
+        let t = FileTarget {
+            path: parent.join(&name),
+            parent,
+            name,
+            force,
+            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
+        };
+        clean_leftovers(&t.parent, &t.name, &t.path);
+        t.check(path)?;
+        Ok(t)
+    }
+
+    fn check(&self, shown: &Path) -> Result<(), CliError> {
+        let meta = match std::fs::symlink_metadata(&self.path) {
+            Ok(m) => m,
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+            Err(e) => return Err(io_err("inspect", shown, e)),
+        };
+        if meta.is_dir() {
+            return Err(CliError::Input(format!(
+                "{} is a folder; -o names the file to write (e.g. {}/web.json)",
+                shown.display(),
+                shown.display()
+            )));
+        }
+        if !meta.is_file() {
+            return Err(CliError::Input(format!(
+                "{} exists and is not a regular file; refusing to replace it",
+                shown.display()
+            )));
+        }
+        if json_format_is(&self.path, WEB_FORMAT) {
+            return Ok(());
+        }
+        let is_input = self.inputs.iter().any(|i| {
+            matches!((std::fs::canonicalize(i), std::fs::canonicalize(&self.path)),
+                (Ok(a), Ok(b)) if a == b)
+        });
+        if is_input {
+            return Err(CliError::Input(format!(
+                "{} is the input of this command; refusing to overwrite it (choose another -o)",
+                shown.display()
+            )));
+        }
+        if self.force {
+            return Ok(());
+        }
+        Err(CliError::Input(format!(
+            "{} exists and is not a web.json written by Lamella; choose another file, or pass \
+             --force to overwrite it",
+            shown.display()
+        )))
+    }
+
+    /// Writes `bytes` through a temporary sibling renamed into place at the end.
+    pub fn write(&self, bytes: &[u8]) -> Result<(), CliError> {
+        self.check(&self.path)?;
+        std::fs::create_dir_all(&self.parent).map_err(|e| io_err("create", &self.parent, e))?;
+        let tmp = sibling(&self.parent, &self.name, "tmp", std::process::id());
+        let result = (|| {
+            {
+                let mut pending = lock();
+                pending.push(tmp.clone());
+                let mut f = std::fs::File::create(&tmp).map_err(|e| io_err("write", &tmp, e))?;
+                f.write_all(bytes)
+                    .and_then(|()| f.sync_all())
+                    .map_err(|e| io_err("write", &tmp, e))?;
+            }
+            pause_point("file-written");
+            let mut pending = lock();
+            std::fs::rename(&tmp, &self.path).map_err(|e| io_err("rename into", &self.path, e))?;
+            pending.retain(|p| p != &tmp);
+            Ok(())
+        })();
+        if result.is_err() {
+            let mut pending = lock();
+            let _ = remove_path(&tmp);
+            pending.retain(|p| p != &tmp);
+        }
+        result
+    }
+}
