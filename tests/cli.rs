@@ -263,10 +263,22 @@ fn bad_templates_are_refused_with_the_key() {
 
 #[test]
 fn every_subcommand_has_help() {
-    for sub in ["check", "import", "web"] {
+    let top = stdout(&lamella(&["--help"]));
+    assert!(top.contains("Exit codes"));
+    let subs = [
+        "check", "import", "web", "optimize", "refine", "strips", "build", "bench",
+    ];
+    for sub in subs {
+        assert!(
+            top.contains(&format!("  {sub} ")),
+            "{sub} missing from --help"
+        );
         let o = lamella(&[sub, "--help"]);
         assert_eq!(code(&o), 0);
         assert!(stdout(&o).contains("Usage"), "{sub}");
+        // Every command that writes an output offers --force.
+        if !matches!(sub, "check" | "bench") {
+            assert!(stdout(&o).contains("--force"), "{sub} has no --force");
+        }
     }
-    assert!(stdout(&lamella(&["--help"])).contains("Exit codes"));
 }

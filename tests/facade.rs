@@ -12,14 +12,8 @@ use std::path::Path;
 use lamella_core::Family;
 
 #[test]
-fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
-    let dir = tempfile::tempdir().expect("tmp");
-    let out = dir.path().join("facade");
-    build("steel-glass-facade", &out);
-    check_cut_files(&out, 15.0);
-    check_documents(&out);
-    check_gltf(&out, "F");
-    check_step(&out);
+fn facade_build_counts_match_the_topology() {
+    let out = shared_build("steel-glass-facade");
     let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
     let web = lamella::pipeline::strip_web(&t).expect("web").web;
     let any = |_: usize, _: usize| true;
@@ -121,6 +115,30 @@ fn facade_build_is_read_by_the_real_readers_and_counts_match_the_topology() {
         );
         assert_eq!(r["bend_ok"], "yes", "{}: {stress} MPa", r["id"]);
     }
+}
+
+#[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
+fn facade_cut_files_pass_ezdxf_and_shapely() {
+    check_cut_files(&shared_build("steel-glass-facade"), 15.0);
+}
+
+#[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
+fn facade_documents_pass_rsvg_qpdf_and_poppler() {
+    check_documents(&shared_build("steel-glass-facade"));
+}
+
+#[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
+fn facade_gltf_passes_the_khronos_validator() {
+    check_gltf(&shared_build("steel-glass-facade"), "F");
+}
+
+#[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
+fn facade_step_reads_in_opencascade_and_its_joints_fit() {
+    check_step(&shared_build("steel-glass-facade"));
 }
 
 #[test]

@@ -9,8 +9,9 @@ use lamella_core::residual::{ResidualKind, residuals};
 use lamella_core::{Closure, Family, Role, Vec3, WebType};
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn propagation_aag_is_an_aag_web_with_geodesic_rows() {
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let loaded =
         load_web(&dir.join("propagation-aag-42x36.obj"), TypeRequest::Auto).expect("imports");
     let web = &loaded.web;
@@ -51,8 +52,9 @@ fn propagation_aag_is_an_aag_web_with_geodesic_rows() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn propagation_ggg_is_detected_and_refused_for_fabrication() {
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let path = dir.join("propagation-ggg-42x36.obj");
     let loaded = load_web(&path, TypeRequest::Auto).expect("imports");
     assert_eq!(loaded.web.web_type(), Some(WebType::Ggg));
@@ -72,8 +74,9 @@ fn propagation_ggg_is_detected_and_refused_for_fabrication() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn dos_anet_is_an_a_net() {
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let loaded = load_web(&dir.join("dos-anet-21x21.obj"), TypeRequest::Auto).expect("imports");
     let web = &loaded.web;
     assert_eq!((web.rows(), web.cols(), web.vertex_count()), (21, 21, 441));
@@ -88,8 +91,9 @@ fn dos_anet_is_an_a_net() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn dos_gnet_is_a_g_net_closed_in_one_direction() {
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let loaded =
         load_web(&dir.join("dos-gnet-21x80-cylinder.obj"), TypeRequest::Auto).expect("imports");
     let web = &loaded.web;
@@ -114,8 +118,9 @@ fn dos_gnet_is_a_g_net_closed_in_one_direction() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn import_writes_a_web_json_that_checks_the_same() {
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let src = dir.join("propagation-aag-42x36.obj");
     let tmp = tempfile::tempdir().expect("temp");
     let out = tmp.path().join("aag.json");
@@ -145,9 +150,10 @@ fn import_writes_a_web_json_that_checks_the_same() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn propagation_aag_polishes_to_1e_10() {
     use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
-    let Some(dir) = webs_dir() else { return };
+    let dir = webs_dir();
     let loaded =
         load_web(&dir.join("propagation-aag-42x36.obj"), TypeRequest::Auto).expect("imports");
     let web = &loaded.web;

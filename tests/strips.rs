@@ -17,13 +17,13 @@ fn scenario(name: &str) -> StripSet {
     strips_and_slats(&web, Some(&t), &StripOptions::default()).expect("strips")
 }
 
-fn real_aag() -> Option<StripSet> {
-    let dir = common::webs_dir()?;
+fn real_aag() -> StripSet {
+    let dir = common::webs_dir();
     let path = dir.join("propagation-aag-42x36.obj");
     let web = lamella_core::load::load_web(&path, lamella_core::load::TypeRequest::Auto)
         .expect("loads")
         .web;
-    Some(strips_and_slats(&web.into(), None, &StripOptions::default()).expect("strips"))
+    strips_and_slats(&web.into(), None, &StripOptions::default()).expect("strips")
 }
 
 /// Nodes ≤ 1e-9 m, relative C3 jumps ≤ 1e-6, osculating planes ≤ 0.01°.
@@ -200,8 +200,9 @@ fn facade_strips_hold_every_tolerance_and_segment_at_nodes() {
 }
 
 #[test]
+#[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn real_aag_web_strips_hold_every_tolerance() {
-    let Some(set) = real_aag() else { return };
+    let set = real_aag();
     check_curves(&set);
     check_boundaries(&set);
     check_features(&set, 6);

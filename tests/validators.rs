@@ -7,8 +7,9 @@ use common::*;
 use std::process::Command;
 
 #[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
 fn python_readers_are_the_pinned_versions() {
-    let Some(py) = validator_python() else { return };
+    let py = validator_python();
     let script = "import cadquery, ezdxf, numpy, shapely, OCP\n\
                   from importlib.metadata import version\n\
                   print(cadquery.__version__, ezdxf.__version__, version('cadquery-ocp'))\n\
@@ -32,10 +33,9 @@ fn python_readers_are_the_pinned_versions() {
 }
 
 #[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
 fn gltf_validator_loads() {
-    let Some(nm) = validator_node_modules() else {
-        return;
-    };
+    let nm = validator_node_modules();
     let o = Command::new("node")
         .current_dir(nm.parent().expect("npm folder"))
         .args(["-e", "console.log(require('gltf-validator').version())"])
@@ -46,10 +46,8 @@ fn gltf_validator_loads() {
 }
 
 #[test]
+#[ignore = "needs the validators that scripts/test.sh installs"]
 fn document_tools_run() {
-    if validator_python().is_none() {
-        return;
-    }
     for (tool, arg) in [
         ("qpdf", "--version"),
         ("pdftoppm", "-v"),

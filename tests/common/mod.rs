@@ -27,26 +27,18 @@ pub fn stdout(o: &Output) -> String {
 }
 
 /// The folder of the real webs: `LAMELLA_WEBS_DIR`, default `../shared/webs` beside the
-/// repository. `None` (with a note on stderr) when it is missing, unless
-/// `LAMELLA_REQUIRE_WEBS=1`, as CI sets, turns that into a failure.
-pub fn webs_dir() -> Option<PathBuf> {
+/// repository. Panics when they are missing: the tests that read them are `#[ignore]`d (run by
+/// `scripts/test.sh` with `--include-ignored`), and once run they must not pass unchecked.
+pub fn webs_dir() -> PathBuf {
     let dir = std::env::var_os("LAMELLA_WEBS_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/webs"));
-    if dir.join("propagation-aag-42x36.obj").is_file() {
-        return Some(dir);
-    }
-    if std::env::var("LAMELLA_REQUIRE_WEBS").as_deref() == Ok("1") {
-        panic!(
-            "LAMELLA_REQUIRE_WEBS=1 but the real webs are missing from {}",
-            dir.display()
-        );
-    }
-    eprintln!(
-        "note: real webs not found in {} (set LAMELLA_WEBS_DIR); this test checks nothing",
+    assert!(
+        dir.join("propagation-aag-42x36.obj").is_file(),
+        "the real webs are missing from {} (set LAMELLA_WEBS_DIR)",
         dir.display()
     );
-    None
+    dir
 }
 
 /// The malformed-input corpus.
@@ -57,26 +49,22 @@ pub fn malformed(name: &str) -> PathBuf {
 }
 
 /// A validator location from the environment variable `var` (set by `scripts/test.sh`).
-/// `None` with a note when it is not set, unless `LAMELLA_REQUIRE_VALIDATORS=1` makes that a
-/// failure.
-fn validator_env(var: &str) -> Option<PathBuf> {
-    if let Some(p) = std::env::var_os(var) {
-        return Some(PathBuf::from(p));
+/// Panics when it is not set: the tests that use validators are `#[ignore]`d and run by
+/// `scripts/test.sh`, which installs them.
+fn validator_env(var: &str) -> PathBuf {
+    match std::env::var_os(var) {
+        Some(p) => PathBuf::from(p),
+        None => panic!("{var} is not set: run the validator tests through scripts/test.sh"),
     }
-    if std::env::var("LAMELLA_REQUIRE_VALIDATORS").as_deref() == Ok("1") {
-        panic!("LAMELLA_REQUIRE_VALIDATORS=1 but {var} is not set");
-    }
-    eprintln!("note: {var} not set (run scripts/test.sh); this test checks nothing");
-    None
 }
 
 /// The Python of the validator venv (`LAMELLA_PYTHON`).
-pub fn validator_python() -> Option<PathBuf> {
+pub fn validator_python() -> PathBuf {
     validator_env("LAMELLA_PYTHON")
 }
 
 /// The `node_modules` folder holding `gltf-validator` (`LAMELLA_NODE_MODULES`).
-pub fn validator_node_modules() -> Option<PathBuf> {
+pub fn validator_node_modules() -> PathBuf {
     validator_env("LAMELLA_NODE_MODULES")
 }
 

@@ -21,6 +21,35 @@ pub fn build(scenario: &str, out: &Path) {
     assert_eq!(code(&o), 0, "{}", stderr(&o));
 }
 
+/// One build of `scenario` per test binary, shared by its tests: made on first use in the
+/// target's test folder (replacing the previous run's build there) and kept for later runs
+/// to replace, so that no test leaves a copy in the system's temporary folder.
+pub fn shared_build(scenario: &str) -> std::path::PathBuf {
+    static BUILDS: std::sync::Mutex<BTreeMap<String, std::path::PathBuf>> =
+        std::sync::Mutex::new(BTreeMap::new());
+    let mut builds = BUILDS.lock().unwrap_or_else(|p| p.into_inner());
+    if let Some(p) = builds.get(scenario) {
+        return p.clone();
+    }
+    let exe = std::env::current_exe().expect("test binary");
+    let stem = exe
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .expect("test binary name");
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{stem}-{scenario}"));
+    let o = lamella(&[
+        "build",
+        scenario,
+        "-o",
+        out.to_str().expect("utf8"),
+        "--quiet",
+        "--force",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    builds.insert(scenario.to_string(), out.clone());
+    out
+}
+
 pub fn csv(out: &Path, name: &str) -> Vec<BTreeMap<String, String>> {
     let text = std::fs::read_to_string(out.join("schedules").join(name)).expect("csv");
     let mut lines = text.lines();
@@ -63,7 +92,7 @@ pub fn part_quantity(
 
 /// Runs the ezdxf/shapely checks of `tests/validators/check_cutfiles.py`.
 pub fn check_cut_files(out: &Path, margin_mm: f64) {
-    let Some(py) = validator_python() else { return };
+    let py = validator_python();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/check_cutfiles.py");
     let o = Command::new(py)
         .arg(script)
@@ -76,15 +105,19 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
         "cut files rejected: {}",
         String::from_utf8_lossy(&o.stderr)
     );
-    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).expect("report");
+    eprintln!("cut files: {r}");
+    // The checks ran on what they claim: holes compared, and a label on every part file.
+    let n = |k: &str| r[k].as_u64().unwrap_or(0);
+    assert!(n("holes_checked") > 0, "no hole was compared: {r}");
+    assert!(n("part_files") > 0 && n("sheets") > 0, "{r}");
+    assert_eq!(n("labels_checked"), n("part_files"), "labels checked: {r}");
 }
 
 /// The Khronos validator on `model/assembly.glb`: no errors, no warnings, and every mesh node
 /// named by a part ID of the schedules (or a bolt `<prefix>-B-<node>`); every slat is there.
 pub fn check_gltf(out: &Path, prefix: &str) {
-    let Some(nm) = validator_node_modules() else {
-        return;
-    };
+    let nm = validator_node_modules();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/validate_gltf.js");
     let o = Command::new("node")
         .env("NODE_PATH", &nm)
@@ -131,7 +164,7 @@ pub fn check_gltf(out: &Path, prefix: &str) {
 /// (measured 0.043 % on the roof: the twisted A slats, whose blanks are measured along their
 /// mid-width line).
 pub fn check_step(out: &Path) {
-    let Some(py) = validator_python() else { return };
+    let py = validator_python();
     let m: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
             .expect("json");
@@ -147,7 +180,17 @@ pub fn check_step(out: &Path) {
         "STEP rejected: {}",
         String::from_utf8_lossy(&o.stderr)
     );
-    eprintln!("{}", String::from_utf8_lossy(&o.stdout));
+    let r: serde_json::Value = serde_json::from_slice(&o.stdout).expect("report");
+    eprintln!("STEP: {r}");
+    assert!(
+        r["slats_checked"].as_u64().unwrap_or(0) > 0,
+        "no slat volume judged: {r}"
+    );
+    if m["node_joint"].is_object() {
+        // Joint holes judged on their bolts, and clash pairs actually judged.
+        assert!(r["joint_holes_on_bolts"].as_u64().unwrap_or(0) > 0, "{r}");
+        assert!(r["clash_pairs_checked"].as_u64().unwrap_or(0) > 0, "{r}");
+    }
     // strips.step: the centre curve and both boundaries of every strip, and its surface.
     let strips = m["counts"]["strips"].as_u64().expect("strips");
     let script = "import sys\n\
@@ -170,7 +213,7 @@ pub fn check_step(out: &Path) {
                   \x20       e.Next()\n\
                   \x20   return n\n\
                   print(count(TopAbs_FACE), count(TopAbs_EDGE))\n";
-    let Some(py) = validator_python() else { return };
+    let py = validator_python();
     let o = Command::new(py)
         .args(["-c", script])
         .arg(out.join("model/strips.step"))
@@ -191,9 +234,6 @@ pub fn check_step(out: &Path) {
 }
 
 pub fn check_documents(out: &Path) {
-    if validator_python().is_none() {
-        return;
-    }
     let mut svgs = 0;
     for e in std::fs::read_dir(out.join("sheets")).expect("sheets") {
         let p = e.expect("entry").path();

@@ -106,6 +106,49 @@ for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
                     fail(f"{path}: parts overlap near {pa.bounds}")
         report["parts_on_sheets"] += len(polys)
 
+# Joint and spacer holes of segmented beams, read from the DXF and judged by the joint's own
+# rules, not by the positions the schedules give: the holes of a joint come in pairs square
+# to the beam, symmetric to its centre line, at one distance from the node for every beam end
+# of the structure (a universal joint; the fit may move a hole by under 1 mm); spacer holes sit
+# on the centre line between a beam's joints.
+joint_offsets, joint_reaches = [], []
+
+
+def joint_and_spacer_holes(g, slat):
+    doc = ezdxf.readfile(os.path.join(out, "parts", g["id"] + ".dxf"))
+    found = circles(doc.modelspace())
+    kinds = [h["feature"] for h in g["holes"]]
+    if len(found) != len(kinds) or set(kinds) - {"joint", "spacer"}:
+        fail(f"{g['id']}: {len(found)} holes in the DXF, schedule holes {kinds}")
+    mid = 0.5 * float(slat["width_mm"])
+    nodes = [g["datum_x_mm"] + f["s_mm"] for f in slat["features"] if f["kind"] == "node"]
+    if not nodes:
+        fail(f"{g['id']}: joint holes but no node on the slat")
+    spacers = [c for c in found if abs(c[1] - mid) < 1.0]
+    joints = [c for c in found if abs(c[1] - mid) >= 1.0]
+    if len(spacers) != kinds.count("spacer") or len(joints) != kinds.count("joint"):
+        fail(f"{g['id']}: {len(joints)} joint and {len(spacers)} centre-line holes in the DXF, "
+             f"the schedule has {kinds.count('joint')} and {kinds.count('spacer')}")
+    if len(joints) % 2:
+        fail(f"{g['id']}: an odd number of joint holes")
+    joints.sort()
+    for a, b in zip(joints[0::2], joints[1::2]):
+        if abs(a[0] - b[0]) > 2.0 or (a[1] - mid) * (b[1] - mid) >= 0:
+            fail(f"{g['id']}: joint holes at ({a[0]:.2f}, {a[1]:.2f}) and ({b[0]:.2f}, "
+                 f"{b[1]:.2f}) are not a pair across the beam")
+        for c in (a, b):
+            joint_offsets.append(abs(c[1] - mid))
+            joint_reaches.append(min(abs(c[0] - n) for n in nodes))
+    lo, hi = joints[0][0], joints[-1][0]
+    for c in spacers:
+        if abs(c[1] - mid) > 1e-3 or not lo < c[0] < hi:
+            fail(f"{g['id']}: spacer hole at ({c[0]:.3f}, {c[1]:.3f}) is off the centre line "
+                 f"or outside the joints ({lo:.1f}..{hi:.1f})")
+    report["holes_checked"] += len(found)
+    report["joint_holes_checked"] = report.get("joint_holes_checked", 0) + len(joints)
+    report["spacer_holes_checked"] = report.get("spacer_holes_checked", 0) + len(spacers)
+
+
 # Hole centres of every part file against the slat features (via the part datum).
 sched = json.load(open(os.path.join(out, "schedules", "schedules.json")))
 slats = {s["id"]: s for s in json.load(open(os.path.join(out, "slats.json")))["slats"]}
@@ -115,7 +158,8 @@ for g in sched["part_geometry"]:
         continue
     feats = {f["id"]: f for f in slat["features"]}
     if not all(h["feature"] in feats for h in g["holes"]):
-        continue  # holes of joints and spacers, not of slat features
+        joint_and_spacer_holes(g, slat)
+        continue
     doc = ezdxf.readfile(os.path.join(out, "parts", g["id"] + ".dxf"))
     xs = sorted(c[0] for c in circles(doc.modelspace()))
     want = sorted(g["datum_x_mm"] + feats[h["feature"]]["s_mm"] for h in g["holes"])
@@ -127,4 +171,9 @@ for g in sched["part_geometry"]:
         report["holes_checked"] += 1
         if err > 1e-3:
             fail(f"{g['id']}: hole at {a:.6f} mm, feature at {b:.6f} mm")
+for name, values in (("offset from the centre line", joint_offsets),
+                     ("distance from the node", joint_reaches)):
+    if values and max(values) - min(values) > 2.0:
+        fail(f"joint holes' {name} ranges {min(values):.3f}..{max(values):.3f} mm: not one joint")
+report["part_files"] = len(glob.glob(os.path.join(out, "parts", "*.dxf")))
 print(json.dumps(report))

@@ -52,6 +52,9 @@ for r in csv.DictReader(open(os.path.join(sched, "panels.csv"))):
 geometry = json.load(open(os.path.join(sched, "schedules.json")))
 hole_area = {g["id"]: sum(math.pi * 0.25 * h["diameter_mm"] ** 2 for h in g["holes"])
              for g in geometry["part_geometry"]}
+# Holes the schedules call spacer holes, per part: the only holes allowed off a joint bolt.
+spacer_holes = {g["id"]: sum(h["feature"] == "spacer" for h in g["holes"])
+                for g in geometry["part_geometry"]}
 doc = TDocStd_Document(TCollection_ExtendedString("XmlOcaf"))
 reader = STEPCAFControl_Reader()
 reader.SetNameMode(True)
@@ -160,13 +163,15 @@ if joint_bolts:
     bp = np.array([b[0] for b in joint_bolts])
     bd = np.array([b[1] for b in joint_bolts])
     bolt_r = joint_bolts[0][2]
-    on_bolt, worst_d, worst_a, worst_rim = {}, 0.0, 0.0, 0.0
+    on_bolt, off_bolt, worst_d, worst_a, worst_rim = {}, {}, 0.0, 0.0, 0.0
     for nm, p, d, r in beam_holes:
         v = bp - np.array(p)
         line = np.linalg.norm(np.cross(v, bd), axis=1)
         k = int(np.argmin(line))
         if line[k] > 1.0:
-            continue  # a spacer hole: no bolt modelled
+            # Off every joint bolt: counted, and it must be one of the part's spacer holes.
+            off_bolt[nm] = off_bolt.get(nm, 0) + 1
+            continue
         n = np.cross(np.array(d), bd[k])
         s_ = float(np.linalg.norm(n))
         cross = abs(float(np.dot(v[k], n))) / s_ if s_ > 1e-9 else float(line[k])
@@ -177,11 +182,19 @@ if joint_bolts:
         if cross > 0.01 or rim > r - bolt_r:
             sys.exit(f"{nm}: joint hole {cross:.4f} mm from its bolt's axis, {ang:.2f} deg "
                      f"leaning, rims {rim:.3f} mm off (clearance {r - bolt_r:.3f} mm)")
+    # Each hole is one cylinder face per half-bore at most; compare hole counts per part, so
+    # a hole drifting off its bolt is not waved through as a spacer hole.
+    stray = [(n, off_bolt.get(n, 0), spacer_holes.get(n, 0)) for n in beam_ids
+             if off_bolt.get(n, 0) != spacer_holes.get(n, 0)]
+    if stray:
+        sys.exit(f"{len(stray)} beam strips with holes off the joint bolts that are not their "
+                 f"spacer holes (part, off bolt, spacer holes): {sorted(stray)[:3]}")
     short = [n for n in beam_ids if on_bolt.get(n, 0) != 4]
     if short:
         sys.exit(f"{len(short)} beam strips without 4 holes on joint bolts, e.g. "
                  f"{[(n, on_bolt.get(n, 0)) for n in sorted(short)[:3]]}")
-    fit = {"joint_holes_on_bolts": sum(on_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
+    fit = {"joint_holes_on_bolts": sum(on_bolt.values()),
+           "spacer_holes_off_bolts": sum(off_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
            "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
 # Clashes at the named joints: no two of the joint's plates, packers and sleeves, the
 # mullions resting on it and the beam strips ending there may share volume (touching faces share none); the bolts pass
@@ -200,6 +213,7 @@ nj = manifest.get("node_joint") or {}
 clash_nodes = [n for n in (nj.get("smallest_line_angle_node"),
                            (nj.get("worst_side_shift") or " at ").split(" at ")[-1]) if n]
 checked_pairs, worst_clash, worst_seat = 0, 0.0, 0.0
+SEAT_BEARING_MAX_MM3 = 20.0
 for node in clash_nodes:
     bolt = node_bolts.get(node)
     if bolt is None:
@@ -216,14 +230,18 @@ for node in clash_nodes:
             props = GProp_GProps()
             BRepGProp.VolumeProperties_s(common.Shape(), props)
             v = props.Mass()
-            checked_pairs += 1
             pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}
             # A beam is drawn in its own shape, not sprung into the joint: only its clearance
             # to the mullions over it (and to the other beams) counts.
             if "beam strip" in pair and pair & {"joint plate", "packer", "sleeve"}:
                 continue
+            checked_pairs += 1
             if "mullion" in pair and "-JNT-SEAT" in near[a][0] + near[b][0]:
+                # The mullion bears on its seat across the ~1 degree between the seat (square
+                # to the hinge axis) and the web normal: a sliver, bounded all the same.
                 worst_seat = max(worst_seat, v)
+                if v > SEAT_BEARING_MAX_MM3:
+                    sys.exit(f"at {node}: {near[a][0]} sinks {v:.1f} mm3 into its seat")
                 continue
             worst_clash = max(worst_clash, v)
             if v > 1.0:
