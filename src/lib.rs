@@ -18,5 +18,4 @@ pub mod pipeline;
 pub mod scenario;
 pub mod schedules;
 pub mod stripjson;
-pub mod sweep;
 pub mod template;

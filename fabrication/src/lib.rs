@@ -2,6 +2,7 @@
 //!
 //! Units: millimetres in every part field named `_mm`, metres where the geometry core is used.
 
+pub mod assembly;
 pub mod nest;
 pub mod parts;
 pub mod slats;

@@ -4,14 +4,14 @@
 //! Metres, in each node's hinge frame (`axis`, the family's direction, their cross product).
 
 use lamella_core::Vec3;
-use lamella_exporters::gltf::{Finish, MeshPart};
+use lamella_fabrication::assembly::{Finish, MeshPart};
 use lamella_fabrication::parts::Part;
 
-use super::solids::{cuboid, prism};
 use super::{extras, mesh};
 use crate::fabricate::JointReport;
 use crate::fabricate::joint::NodeJoint;
 use crate::template::Template;
+use lamella_fabrication::assembly::solids::{cuboid, prism};
 
 /// Every joint's solids, each named by its part (or bolt) and carrying its part's extras.
 pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Vec<MeshPart> {

@@ -11,19 +11,20 @@
 
 use lamella_core::Vec3;
 use lamella_core::strips::{FeatureKind, Strip};
-use lamella_exporters::gltf::{Finish, Group, MeshPart};
+use lamella_fabrication::assembly::{Finish, Group, MeshPart};
 use lamella_fabrication::parts::{Part, PartKind};
 use lamella_fabrication::slats::Slat;
 use serde_json::json;
 
 use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
-use crate::sweep::{Hole3, Stretch, arc_table, orient_outward, push_quad, sweep};
 use crate::template::Template;
+use lamella_fabrication::assembly::sweep::{
+    Hole3, Stretch, arc_table, orient_outward, push_quad, sweep,
+};
 
 mod joint;
-mod solids;
-use solids::{prism, shank_faces};
+use lamella_fabrication::assembly::solids::{prism, shank_faces};
 
 /// A slat, its strip and its arc-length table `(t, s_m)`.
 type SlatView<'a, 'b> = (&'a Slat, &'a Strip, &'b [(f64, f64)]);

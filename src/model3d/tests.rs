@@ -1,7 +1,7 @@
 //! Tests of the 3D model against geometry: volumes, end cuts, bolts.
 
 use super::*;
-use lamella_exporters::gltf::Face;
+use lamella_fabrication::assembly::Face;
 
 /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
 /// positions far from the origin are not lost).

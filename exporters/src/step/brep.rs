@@ -7,7 +7,7 @@ use std::collections::HashMap;
 use lamella_core::Vec3;
 
 use super::{Out, fmt_fixed, knot_lists, name, num, on_grid, unit_num};
-use crate::gltf::{Circle, Face, MeshPart};
+use lamella_fabrication::assembly::{Circle, Face, MeshPart};
 
 /// A face as a welded vertex loop and its drilled holes (circle indices), with the outward
 /// normal of the mesh there.

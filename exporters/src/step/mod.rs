@@ -15,7 +15,7 @@ use std::fmt::Write;
 mod brep;
 
 use crate::fmt_fixed;
-use crate::gltf::{Finish, Group};
+use lamella_fabrication::assembly::{Finish, Group};
 
 use brep::solid;
 

@@ -1,10 +1,10 @@
 //! Simple solids of the assembly: prisms (bolts, level spacers), round shanks as B-rep
 //! cylinders, drilled boxes (joint plates). Metres.
 
+use super::{Circle, Face, MeshPart};
 use lamella_core::Vec3;
-use lamella_exporters::gltf::{Circle, Face, MeshPart};
 
-use crate::sweep::{orient_outward, push_quad};
+use super::sweep::{orient_outward, push_quad};
 
 /// A unit vector square to the unit vector `a` (the start of a prism's ring and of a shank's
 /// circles, so both begin at the same place).
@@ -18,14 +18,7 @@ fn perpendicular(a: Vec3) -> Vec3 {
 }
 
 /// A prism of `sides` sides around `axis` through `c` (a bolt), radius and length in metres.
-pub(super) fn prism(
-    c: Vec3,
-    axis: Vec3,
-    radius: f64,
-    length: f64,
-    sides: usize,
-    mesh: &mut MeshPart,
-) {
+pub fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: &mut MeshPart) {
     let a = axis.normalize();
     let u = perpendicular(a);
     let v = a.cross(&u);
@@ -72,7 +65,7 @@ pub(super) fn prism(
 
 /// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
 /// and a disc at each end (metres).
-pub(super) fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
+pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
     let a = axis.normalize();
     let u = perpendicular(a);
     let first = mesh.circles.len();
@@ -101,13 +94,7 @@ pub(super) fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &
 /// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
 /// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
 /// faces; the glTF mesh stays whole).
-pub(super) fn cuboid(
-    c: Vec3,
-    ax: [Vec3; 3],
-    half: [f64; 3],
-    hole_radius: f64,
-    mesh: &mut MeshPart,
-) {
+pub fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &mut MeshPart) {
     let corner = |i: usize, j: usize, k: usize| {
         let sign = |b: usize| if b == 0 { -1.0 } else { 1.0 };
         c + ax[0] * (sign(i) * half[0]) + ax[1] * (sign(j) * half[1]) + ax[2] * (sign(k) * half[2])

@@ -10,10 +10,10 @@
 //! plane and fold the solid; such sections are dropped. The mesh (for glTF) keeps the holed
 //! faces whole; the polygon faces (for STEP) carry the holes.
 
+use super::{Circle, Face, MeshPart};
+use crate::slats::{Slat, slat_arc_length};
 use lamella_core::Vec3;
 use lamella_core::strips::{Strip, StripModel};
-use lamella_exporters::gltf::{Circle, Face, MeshPart};
-use lamella_fabrication::slats::{Slat, slat_arc_length};
 
 /// Spacing of the candidate sections along the slat (metres).
 const CANDIDATE_STEP_M: f64 = 0.005;

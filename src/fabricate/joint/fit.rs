@@ -7,8 +7,8 @@ use lamella_core::Vec3;
 
 use super::{JointLayout, NodeJoint};
 use crate::pipeline::StripSet;
-use crate::sweep::{arc_table, hole_centre};
 use crate::template::Template;
+use lamella_fabrication::assembly::sweep::{arc_table, hole_centre};
 
 /// How the beams meet the joints (mm), each figure with the beam strip and node where it is
 /// largest: the distance of a placed beam hole's centre from its web hole's axis (what is
