@@ -29,7 +29,27 @@ impl CliError {
 
 impl From<lamella_core::WebError> for CliError {
     fn from(e: lamella_core::WebError) -> Self {
-        CliError::Input(e.to_string())
+        match &e {
+            lamella_core::WebError::Io { source, .. } => CliError::from_read(source, e.to_string()),
+            _ => CliError::Input(e.to_string()),
+        }
+    }
+}
+
+impl CliError {
+    /// A failed read of an input: a path that names nothing readable is bad input (2); a
+    /// device or file system that fails while reading is I/O (3).
+    pub fn from_read(e: &std::io::Error, message: String) -> CliError {
+        use std::io::ErrorKind as K;
+        match e.kind() {
+            K::NotFound
+            | K::PermissionDenied
+            | K::IsADirectory
+            | K::InvalidData
+            | K::InvalidInput
+            | K::NotADirectory => CliError::Input(message),
+            _ => CliError::Io(message),
+        }
     }
 }
 

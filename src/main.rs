@@ -284,7 +284,7 @@ fn input_file(arg: &str) -> Vec<&std::path::Path> {
 /// Loads a web file; errors name the file.
 fn load(path: &std::path::Path, request: TypeRequest) -> Result<LoadedWeb, CliError> {
     load_web(path, request).map_err(|e| match e {
-        WebError::Io { .. } => CliError::Input(e.to_string()),
+        e @ WebError::Io { .. } => e.into(),
         e => CliError::Input(format!("{}: {e}", path.display())),
     })
 }

@@ -12,7 +12,8 @@ fn python_readers_are_the_pinned_versions() {
     let py = validator_python();
     let script = "import cadquery, ezdxf, numpy, shapely, OCP\n\
                   from importlib.metadata import version\n\
-                  print(cadquery.__version__, ezdxf.__version__, version('cadquery-ocp'))\n\
+                  print(cadquery.__version__, ezdxf.__version__, version('cadquery-ocp'), \
+                  numpy.__version__, shapely.__version__)\n\
                   doc = ezdxf.new('R2000'); doc.modelspace().add_circle((0, 0), 4.5)\n\
                   assert len(doc.audit().errors) == 0\n\
                   box = cadquery.Workplane().box(10, 20, 30).val()\n\
@@ -30,6 +31,8 @@ fn python_readers_are_the_pinned_versions() {
         v.get(2).is_some_and(|s| s.starts_with("7.9.3")),
         "OCCT version: {out}"
     );
+    assert_eq!(v.get(3).copied(), Some("2.4.6"), "numpy version: {out}");
+    assert_eq!(v.get(4).copied(), Some("2.2.0"), "shapely version: {out}");
 }
 
 #[test]

@@ -7,6 +7,7 @@ pub mod nest;
 pub mod parts;
 pub mod slats;
 pub mod slide;
+pub mod validate;
 
 use lamella_core::{Web, WebError, WebType};
 use thiserror::Error;

@@ -255,6 +255,13 @@ pub fn nest(
     o: &NestOptions,
     prefix: &str,
 ) -> Result<Vec<Sheet>, FabricationError> {
+    if cfg!(debug_assertions) {
+        for p in parts {
+            if let Err(e) = p.validate() {
+                panic!("a part reached the nesting broken: {e}");
+            }
+        }
+    }
     let mut groups: Vec<(String, f64, Vec<usize>)> = Vec::new();
     for (k, p) in parts.iter().enumerate() {
         if !p.nested || p.quantity == 0 {
@@ -375,6 +382,13 @@ pub fn nest(
                 stock: small,
                 placed: s.placed,
             });
+        }
+    }
+    if cfg!(debug_assertions) {
+        for sheet in &out {
+            if let Err(e) = crate::validate::validate_sheet(sheet, parts, o) {
+                panic!("the nesting made a broken sheet: {e}");
+            }
         }
     }
     Ok(out)

@@ -1,0 +1,139 @@
+//! Plain `cargo test` reads a build's DXF and glTF back with readers of its own, so that the
+//! cut files and the model are checked even where the third-party validators are not installed.
+
+mod common;
+use common::outputs::*;
+
+use std::collections::BTreeMap;
+
+use dxf::entities::EntityType;
+
+/// Every part DXF of the roof: R2000, millimetres, one closed outline on `CUT_OUTER`, and as
+/// many circles on `DRILL_D*` layers as the schedule gives the part holes.
+#[test]
+fn roof_part_dxf_files_read_back_with_their_holes() {
+    let out = shared_build("bamboo-roof");
+    let geometry: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(out.join("schedules/schedules.json")).expect("schedules.json"),
+    )
+    .expect("json");
+    let holes: BTreeMap<String, usize> = geometry["part_geometry"]
+        .as_array()
+        .expect("part_geometry")
+        .iter()
+        .map(|g| {
+            let n = g["holes"].as_array().map_or(0, Vec::len);
+            (g["id"].as_str().expect("id").to_string(), n)
+        })
+        .collect();
+    let (mut files, mut circles) = (0, 0);
+    for e in std::fs::read_dir(out.join("parts")).expect("parts") {
+        let path = e.expect("entry").path();
+        let id = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .expect("name")
+            .to_string();
+        let d = dxf::Drawing::load_file(&path).expect("DXF reads");
+        assert_eq!(d.header.version, dxf::enums::AcadVersion::R2000, "{id}");
+        assert_eq!(
+            d.header.default_drawing_units,
+            dxf::enums::Units::Millimeters,
+            "{id}"
+        );
+        let mut outer = 0;
+        let mut drilled = 0;
+        for ent in d.entities() {
+            match &ent.specific {
+                EntityType::LwPolyline(p) if ent.common.layer == "CUT_OUTER" => {
+                    assert!(p.is_closed(), "{id}: open outline");
+                    assert!(p.vertices.len() >= 3, "{id}");
+                    outer += 1;
+                }
+                EntityType::Circle(c) => {
+                    assert!(
+                        ent.common.layer.starts_with("DRILL_D"),
+                        "{id}: {}",
+                        ent.common.layer
+                    );
+                    let d_mm: f64 = ent.common.layer["DRILL_D".len()..]
+                        .parse()
+                        .expect("diameter");
+                    assert!((2.0 * c.radius - d_mm).abs() < 1e-3, "{id}: layer {d_mm}");
+                    drilled += 1;
+                }
+                _ => {}
+            }
+        }
+        assert_eq!(outer, 1, "{id}: outlines");
+        assert_eq!(Some(&drilled), holes.get(&id), "{id}: holes");
+        files += 1;
+        circles += drilled;
+    }
+    assert!(files >= 90 && circles > 0, "{files} files, {circles} holes");
+}
+
+/// The GLB container of the roof model: header, JSON and BIN chunks, every accessor inside
+/// its buffer view and every view inside the buffer, and one named mesh node per slat.
+#[test]
+fn roof_glb_reads_back_as_a_consistent_container() {
+    let out = shared_build("bamboo-roof");
+    let bytes = std::fs::read(out.join("model/assembly.glb")).expect("glb");
+    let u32_at = |k: usize| u32::from_le_bytes(bytes[k..k + 4].try_into().expect("4 bytes"));
+    assert_eq!(&bytes[0..4], b"glTF");
+    assert_eq!(u32_at(4), 2, "version");
+    assert_eq!(u32_at(8) as usize, bytes.len(), "declared length");
+    let json_len = u32_at(12) as usize;
+    assert_eq!(&bytes[16..20], b"JSON");
+    let json: serde_json::Value = serde_json::from_slice(&bytes[20..20 + json_len]).expect("json");
+    let bin_at = 20 + json_len;
+    let bin_len = u32_at(bin_at) as usize;
+    assert_eq!(&bytes[bin_at + 4..bin_at + 8], b"BIN\0");
+    assert_eq!(bin_at + 8 + bin_len, bytes.len());
+    // The BIN chunk is the buffer padded to 4 bytes.
+    let buffer = json["buffers"][0]["byteLength"]
+        .as_u64()
+        .expect("buffer length") as usize;
+    assert!(
+        buffer <= bin_len && bin_len - buffer < 4,
+        "buffer {buffer}, chunk {bin_len}"
+    );
+    let views = json["bufferViews"].as_array().expect("views");
+    for v in views {
+        let end = v["byteOffset"].as_u64().unwrap_or(0) + v["byteLength"].as_u64().expect("len");
+        assert!(
+            end as usize <= bin_len,
+            "a buffer view runs past the buffer"
+        );
+    }
+    let size = |t: &str| match t {
+        "SCALAR" => 1,
+        "VEC3" => 3,
+        other => panic!("accessor type {other}"),
+    };
+    for a in json["accessors"].as_array().expect("accessors") {
+        let v = &views[a["bufferView"].as_u64().expect("view") as usize];
+        let need =
+            a["count"].as_u64().expect("count") * size(a["type"].as_str().expect("type")) * 4;
+        assert!(
+            need <= v["byteLength"].as_u64().expect("len"),
+            "accessor past its view"
+        );
+    }
+    let names: Vec<&str> = json["nodes"]
+        .as_array()
+        .expect("nodes")
+        .iter()
+        .filter(|n| n.get("mesh").is_some())
+        .map(|n| n["name"].as_str().expect("mesh nodes are named"))
+        .collect();
+    let slats = csv(&out, "parts.csv")
+        .into_iter()
+        .filter(|r| r["kind"] == "slat")
+        .map(|r| r["id"].clone())
+        .collect::<Vec<_>>();
+    assert!(!slats.is_empty());
+    for s in &slats {
+        assert!(names.contains(&s.as_str()), "{s} has no mesh node");
+    }
+}
