@@ -55,6 +55,9 @@ impl CliError {
 
 impl From<lamella_fabrication::FabricationError> for CliError {
     fn from(e: lamella_fabrication::FabricationError) -> Self {
-        CliError::Input(e.to_string())
+        match e {
+            lamella_fabrication::FabricationError::Web(w) => w.into(),
+            e => CliError::Input(e.to_string()),
+        }
     }
 }

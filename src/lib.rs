@@ -1,21 +1,18 @@
-//! The `lamella` pipeline: scenario templates, the commands behind the CLI, and safe output.
+//! The `lamella` command line: argument parsing lives in `main.rs`; this library holds what the
+//! commands share (the build driver, the check report, the bench, safe output and exit codes).
 //!
-//! The binary in `main.rs` is a thin argument parser over these modules, so integration tests
-//! can drive the same code.
+//! The domain lives in the library crates: geometry in `lamella-core`, templates, strips, parts,
+//! hardware and the assembly model in `lamella-fabrication`, the writers (and the book and
+//! schedules) in `lamella-exporters`. Their modules are re-exported here under the names the
+//! commands and tests have always used.
 
 pub mod bench;
-pub mod book;
 pub mod build;
 pub mod check;
-pub mod edit;
 pub mod error;
-pub mod fabricate;
-pub mod hardware;
-pub mod model3d;
 pub mod output;
-pub mod panels;
-pub mod pipeline;
-pub mod scenario;
-pub mod schedules;
-pub mod stripjson;
-pub mod template;
+
+pub use lamella_exporters::{book, schedules, stripjson};
+pub use lamella_fabrication::{
+    edit, fabricate, hardware, model3d, panels, pipeline, scenario, template,
+};

@@ -50,6 +50,24 @@ pub fn parse_obj(text: &str) -> Result<ObjMesh, WebError> {
 /// LF, CR LF or a lone CR, and comments (`#` to the end of the line) may hold any bytes
 /// (a Latin-1 `ü` from an old exporter); the rest of a line must be UTF-8.
 pub fn parse_obj_bytes(bytes: &[u8]) -> Result<ObjMesh, WebError> {
+    parse(bytes, None)
+}
+
+/// A triangulated OBJ surface (a reference surface for the optimizer's proximity edits):
+/// vertices and faces of any arity, fanned into triangles (metres, as written).
+pub fn parse_obj_triangles(bytes: &[u8]) -> Result<Vec<[Vec3; 3]>, WebError> {
+    let mut polygons = Vec::new();
+    let mesh = parse(bytes, Some(&mut polygons))?;
+    let p = &mesh.positions;
+    Ok(polygons
+        .iter()
+        .flat_map(|f| (1..f.len() - 1).map(move |w| [p[f[0]], p[f[w]], p[f[w + 1]]]))
+        .collect())
+}
+
+/// The reader behind both: with `polygons`, faces of any arity go there (a surface);
+/// without, only quads are accepted and go to `mesh.faces` (a web).
+fn parse(bytes: &[u8], mut polygons: Option<&mut Vec<Vec<usize>>>) -> Result<ObjMesh, WebError> {
     let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
     let mut mesh = ObjMesh::default();
     for (k, raw) in split_lines(bytes).enumerate() {
@@ -110,6 +128,20 @@ pub fn parse_obj_bytes(bytes: &[u8]) -> Result<ObjMesh, WebError> {
                     .iter()
                     .map(|tok| vertex_ref(tok, n, line))
                     .collect::<Result<Vec<_>, _>>()?;
+                if let Some(polys) = polygons.as_deref_mut() {
+                    if refs.len() < 3 {
+                        return Err(syntax(line, format!("face with {} vertices", refs.len())));
+                    }
+                    if let Some(&bad) = refs.iter().find(|&&v| v >= n) {
+                        return Err(syntax(
+                            line,
+                            format!("face refers to vertex {} before it is defined", bad + 1),
+                        ));
+                    }
+                    polys.push(refs);
+                    mesh.face_lines.push(line);
+                    continue;
+                }
                 let face: [usize; 4] = match refs.len() {
                     4 => [refs[0], refs[1], refs[2], refs[3]],
                     3 => return Err(syntax(line, "triangle face; a web is made of quads only")),
@@ -151,7 +183,7 @@ pub fn parse_obj_bytes(bytes: &[u8]) -> Result<ObjMesh, WebError> {
             ));
         }
     }
-    if mesh.faces.is_empty() {
+    if mesh.face_lines.is_empty() {
         return Err(WebError::ObjTopology("the file has no faces".into()));
     }
     Ok(mesh)

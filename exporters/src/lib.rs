@@ -1,15 +1,35 @@
-//! Exporters of Lamella: thin adapters from the neutral part and assembly model to DXF, SVG,
-//! PDF, CSV/JSON, glTF and STEP. Each format arrives with its issue; what every writer shares
-//! lives here from the start.
+//! Exporters of Lamella: thin functions from the neutral part, sheet and assembly data of
+//! `lamella-fabrication` to the bytes of DXF, SVG, PDF (the book), CSV/JSON (schedules,
+//! strips.json, slats.json), glTF and STEP. They see the data, never the algorithms that made
+//! it.
+//!
+//! ```
+//! use lamella_exporters::dxf_out::{DxfVersion, part_dxf};
+//! use lamella_exporters::gltf::glb;
+//! use lamella_fabrication::{fabricate, pipeline, scenario};
+//!
+//! let t = scenario::load_template("bamboo-roof")?;
+//! let set = pipeline::strips_and_slats(&pipeline::strip_web(&t)?, Some(&t), &Default::default())?;
+//! let fab = fabricate::fabricate(&t, &set)?;
+//! // One part's cut file: R2000 DXF in millimetres.
+//! let dxf = part_dxf(&fab.parts[0], DxfVersion::R2000).expect("DXF");
+//! assert!(String::from_utf8_lossy(&dxf).contains("AC1015"));
+//! // An (empty) assembly is still a valid GLB container.
+//! assert_eq!(&glb("demo", &[])[0..4], b"glTF");
+//! # Ok::<(), lamella_fabrication::FabricationError>(())
+//! ```
 
 use thiserror::Error;
 
+pub mod book;
 pub mod csv;
 pub mod dxf_out;
-pub mod font;
+pub use lamella_fabrication::font;
 pub mod gltf;
 pub mod pdf;
+pub mod schedules;
 pub mod step;
+pub mod stripjson;
 pub mod svg;
 
 /// Errors of the exporters.

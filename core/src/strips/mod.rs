@@ -10,6 +10,7 @@
 //! from the web normal, so the side is the same along the whole strip.
 
 pub mod boundary;
+pub mod extend;
 pub mod lines;
 
 use crate::bspline::BSpline;

@@ -1,11 +1,11 @@
 //! The facade's geodesic mullions and press strips: cut-list pieces from aluminium bars.
 
-use lamella_fabrication::parts::{Grain, Hole, Part, PartKind, rectangle};
-use lamella_fabrication::slats::Slat;
+use crate::parts::{Grain, Hole, Part, PartKind, rectangle};
+use crate::slats::Slat;
 
 use super::pieces::{slat_part, split_points, usable_length};
 use super::{G_OVERHANG_MM, joint};
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::template::{Section, Template};
 
 /// The mullion pieces of G slat `slat` (section `g_sec`, holes of diameter `hole_d` at its
@@ -16,19 +16,19 @@ pub(super) fn mullion_pieces(
     g_sec: &Section,
     hole_d: f64,
     parts: &mut Vec<Part>,
-) -> Result<(), CliError> {
+) -> Result<(), FabricationError> {
     // Facade mullions and press strips: cut list pieces as long as the bar allows,
     // butted midway between nodes, drilled at every node they pass; past a line's end
     // node they run on by the overhang so its hole keeps its edge distance.
     let usable = usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
-        CliError::Input(format!(
+        FabricationError::Spec(format!(
             "part {}: no {} bar {} mm thick",
             slat.id, g_sec.material, g_sec.thickness_mm
         ))
     })?;
     let over = [G_OVERHANG_MM; 2];
     let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| {
-        CliError::Input(format!(
+        FabricationError::Spec(format!(
             "part {}: {:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
             slat.id,
             slat.length_mm + 2.0 * G_OVERHANG_MM,
@@ -71,7 +71,7 @@ pub(super) fn mullion_pieces(
             let ps = t
                 .sections
                 .get(ps)
-                .ok_or_else(|| CliError::Input(format!("unknown section `{ps}`")))?;
+                .ok_or_else(|| FabricationError::Spec(format!("unknown section `{ps}`")))?;
             let mut p = m;
             p.id = format!("{}-p{:02}", slat.strip, k + 1);
             p.kind = PartKind::PressStrip;

@@ -6,7 +6,7 @@ use lamella_core::bspline::BSpline;
 use lamella_core::strip_curve::tangent_tilt_deg;
 use serde_json::{Value, json};
 
-use crate::pipeline::StripSet;
+use lamella_fabrication::pipeline::StripSet;
 
 /// Rounds to 1e-12 (metres: a picometre), so the files do not carry float noise that differs
 /// between equivalent computations; the same rounding everywhere keeps output reproducible.

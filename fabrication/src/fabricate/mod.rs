@@ -13,10 +13,10 @@
 //! mullions and press strips cut from bars, butted between nodes (cut list); glass panels between
 //! neighbouring mullions, developed flat (see `panels`).
 
+use crate::parts::{Grain, Hole, Mark, Part, PartKind};
 use lamella_core::strips::FeatureKind;
-use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind};
 
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::hardware::{HardwareLine, hardware_lines};
 use crate::panels::{PanelInfo, glass_panels};
 use crate::pipeline::StripSet;
@@ -80,7 +80,7 @@ pub struct JointReport {
 /// plus the clearance of a square hole.
 fn edge_hole_mm(
     set: &StripSet,
-    slat: &lamella_fabrication::slats::Slat,
+    slat: &crate::slats::Slat,
     a_ends: &std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint>,
     hole_d: f64,
     t: &Template,
@@ -107,12 +107,12 @@ fn edge_hole_mm(
 }
 
 /// The parts and hardware of `set` as the template describes them.
-pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> {
+pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, FabricationError> {
     let a = &t.lamellas.a;
     let sec = |name: &str| {
         t.sections
             .get(name)
-            .ok_or_else(|| CliError::Input(format!("unknown section `{name}`")))
+            .ok_or_else(|| FabricationError::Spec(format!("unknown section `{name}`")))
     };
     let hole_d = t.hardware.hole_diameter_mm;
     let label_h = t.output.label_height_mm;
@@ -154,9 +154,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         a_mids.intersection(&g_points).cloned().collect();
     // The A points a G slat is bolted to.
     let g_targets = if t.lamellas.g.shifted { &mids } else { &nodes };
-    let joint = |f: &lamella_fabrication::slats::Feature| {
-        f.kind == FeatureKind::Node || mids.contains(&f.node)
-    };
+    let joint = |f: &crate::slats::Feature| f.kind == FeatureKind::Node || mids.contains(&f.node);
     let a_ends = set.a_lamella_ends();
     let mut spacer_count = 0u32;
     let mut joint_bolts = 0u32;
@@ -208,7 +206,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             let mat = &a_sec.material;
             let len = slat.length_mm - 2.0 * JOINT_CLEARANCE_MM;
             if !(len > 2.0 * JOINT_HOLE_FROM_END_MM + hole_d) {
-                return Err(CliError::Input(format!(
+                return Err(FabricationError::Spec(format!(
                     "part {}: segment of {:.0} mm leaves no room between its joints",
                     slat.id, slat.length_mm
                 )));
@@ -298,7 +296,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             hole_d
         };
         let usable = usable_length(t, &mat, slat.thickness_mm).ok_or_else(|| {
-            CliError::Input(format!(
+            FabricationError::Spec(format!(
                 "part {}: no {mat} stock {} mm thick",
                 slat.id, slat.thickness_mm
             ))
@@ -321,14 +319,14 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         let total = slat.length_mm + overhang[0] + overhang[1];
         let cuts = if t.stock.allow_splice {
             split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
-                CliError::Input(format!(
+                FabricationError::Spec(format!(
                     "part {}: {:.0} mm cannot be split between its features into pieces of at \
                      most {usable:.0} mm",
                     slat.id, total
                 ))
             })?
         } else if total > usable {
-            return Err(CliError::Input(format!(
+            return Err(FabricationError::Spec(format!(
                 "part {}: {:.0} mm is longer than every {mat} board ({usable:.0} mm usable) \
                  and the template forbids splices",
                 slat.id, total
@@ -533,7 +531,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
             2.0 * a_sec.width_mm + spacer,
             w,
         )
-        .map_err(CliError::Input)?;
+        .map_err(FabricationError::Spec)?;
         if let (Some(b), true) = (&t.hardware.mid_bolt, mid_count > 0) {
             crate::hardware::check_bolt_length(
                 "hardware.mid_bolt.length_mm",
@@ -541,7 +539,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
                 g_sec.thickness_mm + a_sec.width_mm,
                 w,
             )
-            .map_err(CliError::Input)?;
+            .map_err(FabricationError::Spec)?;
         }
     }
     let mut panels = Vec::new();
@@ -556,7 +554,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, CliError> 
         mid_count,
         t.joint.as_ref().map(|j| (&j.bolt, joint_bolts)),
     )
-    .map_err(CliError::Input)?;
+    .map_err(FabricationError::Spec)?;
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,

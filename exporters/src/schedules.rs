@@ -1,14 +1,14 @@
 //! The schedules a fabricator orders from (DESIGN §3): parts, hardware, blocks and spacers,
 //! panels, cut list and materials, as CSV (UTF-8) and one JSON document.
 
-use lamella_exporters::csv::table;
-use lamella_exporters::fmt_fixed;
+use crate::csv::table;
+use crate::fmt_fixed;
 use lamella_fabrication::nest::Sheet;
 use lamella_fabrication::parts::{Part, PartKind};
 use serde_json::{Value, json};
 
-use crate::fabricate::Fabrication;
-use crate::template::Template;
+use lamella_fabrication::fabricate::Fabrication;
+use lamella_fabrication::template::Template;
 
 fn f(v: f64, d: usize) -> String {
     fmt_fixed(v, d)

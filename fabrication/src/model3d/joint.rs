@@ -3,15 +3,15 @@
 //! gap, two distance sleeves on the node bolt, and the joint bolts through the beam ends.
 //! Metres, in each node's hinge frame (`axis`, the family's direction, their cross product).
 
+use crate::assembly::{Finish, MeshPart};
+use crate::parts::Part;
 use lamella_core::Vec3;
-use lamella_fabrication::assembly::{Finish, MeshPart};
-use lamella_fabrication::parts::Part;
 
 use super::{extras, mesh};
+use crate::assembly::solids::{cuboid, prism};
 use crate::fabricate::JointReport;
 use crate::fabricate::joint::NodeJoint;
 use crate::template::Template;
-use lamella_fabrication::assembly::solids::{cuboid, prism};
 
 /// Every joint's solids, each named by its part (or bolt) and carrying its part's extras.
 pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Vec<MeshPart> {

@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use lamella_core::Vec3;
 
 use super::{JointLayout, NodeJoint};
+use crate::assembly::sweep::{arc_table, hole_centre};
 use crate::pipeline::StripSet;
 use crate::template::Template;
-use lamella_fabrication::assembly::sweep::{arc_table, hole_centre};
 
 /// How the beams meet the joints (mm), each figure with the beam strip and node where it is
 /// largest: the distance of a placed beam hole's centre from its web hole's axis (what is
@@ -62,7 +62,7 @@ pub fn place_beam_holes(
     };
     let w = lay.beam_depth_mm;
     let fit = &mut out.fit;
-    let slats: BTreeMap<&str, &lamella_fabrication::slats::Slat> =
+    let slats: BTreeMap<&str, &crate::slats::Slat> =
         set.slats.iter().map(|s| (s.id.as_str(), s)).collect();
     let strips: BTreeMap<&str, &lamella_core::strips::Strip> =
         set.strips.iter().map(|s| (s.id.as_str(), s)).collect();

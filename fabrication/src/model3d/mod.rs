@@ -9,22 +9,20 @@
 //! `t` through the slat's own arc length; beyond the curve's ends (overhangs) the section
 //! continues straight along the end tangent.
 
+use crate::assembly::{Finish, Group, MeshPart};
+use crate::parts::{Part, PartKind};
+use crate::slats::Slat;
 use lamella_core::Vec3;
 use lamella_core::strips::{FeatureKind, Strip};
-use lamella_fabrication::assembly::{Finish, Group, MeshPart};
-use lamella_fabrication::parts::{Part, PartKind};
-use lamella_fabrication::slats::Slat;
 use serde_json::json;
 
+use crate::assembly::sweep::{Hole3, Stretch, arc_table, orient_outward, push_quad, sweep};
 use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
 use crate::template::Template;
-use lamella_fabrication::assembly::sweep::{
-    Hole3, Stretch, arc_table, orient_outward, push_quad, sweep,
-};
 
 mod joint;
-use lamella_fabrication::assembly::solids::{prism, shank_faces};
+use crate::assembly::solids::{prism, shank_faces};
 
 /// A slat, its strip and its arc-length table `(t, s_m)`.
 type SlatView<'a, 'b> = (&'a Slat, &'a Strip, &'b [(f64, f64)]);

@@ -24,13 +24,13 @@
 
 use std::collections::BTreeMap;
 
+use crate::parts::{Grain, Hole, Mark, Part, PartKind};
 use lamella_core::Vec3;
 use lamella_core::strips::Strip;
-use lamella_fabrication::parts::{Grain, Hole, Mark, Part, PartKind};
 
 use super::pieces::{block_part, label};
 use super::{JOINT_CLEARANCE_MM, JOINT_HOLE_FROM_END_MM};
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::hardware::{check_bolt_length, nut_and_washer};
 use crate::pipeline::StripSet;
 use crate::template::{JointSpec, Template};
@@ -185,8 +185,12 @@ fn same_beam(strips: &[String], id: &str) -> bool {
 }
 
 /// The joint's dimensions for `joints`, or the template key that makes it impossible.
-pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<JointLayout, CliError> {
-    let bad = |key: &str, msg: String| CliError::Input(format!("`joint.{key}`: {msg}"));
+pub fn layout(
+    t: &Template,
+    j: &JointSpec,
+    joints: &[NodeJoint],
+) -> Result<JointLayout, FabricationError> {
+    let bad = |key: &str, msg: String| FabricationError::Spec(format!("`joint.{key}`: {msg}"));
     let a = &t.lamellas.a;
     let h = t.sections.get(&a.section).map_or(0.0, |s| s.width_mm);
     let (e, c, tw) = (j.ear_thickness_mm, j.clearance_mm, j.web_thickness_mm);
@@ -240,7 +244,7 @@ pub fn layout(t: &Template, j: &JointSpec, joints: &[NodeJoint]) -> Result<Joint
     }
     let bolt_d = t.hardware.node_bolt.diameter_mm();
     let nw = nut_and_washer(bolt_d).ok_or_else(|| {
-        CliError::Input(format!(
+        FabricationError::Spec(format!(
             "`hardware.node_bolt.thread`: no nut and washer table for {}",
             t.hardware.node_bolt.thread
         ))
@@ -454,7 +458,7 @@ pub fn parts(
 /// Checks the node bolt's length against what it clamps: the three ears and sleeves (the
 /// beam depth), and the mullion when the G lamellas rest on the joints; a clear error names
 /// the key to change.
-pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> {
+pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), FabricationError> {
     let hw = &t.hardware;
     // The seat plate and the mullion over the top ear, when the mullions rest on the joints.
     let mullion = t
@@ -481,14 +485,14 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> 
     // under the press strip (which is drilled for it).
     if let (true, Some(p)) = (t.lamellas.g.on_outer_face, &t.panels) {
         let f = nut_and_washer(hw.node_bolt.diameter_mm()).ok_or_else(|| {
-            CliError::Input(format!(
+            FabricationError::Spec(format!(
                 "`hardware.node_bolt.thread`: no nut and washer table for {}",
                 hw.node_bolt.thread
             ))
         })?;
         let need = 0.5 * f.washer_outer_mm + HEAD_CLEARANCE_MM;
         if p.edge_clearance_mm < need {
-            return Err(CliError::Input(format!(
+            return Err(FabricationError::Spec(format!(
                 "`panels.edge_clearance_mm`: {} mm leaves the node bolt's Ø{} washer on the \
                  mullion against the glass edges; at least {need} mm",
                 p.edge_clearance_mm, f.washer_outer_mm
@@ -503,7 +507,7 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> 
             .map_or(0.0, |s| s.thickness_mm);
         let head = f.washer_thickness_mm + f.head_height_mm;
         if head > p.thickness_mm + press {
-            return Err(CliError::Input(format!(
+            return Err(FabricationError::Spec(format!(
                 "`hardware.node_bolt`: its head and washer ({head:.1} mm) stand higher than the \
                  glass and the press strip over the mullion ({:.1} mm)",
                 p.thickness_mm + press
@@ -511,7 +515,7 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<(), CliError> 
         }
     }
     for (key, bolt, grip) in checks {
-        check_bolt_length(key, bolt, grip, hw.washers_per_bolt).map_err(CliError::Input)?;
+        check_bolt_length(key, bolt, grip, hw.washers_per_bolt).map_err(FabricationError::Spec)?;
     }
     Ok(())
 }

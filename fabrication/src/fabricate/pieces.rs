@@ -1,7 +1,7 @@
 //! Building blocks of the parts: slat and block parts, labels, splits, board lengths.
 
-use lamella_fabrication::parts::{Grain, Mark, Part, PartKind, rectangle, slat_blank};
-use lamella_fabrication::slats::Slat;
+use crate::parts::{Grain, Mark, Part, PartKind, rectangle, slat_blank};
+use crate::slats::Slat;
 
 use crate::template::Template;
 
@@ -19,7 +19,7 @@ pub(super) fn label(part: &mut Part, height: f64) {
     let c = LABEL_CLEARANCE_MM;
     let inside = |x: f64, y: f64| point_in_outline(&part.outline, x, y);
     let fits = |x: f64, y: f64, h: f64| {
-        let w = lamella_exporters::font::text_width(&text, h);
+        let w = crate::font::text_width(&text, h);
         let (x0, y0, x1, y1) = (x - c, y - c, x + w + c, y + h + c);
         let corners = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)];
         corners.iter().all(|&(px, py)| inside(px, py))
@@ -59,7 +59,7 @@ pub(super) fn label(part: &mut Part, height: f64) {
 }
 
 /// Whether `(x, y)` lies inside the outline's polygon (its vertices; arcs taken as chords).
-fn point_in_outline(outline: &[lamella_fabrication::parts::Vertex], x: f64, y: f64) -> bool {
+fn point_in_outline(outline: &[crate::parts::Vertex], x: f64, y: f64) -> bool {
     let n = outline.len();
     let mut inside = false;
     for k in 0..n {

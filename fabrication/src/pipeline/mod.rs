@@ -8,18 +8,18 @@
 //! segmented lamella append `-s03`. Edge lamellas along boundary planes are `<prefix>-E-001`, ….
 
 mod edges;
-mod extend;
 
-pub use extend::Surround;
+use lamella_core::strips::extend;
+pub use lamella_core::strips::extend::Surround;
 
+use crate::slats::{Slat, SlatSpec, crop_planes, unroll};
 use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
     LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
 };
 use lamella_core::{CropPlane, Family, Role, Vec3, VertexTag, Web};
-use lamella_fabrication::slats::{Slat, SlatSpec, crop_planes, unroll};
 
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::scenario;
 use crate::template::{Level, Template};
 
@@ -107,15 +107,17 @@ fn boundary_glides(web: &Web) -> Edits {
 }
 
 /// `coarse` refined 2 × 2 and made exact with its shifted geodesics.
-fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, CliError> {
+fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, FabricationError> {
     let refined = lamella_core::refine::subdivide(coarse, true)
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
     let (out, _) = optimize(
         &refined,
         &boundary_glides(&refined),
         &OptimizeOptions::default(),
     )
-    .map_err(|e| CliError::Input(format!("scenario `{}`: refinement: {e}", t.scenario.name)))?;
+    .map_err(|e| {
+        FabricationError::Spec(format!("scenario `{}`: refinement: {e}", t.scenario.name))
+    })?;
     Ok(out)
 }
 
@@ -143,7 +145,7 @@ fn grid_offset(small: &Web, big: &Web) -> Option<(i64, i64)> {
 /// it is generated as well (grown by [`SURROUND_EDGES`] edges, refined and made exact in one
 /// piece), and the cropped web takes its positions from it: the two agree where they overlap,
 /// so its A lines continue smoothly to the plan edges.
-pub fn strip_web(t: &Template) -> Result<StripWeb, CliError> {
+pub fn strip_web(t: &Template) -> Result<StripWeb, FabricationError> {
     let coarse = scenario::web_from_template(t)?.web;
     // A surface that cannot be grown (its profile ends past the top level, say) only loses
     // the continuation to the plan edges: the build then reports the top edge as not built.
@@ -230,14 +232,14 @@ fn specs(
     a_rank: usize,
     t: Option<&Template>,
     strip_id: &str,
-) -> Result<(StripSpec, Vec<SlatSpec>), CliError> {
+) -> Result<(StripSpec, Vec<SlatSpec>), FabricationError> {
     let Some(t) = t else {
         let (w, th) = PLAIN_SECTION_MM;
         return Ok(centred(strip_id, w, th));
     };
     let section = |name: &str| {
         t.sections.get(name).ok_or_else(|| {
-            CliError::Input(format!(
+            FabricationError::Spec(format!(
                 "scenario `{}`: unknown section `{name}`",
                 t.scenario.name
             ))
@@ -310,14 +312,14 @@ pub fn strips_and_slats(
     sw: &StripWeb,
     t: Option<&Template>,
     opts: &StripOptions,
-) -> Result<StripSet, CliError> {
+) -> Result<StripSet, FabricationError> {
     let web = &sw.web;
     let nodes = web
         .vertices()
         .filter(|&(i, j, _)| matches!(web.tag(i, j), None | Some(VertexTag::Node { .. })))
         .count();
     scenario::check_node_budget("the web", nodes)?;
-    lamella_fabrication::ensure_fabricable(web).map_err(|e| CliError::Input(e.to_string()))?;
+    crate::ensure_fabricable(web).map_err(|e| FabricationError::Spec(e.to_string()))?;
     let prefix = t.map_or("W", |t| t.scenario.id_prefix.as_str());
     let labels = family_labels(web);
     let planes = crop_planes(web.crop());
@@ -351,25 +353,27 @@ pub fn strips_and_slats(
     let missing_edges = edges.missing;
     let end_planes = edges.end_planes;
     lines.extend(edges.lines);
-    let build = |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), CliError> {
-        let id = id.clone();
-        let a_rank = a_families
-            .iter()
-            .position(|f| *f == line.family)
-            .unwrap_or(0);
-        let (spec, slat_specs) = specs(line, a_rank, t, &id)?;
-        let strip =
-            build_strip(&id, line, &spec, opts).map_err(|e| CliError::Input(e.to_string()))?;
-        let mut slats = Vec::new();
-        // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
-        let ends = end_planes.get(&id).unwrap_or(&planes);
-        for s in &slat_specs {
-            slats.extend(
-                unroll(&strip, s, ends, reach).map_err(|e| CliError::Input(e.to_string()))?,
-            );
-        }
-        Ok((strip, slats))
-    };
+    let build =
+        |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), FabricationError> {
+            let id = id.clone();
+            let a_rank = a_families
+                .iter()
+                .position(|f| *f == line.family)
+                .unwrap_or(0);
+            let (spec, slat_specs) = specs(line, a_rank, t, &id)?;
+            let strip = build_strip(&id, line, &spec, opts)
+                .map_err(|e| FabricationError::Spec(e.to_string()))?;
+            let mut slats = Vec::new();
+            // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
+            let ends = end_planes.get(&id).unwrap_or(&planes);
+            for s in &slat_specs {
+                slats.extend(
+                    unroll(&strip, s, ends, reach)
+                        .map_err(|e| FabricationError::Spec(e.to_string()))?,
+                );
+            }
+            Ok((strip, slats))
+        };
     let mut strips = Vec::new();
     let mut slats = Vec::new();
     for r in parallel_map(&lines, build) {
@@ -378,7 +382,7 @@ pub fn strips_and_slats(
         slats.extend(s);
     }
     if strips.is_empty() {
-        return Err(CliError::Input(
+        return Err(FabricationError::Spec(
             "the web has no lamella line of two or more nodes".into(),
         ));
     }

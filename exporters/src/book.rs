@@ -2,13 +2,13 @@
 //! with part labels, and slat drawings with the ordinate of every hole and mark from the slat
 //! start.
 
-use lamella_exporters::fmt_fixed;
-use lamella_exporters::pdf::{A3_LANDSCAPE_MM, Font, Page, document};
+use crate::fmt_fixed;
+use crate::pdf::{A3_LANDSCAPE_MM, Font, Page, document};
 use lamella_fabrication::nest::{Placed, Sheet};
 use lamella_fabrication::parts::{Mark, Part, PartKind};
 
-use crate::fabricate::Fabrication;
-use crate::template::Template;
+use lamella_fabrication::fabricate::Fabrication;
+use lamella_fabrication::template::Template;
 
 const RED: [f64; 3] = [0.85, 0.0, 0.0];
 const BLUE: [f64; 3] = [0.0, 0.0, 0.85];
@@ -218,10 +218,10 @@ const JOINT_SCALE: f64 = 3.0;
 /// The node joint drawn to scale: each family's elements in that family's plane (the ears,
 /// the webs welded to them, sleeves, seat and mullion on the node axis, the beam strips' ends
 /// and the joint holes), with the figures the welder and the fitter need.
-fn joint_page(pg: &mut Page, t: &Template, jr: &crate::fabricate::JointReport) {
+fn joint_page(pg: &mut Page, t: &Template, jr: &lamella_fabrication::fabricate::JointReport) {
     let l = &jr.layout;
     let k = 1.0 / JOINT_SCALE;
-    let clear = crate::fabricate::JOINT_CLEARANCE_MM;
+    let clear = lamella_fabrication::fabricate::JOINT_CLEARANCE_MM;
     let mullion = t.g_outer_faces_mm();
     for (view, origin) in [(0usize, [105.0, 150.0]), (1, [305.0, 150.0])] {
         let at = |s: f64, z: f64| [origin[0] + s * k, origin[1] + z * k];

@@ -1,7 +1,7 @@
 //! Tests of the 3D model against geometry: volumes, end cuts, bolts.
 
 use super::*;
-use lamella_fabrication::assembly::Face;
+use crate::assembly::Face;
 
 /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
 /// positions far from the origin are not lost).
@@ -28,7 +28,7 @@ fn slat_ends_run_parallel_to_their_crop_planes() {
         crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
     let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
     // The crop planes, and the mitres where two edge lamellas meet at a corner.
-    let mut planes = lamella_fabrication::slats::crop_planes(set.web.crop());
+    let mut planes = crate::slats::crop_planes(set.web.crop());
     planes.extend(set.end_planes.values().flatten().cloned());
     let (mut checked, mut steep, mut worst) = (0, 0, 0.0f64);
     for m in assembly(&t, &set, &fab).iter().flat_map(|g| &g.parts) {

@@ -38,7 +38,7 @@ use lamella_core::optimize::{
 };
 use lamella_core::{Family, Vec3, Web, node_id};
 
-use crate::error::CliError;
+use crate::FabricationError;
 
 /// Distance (metres) within which a node counts as lying on a plane for `select = "on_plane"`.
 pub const ON_PLANE_TOL_M: f64 = 1e-6;
@@ -152,14 +152,14 @@ pub struct PlaneSpec {
 impl EditSpec {
     /// Parses an edit file.
     /// A UTF-8 byte order mark before the text is skipped.
-    pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, CliError> {
+    pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, FabricationError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        toml::from_str(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))
+        toml::from_str(text).map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))
     }
 
     /// Resolves node names and selections against `web`; surface files are read relative to
     /// `base` (the edit file's folder).
-    pub fn resolve(&self, web: &Web, base: &Path) -> Result<Edits, CliError> {
+    pub fn resolve(&self, web: &Web, base: &Path) -> Result<Edits, FabricationError> {
         let mut edits = Edits::default();
         for (k, h) in self.handle.iter().enumerate() {
             let key = format!("handle[{k}]");
@@ -167,7 +167,7 @@ impl EditSpec {
                 (Some(name), None) => parse_node(web, name, &key)?,
                 (None, Some(p)) => nearest(web, Vec3::from(p)),
                 _ => {
-                    return Err(CliError::Input(format!(
+                    return Err(FabricationError::Spec(format!(
                         "{key}: give exactly one of `node` and `near_m`"
                     )));
                 }
@@ -177,7 +177,7 @@ impl EditSpec {
                 (Some(t), None) => Vec3::from(t),
                 (None, Some(d)) => p + Vec3::from(d),
                 _ => {
-                    return Err(CliError::Input(format!(
+                    return Err(FabricationError::Spec(format!(
                         "{key}: give exactly one of `target_m` and `offset_m`"
                     )));
                 }
@@ -202,7 +202,9 @@ impl EditSpec {
             let key = format!("plane[{k}] `{}`", pl.label);
             let n = Vec3::from(pl.normal);
             if !(n.norm() > 0.0 && n.norm().is_finite()) {
-                return Err(CliError::Input(format!("{key}: needs a non-zero normal")));
+                return Err(FabricationError::Spec(format!(
+                    "{key}: needs a non-zero normal"
+                )));
             }
             let unit = n.normalize();
             let point = match (pl.point_m, pl.select) {
@@ -213,7 +215,7 @@ impl EditSpec {
                     .unwrap_or_else(Vec3::zeros),
                 (Some(p), Some(Select::OnPlane) | None) => Vec3::from(p),
                 _ => {
-                    return Err(CliError::Input(format!(
+                    return Err(FabricationError::Spec(format!(
                         "{key}: give `point_m` (with select = \"on_plane\" or nodes), or \
                          select = \"outermost\" without it"
                     )));
@@ -230,7 +232,7 @@ impl EditSpec {
             }
             nodes.extend(parse_nodes(web, &pl.nodes, &key)?);
             if nodes.is_empty() {
-                return Err(CliError::Input(format!(
+                return Err(FabricationError::Spec(format!(
                     "{key}: selects no node (no node lies on it within {ON_PLANE_TOL_M} m)"
                 )));
             }
@@ -246,7 +248,9 @@ impl EditSpec {
             let nodes = parse_nodes(web, &c.nodes, &key)?;
             let pts: Vec<Vec3> = c.points_m.iter().map(|p| Vec3::from(*p)).collect();
             if pts.len() < 2 {
-                return Err(CliError::Input(format!("{key}: needs at least two points")));
+                return Err(FabricationError::Spec(format!(
+                    "{key}: needs at least two points"
+                )));
             }
             for (m, p) in c.points_m.iter().enumerate() {
                 in_range(&format!("{key}.points_m[{m}]"), p)?;
@@ -261,17 +265,17 @@ impl EditSpec {
         for (k, sf) in self.surface.iter().enumerate() {
             let key = format!("surface[{k}]");
             let path = base.join(&sf.obj);
-            let text = std::fs::read_to_string(&path)
-                .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
-            let triangles = obj_triangles(&text)
-                .map_err(|e| CliError::Input(format!("{key}: {}: {e}", path.display())))?;
+            let bytes = std::fs::read(&path)
+                .map_err(|e| FabricationError::Spec(format!("{key}: {}: {e}", path.display())))?;
+            let triangles = lamella_core::obj::parse_obj_triangles(&bytes)
+                .map_err(|e| FabricationError::Spec(format!("{key}: {}: {e}", path.display())))?;
             let nodes = parse_nodes(web, &sf.nodes, &key)?;
             edits.surfaces.push(SurfaceProximity { nodes, triangles });
         }
         for (k, kl) in self.keep_length.iter().enumerate() {
             let key = format!("keep_length[{k}]");
             let family = Family::parse(&kl.family).ok_or_else(|| {
-                CliError::Input(format!(
+                FabricationError::Spec(format!(
                     "{key}: unknown family `{}` (u, v, diag, anti)",
                     kl.family
                 ))
@@ -285,7 +289,7 @@ impl EditSpec {
         }
         if let Some(na) = &self.node_angle {
             if !(na.degrees > 0.0 && na.degrees < 180.0) {
-                return Err(CliError::Input(format!(
+                return Err(FabricationError::Spec(format!(
                     "node_angle.degrees: {} must lie strictly between 0 and 180",
                     na.degrees
                 )));
@@ -305,60 +309,19 @@ impl EditSpec {
 pub const MAX_EDIT_WEIGHT: f64 = 1e3;
 
 /// `Ok` for a weight in (0, [`MAX_EDIT_WEIGHT`]], else an error naming `key`.
-fn weight(key: &str, w: f64) -> Result<(), CliError> {
+fn weight(key: &str, w: f64) -> Result<(), FabricationError> {
     if w > 0.0 && w <= MAX_EDIT_WEIGHT {
         return Ok(());
     }
-    Err(CliError::Input(format!(
+    Err(FabricationError::Spec(format!(
         "{key}: {w} must be positive and at most {MAX_EDIT_WEIGHT:e}"
     )))
 }
 
 /// `Ok` for a point whose coordinates are finite and within the web's coordinate range.
-fn in_range(key: &str, p: &[f64; 3]) -> Result<(), CliError> {
+fn in_range(key: &str, p: &[f64; 3]) -> Result<(), FabricationError> {
     lamella_core::web::check_position(&Vec3::from(*p), || key.to_string())
-        .map_err(|e| CliError::Input(e.to_string()))
-}
-
-/// Triangles of an OBJ mesh (faces fanned), for reference surfaces.
-fn obj_triangles(text: &str) -> Result<Vec<[Vec3; 3]>, String> {
-    let mut v: Vec<Vec3> = Vec::new();
-    let mut out = Vec::new();
-    for (k, line) in text.lines().enumerate() {
-        let mut t = line.split_whitespace();
-        match t.next() {
-            Some("v") => {
-                let c: Vec<f64> = t
-                    .map(|x| x.parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|_| format!("line {}: bad vertex (not a number)", k + 1))?;
-                if !matches!(c.len(), 3 | 4 | 6 | 7) {
-                    return Err(format!("line {}: a vertex needs 3 coordinates", k + 1));
-                }
-                let p = Vec3::new(c[0], c[1], c[2]);
-                lamella_core::web::check_position(&p, || format!("line {}", k + 1))
-                    .map_err(|e| e.to_string())?;
-                v.push(p);
-            }
-            Some("f") => {
-                let idx: Vec<usize> = t
-                    .map(|x| x.split('/').next().unwrap_or("").parse::<usize>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|_| format!("line {}: bad face", k + 1))?;
-                if idx.len() < 3 || idx.iter().any(|&i| i == 0 || i > v.len()) {
-                    return Err(format!("line {}: bad face", k + 1));
-                }
-                for w in 1..idx.len() - 1 {
-                    out.push([v[idx[0] - 1], v[idx[w] - 1], v[idx[w + 1] - 1]]);
-                }
-            }
-            _ => {}
-        }
-    }
-    if out.is_empty() {
-        return Err("no faces".into());
-    }
-    Ok(out)
+        .map_err(|e| FabricationError::Spec(e.to_string()))
 }
 
 fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
@@ -368,17 +331,21 @@ fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
 }
 
 /// Parses a list of node IDs.
-fn parse_nodes(web: &Web, names: &[String], key: &str) -> Result<Vec<(usize, usize)>, CliError> {
+fn parse_nodes(
+    web: &Web,
+    names: &[String],
+    key: &str,
+) -> Result<Vec<(usize, usize)>, FabricationError> {
     names.iter().map(|n| parse_node(web, n, key)).collect()
 }
 
 /// Parses `N005-007` and checks the web has that node.
-fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), CliError> {
+fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), FabricationError> {
     let (i, j) = lamella_core::webjson::parse_node_id(name).ok_or_else(|| {
-        CliError::Input(format!("{key}: `{name}` is not a node ID like N005-007"))
+        FabricationError::Spec(format!("{key}: `{name}` is not a node ID like N005-007"))
     })?;
     if web.position(i, j).is_none() {
-        return Err(CliError::Input(format!(
+        return Err(FabricationError::Spec(format!(
             "{key}: the web has no node {}",
             node_id(i, j)
         )));

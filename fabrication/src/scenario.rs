@@ -6,30 +6,33 @@ use lamella_core::optimize::{Edits, OptimizeOptions, OptimizeReport, optimize};
 use lamella_core::rotational::{RotationalOptions, rotational_aag, square_polygon};
 use lamella_core::{Crop, CropPlane, Web};
 
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::template::{Template, WebKind, WebSpec};
 
 /// The scenario files shipped inside the binary, by name.
 pub const BUILTIN: [(&str, &str); 2] = [
-    ("bamboo-roof", include_str!("../templates/bamboo-roof.toml")),
+    (
+        "bamboo-roof",
+        include_str!("../../templates/bamboo-roof.toml"),
+    ),
     (
         "steel-glass-facade",
-        include_str!("../templates/steel-glass-facade.toml"),
+        include_str!("../../templates/steel-glass-facade.toml"),
     ),
 ];
 
 /// Template text and where it came from, for `SCENARIO` names or `FILE.toml` paths.
-pub fn template_text(arg: &str) -> Result<(String, String), CliError> {
+pub fn template_text(arg: &str) -> Result<(String, String), FabricationError> {
     if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == arg) {
         return Ok((text.to_string(), format!("built-in scenario `{name}`")));
     }
     let path = Path::new(arg);
     if path.extension().and_then(|e| e.to_str()) == Some("toml") {
         let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            .map_err(|e| FabricationError::Spec(format!("{}: {e}", path.display())))?;
         return Ok((text, path.display().to_string()));
     }
-    Err(CliError::Input(format!(
+    Err(FabricationError::Spec(format!(
         "`{arg}` is neither a built-in scenario ({}) nor a .toml file",
         BUILTIN
             .iter()
@@ -40,22 +43,23 @@ pub fn template_text(arg: &str) -> Result<(String, String), CliError> {
 }
 
 /// Reads and validates a template.
-pub fn load_template(arg: &str) -> Result<Template, CliError> {
+pub fn load_template(arg: &str) -> Result<Template, FabricationError> {
     let (text, origin) = template_text(arg)?;
     parse_template(&text, &origin)
 }
 
 /// Parses and validates template text; `origin` names it in messages.
-pub fn parse_template(text: &str, origin: &str) -> Result<Template, CliError> {
-    let t = Template::from_toml(text).map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
+pub fn parse_template(text: &str, origin: &str) -> Result<Template, FabricationError> {
+    let t =
+        Template::from_toml(text).map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))?;
     t.validate()
-        .map_err(|e| CliError::Input(format!("{origin}: {e}")))?;
+        .map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))?;
     Ok(t)
 }
 
 /// Generates the web a template describes: the rotational web, optimized with the template's
 /// edit when it has one.
-pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
+pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, FabricationError> {
     web_grown(t, 0.0)
 }
 
@@ -63,14 +67,14 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, CliError> {
 /// its top level raised as much: the surface beyond the square's edges, where the A lamellas
 /// are continued to the plan edge. `None` without a square crop or with a design edit (an
 /// edited web has no surroundings to speak of).
-pub fn surround_from_template(t: &Template, grow_m: f64) -> Result<Option<Web>, CliError> {
+pub fn surround_from_template(t: &Template, grow_m: f64) -> Result<Option<Web>, FabricationError> {
     if t.web.edit.is_some() || t.web.crop.as_ref().is_none_or(|c| c.square.is_none()) {
         return Ok(None);
     }
     Ok(Some(web_grown(t, grow_m)?.web))
 }
 
-fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
+fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError> {
     let WebSpec {
         kind: WebKind::Rotational,
         profile,
@@ -105,7 +109,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
         crop: c,
     };
     let web = rotational_aag(&opts)
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
     if grow_m == 0.0 {
         check_node_budget(
             &format!("scenario `{}`", t.scenario.name),
@@ -120,7 +124,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
     };
     let edits = edit.resolve(&web, std::path::Path::new("."))?;
     let (out, report) = optimize(&web, &edits, &OptimizeOptions::default())
-        .map_err(|e| CliError::Input(format!("scenario `{}`: {e}", t.scenario.name)))?;
+        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
     Ok(ScenarioWeb {
         web: out,
         optimized: Some((edits, report)),
@@ -133,11 +137,11 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, CliError> {
 pub const MAX_BUILD_NODES: usize = 2_500;
 
 /// `Ok` when `nodes` is within [`MAX_BUILD_NODES`], else bad input naming `what`.
-pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), CliError> {
+pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), FabricationError> {
     if nodes <= MAX_BUILD_NODES {
         return Ok(());
     }
-    Err(CliError::Input(
+    Err(FabricationError::Spec(
         lamella_core::WebError::TooLarge {
             what: what.to_string(),
             count: nodes,

@@ -11,14 +11,14 @@
 
 use std::collections::BTreeMap;
 
+use crate::slats::crop_planes;
 use lamella_core::strip_curve::StripCurveOptions;
 use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint, edge_line};
 use lamella_core::{CropPlane, Role, Vec3, Web};
-use lamella_fabrication::slats::crop_planes;
 
-use super::extend::{a_curve, plane_crossing, signed};
 use super::{EDGE_PLANES, ON_PLANE_M, Surround};
 use crate::template::Template;
+use lamella_core::strips::extend::{a_curve, plane_crossing, signed};
 
 /// Whether a crop plane is one of the vertical planes through a plan polygon's edges.
 pub(super) fn is_plan_edge(pl: &CropPlane) -> bool {

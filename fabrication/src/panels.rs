@@ -13,10 +13,10 @@
 //! the template's limit, with t the ply thickness of a laminated panel (its plies bend on
 //! their own) or the panel's.
 
+use crate::parts::{Grain, Part, PartKind, Vertex, polygon_area};
 use lamella_core::{Role, Vec3};
-use lamella_fabrication::parts::{Grain, Part, PartKind, Vertex, polygon_area};
 
-use crate::error::CliError;
+use crate::FabricationError;
 use crate::pipeline::StripSet;
 use crate::template::{Panels, Template};
 
@@ -86,7 +86,7 @@ pub fn glass_panels(
     spec: &Panels,
     set: &StripSet,
     warnings: &mut Vec<String>,
-) -> Result<(Vec<Part>, Vec<PanelInfo>), CliError> {
+) -> Result<(Vec<Part>, Vec<PanelInfo>), FabricationError> {
     let web = &set.web;
     let g = web.families().with_role(Role::G);
     let Some(&gf) = g.first() else {
@@ -94,7 +94,7 @@ pub fn glass_panels(
     };
     let (gi, gj) = gf.step();
     let mat = t.materials.get(&spec.material).ok_or_else(|| {
-        CliError::Input(format!("panels.material `{}` is unknown", spec.material))
+        FabricationError::Spec(format!("panels.material `{}` is unknown", spec.material))
     })?;
     let e_mpa = mat.youngs_modulus_gpa.unwrap_or(70.0) * 1e3;
     let mut parts = Vec::new();
@@ -239,7 +239,7 @@ pub fn glass_panels(
             nested: true,
         };
         let lh = t.output.label_height_mm;
-        part.marks.push(lamella_fabrication::parts::Mark::Text {
+        part.marks.push(crate::parts::Mark::Text {
             at: [0.5 * w - 4.0 * lh, 0.5 * h],
             height_mm: lh,
             text: id,

@@ -2,15 +2,15 @@
 //!
 //! A square in plan cuts a rotational web between its nodes, so the last node of an A line
 //! lies up to a grid span inside the square's edge and the roof edge would be ragged. The
-//! surrounding web (the same surface grown past the square and made exact the same way, see
-//! [`super::strip_web`]) carries every A line on; where the line's C3 strip curve in that web
+//! surrounding web (the same surface grown past the square and made exact the same way, by the
+//! fabrication pipeline's `strip_web`) carries every A line on; where the line's C3 strip curve in that web
 //! meets the vertical plane of a plan edge, the lamella ends, and that point becomes the
 //! line's last node with feature [`FeatureKind::Edge`]: an A lamella end bolted to the edge
 //! lamella that runs along the plan edge.
 
-use lamella_core::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve};
-use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint};
-use lamella_core::{CropPlane, Role, Vec3, VertexTag, Web};
+use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve};
+use crate::strips::{FeatureKind, LamellaLine, LinePoint};
+use crate::{CropPlane, Role, Vec3, VertexTag, Web};
 
 /// How far (metres) a vertex may lie past a plan edge and still count as inside: the
 /// generators place vertices to rounding.
@@ -37,7 +37,7 @@ pub struct Surround {
 impl Surround {
     pub fn new(web: Web, offset: (i64, i64)) -> Self {
         Surround {
-            lines: lamella_core::strips::lamella_lines(&web),
+            lines: crate::strips::lamella_lines(&web),
             web,
             offset,
         }
@@ -82,15 +82,15 @@ fn reverse(line: &mut LamellaLine) {
 }
 
 /// Distance (metres) of `p` from `pl`, positive on the side its normal points to.
-pub(super) fn signed(pl: &CropPlane, p: &Vec3) -> f64 {
+pub fn signed(pl: &CropPlane, p: &Vec3) -> f64 {
     (p - Vec3::from(pl.point)).dot(&Vec3::from(pl.normal))
 }
 
 /// The C3 strip curve of an A line (of the surrounding web).
-pub(super) fn a_curve(
+pub fn a_curve(
     line: &LamellaLine,
     curve: &StripCurveOptions,
-) -> Result<StripCurve, lamella_core::WebError> {
+) -> Result<StripCurve, crate::WebError> {
     let pos: Vec<Vec3> = line.nodes.iter().map(|n| n.position).collect();
     let nrm: Vec<Vec3> = line.nodes.iter().map(|n| n.normal).collect();
     fit_strip_curve(&pos, &nrm, Role::A, &line.in_between(), curve)
@@ -98,7 +98,7 @@ pub(super) fn a_curve(
 
 /// The parameter in `[a, b]` where curve `c` crosses `pl`, when `c(a)` and `c(b)` lie on
 /// opposite sides of it (bisection to rounding).
-pub(super) fn plane_crossing(c: &StripCurve, pl: &CropPlane, a: f64, b: f64) -> Option<f64> {
+pub fn plane_crossing(c: &StripCurve, pl: &CropPlane, a: f64, b: f64) -> Option<f64> {
     let f = |t: f64| signed(pl, &c.spline.point(t));
     let neg_a = f(a) < 0.0;
     if neg_a == (f(b) < 0.0) {
