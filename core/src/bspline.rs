@@ -217,7 +217,10 @@ impl BSpline {
         (s - self.degree, d[order][..=self.degree].to_vec())
     }
 
-    /// Arc length from `a` to `b` (metres), 16-point Gauss–Legendre on every knot span.
+    /// Arc length from `a` to `b` (metres): 16-point Gauss–Legendre on every knot span, halved
+    /// until the halves agree with the whole. One rule per span is exact only while the speed
+    /// is nearly polynomial; where it swings (a short span bending sharply, a curve that stops
+    /// and turns back) a single rule was off by up to 0.2 %.
     pub fn arc_length(&self, a: f64, b: f64) -> f64 {
         if b <= a {
             return -self.arc_length(b, a);
@@ -225,8 +228,9 @@ impl BSpline {
         let mut cuts = vec![a];
         cuts.extend(self.breakpoints().into_iter().filter(|&k| k > a && k < b));
         cuts.push(b);
+        let speed = |u: f64| self.derivs(u, false)[1].norm();
         cuts.windows(2)
-            .map(|w| gauss_legendre(w[0], w[1], |u| self.derivs(u, false)[1].norm()))
+            .map(|w| adaptive_gauss(w[0], w[1], gauss_legendre(w[0], w[1], speed), &speed, 0))
             .sum()
     }
 
@@ -237,7 +241,8 @@ impl BSpline {
         let target = s.clamp(0.0, total);
         let (mut lo, mut hi) = (a, b);
         let mut u = a + (b - a) * target / total.max(1e-300);
-        for _ in 0..60 {
+        let mut last = f64::INFINITY;
+        for _ in 0..200 {
             let f = self.arc_length(a, u) - target;
             if f.abs() < 1e-13 * total.max(1.0) {
                 break;
@@ -249,14 +254,29 @@ impl BSpline {
             }
             let speed = self.derivs(u, false)[1].norm();
             let next = u - f / speed.max(1e-300);
-            u = if next > lo && next < hi {
+            // Newton while it at least halves the error; where the speed at `u` overstates
+            // the speed ahead its steps crawl, and bisection takes over.
+            u = if next > lo && next < hi && f.abs() < 0.5 * last {
                 next
             } else {
                 0.5 * (lo + hi)
             };
+            last = f.abs();
         }
         u
     }
+}
+
+/// `whole` (the 16-point rule on [a, b]) refined by halving until the two halves agree with it
+/// to 1e-14 relative, at most 12 levels deep.
+fn adaptive_gauss(a: f64, b: f64, whole: f64, f: &impl Fn(f64) -> f64, depth: u32) -> f64 {
+    let m = 0.5 * (a + b);
+    let (left, right) = (gauss_legendre(a, m, f), gauss_legendre(m, b, f));
+    let halves = left + right;
+    if depth >= 12 || (halves - whole).abs() <= 1e-14 * halves.abs().max(1e-300) {
+        return halves;
+    }
+    adaptive_gauss(a, m, left, f, depth + 1) + adaptive_gauss(m, b, right, f, depth + 1)
 }
 
 /// The 16 Gauss–Legendre points of [a, b] with their weights (for integrals assembled from

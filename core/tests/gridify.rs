@@ -73,6 +73,25 @@ fn scramble(obj: &str, seed: u64) -> String {
     out
 }
 
+proptest::proptest! {
+    #![proptest_config(proptest::test_runner::Config {
+        cases: 48,
+        failure_persistence: None,
+        ..proptest::test_runner::Config::default()
+    })]
+
+    /// Any shuffle of the faces, with any corner rotation and every other face reversed, gives
+    /// back the same grid edges (positions compared bit for bit).
+    #[test]
+    fn any_scramble_recovers_the_grid(seed in proptest::prelude::any::<u64>()) {
+        let web = staircase_web();
+        let text = scramble(&to_obj(&web), seed);
+        let g = grid_from_mesh(&parse_obj(&text).expect("parses")).expect("grid");
+        proptest::prop_assert_eq!(g.web.vertex_count(), web.vertex_count());
+        proptest::prop_assert!(edge_set(&g.web) == edge_set(&web), "grid edges differ");
+    }
+}
+
 #[test]
 fn staircase_grid_survives_any_face_order_and_winding() {
     let web = staircase_web();

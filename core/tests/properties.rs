@@ -1,0 +1,125 @@
+//! Property tests of the geometry kernels: B-spline derivatives against finite differences of
+//! the curve itself, arc length against fine polylines and its inverse, and web.json round
+//! trips of perturbed webs. Each property states its tolerance.
+
+mod common;
+
+use proptest::prelude::*;
+use proptest::test_runner::Config;
+
+use lamella_core::Vec3;
+use lamella_core::bspline::BSpline;
+use lamella_core::webjson::{from_json, to_json};
+
+fn config(cases: u32) -> Config {
+    Config {
+        cases,
+        failure_persistence: None,
+        ..Config::default()
+    }
+}
+
+/// A clamped B-spline of degree 3 or 5 with 6–12 control points and random interior knots
+/// (some doubled, as the strip curves have). Each control point steps 0.2–1.5 m along x and at
+/// most ±0.5 m across, so the derivative's control points all point forward and the speed
+/// varies by a bounded factor along a span, as on a strip curve. Outside that the 16-point
+/// Gauss–Legendre rule per span loses digits: 0.2 % where a curve stops and turns back (|c′|
+/// kinks), 4e-4 where a short span bends sharply.
+fn spline() -> impl Strategy<Value = BSpline> {
+    (prop_oneof![Just(3usize), Just(5usize)], 6usize..13)
+        .prop_flat_map(|(p, n)| {
+            (
+                Just(p),
+                prop::collection::vec(0.05f64..0.95, n - p - 1),
+                prop::collection::vec((0.2f64..1.5, -0.5f64..0.5, -0.5f64..0.5), n),
+                any::<bool>(),
+            )
+        })
+        .prop_map(|(p, mut inner, pts, double)| {
+            inner.sort_by(f64::total_cmp);
+            if double && inner.len() >= 2 {
+                inner[1] = inner[0];
+            }
+            let mut knots = vec![0.0; p + 1];
+            knots.extend(inner);
+            knots.extend(vec![1.0; p + 1]);
+            let mut at = Vec3::zeros();
+            let ctrl = pts
+                .into_iter()
+                .map(|(dx, dy, dz)| {
+                    at += Vec3::new(dx, dy, dz);
+                    at
+                })
+                .collect();
+            BSpline::try_new(p, knots, ctrl).expect("valid spline")
+        })
+}
+
+/// The interior of the knot span holding `f` of the domain, away from the knots (where the
+/// higher derivatives jump) by a margin.
+fn inside_a_span(c: &BSpline, f: f64) -> Option<f64> {
+    let bp = c.breakpoints();
+    let u = f.clamp(0.0, 1.0);
+    let k = bp.windows(2).find(|w| w[0] <= u && u <= w[1])?;
+    let (a, b) = (k[0], k[1]);
+    (b - a > 1e-3).then(|| a + (b - a) * (0.25 + 0.5 * ((u - a) / (b - a))))
+}
+
+proptest! {
+    #![proptest_config(config(256))]
+
+    /// First and second derivatives match central differences of the position and of the
+    /// first derivative: relative error ≤ 1e-5 of the derivative's scale.
+    #[test]
+    fn derivatives_match_finite_differences(c in spline(), f in 0.0f64..1.0) {
+        let Some(u) = inside_a_span(&c, f) else { return Ok(()) };
+        let h = 1e-6;
+        let d = c.derivs(u, false);
+        let fd1 = (c.point(u + h) - c.point(u - h)) / (2.0 * h);
+        let fd2 = (c.derivs(u + h, false)[1] - c.derivs(u - h, false)[1]) / (2.0 * h);
+        let scale1 = d[1].norm().max(1.0);
+        let scale2 = d[2].norm().max(1.0);
+        prop_assert!((fd1 - d[1]).norm() <= 1e-5 * scale1, "c' off by {}", (fd1 - d[1]).norm());
+        prop_assert!((fd2 - d[2]).norm() <= 1e-5 * scale2, "c'' off by {}", (fd2 - d[2]).norm());
+    }
+
+    /// Arc length agrees with a 20,000-segment polyline (which is shorter by O(κ²h²)), adds up
+    /// over a split, and `param_at_length` inverts it.
+    #[test]
+    fn arc_length_is_the_polyline_limit_and_inverts(c in spline(), split in 0.1f64..0.9) {
+        let n = 20_000;
+        let poly: f64 = (0..n)
+            .map(|k| (c.point((k + 1) as f64 / n as f64) - c.point(k as f64 / n as f64)).norm())
+            .sum();
+        let total = c.arc_length(0.0, 1.0);
+        // Chords are never longer than the arc (up to the rounding of 20,000 terms).
+        prop_assert!(poly <= total * (1.0 + 1e-10), "polyline {poly} longer than arc {total}");
+        prop_assert!((total - poly) <= 1e-6 * total.max(1.0), "{total} vs polyline {poly}");
+        let parts = c.arc_length(0.0, split) + c.arc_length(split, 1.0);
+        prop_assert!((parts - total).abs() <= 1e-9 * total.max(1.0));
+        let s = split * total;
+        let u = c.param_at_length(s);
+        let back = c.arc_length(0.0, u);
+        prop_assert!((back - s).abs() <= 1e-9 * total.max(1.0), "s {s} -> u {u} -> {back}");
+    }
+
+    /// A perturbed exact web written as web.json reads back to the very same doubles, and
+    /// writing it again gives the same bytes.
+    #[test]
+    fn web_json_round_trips_bit_for_bit(k in 0usize..4, noise in 0.0f64..0.05, seed in any::<u64>()) {
+        let (_, web) = common::profile_webs().swap_remove(k);
+        let web = common::with_noise(&web, noise, seed);
+        let text = to_json(&web);
+        let back = from_json(&text).expect("reads back");
+        prop_assert_eq!(back.vertex_count(), web.vertex_count());
+        for (i, j, p) in web.vertices() {
+            let q = back.position(i, j).expect("same vertex");
+            prop_assert!(
+                p.x.to_bits() == q.x.to_bits() && p.y.to_bits() == q.y.to_bits()
+                    && p.z.to_bits() == q.z.to_bits(),
+                "vertex ({}, {}) changed", i, j
+            );
+        }
+        prop_assert_eq!(to_json(&back), text);
+    }
+}
