@@ -18,7 +18,7 @@ pub fn start_web(
     opts: &OptimizeOptions,
 ) -> Result<(Web, Option<String>), CliError> {
     let at = |e: WebError| match e {
-        WebError::Io { .. } => CliError::Input(e.to_string()),
+        e @ WebError::Io { .. } => e.into(),
         e => CliError::Input(format!("{}: {e}", path.display())),
     };
     match request {
