@@ -249,8 +249,13 @@ fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
-            // Help and version go to stdout (exit 0), usage errors to stderr (exit 2); a failed
-            // write changes neither.
+            // Help and version go to standard output (exit 0, or 3 when it cannot be written),
+            // usage errors to standard error (exit 2).
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                output::emit_raw(&e.render().to_string());
+                return ExitCode::from(if output::stdout_failed() { 3 } else { 0 });
+            }
             let _ = e.print();
             return ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2));
         }
@@ -408,11 +413,11 @@ fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
     let edits = match &a.edit {
         None => Edits::default(),
         Some(path) => {
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+            let origin = path.display().to_string();
+            let bytes = lamella_core::load::read_input(path)?;
+            let text = lamella_core::load::toml_text(&bytes, &origin).map_err(CliError::Input)?;
             let base = path.parent().unwrap_or(std::path::Path::new("."));
-            lamella::edit::EditSpec::from_toml(&text, &path.display().to_string())?
-                .resolve(&start, base)?
+            lamella::edit::EditSpec::from_toml(&text, &origin)?.resolve(&start, base)?
         }
     };
     let (web, rep) = optimize(&start, &edits, &opts).map_err(|e| {

@@ -62,6 +62,10 @@ fn each_exit_code_of_the_table() {
     );
     assert_eq!(code(&lamella(&["check", s(&web), "--no-such-flag"])), 2);
     assert_eq!(code(&lamella(&["frobnicate"])), 2);
+    // 3: I/O: help and version cannot be written either.
+    assert_eq!(to_dev_full(&["--help"], false).0, 3);
+    assert_eq!(to_dev_full(&["--version"], false).0, 3);
+    assert_eq!(code(&lamella(&["--version"])), 0);
     // 3: I/O: standard output cannot be written.
     let (rc, err) = to_dev_full(&["check", s(&web)], false);
     assert_eq!(rc, 3, "{err}");
@@ -186,4 +190,20 @@ fn a_full_disk_is_an_io_failure_that_leaves_nothing() {
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
     assert_eq!(names, ["filler"]);
+}
+
+/// An input with no end (a device, a pipe) is read up to the input limit and refused, not
+/// read until memory runs out.
+#[test]
+fn an_endless_input_is_refused_at_the_limit() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let endless = dir.path().join("zero.obj");
+    std::os::unix::fs::symlink("/dev/zero", &endless).expect("symlink");
+    let o = lamella(&["check", s(&endless)]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("bytes an input file may have"),
+        "{}",
+        stderr(&o)
+    );
 }

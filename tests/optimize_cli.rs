@@ -201,16 +201,48 @@ fn an_agag_attempt_reports_its_residual_honestly() {
     let web = web.with_families(agag);
     match optimize(&web, &Edits::default(), &OptimizeOptions::default()) {
         Ok((out, rep)) => {
-            let measured = residuals(&out, &agag).expect("report").max_residual();
+            let (stars, measured) = agag_defects(&out);
             eprintln!(
-                "AGAG attempt: residual {:e} after {} iterations",
-                measured, rep.iterations
+                "AGAG attempt: reported {:e}, measured {measured:e} at {stars} stars after {} \
+                 iterations",
+                rep.residual_final, rep.iterations
             );
-            assert_eq!(
-                rep.residual_final, measured,
-                "the report is the measured residual"
+            assert!(stars > 20, "{stars} stars measured");
+            // The report uses best-fit normals, the measurement here the star's diagonal
+            // cross product: the two agree in order of magnitude, and a report of a converged
+            // web cannot hide a star that is not planar.
+            assert!(
+                measured <= 10.0 * rep.residual_final + 1e-12,
+                "reported {:e}, measured {measured:e}",
+                rep.residual_final
             );
         }
         Err(e) => assert!(e.to_string().contains("fold"), "unexpected failure: {e}"),
     }
+}
+
+/// Planarity of the u/v stars and geodesic defect of the two diagonals at every interior
+/// vertex, measured with the normal `(a − c) × (b − d)` of the star's diagonals, relative to
+/// the mean edge: an independent check of the optimizer's own residual. Returns the number of
+/// stars measured and the worst defect.
+fn agag_defects(web: &lamella_core::Web) -> (usize, f64) {
+    let l = web.mean_edge_length();
+    let (mut stars, mut worst) = (0, 0.0f64);
+    for (i, j, v) in web.vertices() {
+        let n = |f: Family| (web.neighbour(i, j, f, 1), web.neighbour(i, j, f, -1));
+        let ((Some(a), Some(c)), (Some(b), Some(d))) = (n(Family::U), n(Family::V)) else {
+            continue;
+        };
+        let normal = (a - c).cross(&(b - d)).normalize();
+        for p in [a, b, c, d] {
+            worst = worst.max((normal.dot(&(p - v)) / l).abs());
+        }
+        for f in [Family::Diag, Family::Anti] {
+            if let (Some(p), Some(q)) = n(f) {
+                worst = worst.max((normal.dot(&(p - v).cross(&(q - v))) / (l * l)).abs());
+            }
+        }
+        stars += 1;
+    }
+    (stars, worst)
 }

@@ -70,7 +70,10 @@ fn strips_and_build_refuse_a_folder_of_user_files() {
         .expect("read_dir")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
         .collect();
-    assert!(names.iter().all(|n| !n.contains(".tmp-")), "{names:?}");
+    assert!(
+        names.iter().all(|n| !n.contains(".lamella-tmp-")),
+        "{names:?}"
+    );
 }
 
 #[test]
@@ -245,4 +248,98 @@ fn an_obj_input_is_never_overwritten_even_with_force() {
     assert_eq!(code(&o), 2, "{}", stderr(&o));
     assert!(stderr(&o).contains("input"), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&obj).expect("kept"), text);
+}
+
+#[test]
+fn a_manifest_alone_does_not_make_a_user_folder_replaceable() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = roof_web(dir.path());
+    let out = dir.path().join("strips");
+    assert_eq!(code(&lamella(&["strips", s(&web), "-o", s(&out)])), 0);
+    // A user's note in an earlier output, and a bare Lamella-format manifest in a user folder.
+    std::fs::write(out.join("my-notes.txt"), b"call the engineer").expect("write");
+    let bare = dir.path().join("bare");
+    std::fs::create_dir(&bare).expect("mkdir");
+    std::fs::write(
+        bare.join("manifest.json"),
+        br#"{"format": "lamella-manifest"}"#,
+    )
+    .expect("w");
+    std::fs::write(bare.join("precious.doc"), b"p").expect("write");
+    for target in [&out, &bare] {
+        let o = lamella(&["strips", s(&web), "-o", s(target)]);
+        assert_eq!(code(&o), 2, "{}", stderr(&o));
+        assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    }
+    assert!(out.join("my-notes.txt").is_file() && bare.join("precious.doc").is_file());
+}
+
+#[test]
+fn user_files_that_look_like_leftovers_are_left_alone() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = roof_web(dir.path());
+    // Named like a killed run's temporary output, of a process that is gone, but not ours.
+    let folder = dir.path().join(".sk.lamella-tmp-99999");
+    std::fs::create_dir(&folder).expect("mkdir");
+    std::fs::write(folder.join("chapter1.tex"), b"thesis").expect("write");
+    let file = dir.path().join(".w.json.lamella-tmp-88888");
+    std::fs::write(&file, b"my own notes").expect("write");
+    let o = lamella(&["strips", s(&web), "-o", s(&dir.path().join("sk"))]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let o = lamella(&["import", s(&web), "-o", s(&dir.path().join("w.json"))]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(
+        folder.join("chapter1.tex").is_file(),
+        "a user folder was removed"
+    );
+    assert_eq!(std::fs::read(&file).expect("kept"), b"my own notes");
+    // A refused command removes nothing, not even a real leftover.
+    let real = dir.path().join(".user.lamella-tmp-77777");
+    std::fs::create_dir(&real).expect("mkdir");
+    std::fs::write(real.join(".lamella-partial"), b"").expect("marker");
+    let user = dir.path().join("user");
+    std::fs::create_dir(&user).expect("mkdir");
+    std::fs::write(user.join("x"), b"x").expect("write");
+    assert_eq!(code(&lamella(&["strips", s(&web), "-o", s(&user)])), 2);
+    assert!(real.is_dir(), "a refused command cleaned up");
+}
+
+#[test]
+fn odd_output_paths_are_refused_or_work() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = roof_web(dir.path());
+    // A trailing slash names a folder: not a file output.
+    let slash = format!("{}/", s(&dir.path().join("newdir")));
+    let o = lamella(&["import", s(&web), "-o", &slash]);
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(!dir.path().join("newdir").exists());
+    // A name near the 255-byte limit still works (its temporary name is cut).
+    let long = dir.path().join(format!("{}.json", "a".repeat(245)));
+    let o = lamella(&["import", s(&web), "-o", s(&long)]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    assert!(long.is_file());
+    // --force never replaces the folder the user stands in, or one above it.
+    let par = dir.path().join("par");
+    std::fs::create_dir_all(par.join("child")).expect("mkdir");
+    std::fs::write(par.join("thesis.tex"), b"t").expect("write");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_lamella"))
+        .args(["strips", s(&web), "-o", "..", "--force"])
+        .current_dir(par.join("child"))
+        .output()
+        .expect("runs");
+    assert_eq!(code(&o), 2, "{}", stderr(&o));
+    assert!(par.join("thesis.tex").is_file());
+}
+
+#[test]
+fn templates_with_lone_cr_line_ends_are_read() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
+    )
+    .expect("template");
+    let cr = dir.path().join("cr.toml");
+    std::fs::write(&cr, text.replace('\n', "\r")).expect("write");
+    let o = lamella(&["web", s(&cr), "-o", s(&dir.path().join("w.json"))]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
 }

@@ -59,7 +59,7 @@ fn leftovers(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
         .expect("read_dir")
         .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains(".tmp-") || n.contains(".old-"))
+        .filter(|n| n.contains(".lamella-tmp-") || n.contains(".lamella-old-"))
         .collect();
     v.sort();
     v
@@ -71,18 +71,28 @@ struct Case {
     out: PathBuf,
 }
 
-/// A web and a previous `strips` output folder marked with a file of our own, so that the
-/// folder found afterwards is known to be the previous one (marker) or the new one (none).
+/// A web and a previous `strips` output folder made from a copy of it under another name, so
+/// that the folder found afterwards is known by its manifest's `source`: the previous one
+/// (`old.json`) or the new one (`web.json`).
 fn previous_output() -> Case {
     let dir = tempfile::tempdir().expect("tmp");
     let web = dir.path().join("web.json");
     let o = lamella(&["web", "bamboo-roof", "-o", s(&web)]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let old = dir.path().join("old.json");
+    std::fs::copy(&web, &old).expect("copy");
     let out = dir.path().join("strips");
-    let o = lamella(&["strips", s(&web), "-o", s(&out)]);
+    let o = lamella(&["strips", s(&old), "-o", s(&out)]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
-    std::fs::write(out.join("marker"), b"previous").expect("marker");
     Case { dir, web, out }
+}
+
+/// Whether the folder is the previous output (made from `old.json`).
+fn is_previous(out: &Path) -> bool {
+    let m: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
+            .expect("manifest json");
+    m["source"].as_str().expect("source").ends_with("old.json")
 }
 
 /// The folder is complete: the manifest lists exactly the files there, with their sizes.
@@ -111,9 +121,9 @@ fn sigint_and_sigterm_leave_the_previous_folder_and_nothing_else() {
             assert_eq!(rc, expect, "{what}");
             assert_eq!(leftovers(c.dir.path()), Vec::<String>::new(), "{what}");
             assert_complete(&c.out, &what);
-            // Before the swap the previous folder is there untouched; after it, the new one.
-            let marked = c.out.join("marker").exists();
-            assert_eq!(marked, point != "folder-swapped", "{what}");
+            // Even after the swap the previous folder is put back: an interrupted command
+            // leaves the previous output.
+            assert!(is_previous(&c.out), "{what}: the previous output is gone");
             cases += 1;
         }
     }
@@ -130,11 +140,7 @@ fn sigkill_leftovers_are_removed_by_the_next_run() {
         let what = format!("SIGKILL at {point}");
         // The target is always a complete folder, the previous or the new one.
         assert_complete(&c.out, &what);
-        assert_eq!(
-            c.out.join("marker").exists(),
-            point != "folder-swapped",
-            "{what}"
-        );
+        assert_eq!(is_previous(&c.out), point != "folder-swapped", "{what}");
         let left = leftovers(c.dir.path());
         assert_eq!(left.len(), 1, "{what}: {left:?}");
         // The next run into the same folder removes them and says so.
@@ -198,14 +204,12 @@ fn an_interrupted_build_keeps_the_previous_build() {
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
     let manifest = std::fs::read(out.join("manifest.json")).expect("manifest");
-    std::fs::write(out.join("marker"), b"previous").expect("marker");
     let mut child = start_paused(
         &["build", "bamboo-roof", "-o", s(&out), "--quiet"],
         "folder-half-written",
     );
     assert_eq!(send(&mut child, "INT"), 130);
     assert_eq!(leftovers(dir.path()), Vec::<String>::new());
-    assert!(out.join("marker").exists());
     assert_eq!(
         std::fs::read(out.join("manifest.json")).expect("kept"),
         manifest

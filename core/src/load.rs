@@ -36,20 +36,60 @@ pub struct LoadedWeb {
 
 /// Reads an OBJ (`.obj`) or `web.json` (`.json`) file; families are as the file says (none for
 /// OBJ).
-pub fn read_web_file(path: &Path) -> Result<(Web, Vec<String>), WebError> {
+/// Reads at most [`MAX_INPUT_BYTES`] of `path`. The size the file system reports is not enough:
+/// a device (`/dev/zero`), a pipe or a growing file reports 0 and would be read without end,
+/// so the read itself stops one byte past the limit and refuses.
+pub fn read_input(path: &Path) -> Result<Vec<u8>, WebError> {
+    use std::io::Read;
     let io = |source| WebError::Io {
         path: path.display().to_string(),
         source,
     };
+    let too_big = |what: String| {
+        WebError::Grid(format!(
+            "{} {what}: more than the {MAX_INPUT_BYTES} bytes an input file may have",
+            path.display()
+        ))
+    };
     let meta = std::fs::metadata(path).map_err(io)?;
     if meta.len() > MAX_INPUT_BYTES {
-        return Err(WebError::Grid(format!(
-            "{} is {} bytes, more than the {MAX_INPUT_BYTES} bytes a web file may have",
-            path.display(),
-            meta.len()
+        return Err(too_big(format!("is {} bytes", meta.len())));
+    }
+    if meta.is_dir() {
+        return Err(io(std::io::Error::new(
+            std::io::ErrorKind::IsADirectory,
+            "is a folder, not a file",
         )));
     }
-    let bytes = std::fs::read(path).map_err(io)?;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .map_err(io)?
+        .take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(too_big("goes on past the limit".into()));
+    }
+    Ok(bytes)
+}
+
+/// TOML text from file bytes: UTF-8 (refused with the line of the first bad byte), a byte order
+/// mark skipped, and CR LF or lone CR line ends read as LF (TOML itself refuses a lone CR, which
+/// old Mac exports still write).
+pub fn toml_text(bytes: &[u8], origin: &str) -> Result<String, String> {
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    let text = std::str::from_utf8(bytes).map_err(|e| {
+        let line = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        format!("{origin}: line {line}: invalid UTF-8 (a TOML file must be UTF-8 text)")
+    })?;
+    Ok(text.replace("\r\n", "\n").replace('\r', "\n"))
+}
+
+pub fn read_web_file(path: &Path) -> Result<(Web, Vec<String>), WebError> {
+    let bytes = read_input(path)?;
     let ext = path
         .extension()
         .and_then(|e| e.to_str())

@@ -265,8 +265,8 @@ impl EditSpec {
         for (k, sf) in self.surface.iter().enumerate() {
             let key = format!("surface[{k}]");
             let path = base.join(&sf.obj);
-            let bytes = std::fs::read(&path)
-                .map_err(|e| FabricationError::Spec(format!("{key}: {}: {e}", path.display())))?;
+            let bytes = lamella_core::load::read_input(&path)
+                .map_err(|e| FabricationError::Spec(format!("{key}: {e}")))?;
             let triangles = lamella_core::obj::parse_obj_triangles(&bytes)
                 .map_err(|e| FabricationError::Spec(format!("{key}: {}: {e}", path.display())))?;
             let nodes = parse_nodes(web, &sf.nodes, &key)?;

@@ -28,9 +28,11 @@ pub fn template_text(arg: &str) -> Result<(String, String), FabricationError> {
     }
     let path = Path::new(arg);
     if path.extension().and_then(|e| e.to_str()) == Some("toml") {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| FabricationError::Spec(format!("{}: {e}", path.display())))?;
-        return Ok((text, path.display().to_string()));
+        let bytes = lamella_core::load::read_input(path)?;
+        let origin = path.display().to_string();
+        let text =
+            lamella_core::load::toml_text(&bytes, &origin).map_err(FabricationError::Spec)?;
+        return Ok((text, origin));
     }
     Err(FabricationError::Spec(format!(
         "`{arg}` is neither a built-in scenario ({}) nor a .toml file",

@@ -12,6 +12,7 @@
 //! * Failures while writing are I/O errors (exit code 3), not bad input.
 
 mod guard;
+mod leftovers;
 mod stdout;
 mod target;
 

@@ -5,7 +5,10 @@ use std::ffi::OsString;
 use std::io::Write;
 use std::path::{Component, Path, PathBuf};
 
-use super::guard::{lock, pause_point, remove_path};
+use super::guard::{Pending, lock, pause_point, remove_path};
+use super::leftovers::{
+    PARTIAL_MARKER, clean_leftovers, is_lamella_output, json_format_is, sibling,
+};
 use super::say;
 use crate::error::CliError;
 
@@ -16,21 +19,6 @@ pub const WEB_FORMAT: &str = "lamella-web";
 
 fn io_err(what: &str, p: &Path, e: std::io::Error) -> CliError {
     CliError::Io(format!("cannot {what} {}: {e}", p.display()))
-}
-
-/// True when the JSON file at `path` has `"format": format`.
-fn json_format_is(path: &Path, format: &str) -> bool {
-    let Ok(bytes) = std::fs::read(path) else {
-        return false;
-    };
-    serde_json::from_slice::<serde_json::Value>(&bytes)
-        .ok()
-        .and_then(|v| {
-            v.get("format")
-                .and_then(|f| f.as_str())
-                .map(|f| f == format)
-        })
-        .unwrap_or(false)
 }
 
 /// Splits an output path into its folder and name. An existing path is resolved first, so that
@@ -51,57 +39,6 @@ fn split(path: &Path) -> Result<(PathBuf, OsString), CliError> {
         .filter(|p| !p.as_os_str().is_empty())
         .map_or_else(|| PathBuf::from("."), Path::to_path_buf);
     Ok((parent, name))
-}
-
-/// The temporary sibling of `name` for process `pid` (`.NAME.tmp-PID`), or the previous
-/// output moved aside (`.NAME.old-PID`, only where folders cannot be exchanged atomically).
-fn sibling(parent: &Path, name: &OsString, kind: &str, pid: u32) -> PathBuf {
-    parent.join(format!(".{}.{kind}-{pid}", name.to_string_lossy()))
-}
-
-/// Removes the temporary siblings of `name` left by processes that no longer run, and puts a
-/// previous output back where a killed run had moved it aside. Says what it did on stderr.
-fn clean_leftovers(parent: &Path, name: &OsString, target: &Path) {
-    let Ok(entries) = std::fs::read_dir(parent) else {
-        return;
-    };
-    let prefix = format!(".{}.", name.to_string_lossy());
-    let me = std::process::id();
-    let mut found: Vec<(PathBuf, String, u32)> = entries
-        .filter_map(Result::ok)
-        .filter_map(|e| {
-            let file = e.file_name().to_string_lossy().to_string();
-            let rest = file.strip_prefix(&prefix)?;
-            let (kind, pid) = rest.split_once('-')?;
-            let pid: u32 = pid.parse().ok()?;
-            (matches!(kind, "tmp" | "old") && pid != me).then(|| (e.path(), kind.to_string(), pid))
-        })
-        .filter(|(_, _, pid)| !Path::new(&format!("/proc/{pid}")).exists())
-        .collect();
-    found.sort();
-    for (path, kind, pid) in found {
-        if kind == "old" && std::fs::symlink_metadata(target).is_err() {
-            if std::fs::rename(&path, target).is_ok() {
-                say(&format!(
-                    "lamella: restored {} from {} (left by process {pid}, which was killed \
-                     while replacing it)",
-                    target.display(),
-                    path.display()
-                ));
-            }
-            continue;
-        }
-        match remove_path(&path) {
-            Ok(()) => say(&format!(
-                "lamella: removed {}, left by an interrupted run (process {pid})",
-                path.display()
-            )),
-            Err(e) => say(&format!(
-                "lamella: could not remove {}, left by an interrupted run: {e}",
-                path.display()
-            )),
-        }
-    }
 }
 
 /// Refuses to replace a place that holds one of the command's inputs.
@@ -146,7 +83,6 @@ impl FolderTarget {
             force,
             inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
         };
-        clean_leftovers(&t.parent, &t.name, &t.path);
         t.check(path)?;
         Ok(t)
     }
@@ -174,14 +110,26 @@ impl FolderTarget {
             .map_err(|e| io_err("read", shown, e))?
             .next()
             .is_none();
-        if empty || self.force || json_format_is(&self.path.join("manifest.json"), MANIFEST_FORMAT)
-        {
+        if empty || is_lamella_output(&self.path) {
+            return Ok(());
+        }
+        if self.force {
+            // Never the folder the user stands in, or one above it.
+            if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize) {
+                if cwd.starts_with(&self.path) {
+                    return Err(CliError::Input(format!(
+                        "{} holds the working folder; --force does not replace it (choose \
+                         another -o)",
+                        shown.display()
+                    )));
+                }
+            }
             return Ok(());
         }
         Err(CliError::Input(format!(
-            "{} exists and is not a Lamella output folder (it is not empty and has no Lamella \
-             manifest.json); choose another folder, or pass --force to replace it with all it \
-             contains",
+            "{} exists and is not a Lamella output folder (it is not empty, and has no Lamella \
+             manifest.json listing every file in it); choose another folder, or pass --force \
+             to replace it with all it contains",
             shown.display()
         )))
     }
@@ -190,6 +138,7 @@ impl FolderTarget {
     /// sibling, then swapped with the previous folder in one step, which is then removed.
     pub fn write(&self, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
         self.check(&self.path)?;
+        clean_leftovers(&self.parent, &self.name, &self.path);
         for rel in files.keys() {
             let ok = Path::new(rel)
                 .components()
@@ -206,7 +155,7 @@ impl FolderTarget {
         if result.is_err() {
             let mut pending = lock();
             let _ = remove_path(&tmp);
-            pending.retain(|p| p != &tmp);
+            pending.retain(|p| p != &Pending::Remove(tmp.clone()));
         }
         result
     }
@@ -214,9 +163,11 @@ impl FolderTarget {
     fn write_into(&self, tmp: &Path, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
         {
             let mut pending = lock();
-            pending.push(tmp.to_path_buf());
+            pending.push(Pending::Remove(tmp.to_path_buf()));
             remove_path(tmp).map_err(|e| io_err("clear", tmp, e))?;
             std::fs::create_dir(tmp).map_err(|e| io_err("create", tmp, e))?;
+            let marker = tmp.join(PARTIAL_MARKER);
+            std::fs::write(&marker, b"").map_err(|e| io_err("write", &marker, e))?;
         }
         let half = files.len() / 2;
         for (k, (rel, bytes)) in files.iter().enumerate() {
@@ -233,13 +184,18 @@ impl FolderTarget {
                 pause_point("folder-half-written");
             }
         }
+        {
+            let _pending = lock();
+            let marker = tmp.join(PARTIAL_MARKER);
+            std::fs::remove_file(&marker).map_err(|e| io_err("remove", &marker, e))?;
+        }
         pause_point("folder-written");
         let mut pending = lock();
         let previous = match std::fs::symlink_metadata(&self.path) {
             Err(_) => {
                 std::fs::rename(tmp, &self.path)
                     .map_err(|e| io_err("rename into", &self.path, e))?;
-                pending.retain(|p| p != tmp);
+                pending.retain(|p| p != &Pending::Remove(tmp.to_path_buf()));
                 None
             }
             Ok(_) => Some(self.swap_in(tmp, &mut pending)?),
@@ -249,7 +205,7 @@ impl FolderTarget {
             pause_point("folder-swapped");
             let mut pending = lock();
             let removed = remove_path(&old);
-            pending.retain(|p| p != &old);
+            pending.retain(|p| !matches!(p, Pending::Restore { old: o, .. } if o == &old));
             if let Err(e) = removed {
                 say(&format!(
                     "lamella: the new output is in place, but the previous one could not be \
@@ -263,10 +219,20 @@ impl FolderTarget {
 
     /// Puts the complete folder `tmp` in place of the existing one and returns where the
     /// previous folder now is (registered for removal). Called with the registry lock held.
-    fn swap_in(&self, tmp: &Path, pending: &mut Vec<PathBuf>) -> Result<PathBuf, CliError> {
+    fn swap_in(&self, tmp: &Path, pending: &mut Vec<Pending>) -> Result<PathBuf, CliError> {
         use rustix::fs::{CWD, RenameFlags, renameat_with};
+        let restore = |pending: &mut Vec<Pending>, old: &Path| {
+            pending.retain(|p| p != &Pending::Remove(tmp.to_path_buf()));
+            pending.push(Pending::Restore {
+                old: old.to_path_buf(),
+                target: self.path.clone(),
+            });
+        };
         match renameat_with(CWD, tmp, CWD, &self.path, RenameFlags::EXCHANGE) {
-            Ok(()) => return Ok(tmp.to_path_buf()),
+            Ok(()) => {
+                restore(pending, tmp);
+                return Ok(tmp.to_path_buf());
+            }
             Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => {}
             Err(e) => return Err(io_err("swap in", &self.path, e.into())),
         }
@@ -278,8 +244,7 @@ impl FolderTarget {
             let _ = std::fs::rename(&old, &self.path);
             return Err(io_err("rename into", &self.path, e));
         }
-        pending.retain(|p| p != tmp);
-        pending.push(old.clone());
+        restore(pending, &old);
         Ok(old)
     }
 }
@@ -305,7 +270,12 @@ impl FileTarget {
             force,
             inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
         };
-        clean_leftovers(&t.parent, &t.name, &t.path);
+        if path.as_os_str().to_string_lossy().ends_with('/') {
+            return Err(CliError::Input(format!(
+                "{} ends with `/` and so names a folder; -o names the file to write",
+                path.display()
+            )));
+        }
         t.check(path)?;
         Ok(t)
     }
@@ -355,12 +325,13 @@ impl FileTarget {
     /// Writes `bytes` through a temporary sibling renamed into place at the end.
     pub fn write(&self, bytes: &[u8]) -> Result<(), CliError> {
         self.check(&self.path)?;
+        clean_leftovers(&self.parent, &self.name, &self.path);
         std::fs::create_dir_all(&self.parent).map_err(|e| io_err("create", &self.parent, e))?;
         let tmp = sibling(&self.parent, &self.name, "tmp", std::process::id());
         let result = (|| {
             {
                 let mut pending = lock();
-                pending.push(tmp.clone());
+                pending.push(Pending::Remove(tmp.clone()));
                 let mut f = std::fs::File::create(&tmp).map_err(|e| io_err("write", &tmp, e))?;
                 f.write_all(bytes)
                     .and_then(|()| f.sync_all())
@@ -369,13 +340,13 @@ impl FileTarget {
             pause_point("file-written");
             let mut pending = lock();
             std::fs::rename(&tmp, &self.path).map_err(|e| io_err("rename into", &self.path, e))?;
-            pending.retain(|p| p != &tmp);
+            pending.retain(|p| p != &Pending::Remove(tmp.clone()));
             Ok(())
         })();
         if result.is_err() {
             let mut pending = lock();
             let _ = remove_path(&tmp);
-            pending.retain(|p| p != &tmp);
+            pending.retain(|p| p != &Pending::Remove(tmp.clone()));
         }
         result
     }

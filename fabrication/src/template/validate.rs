@@ -308,9 +308,17 @@ impl Template {
             return Err(issue(
                 "lamellas.a.levels",
                 format!(
-                    "{:?} is not a layout: two levels are [\"bottom\", \"top\"] (or the \
+                    "[{}] is not a layout: two levels are [\"bottom\", \"top\"] (or the \
                      reverse), one level is [\"centred\", \"centred\"]",
                     a.levels
+                        .iter()
+                        .map(|l| match l {
+                            Bottom => "\"bottom\"",
+                            Top => "\"top\"",
+                            Centred => "\"centred\"",
+                        })
+                        .collect::<Vec<_>>()
+                        .join(", ")
                 ),
             ));
         }
