@@ -307,3 +307,36 @@ fn a_web_above_the_vertex_limit_is_refused_up_front() {
         &["504100 vertices", "limit"],
     );
 }
+
+/// Refusals read as sentences: no Rust type names from the readers, no 309-digit numbers, no
+/// Debug output of enums.
+#[test]
+fn refusals_do_not_speak_rust() {
+    let mut judged = 0;
+    for (from, to, want) in [
+        ("edge_lamellas = 2", "edge_lamellas = -1", "whole number"),
+        (
+            "density_kg_m3 = 700.0",
+            "density_kg_m3 = 1e308",
+            "1e308 is outside",
+        ),
+        (
+            "levels = [\"bottom\", \"top\"]",
+            "levels = [\"top\", \"top\"]",
+            "[\"top\", \"top\"]",
+        ),
+    ] {
+        let dir = tempfile::tempdir().expect("tmp");
+        let file = dir.path().join("t.toml");
+        std::fs::write(&file, roof_with(from, to)).expect("write");
+        let o = lamella(&["web", s(&file), "-o", s(&dir.path().join("w.json"))]);
+        let e = stderr(&o);
+        assert_eq!(code(&o), 2, "{to}: {e}");
+        assert!(e.contains(want), "{to}: {e}");
+        for rust in ["u32", "i128", "f64", "Top", "000000000"] {
+            assert!(!e.contains(rust), "{to}: `{rust}` in {e}");
+        }
+        judged += 1;
+    }
+    assert_eq!(judged, 3);
+}

@@ -2,6 +2,27 @@
 
 use thiserror::Error;
 
+/// A reader's message with Rust's type names put in words: serde says `expected u32` or
+/// `integer as i128`, a user should read "a whole number ≥ 0".
+pub fn plain_types(message: &str) -> String {
+    let mut m = message.replace(" as i128", "").replace(" as u128", "");
+    for (rust, words) in [
+        ("usize", "a whole number ≥ 0"),
+        ("u64", "a whole number ≥ 0"),
+        ("u32", "a whole number ≥ 0"),
+        ("u16", "a whole number ≥ 0"),
+        ("u8", "a whole number ≥ 0"),
+        ("i64", "a whole number"),
+        ("i32", "a whole number"),
+        ("f64", "a number"),
+        ("f32", "a number"),
+    ] {
+        m = m.replace(&format!("expected {rust}"), &format!("expected {words}"));
+        m = m.replace(&format!("expected `{rust}`"), &format!("expected {words}"));
+    }
+    m
+}
+
 /// Everything that can go wrong reading, building or checking a web. Every message names the
 /// place (file line, face, vertex, key) so a user can fix the input.
 #[derive(Debug, Error)]

@@ -120,7 +120,8 @@ pub fn to_json(web: &Web) -> String {
 /// A UTF-8 byte order mark before the document is skipped.
 pub fn from_json(text: &str) -> Result<Web, WebError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let doc: WebJson = serde_json::from_str(text).map_err(|e| WebError::Json(e.to_string()))?;
+    let doc: WebJson = serde_json::from_str(text)
+        .map_err(|e| WebError::Json(crate::error::plain_types(&e.to_string())))?;
     check_vertex_count("the web", doc.vertices.len())?;
     if doc.format != FORMAT {
         return Err(WebError::Json(format!(

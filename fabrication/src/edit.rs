@@ -154,7 +154,10 @@ impl EditSpec {
     /// A UTF-8 byte order mark before the text is skipped.
     pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, FabricationError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        toml::from_str(text).map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))
+        toml::from_str(text).map_err(|e| {
+            let e = lamella_core::error::plain_types(&e.to_string());
+            FabricationError::Spec(format!("{origin}: {e}"))
+        })
     }
 
     /// Resolves node names and selections against `web`; surface files are read relative to

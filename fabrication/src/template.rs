@@ -432,7 +432,7 @@ impl Template {
     /// byte order mark before the text is skipped.
     pub fn from_toml(text: &str) -> Result<Template, String> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        toml::from_str(text).map_err(|e| e.to_string())
+        toml::from_str(text).map_err(|e| lamella_core::error::plain_types(&e.to_string()))
     }
 }
 

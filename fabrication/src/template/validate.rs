@@ -26,8 +26,18 @@ fn range(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Template
     }
     Err(issue(
         key,
-        format!("{v} is outside the range {lo}–{hi}{unit}"),
+        format!("{} is outside the range {lo}–{hi}{unit}", shown(v)),
     ))
+}
+
+/// A value as a user wrote it: plain up to a billion, in exponent form beyond (1e308, not a
+/// 309-digit integer).
+fn shown(v: f64) -> String {
+    if v.abs() < 1e9 {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// [`range`] for a value that must be positive: `0 < v ≤ hi`.
@@ -37,7 +47,7 @@ fn positive(key: &str, v: f64, hi: f64, unit: &str) -> Result<(), TemplateIssue>
     }
     Err(issue(
         key,
-        format!("{v} must be positive and at most {hi}{unit}"),
+        format!("{} must be positive and at most {hi}{unit}", shown(v)),
     ))
 }
 
