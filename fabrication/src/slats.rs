@@ -17,9 +17,37 @@
 
 use lamella_core::bspline::gauss_legendre;
 use lamella_core::strips::{FeatureKind, Strip, StripModel};
-use lamella_core::{Crop, CropPlane, Vec3};
+use lamella_core::{Crop, CropPlane, Role, Vec3};
 
 use crate::FabricationError;
+
+/// What a slat is in the structure, as data: code asks this, never the slat's ID (a project's
+/// own ID prefix may contain `-A` or end in `1`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SlatRole {
+    /// A (standing, asymptotic) or G (lying, geodesic) lamella.
+    pub role: Role,
+    /// Rank of its family among the web's families of that role: 0 for A1 (or the only G), 1
+    /// for A2.
+    pub family_rank: usize,
+    /// Which slat of a double lamella (0 or 1); `None` for a single slat.
+    pub twin: Option<u8>,
+    /// An edge lamella along a boundary plane (`<prefix>-E-001`).
+    pub edge: bool,
+}
+
+impl SlatRole {
+    /// A standing (A) slat that is not an edge lamella.
+    pub fn is_a(&self) -> bool {
+        self.role == Role::A && !self.edge
+    }
+
+    /// The first slat of a double lamella, or a single slat: where what couples the twins
+    /// (blocks, spacers) is counted once.
+    pub fn counts_couplings(&self) -> bool {
+        self.twin.is_none_or(|t| t == 0)
+    }
+}
 
 /// What one slat of a strip is: its offset and how it is cut.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,6 +62,8 @@ pub struct SlatSpec {
     pub thickness_mm: f64,
     /// One slat per node span (segmented beams) instead of one per strip.
     pub segment_at_nodes: bool,
+    /// Its place in the structure.
+    pub role: SlatRole,
 }
 
 /// A feature at an arc-length position of a slat.
@@ -75,6 +105,8 @@ pub struct Slat {
     pub thickness_mm: f64,
     pub end_cuts: [EndCut; 2],
     pub features: Vec<Feature>,
+    /// Its place in the structure (from its spec).
+    pub role: SlatRole,
 }
 
 /// Arc length (metres) of the slat reference curve at offset `d` from `a` to `b`.
@@ -294,6 +326,7 @@ pub fn unroll(
             thickness_mm: spec.thickness_mm,
             end_cuts,
             features,
+            role: spec.role,
         });
     }
     Ok(out)

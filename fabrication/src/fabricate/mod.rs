@@ -33,17 +33,6 @@ pub const JOINT_CLEARANCE_MM: f64 = 120.0;
 pub const JOINT_HOLE_FROM_END_MM: f64 = 50.0;
 /// Length beyond the end features of a G slat (mm): room for the end hole.
 pub const G_OVERHANG_MM: f64 = 40.0;
-/// Whether a strip is an edge lamella (`<prefix>-E-001`, see the pipeline).
-pub fn is_edge_strip(strip_id: &str) -> bool {
-    strip_id.contains("-E-")
-}
-
-/// Whether the spacers of a beam are counted (and modelled) on this slat: once per pair of
-/// strips, on the first (`…-C1…`), or on the only one.
-pub fn carries_spacers(slat_id: &str, double: bool) -> bool {
-    !double || slat_id.contains("-C1")
-}
-
 /// Everything a scenario is made of.
 #[derive(Debug, Clone)]
 pub struct Fabrication {
@@ -134,7 +123,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
     let mut a_mids: std::collections::BTreeSet<String> = Default::default();
     let mut g_points: std::collections::BTreeSet<String> = Default::default();
     for slat in &set.slats {
-        let is_a = slat.strip.contains("-A");
+        let is_a = slat.role.is_a();
         for f in &slat.features {
             match (is_a, f.kind) {
                 (true, FeatureKind::Node) => {
@@ -199,8 +188,8 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
     let mut block_count = 0u32;
     let mut splice_count = 0u32;
     for slat in &set.slats {
-        let is_a = slat.strip.contains("-A");
-        let is_edge = is_edge_strip(&slat.strip);
+        let is_a = slat.role.is_a();
+        let is_edge = slat.role.edge;
         if is_a && a.segment_at_nodes {
             // Facade beam strip: node to node, short of the joints.
             let mat = &a_sec.material;
@@ -234,7 +223,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
             }
             xs.sort_by(f64::total_cmp);
             // Spacers couple the two strips: count them once per pair (on side 1).
-            if carries_spacers(&slat.id, a.double) {
+            if slat.role.counts_couplings() {
                 spacer_count += xs.len().saturating_sub(2) as u32;
             }
             // A joint end has two holes, above and below mid-depth (one per web of the
@@ -414,7 +403,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
             label(&mut p, label_h);
             parts.push(p);
         }
-        if is_a && a.double && slat.id.ends_with('1') {
+        if is_a && a.double && slat.role.twin == Some(0) {
             // Two blocks per joint of the double lamella, counted on side 1.
             block_count += 2 * slat.features.iter().filter(|f| joint(f)).count() as u32;
         }
@@ -423,7 +412,7 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
     let edge_nodes: std::collections::BTreeSet<String> = set
         .slats
         .iter()
-        .filter(|s| is_edge_strip(&s.strip))
+        .filter(|s| s.role.edge)
         .flat_map(|s| &s.features)
         .filter(|f| f.kind == FeatureKind::Node && nodes.contains(&f.node))
         .map(|f| f.node.clone())

@@ -178,7 +178,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         for id in set
             .slats
             .iter()
-            .filter(|s| s.id.ends_with('1') && s.strip.contains("-A"))
+            .filter(|s| s.role.is_a() && s.role.twin == Some(0))
             .map(|s| &s.id)
         {
             let Some((slat, strip, table)) = slats.get(id) else {
@@ -264,14 +264,15 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         .iter()
         .find(|p| p.kind == PartKind::Spacer && !p.nested)
     {
-        for p in fab.parts.iter().filter(|p| {
-            p.kind == PartKind::BeamStrip
-                && crate::fabricate::carries_spacers(&p.source, t.lamellas.a.double)
-        }) {
+        for p in fab.parts.iter().filter(|p| p.kind == PartKind::BeamStrip) {
             let Some(span) = p.span_s_mm else { continue };
-            let Some((_, strip, table)) = slats.get(&p.source) else {
+            let Some((slat, strip, table)) = slats.get(&p.source) else {
                 continue;
             };
+            // Spacers couple the two strips of a beam: modelled once, on the first.
+            if !slat.role.counts_couplings() {
+                continue;
+            }
             let lam = strip.spec.boundary_offsets_m();
             let (l0, l1) = (lam[0].min(lam[1]), lam[0].max(lam[1]));
             for h in p.holes.iter().filter(|h| h.feature == "spacer") {
@@ -349,7 +350,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         let level_of: std::collections::BTreeMap<&str, &str> = set
             .slats
             .iter()
-            .filter(|s| s.strip.contains("-A"))
+            .filter(|s| s.role.is_a())
             .flat_map(|s| {
                 s.features
                     .iter()

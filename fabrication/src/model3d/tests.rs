@@ -130,7 +130,7 @@ fn mid_grid_bolts_run_through_their_lamella() {
         let (strip, f) = set
             .slats
             .iter()
-            .filter(|s| s.strip.contains("-A"))
+            .filter(|s| s.role.is_a())
             .find_map(|s| {
                 let f = s.features.iter().find(|f| f.node == *id)?;
                 Some((set.strips.iter().find(|x| x.id == s.strip)?, f))

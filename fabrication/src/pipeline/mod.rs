@@ -12,7 +12,7 @@ mod edges;
 use lamella_core::strips::extend;
 pub use lamella_core::strips::extend::Surround;
 
-use crate::slats::{Slat, SlatSpec, crop_planes, unroll};
+use crate::slats::{Slat, SlatRole, SlatSpec, crop_planes, unroll};
 use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
 use lamella_core::strips::{
     LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
@@ -209,7 +209,12 @@ fn family_labels(web: &Web) -> Vec<(Family, String)> {
 }
 
 /// A centred strip with one slat on it (G lamellas, plain webs).
-fn centred(strip_id: &str, width_mm: f64, thickness_mm: f64) -> (StripSpec, Vec<SlatSpec>) {
+fn centred(
+    strip_id: &str,
+    width_mm: f64,
+    thickness_mm: f64,
+    role: SlatRole,
+) -> (StripSpec, Vec<SlatSpec>) {
     let spec = StripSpec {
         width_m: width_mm * 1e-3,
         placement: Placement::Centred,
@@ -222,6 +227,7 @@ fn centred(strip_id: &str, width_mm: f64, thickness_mm: f64) -> (StripSpec, Vec<
         width_mm,
         thickness_mm,
         segment_at_nodes: false,
+        role,
     };
     (spec, vec![slat])
 }
@@ -229,13 +235,20 @@ fn centred(strip_id: &str, width_mm: f64, thickness_mm: f64) -> (StripSpec, Vec<
 /// The strip and slat specifications of one lamella line.
 fn specs(
     line: &LamellaLine,
-    a_rank: usize,
+    rank: usize,
+    edge: bool,
     t: Option<&Template>,
     strip_id: &str,
 ) -> Result<(StripSpec, Vec<SlatSpec>), FabricationError> {
+    let role = SlatRole {
+        role: line.role,
+        family_rank: rank,
+        twin: None,
+        edge,
+    };
     let Some(t) = t else {
         let (w, th) = PLAIN_SECTION_MM;
-        return Ok(centred(strip_id, w, th));
+        return Ok(centred(strip_id, w, th, role));
     };
     let section = |name: &str| {
         t.sections.get(name).ok_or_else(|| {
@@ -249,7 +262,7 @@ fn specs(
         Role::A => {
             let a = &t.lamellas.a;
             let sec = section(&a.section)?;
-            let level = a.levels[a_rank.min(1)];
+            let level = a.levels[rank.min(1)];
             let spacer = match &a.level_spacer_section {
                 Some(s) if level != Level::Centred => section(s)?.thickness_mm,
                 _ => 0.0,
@@ -264,21 +277,25 @@ fn specs(
                 placement,
                 clearance_m: 0.5 * spacer * 1e-3,
             };
-            let sides: Vec<(String, f64)> = if a.double {
+            let sides: Vec<(String, f64, Option<u8>)> = if a.double {
                 let d = 0.5 * (a.twin_gap_mm + sec.thickness_mm) * 1e-3;
-                vec![(format!("{letter}1"), -d), (format!("{letter}2"), d)]
+                vec![
+                    (format!("{letter}1"), -d, Some(0)),
+                    (format!("{letter}2"), d, Some(1)),
+                ]
             } else {
-                vec![(letter.to_string(), 0.0)]
+                vec![(letter.to_string(), 0.0, None)]
             };
             let slats = sides
                 .into_iter()
-                .map(|(suffix, d)| SlatSpec {
+                .map(|(suffix, d, twin)| SlatSpec {
                     id: format!("{strip_id}-{suffix}"),
                     level: letter.into(),
                     offset_m: d,
                     width_mm: sec.width_mm,
                     thickness_mm: sec.thickness_mm,
                     segment_at_nodes: a.segment_at_nodes,
+                    role: SlatRole { twin, ..role },
                 })
                 .collect();
             Ok((spec, slats))
@@ -286,7 +303,7 @@ fn specs(
         Role::G => {
             let g = &t.lamellas.g;
             let sec = section(&g.section)?;
-            let (spec, mut slats) = centred(strip_id, sec.width_mm, sec.thickness_mm);
+            let (spec, mut slats) = centred(strip_id, sec.width_mm, sec.thickness_mm, role);
             if let Some(faces) = t.g_outer_faces_mm() {
                 // On the outer face of the centred A level: the slat plane's normal of a
                 // lying strip is the principal normal, against the web normal.
@@ -324,7 +341,6 @@ pub fn strips_and_slats(
     let labels = family_labels(web);
     let planes = crop_planes(web.crop());
     let reach = 1.5 * web.mean_edge_length() * if web.refinement().is_some() { 2.0 } else { 1.0 };
-    let a_families: Vec<Family> = web.families().with_role(Role::A);
     let mut found = lamella_lines(web);
     let notes = match &sw.surround {
         Some(s) => {
@@ -352,15 +368,19 @@ pub fn strips_and_slats(
     let edges = edges::edge_lines(web, t, &lines, top_curve);
     let missing_edges = edges.missing;
     let end_planes = edges.end_planes;
+    let edge_ids: std::collections::BTreeSet<String> =
+        edges.lines.iter().map(|(_, id)| id.clone()).collect();
     lines.extend(edges.lines);
     let build =
         |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), FabricationError> {
             let id = id.clone();
-            let a_rank = a_families
+            let rank = web
+                .families()
+                .with_role(line.role)
                 .iter()
                 .position(|f| *f == line.family)
                 .unwrap_or(0);
-            let (spec, slat_specs) = specs(line, a_rank, t, &id)?;
+            let (spec, slat_specs) = specs(line, rank, edge_ids.contains(&id), t, &id)?;
             let strip = build_strip(&id, line, &spec, opts)
                 .map_err(|e| FabricationError::Spec(e.to_string()))?;
             let mut slats = Vec::new();

@@ -120,17 +120,15 @@ pub struct JointLayout {
 /// The joints at every node where segmented beams meet, in node order.
 pub fn node_joints(set: &StripSet) -> Vec<NodeJoint> {
     let strips: BTreeMap<&str, &Strip> = set.strips.iter().map(|s| (s.id.as_str(), s)).collect();
-    // Family of a strip from its ID (`F-A1-…` / `F-A2-…`).
-    let family = |strip: &str| usize::from(strip.contains("-A2-"));
     let mut out: BTreeMap<String, NodeJoint> = BTreeMap::new();
-    for slat in set.slats.iter().filter(|s| s.strip.contains("-A")) {
+    for slat in set.slats.iter().filter(|s| s.role.is_a()) {
         let (Some(first), Some(last)) = (slat.features.first(), slat.features.last()) else {
             continue;
         };
         let Some(strip) = strips.get(slat.strip.as_str()) else {
             continue;
         };
-        let fam = family(&slat.strip);
+        let fam = slat.role.family_rank.min(1);
         for (f, sign) in [(first, 1.0), (last, -1.0)] {
             let Some(p) = strip.line.nodes.iter().find(|p| p.id == f.node) else {
                 continue;
