@@ -391,10 +391,7 @@ pub fn build_template(
             lamella_exporters::step::strips_step(&t.scenario.name, &curves, &surfaces).into_bytes(),
         );
     }
-    let listed: Vec<serde_json::Value> = files
-        .iter()
-        .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
-        .collect();
+    let listed = file_list(&files);
     let manifest = json!({
         "format": crate::output::MANIFEST_FORMAT,
         "version": 1,
@@ -443,14 +440,19 @@ pub fn build_template(
     })
 }
 
+/// The manifest's list of files: path, SHA-256 and size of each.
+fn file_list(files: &BTreeMap<String, Vec<u8>>) -> Vec<serde_json::Value> {
+    files
+        .iter()
+        .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
+        .collect()
+}
+
 /// Adds `manifest.json` to the files of a smaller output folder (`strips`): the command, its
 /// source and every file's hash. It marks the folder as a Lamella output that a later run may
 /// replace.
 pub fn add_manifest(files: &mut BTreeMap<String, Vec<u8>>, command: &str, source: &str) {
-    let listed: Vec<serde_json::Value> = files
-        .iter()
-        .map(|(p, b)| json!({"path": p, "sha256": sha256_hex(b), "bytes": b.len()}))
-        .collect();
+    let listed = file_list(files);
     let manifest = json!({
         "format": crate::output::MANIFEST_FORMAT,
         "version": 1,

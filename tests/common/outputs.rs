@@ -11,13 +11,20 @@ use lamella_core::{Family, Web};
 use super::*;
 
 pub fn build(scenario: &str, out: &Path) {
-    let o = lamella(&[
+    build_with(scenario, out, &[]);
+}
+
+/// `lamella build scenario -o out --quiet` with `extra` arguments; asserts success.
+fn build_with(scenario: &str, out: &Path, extra: &[&str]) {
+    let mut args = vec![
         "build",
         scenario,
         "-o",
         out.to_str().expect("utf8"),
         "--quiet",
-    ]);
+    ];
+    args.extend(extra);
+    let o = lamella(&args);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
 }
 
@@ -37,15 +44,7 @@ pub fn shared_build(scenario: &str) -> std::path::PathBuf {
         .and_then(|s| s.to_str())
         .expect("test binary name");
     let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("{stem}-{scenario}"));
-    let o = lamella(&[
-        "build",
-        scenario,
-        "-o",
-        out.to_str().expect("utf8"),
-        "--quiet",
-        "--force",
-    ]);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    build_with(scenario, &out, &["--force"]);
     builds.insert(scenario.to_string(), out.clone());
     out
 }
