@@ -340,3 +340,20 @@ fn refusals_do_not_speak_rust() {
     }
     assert_eq!(judged, 3);
 }
+
+/// An edit inside a template is named by its full key path.
+#[test]
+fn a_bad_edit_in_a_template_names_its_key_path() {
+    let facade = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/steel-glass-facade.toml"),
+    )
+    .expect("facade template");
+    let handle = facade.find("[[web.edit.handle]]").expect("a handle");
+    let weight = handle + facade[handle..].find("weight = 1.0").expect("its weight");
+    let bad = format!(
+        "{}weight = 0.0{}",
+        &facade[..weight],
+        &facade[weight + 12..]
+    );
+    refuse_template(&bad, "web.edit.handle[0].weight");
+}

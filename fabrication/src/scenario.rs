@@ -124,7 +124,14 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
             optimized: None,
         });
     };
-    let edits = edit.resolve(&web, std::path::Path::new("."))?;
+    let edits = edit
+        .resolve(&web, std::path::Path::new("."))
+        .map_err(|e| match e {
+            FabricationError::Spec(m) => {
+                FabricationError::Spec(format!("scenario `{}`: web.edit.{m}", t.scenario.name))
+            }
+            e => e,
+        })?;
     let (out, report) = optimize(&web, &edits, &OptimizeOptions::default())
         .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
     Ok(ScenarioWeb {
