@@ -231,26 +231,31 @@ pub fn build_template(
         template::DxfVersion::R2000 => DxfVersion::R2000,
     };
     let export = |e: lamella_exporters::ExportError| CliError::Failed(e.to_string());
-    for s in &sheets {
-        if want("dxf") {
-            files.insert(
+    // Cut files are independent of each other: written on the machine's cores.
+    use lamella_fabrication::pipeline::parallel_map;
+    if want("dxf") {
+        let named = |s: &Sheet| {
+            (
                 format!("sheets/{}.dxf", s.id),
-                sheet_dxf(s, &fab.parts, version).map_err(export)?,
-            );
+                sheet_dxf(s, &fab.parts, version),
+            )
+        };
+        for (name, bytes) in parallel_map(&sheets, named) {
+            files.insert(name, bytes.map_err(export)?);
         }
-        if want("svg") {
-            files.insert(
-                format!("sheets/{}.svg", s.id),
-                sheet_svg(s, &fab.parts).into_bytes(),
-            );
+        let nested: Vec<&lamella_fabrication::parts::Part> =
+            fab.parts.iter().filter(|p| p.nested).collect();
+        let named = |p: &&lamella_fabrication::parts::Part| {
+            (format!("parts/{}.dxf", p.id), part_dxf(p, version))
+        };
+        for (name, bytes) in parallel_map(&nested, named) {
+            files.insert(name, bytes.map_err(export)?);
         }
     }
-    if want("dxf") {
-        for p in fab.parts.iter().filter(|p| p.nested) {
-            files.insert(
-                format!("parts/{}.dxf", p.id),
-                part_dxf(p, version).map_err(export)?,
-            );
+    if want("svg") {
+        let named = |s: &Sheet| (format!("sheets/{}.svg", s.id), sheet_svg(s, &fab.parts));
+        for (name, text) in parallel_map(&sheets, named) {
+            files.insert(name, text.into_bytes());
         }
     }
     let (utilization, lower_bound_ratio) = utilization_and_bound(&fab, &sheets);
@@ -336,17 +341,19 @@ pub fn build_template(
             .flat_map(|g| &g.parts)
             .filter(|m| !ids.contains(m.name.as_str()))
             .count();
-        if want("glb") {
-            files.insert(
-                "model/assembly.glb".into(),
-                lamella_exporters::gltf::glb(&t.scenario.name, &groups),
-            );
+        // The two writers read the same model: the STEP file on a second core meanwhile.
+        let (glb, step) = std::thread::scope(|scope| {
+            let step = want("step")
+                .then(|| scope.spawn(|| lamella_exporters::step::step(&t.scenario.name, &groups)));
+            let glb = want("glb").then(|| lamella_exporters::gltf::glb(&t.scenario.name, &groups));
+            let step = step.map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+            (glb, step)
+        });
+        if let Some(bytes) = glb {
+            files.insert("model/assembly.glb".into(), bytes);
         }
-        if want("step") {
-            files.insert(
-                "model/assembly.step".into(),
-                lamella_exporters::step::step(&t.scenario.name, &groups).into_bytes(),
-            );
+        if let Some(text) = step {
+            files.insert("model/assembly.step".into(), text.into_bytes());
         }
     }
     if want("step") {

@@ -275,111 +275,16 @@ pub fn nest(
             None => groups.push((p.material.clone(), p.thickness_mm, vec![k])),
         }
     }
+    // Groups are independent: nested side by side on the machine's cores, numbered in order.
+    let nested = crate::pipeline::parallel_map(&groups, |g| nest_group(parts, stock, o, g));
     let mut out = Vec::new();
-    for (material, thickness, idx) in groups {
-        let types: Vec<&SheetType> = stock
-            .iter()
-            .filter(|s| s.material == material && (s.thickness_mm - thickness).abs() < 1e-9)
-            .collect();
-        if types.is_empty() {
-            return Err(FabricationError::Part {
-                part: parts[idx[0]].id.clone(),
-                message: format!("no stock of {material} {thickness} mm thick to cut it from"),
-            });
-        }
-        let area: f64 = idx
-            .iter()
-            .map(|&k| parts[k].area_mm2() * parts[k].quantity as f64)
-            .sum();
-        let mut best: Option<(f64, &SheetType, Vec<Open>)> = None;
-        let mut tail_stock: Option<(SheetType, Open)> = None;
-        for st in &types {
-            if let Some(sheets) = pack(parts, &idx, st, o) {
-                let u = area / (sheets.len() as f64 * st.length_mm * st.width_mm);
-                if best.as_ref().is_none_or(|b| u > b.0 + 1e-12) {
-                    best = Some((u, st, sheets));
-                }
-            }
-        }
-        // The last sheet often holds a remainder: move it to a smaller stock type when that
-        // takes it on one sheet.
-        if let Some((_, st, sheets)) = best.as_mut() {
-            if let Some(last) = sheets.last() {
-                let rest: Vec<usize> = last.placed.iter().map(|p| p.part).collect();
-                let mut single: Vec<Part> = Vec::new();
-                let mut counts: Vec<(usize, u32)> = Vec::new();
-                for &k in &rest {
-                    match counts.iter_mut().find(|c| c.0 == k) {
-                        Some(c) => c.1 += 1,
-                        None => counts.push((k, 1)),
-                    }
-                }
-                for &(k, n) in &counts {
-                    let mut p = parts[k].clone();
-                    p.quantity = n;
-                    single.push(p);
-                }
-                let idx_single: Vec<usize> = (0..single.len()).collect();
-                let mut smaller: Vec<&&SheetType> = types
-                    .iter()
-                    .filter(|t| t.length_mm * t.width_mm < st.length_mm * st.width_mm)
-                    .collect();
-                smaller.sort_by(|a, b| {
-                    (a.length_mm * a.width_mm).total_cmp(&(b.length_mm * b.width_mm))
-                });
-                for small in smaller {
-                    if let Some(mut packed) = pack(&single, &idx_single, small, o) {
-                        if packed.len() == 1 {
-                            let mut sheet = packed.remove(0);
-                            for p in &mut sheet.placed {
-                                p.part = counts[p.part].0;
-                            }
-                            sheets.pop();
-                            tail_stock = Some(((*small).clone(), sheet));
-                            break;
-                        }
-                    }
-                }
-            }
-        }
-        let Some((_, st, sheets)) = best else {
-            // Name the first part that fits no board.
-            let big = idx
-                .iter()
-                .find(|&&k| {
-                    types.iter().all(|st| {
-                        let m = o.sheet_margin_mm;
-                        orient(&parts[k], st.length_mm - 2.0 * m, st.width_mm - 2.0 * m).is_none()
-                    })
-                })
-                .copied()
-                .unwrap_or(idx[0]);
-            let b = parts[big].bbox();
-            return Err(FabricationError::Part {
-                part: parts[big].id.clone(),
-                message: format!(
-                    "{:.1} x {:.1} mm is larger than every {material} board (margin {} mm)",
-                    b[2] - b[0],
-                    b[3] - b[1],
-                    o.sheet_margin_mm
-                ),
-            });
-        };
-        for s in sheets {
+    for ((material, _, _), sheets) in groups.iter().zip(nested) {
+        for (st, s) in sheets? {
             let used: f64 = s.placed.iter().map(|p| parts[p.part].area_mm2()).sum();
             out.push(Sheet {
                 id: format!("{prefix}-S{:02}-{material}", out.len() + 1),
-                stock: st.clone(),
-                placed: s.placed,
                 utilization: used / (st.length_mm * st.width_mm),
-            });
-        }
-        if let Some((small, s)) = tail_stock {
-            let used: f64 = s.placed.iter().map(|p| parts[p.part].area_mm2()).sum();
-            out.push(Sheet {
-                id: format!("{prefix}-S{:02}-{material}", out.len() + 1),
-                utilization: used / (small.length_mm * small.width_mm),
-                stock: small,
+                stock: st,
                 placed: s.placed,
             });
         }
@@ -391,5 +296,106 @@ pub fn nest(
             }
         }
     }
+    Ok(out)
+}
+
+/// Nests the parts `idx` of one material and thickness on that stock: the sheets with the
+/// stock each is cut from, in order (a smaller last sheet where it takes the remainder).
+fn nest_group(
+    parts: &[Part],
+    stock: &[SheetType],
+    o: &NestOptions,
+    (material, thickness, idx): &(String, f64, Vec<usize>),
+) -> Result<Vec<(SheetType, Open)>, FabricationError> {
+    let (material, thickness) = (material.as_str(), *thickness);
+    let types: Vec<&SheetType> = stock
+        .iter()
+        .filter(|s| s.material == material && (s.thickness_mm - thickness).abs() < 1e-9)
+        .collect();
+    if types.is_empty() {
+        return Err(FabricationError::Part {
+            part: parts[idx[0]].id.clone(),
+            message: format!("no stock of {material} {thickness} mm thick to cut it from"),
+        });
+    }
+    let area: f64 = idx
+        .iter()
+        .map(|&k| parts[k].area_mm2() * parts[k].quantity as f64)
+        .sum();
+    let mut best: Option<(f64, &SheetType, Vec<Open>)> = None;
+    let mut tail_stock: Option<(SheetType, Open)> = None;
+    for st in &types {
+        if let Some(sheets) = pack(parts, idx, st, o) {
+            let u = area / (sheets.len() as f64 * st.length_mm * st.width_mm);
+            if best.as_ref().is_none_or(|b| u > b.0 + 1e-12) {
+                best = Some((u, st, sheets));
+            }
+        }
+    }
+    // The last sheet often holds a remainder: move it to a smaller stock type when that
+    // takes it on one sheet.
+    if let Some((_, st, sheets)) = best.as_mut() {
+        if let Some(last) = sheets.last() {
+            let rest: Vec<usize> = last.placed.iter().map(|p| p.part).collect();
+            let mut single: Vec<Part> = Vec::new();
+            let mut counts: Vec<(usize, u32)> = Vec::new();
+            for &k in &rest {
+                match counts.iter_mut().find(|c| c.0 == k) {
+                    Some(c) => c.1 += 1,
+                    None => counts.push((k, 1)),
+                }
+            }
+            for &(k, n) in &counts {
+                let mut p = parts[k].clone();
+                p.quantity = n;
+                single.push(p);
+            }
+            let idx_single: Vec<usize> = (0..single.len()).collect();
+            let mut smaller: Vec<&&SheetType> = types
+                .iter()
+                .filter(|t| t.length_mm * t.width_mm < st.length_mm * st.width_mm)
+                .collect();
+            smaller
+                .sort_by(|a, b| (a.length_mm * a.width_mm).total_cmp(&(b.length_mm * b.width_mm)));
+            for small in smaller {
+                if let Some(mut packed) = pack(&single, &idx_single, small, o) {
+                    if packed.len() == 1 {
+                        let mut sheet = packed.remove(0);
+                        for p in &mut sheet.placed {
+                            p.part = counts[p.part].0;
+                        }
+                        sheets.pop();
+                        tail_stock = Some(((*small).clone(), sheet));
+                        break;
+                    }
+                }
+            }
+        }
+    }
+    let Some((_, st, sheets)) = best else {
+        // Name the first part that fits no board.
+        let big = idx
+            .iter()
+            .find(|&&k| {
+                types.iter().all(|st| {
+                    let m = o.sheet_margin_mm;
+                    orient(&parts[k], st.length_mm - 2.0 * m, st.width_mm - 2.0 * m).is_none()
+                })
+            })
+            .copied()
+            .unwrap_or(idx[0]);
+        let b = parts[big].bbox();
+        return Err(FabricationError::Part {
+            part: parts[big].id.clone(),
+            message: format!(
+                "{:.1} x {:.1} mm is larger than every {material} board (margin {} mm)",
+                b[2] - b[0],
+                b[3] - b[1],
+                o.sheet_margin_mm
+            ),
+        });
+    };
+    let mut out: Vec<(SheetType, Open)> = sheets.into_iter().map(|s| ((*st).clone(), s)).collect();
+    out.extend(tail_stock);
     Ok(out)
 }
