@@ -41,6 +41,30 @@ fn split(path: &Path) -> Result<(PathBuf, OsString), CliError> {
     Ok((parent, name))
 }
 
+/// Where an output goes: the resolved path, split into folder and name, with what the command
+/// reads (never to be replaced) and whether `--force` was given.
+#[derive(Debug, Clone)]
+struct Place {
+    path: PathBuf,
+    parent: PathBuf,
+    name: OsString,
+    force: bool,
+    inputs: Vec<PathBuf>,
+}
+
+impl Place {
+    fn new(path: &Path, force: bool, inputs: &[&Path]) -> Result<Place, CliError> {
+        let (parent, name) = split(path)?;
+        Ok(Place {
+            path: parent.join(&name),
+            parent,
+            name,
+            force,
+            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
+        })
+    }
+}
+
 /// Refuses to replace a place that holds one of the command's inputs.
 fn refuse_inputs_inside(target: &Path, inputs: &[&Path], what: &str) -> Result<(), CliError> {
     let Ok(t) = std::fs::canonicalize(target) else {
@@ -63,37 +87,25 @@ fn refuse_inputs_inside(target: &Path, inputs: &[&Path], what: &str) -> Result<(
 
 /// A folder output: checked when the command starts, written as a whole at its end.
 #[derive(Debug, Clone)]
-pub struct FolderTarget {
-    path: PathBuf,
-    parent: PathBuf,
-    name: OsString,
-    force: bool,
-    inputs: Vec<PathBuf>,
-}
+pub struct FolderTarget(Place);
 
 impl FolderTarget {
-    /// Checks that `path` may be written (see the module docs) and removes dead leftovers.
+    /// Checks that `path` may be written (see the module docs); leftovers of killed runs are
+    /// removed when the output is written, not before.
     /// `inputs` are the files the command reads; a folder holding one is never replaced.
     pub fn prepare(path: &Path, force: bool, inputs: &[&Path]) -> Result<Self, CliError> {
-        let (parent, name) = split(path)?;
-        let t = FolderTarget {
-            path: parent.join(&name),
-            parent,
-            name,
-            force,
-            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
-        };
+        let t = FolderTarget(Place::new(path, force, inputs)?);
         t.check(path)?;
         Ok(t)
     }
 
     /// The folder the output goes to.
     pub fn path(&self) -> &Path {
-        &self.path
+        &self.0.path
     }
 
     fn check(&self, shown: &Path) -> Result<(), CliError> {
-        let meta = match std::fs::symlink_metadata(&self.path) {
+        let meta = match std::fs::symlink_metadata(&self.0.path) {
             Ok(m) => m,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
             Err(e) => return Err(io_err("inspect", shown, e)),
@@ -104,19 +116,19 @@ impl FolderTarget {
                 shown.display()
             )));
         }
-        let inputs: Vec<&Path> = self.inputs.iter().map(PathBuf::as_path).collect();
-        refuse_inputs_inside(&self.path, &inputs, "folder")?;
-        let empty = std::fs::read_dir(&self.path)
+        let inputs: Vec<&Path> = self.0.inputs.iter().map(PathBuf::as_path).collect();
+        refuse_inputs_inside(&self.0.path, &inputs, "folder")?;
+        let empty = std::fs::read_dir(&self.0.path)
             .map_err(|e| io_err("read", shown, e))?
             .next()
             .is_none();
-        if empty || is_lamella_output(&self.path) {
+        if empty || is_lamella_output(&self.0.path) {
             return Ok(());
         }
-        if self.force {
+        if self.0.force {
             // Never the folder the user stands in, or one above it.
             if let Ok(cwd) = std::env::current_dir().and_then(std::fs::canonicalize) {
-                if cwd.starts_with(&self.path) {
+                if cwd.starts_with(&self.0.path) {
                     return Err(CliError::Input(format!(
                         "{} holds the working folder; --force does not replace it (choose \
                          another -o)",
@@ -137,8 +149,8 @@ impl FolderTarget {
     /// Writes `files` (paths relative to the folder) as the whole folder: into a temporary
     /// sibling, then swapped with the previous folder in one step, which is then removed.
     pub fn write(&self, files: &BTreeMap<String, Vec<u8>>) -> Result<(), CliError> {
-        self.check(&self.path)?;
-        clean_leftovers(&self.parent, &self.name, &self.path);
+        self.check(&self.0.path)?;
+        clean_leftovers(&self.0.parent, &self.0.name, &self.0.path);
         for rel in files.keys() {
             let ok = Path::new(rel)
                 .components()
@@ -149,8 +161,8 @@ impl FolderTarget {
                 )));
             }
         }
-        std::fs::create_dir_all(&self.parent).map_err(|e| io_err("create", &self.parent, e))?;
-        let tmp = sibling(&self.parent, &self.name, "tmp", std::process::id());
+        std::fs::create_dir_all(&self.0.parent).map_err(|e| io_err("create", &self.0.parent, e))?;
+        let tmp = sibling(&self.0.parent, &self.0.name, "tmp", std::process::id());
         let result = self.write_into(&tmp, files);
         if result.is_err() {
             let mut pending = lock();
@@ -191,10 +203,10 @@ impl FolderTarget {
         }
         pause_point("folder-written");
         let mut pending = lock();
-        let previous = match std::fs::symlink_metadata(&self.path) {
+        let previous = match std::fs::symlink_metadata(&self.0.path) {
             Err(_) => {
-                std::fs::rename(tmp, &self.path)
-                    .map_err(|e| io_err("rename into", &self.path, e))?;
+                std::fs::rename(tmp, &self.0.path)
+                    .map_err(|e| io_err("rename into", &self.0.path, e))?;
                 pending.retain(|p| p != &Pending::Remove(tmp.to_path_buf()));
                 None
             }
@@ -225,24 +237,24 @@ impl FolderTarget {
             pending.retain(|p| p != &Pending::Remove(tmp.to_path_buf()));
             pending.push(Pending::Restore {
                 old: old.to_path_buf(),
-                target: self.path.clone(),
+                target: self.0.path.clone(),
             });
         };
-        match renameat_with(CWD, tmp, CWD, &self.path, RenameFlags::EXCHANGE) {
+        match renameat_with(CWD, tmp, CWD, &self.0.path, RenameFlags::EXCHANGE) {
             Ok(()) => {
                 restore(pending, tmp);
                 return Ok(tmp.to_path_buf());
             }
             Err(e) if e == rustix::io::Errno::INVAL || e == rustix::io::Errno::NOSYS => {}
-            Err(e) => return Err(io_err("swap in", &self.path, e.into())),
+            Err(e) => return Err(io_err("swap in", &self.0.path, e.into())),
         }
         // No atomic exchange here: two renames back to back. A signal waits for the lock, so
         // only SIGKILL can fall between them; the next run then restores the previous folder.
-        let old = sibling(&self.parent, &self.name, "old", std::process::id());
-        std::fs::rename(&self.path, &old).map_err(|e| io_err("move aside", &self.path, e))?;
-        if let Err(e) = std::fs::rename(tmp, &self.path) {
-            let _ = std::fs::rename(&old, &self.path);
-            return Err(io_err("rename into", &self.path, e));
+        let old = sibling(&self.0.parent, &self.0.name, "old", std::process::id());
+        std::fs::rename(&self.0.path, &old).map_err(|e| io_err("move aside", &self.0.path, e))?;
+        if let Err(e) = std::fs::rename(tmp, &self.0.path) {
+            let _ = std::fs::rename(&old, &self.0.path);
+            return Err(io_err("rename into", &self.0.path, e));
         }
         restore(pending, &old);
         Ok(old)
@@ -251,25 +263,13 @@ impl FolderTarget {
 
 /// A single-file output (a web.json), checked at the start and written atomically.
 #[derive(Debug, Clone)]
-pub struct FileTarget {
-    path: PathBuf,
-    parent: PathBuf,
-    name: OsString,
-    force: bool,
-    inputs: Vec<PathBuf>,
-}
+pub struct FileTarget(Place);
 
 impl FileTarget {
-    /// Checks that `path` may be written (see the module docs) and removes dead leftovers.
+    /// Checks that `path` may be written (see the module docs); leftovers of killed runs are
+    /// removed when the output is written, not before.
     pub fn prepare(path: &Path, force: bool, inputs: &[&Path]) -> Result<Self, CliError> {
-        let (parent, name) = split(path)?;
-        let t = FileTarget {
-            path: parent.join(&name),
-            parent,
-            name,
-            force,
-            inputs: inputs.iter().map(|p| p.to_path_buf()).collect(),
-        };
+        let t = FileTarget(Place::new(path, force, inputs)?);
         if path.as_os_str().to_string_lossy().ends_with('/') {
             return Err(CliError::Input(format!(
                 "{} ends with `/` and so names a folder; -o names the file to write",
@@ -281,7 +281,7 @@ impl FileTarget {
     }
 
     fn check(&self, shown: &Path) -> Result<(), CliError> {
-        let meta = match std::fs::symlink_metadata(&self.path) {
+        let meta = match std::fs::symlink_metadata(&self.0.path) {
             Ok(m) => m,
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
             Err(e) => return Err(io_err("inspect", shown, e)),
@@ -299,11 +299,11 @@ impl FileTarget {
                 shown.display()
             )));
         }
-        if json_format_is(&self.path, WEB_FORMAT) {
+        if json_format_is(&self.0.path, WEB_FORMAT) {
             return Ok(());
         }
-        let is_input = self.inputs.iter().any(|i| {
-            matches!((std::fs::canonicalize(i), std::fs::canonicalize(&self.path)),
+        let is_input = self.0.inputs.iter().any(|i| {
+            matches!((std::fs::canonicalize(i), std::fs::canonicalize(&self.0.path)),
                 (Ok(a), Ok(b)) if a == b)
         });
         if is_input {
@@ -312,7 +312,7 @@ impl FileTarget {
                 shown.display()
             )));
         }
-        if self.force {
+        if self.0.force {
             return Ok(());
         }
         Err(CliError::Input(format!(
@@ -324,10 +324,10 @@ impl FileTarget {
 
     /// Writes `bytes` through a temporary sibling renamed into place at the end.
     pub fn write(&self, bytes: &[u8]) -> Result<(), CliError> {
-        self.check(&self.path)?;
-        clean_leftovers(&self.parent, &self.name, &self.path);
-        std::fs::create_dir_all(&self.parent).map_err(|e| io_err("create", &self.parent, e))?;
-        let tmp = sibling(&self.parent, &self.name, "tmp", std::process::id());
+        self.check(&self.0.path)?;
+        clean_leftovers(&self.0.parent, &self.0.name, &self.0.path);
+        std::fs::create_dir_all(&self.0.parent).map_err(|e| io_err("create", &self.0.parent, e))?;
+        let tmp = sibling(&self.0.parent, &self.0.name, "tmp", std::process::id());
         let result = (|| {
             {
                 let mut pending = lock();
@@ -339,7 +339,8 @@ impl FileTarget {
             }
             pause_point("file-written");
             let mut pending = lock();
-            std::fs::rename(&tmp, &self.path).map_err(|e| io_err("rename into", &self.path, e))?;
+            std::fs::rename(&tmp, &self.0.path)
+                .map_err(|e| io_err("rename into", &self.0.path, e))?;
             pending.retain(|p| p != &Pending::Remove(tmp.clone()));
             Ok(())
         })();
