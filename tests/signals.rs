@@ -203,15 +203,23 @@ fn an_interrupted_build_keeps_the_previous_build() {
         "--quiet",
     ]);
     assert_eq!(code(&o), 0, "{}", stderr(&o));
+    // The previous build lists 3 files; a complete new one lists them all.
     let manifest = std::fs::read(out.join("manifest.json")).expect("manifest");
-    let mut child = start_paused(
-        &["build", "bamboo-roof", "-o", s(&out), "--quiet"],
-        "folder-half-written",
-    );
-    assert_eq!(send(&mut child, "INT"), 130);
-    assert_eq!(leftovers(dir.path()), Vec::<String>::new());
-    assert_eq!(
-        std::fs::read(out.join("manifest.json")).expect("kept"),
-        manifest
-    );
+    let mut cases = 0;
+    for (point, signal, expect) in [
+        ("folder-half-written", "INT", 130),
+        ("folder-written", "TERM", 143),
+        ("folder-swapped", "INT", 130),
+    ] {
+        let mut child = start_paused(&["build", "bamboo-roof", "-o", s(&out), "--quiet"], point);
+        assert_eq!(send(&mut child, signal), expect, "SIG{signal} at {point}");
+        assert_eq!(leftovers(dir.path()), Vec::<String>::new(), "{point}");
+        assert_eq!(
+            std::fs::read(out.join("manifest.json")).expect("kept"),
+            manifest,
+            "SIG{signal} at {point}: the previous build is not in place"
+        );
+        cases += 1;
+    }
+    assert_eq!(cases, 3);
 }
