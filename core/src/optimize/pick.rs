@@ -134,22 +134,19 @@ pub fn pick_families(
             .then(a.score.total_cmp(&b.score))
     });
     let best = &cands[0];
+    let trial = |c: &Candidate| c.trial.as_ref().map_or("not tried".into(), Trial::describe);
     let mut reason = format!(
         "{} (residual RMS {:.2e} at the input; {})",
         best.families.describe(),
         best.score,
-        best.trial
-            .as_ref()
-            .map_or("not tried".into(), Trial::describe)
+        trial(best)
     );
     if let Some(next) = cands.get(1) {
         reason.push_str(&format!(
             "; next {} (RMS {:.2e}; {})",
             next.families.describe(),
             next.score,
-            next.trial
-                .as_ref()
-                .map_or("not tried".into(), Trial::describe)
+            trial(next)
         ));
     }
     Ok(FamilyChoice {
