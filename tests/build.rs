@@ -9,7 +9,6 @@ mod common;
 use common::outputs::*;
 use common::*;
 
-use std::path::Path;
 use std::process::Command;
 
 use lamella_core::{Family, VertexTag};
@@ -318,10 +317,9 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
 
 #[test]
 fn bad_template_values_are_refused_and_nothing_is_written() {
-    let base = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
-    )
-    .expect("template");
+    let base = lamella::scenario::template_text("bamboo-roof")
+        .expect("built-in scenario")
+        .0;
     let cases = [
         (
             "[sections.slat]\nmaterial = \"bamboo\"\nwidth_mm = 80.0",
@@ -391,10 +389,9 @@ fn bamboo_roof_step_reads_in_opencascade() {
 #[ignore = "needs the validators that scripts/test.sh installs"]
 fn r12_cut_files_on_request() {
     let py = validator_python();
-    let base = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
-    )
-    .expect("template");
+    let base = lamella::scenario::template_text("bamboo-roof")
+        .expect("built-in scenario")
+        .0;
     assert!(base.contains("dxf_version = \"R2000\""));
     let dir = tempfile::tempdir().expect("tmp");
     let file = dir.path().join("r12.toml");

@@ -131,7 +131,7 @@ fn facade_web_is_a_three_storey_horseshoe() {
 
 #[test]
 fn scenario_webs_are_byte_identical_across_runs() {
-    for (name, _) in BUILTIN {
+    for (name, _) in BUILTIN.iter() {
         let (_a, first) = scenario_web(name);
         let (_b, second) = scenario_web(name);
         assert_eq!(
@@ -225,7 +225,7 @@ fn explicit_families_are_used_as_given() {
 
 #[test]
 fn bad_templates_are_refused_with_the_key() {
-    let roof = BUILTIN[0].1;
+    let roof = &BUILTIN[0].1;
     let cases = [
         (
             roof.replace("[lamellas.g]\n", "[lamellas.g]\ncolour = \"red\"\n"),

@@ -7,8 +7,6 @@ mod common;
 use common::outputs::*;
 use common::*;
 
-use std::path::Path;
-
 use lamella_core::Family;
 
 #[test]
@@ -143,10 +141,9 @@ fn facade_step_reads_in_opencascade_and_its_joints_fit() {
 
 #[test]
 fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
-    let base = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/steel-glass-facade.toml"),
-    )
-    .expect("template");
+    let base = lamella::scenario::template_text("steel-glass-facade")
+        .expect("built-in scenario")
+        .0;
     let joint_start = base.find("[joint]").expect("joint table");
     let joint_end = joint_start + base[joint_start..].find("\n\n").expect("table end");
     let without_joint = format!("{}{}", &base[..joint_start], &base[joint_end..]);

@@ -61,7 +61,7 @@ fn assert_sentence(message: &str) {
 fn read_template(text: &str) {
     let t0 = Instant::now();
     match parse_template(text, "fuzz") {
-        Ok(t) if t.web.edit.is_none() => {
+        Ok(t) if t.web.rotational().is_some_and(|r| r.edit.is_none()) => {
             if let Err(e) = web_from_template(&t) {
                 assert_sentence(&e.to_string());
             }

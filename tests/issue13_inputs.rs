@@ -139,10 +139,9 @@ fn optimizer_errors_are_sentences() {
 }
 
 fn roof() -> String {
-    std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
-    )
-    .expect("roof template")
+    lamella::scenario::template_text("bamboo-roof")
+        .expect("built-in scenario")
+        .0
 }
 
 /// The roof template with `from` replaced by `to` (which must occur).
@@ -344,10 +343,9 @@ fn refusals_do_not_speak_rust() {
 /// An edit inside a template is named by its full key path.
 #[test]
 fn a_bad_edit_in_a_template_names_its_key_path() {
-    let facade = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/steel-glass-facade.toml"),
-    )
-    .expect("facade template");
+    let facade = lamella::scenario::template_text("steel-glass-facade")
+        .expect("built-in scenario")
+        .0;
     let handle = facade.find("[[web.edit.handle]]").expect("a handle");
     let weight = handle + facade[handle..].find("weight = 1.0").expect("its weight");
     let bad = format!(

@@ -65,7 +65,7 @@ fn facade_web_is_exact_on_its_planes_and_no_longer_rotational() {
 /// The facade's rotational start, generated without its edit.
 fn initial_facade_web() -> lamella_core::Web {
     let mut t = load_template("steel-glass-facade").expect("template");
-    t.web.edit = None;
+    t.web.rotational_mut().expect("a rotational web").edit = None;
     web_from_template(&t).expect("web").web
 }
 

@@ -98,9 +98,9 @@ fn the_working_folder_is_refused() {
 fn an_existing_file_is_not_turned_into_a_folder() {
     let dir = tempfile::tempdir().expect("tmp");
     let template = dir.path().join("roof.toml");
-    let text =
-        std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"))
-            .expect("template");
+    let text = lamella::scenario::template_text("bamboo-roof")
+        .expect("built-in scenario")
+        .0;
     std::fs::write(&template, &text).expect("write");
     // `-o` naming the template itself, and another plain file.
     let other = dir.path().join("report.txt");
@@ -110,7 +110,7 @@ fn an_existing_file_is_not_turned_into_a_folder() {
         assert_eq!(code(&o), 2, "{}", stderr(&o));
         assert!(stderr(&o).contains("is an existing file"), "{}", stderr(&o));
     }
-    assert_eq!(std::fs::read(&template).expect("kept"), text);
+    assert_eq!(std::fs::read(&template).expect("kept"), text.as_bytes());
     assert_eq!(std::fs::read(&other).expect("kept"), b"report");
 }
 
@@ -334,10 +334,9 @@ fn odd_output_paths_are_refused_or_work() {
 #[test]
 fn templates_with_lone_cr_line_ends_are_read() {
     let dir = tempfile::tempdir().expect("tmp");
-    let text = std::fs::read_to_string(
-        Path::new(env!("CARGO_MANIFEST_DIR")).join("templates/bamboo-roof.toml"),
-    )
-    .expect("template");
+    let text = lamella::scenario::template_text("bamboo-roof")
+        .expect("built-in scenario")
+        .0;
     let cr = dir.path().join("cr.toml");
     std::fs::write(&cr, text.replace('\n', "\r")).expect("write");
     let o = lamella(&["web", s(&cr), "-o", s(&dir.path().join("w.json"))]);

@@ -43,6 +43,7 @@ pub mod load;
 pub mod obj;
 pub mod optimize;
 pub mod refine;
+pub mod regrid;
 pub mod residual;
 pub mod revolution;
 pub mod rotational;

@@ -47,7 +47,9 @@ pub mod pipeline;
 pub mod scenario;
 pub mod slats;
 pub mod slide;
+pub mod system;
 pub mod template;
+pub mod userweb;
 pub mod validate;
 
 use lamella_core::{Web, WebError, WebType};
@@ -66,6 +68,29 @@ pub enum FabricationError {
     /// names the key path, node, strip or part at fault.
     #[error("{0}")]
     Spec(String),
+    /// A construction system name that is not built in.
+    #[error("unknown construction system `{name}` (built in: {available})")]
+    UnknownSystem { name: String, available: String },
+    /// The web's type is not one the construction system builds.
+    #[error("construction system `{system}` does not build {web_type} webs (it builds {accepted})")]
+    WebTypeNotAccepted {
+        system: String,
+        web_type: String,
+        accepted: String,
+    },
+    /// A user's web too far from exact for its strips to close on their nodes.
+    #[error(
+        "web `{file}`: largest {kind} residual {measured:.3e} (at {at}) is above `web.max_residual` \
+         = {limit:e} of the mean edge: run `lamella optimize {file} -o web.json` and build that, \
+         or set `polish = true` in [web] to polish it first"
+    )]
+    ResidualAboveGate {
+        file: String,
+        kind: String,
+        measured: f64,
+        at: String,
+        limit: f64,
+    },
 }
 
 /// Refuses webs Lamella does not turn into slats, with the reason in words.

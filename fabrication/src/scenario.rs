@@ -7,10 +7,11 @@ use lamella_core::rotational::{RotationalOptions, rotational_aag, square_polygon
 use lamella_core::{Crop, CropPlane, Web};
 
 use crate::FabricationError;
-use crate::template::{Template, WebKind, WebSpec};
+use crate::template::{RotationalWeb, Template};
 
-/// The scenario files shipped inside the binary, by name.
-pub const BUILTIN: [(&str, &str); 2] = [
+/// The scenario project files shipped inside the binary, by name: each names its built-in
+/// construction system (see [`BUILTIN`] for the text with the system written out).
+pub const SCENARIO_FILES: [(&str, &str); 2] = [
     (
         "bamboo-roof",
         include_str!("../../templates/bamboo-roof.toml"),
@@ -21,10 +22,35 @@ pub const BUILTIN: [(&str, &str); 2] = [
     ),
 ];
 
+/// The built-in scenarios as whole projects, by name: the project file with the `[system]`
+/// table that names its construction system replaced by that system's file. This is the
+/// text a build hashes into its manifest, so a change of the system changes the hash.
+pub static BUILTIN: std::sync::LazyLock<Vec<(&'static str, String)>> =
+    std::sync::LazyLock::new(|| {
+        SCENARIO_FILES
+            .iter()
+            .map(|(name, text)| (*name, expand_system(name, text)))
+            .collect()
+    });
+
+/// `text` with its closing `[system] name = "…"` table replaced by the named system's text.
+fn expand_system(scenario: &str, text: &str) -> String {
+    let at = text
+        .rfind("[system]\nname = \"")
+        .unwrap_or_else(|| panic!("built-in scenario `{scenario}` names no system"));
+    let name = text[at..]
+        .split('"')
+        .nth(1)
+        .unwrap_or_else(|| panic!("built-in scenario `{scenario}`: unreadable system name"));
+    let system = crate::system::builtin_system_text(name)
+        .unwrap_or_else(|| panic!("built-in scenario `{scenario}`: no built-in system `{name}`"));
+    format!("{}{system}", &text[..at])
+}
+
 /// Template text and where it came from, for `SCENARIO` names or `FILE.toml` paths.
 pub fn template_text(arg: &str) -> Result<(String, String), FabricationError> {
     if let Some((name, text)) = BUILTIN.iter().find(|(n, _)| *n == arg) {
-        return Ok((text.to_string(), format!("built-in scenario `{name}`")));
+        return Ok((text.clone(), format!("built-in scenario `{name}`")));
     }
     let path = Path::new(arg);
     if path.extension().and_then(|e| e.to_str()) == Some("toml") {
@@ -47,22 +73,59 @@ pub fn template_text(arg: &str) -> Result<(String, String), FabricationError> {
 /// Reads and validates a template.
 pub fn load_template(arg: &str) -> Result<Template, FabricationError> {
     let (text, origin) = template_text(arg)?;
-    parse_template(&text, &origin)
+    parse_project(&text, &origin, &project_dir(arg))
 }
 
-/// Parses and validates template text; `origin` names it in messages.
+/// The folder a project's relative paths start from: the project file's, or the working
+/// folder for a built-in scenario.
+pub fn project_dir(arg: &str) -> std::path::PathBuf {
+    if BUILTIN.iter().any(|(n, _)| *n == arg) {
+        return std::path::PathBuf::new();
+    }
+    Path::new(arg)
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+}
+
+/// Parses and validates template text; `origin` names it in messages. A web file's path is
+/// taken relative to the working folder.
 pub fn parse_template(text: &str, origin: &str) -> Result<Template, FabricationError> {
-    let t =
-        Template::from_toml(text).map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))?;
+    parse_project(text, origin, Path::new(""))
+}
+
+/// Parses and validates a project's text, its web file's path relative to `dir`.
+pub fn parse_project(text: &str, origin: &str, dir: &Path) -> Result<Template, FabricationError> {
+    let mut t = crate::system::resolve(text).map_err(|e| match e {
+        FabricationError::Spec(m) => FabricationError::Spec(format!("{origin}: {m}")),
+        e => e,
+    })?;
+    if let Some(f) = t.web.file_mut() {
+        f.base_dir = dir.to_path_buf();
+    }
     t.validate()
         .map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))?;
     Ok(t)
 }
 
-/// Generates the web a template describes: the rotational web, optimized with the template's
-/// edit when it has one.
+/// The web a project describes: the rotational web (optimized with the project's edit when it
+/// has one), or the user's web file, converted, checked and gated (see [`crate::userweb`]).
 pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, FabricationError> {
-    web_grown(t, 0.0)
+    if let Some(f) = t.web.file() {
+        let u = crate::userweb::load_user_web(f, &t.system)?;
+        check_node_budget(
+            &format!("web `{}`", f.path().display()),
+            u.web.vertex_count(),
+        )?;
+        return Ok(ScenarioWeb {
+            web: u.web,
+            optimized: None,
+            notes: u.notes,
+        });
+    }
+    let w = web_grown(t, 0.0)?;
+    t.system.check_accepts(lamella_core::WebType::Aag)?;
+    Ok(w)
 }
 
 /// The same rotational web with its plan square grown by `grow_m` metres on every side and
@@ -70,15 +133,17 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, FabricationError> 
 /// are continued to the plan edge. `None` without a square crop or with a design edit (an
 /// edited web has no surroundings to speak of).
 pub fn surround_from_template(t: &Template, grow_m: f64) -> Result<Option<Web>, FabricationError> {
-    if t.web.edit.is_some() || t.web.crop.as_ref().is_none_or(|c| c.square.is_none()) {
+    let Some(r) = t.web.rotational() else {
+        return Ok(None);
+    };
+    if r.edit.is_some() || r.crop.as_ref().is_none_or(|c| c.square.is_none()) {
         return Ok(None);
     }
     Ok(Some(web_grown(t, grow_m)?.web))
 }
 
 fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError> {
-    let WebSpec {
-        kind: WebKind::Rotational,
+    let Some(RotationalWeb {
         profile,
         angle_step_deg,
         angle_range_deg,
@@ -86,7 +151,13 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
         first_step_m,
         crop,
         edit,
-    } = &t.web;
+    }) = t.web.rotational()
+    else {
+        return Err(FabricationError::Spec(format!(
+            "scenario `{}`: the web is read from a file, not generated",
+            t.scenario.name
+        )));
+    };
     let mut c = Crop::default();
     if let Some(spec) = crop {
         if let Some(sq) = &spec.square {
@@ -122,6 +193,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
         return Ok(ScenarioWeb {
             web,
             optimized: None,
+            notes: Vec::new(),
         });
     };
     let edits = edit
@@ -137,6 +209,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
     Ok(ScenarioWeb {
         web: out,
         optimized: Some((edits, report)),
+        notes: Vec::new(),
     })
 }
 
@@ -169,4 +242,7 @@ pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), FabricationErro
 pub struct ScenarioWeb {
     pub web: Web,
     pub optimized: Option<(Edits, OptimizeReport)>,
+    /// What reading a user's web did to it (detected families, polishing), for the build's
+    /// notes.
+    pub notes: Vec<String>,
 }

@@ -6,33 +6,34 @@
 //! every value against its documented range and the cross-references, naming the key path.
 
 mod validate;
+mod web;
+
+pub use web::{
+    DEFAULT_MAX_RESIDUAL, FileWeb, RawWeb, RotationalWeb, Units, UpAxis, WebKind, WebSpec,
+};
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Deserializer};
 
-use lamella_core::rotational::Profile;
-
-/// A whole scenario file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A project resolved: its web source and its construction system's tables (from the project
+/// file itself or the built-in system it names, see [`crate::system`]).
+#[derive(Debug, Clone)]
 pub struct Template {
     pub scenario: ScenarioInfo,
     pub web: WebSpec,
+    /// The construction system's name, title and the web types it builds.
+    pub system: crate::system::SystemInfo,
     pub materials: BTreeMap<String, Material>,
     pub sections: BTreeMap<String, Section>,
     pub lamellas: Lamellas,
     pub hardware: Hardware,
     pub stock: Stock,
-    #[serde(default)]
     pub nesting: Nesting,
-    #[serde(default)]
     pub output: Output,
     /// Glass panels between geodesic mullions (facade only).
-    #[serde(default)]
     pub panels: Option<Panels>,
     /// The node joint of segmented A beams (facade only; see `fabricate::joint`).
-    #[serde(default)]
     pub joint: Option<JointSpec>,
 }
 
@@ -47,40 +48,6 @@ pub struct ScenarioInfo {
     pub id_prefix: String,
     #[serde(default)]
     pub description: String,
-}
-
-/// The generators a template can use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum WebKind {
-    /// An exact rotational AAG web.
-    Rotational,
-}
-
-/// How the web is made. A plain table (not an internally tagged enum) so that parse errors
-/// keep the key and line they belong to.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WebSpec {
-    pub kind: WebKind,
-    /// Meridian profile, one sub-table: `[web.profile.funnel]`, `.catenoid` or `.hyperboloid`.
-    pub profile: Profile,
-    /// Angular step between a node and its A-neighbours (degrees).
-    pub angle_step_deg: f64,
-    /// First and last meridian angle (degrees, counter-clockwise from +x).
-    #[serde(deserialize_with = "exact")]
-    pub angle_range_deg: [f64; 2],
-    /// Lowest and highest level height (metres).
-    #[serde(deserialize_with = "exact")]
-    pub z_range_m: [f64; 2],
-    /// Height of the first level step; omitted = the smooth asymptotic slope.
-    #[serde(default)]
-    pub first_step_m: Option<f64>,
-    #[serde(default)]
-    pub crop: Option<CropSpec>,
-    /// A design edit: the generated web is then optimized with it (handles, gliding planes).
-    #[serde(default)]
-    pub edit: Option<crate::edit::EditSpec>,
 }
 
 /// A crop of the generated web.
@@ -428,11 +395,12 @@ impl Template {
         Some([base, base + g])
     }
 
-    /// Parses TOML text; unknown keys and wrong types are errors that name the key. A UTF-8
-    /// byte order mark before the text is skipped.
+    /// Parses a project's TOML text, with the built-in system it names; unknown keys and wrong
+    /// types are errors that name the key. A UTF-8 byte order mark before the text is skipped.
+    /// A web file's path is taken relative to the working folder (see
+    /// [`crate::scenario::parse_template`] for a project file's own folder).
     pub fn from_toml(text: &str) -> Result<Template, String> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        toml::from_str(text).map_err(|e| lamella_core::error::plain_types(&e.to_string()))
+        crate::system::resolve(text).map_err(|e| e.to_string())
     }
 }
 

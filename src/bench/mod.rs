@@ -182,7 +182,9 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
     ] {
         let (text, origin) = crate::scenario::template_text("bamboo-roof")?;
         let mut t = crate::scenario::parse_template(&text, &origin)?;
-        t.web.angle_step_deg /= f;
+        if let Some(r) = t.web.rotational_mut() {
+            r.angle_step_deg /= f;
+        }
         rows.push((label.into(), t, text));
     }
     for (label, t, text) in rows {

@@ -7,6 +7,7 @@
 //! negative side of the slat's plane, `2` on the positive side): `R-A1-017-T2`; segments of a
 //! segmented lamella append `-s03`. Edge lamellas along boundary planes are `<prefix>-E-001`, ….
 
+mod boundary;
 mod edges;
 
 use lamella_core::strips::extend;
@@ -39,6 +40,9 @@ pub struct StripSet {
     pub missing_edges: Vec<String>,
     /// A lines that end inside a plan edge but could not be continued to it.
     pub notes: Vec<String>,
+    /// What reading a user's web did to it (detected families, polishing): information for
+    /// the book and the summary, not warnings.
+    pub web_notes: Vec<String>,
     /// The planes an edge lamella that runs on to its neighbouring boundaries ends on (theirs,
     /// or a corner's mitre), by strip ID.
     pub end_planes: std::collections::BTreeMap<String, Vec<lamella_core::CropPlane>>,
@@ -68,6 +72,11 @@ impl StripSet {
 pub struct StripWeb {
     pub web: Web,
     pub surround: Option<Surround>,
+    /// Strips end on the web's own boundary (a web nobody cropped: a user's file), see
+    /// `boundary::end_planes`; otherwise on the crop planes of the generator.
+    pub boundary_cuts: bool,
+    /// What reading the web did to it (detected families, polishing).
+    pub notes: Vec<String>,
 }
 
 impl From<Web> for StripWeb {
@@ -75,6 +84,8 @@ impl From<Web> for StripWeb {
         StripWeb {
             web,
             surround: None,
+            boundary_cuts: false,
+            notes: Vec::new(),
         }
     }
 }
@@ -110,14 +121,44 @@ fn boundary_glides(web: &Web) -> Edits {
 fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, FabricationError> {
     let refined = lamella_core::refine::subdivide(coarse, true)
         .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
-    let (out, _) = optimize(
-        &refined,
-        &boundary_glides(&refined),
-        &OptimizeOptions::default(),
-    )
-    .map_err(|e| {
+    // A user's web is the designer's: the refined copy stays nearest to it. The generated
+    // webs keep the plain projection their outputs were made with.
+    let opts = if t.web.file().is_some() {
+        OptimizeOptions::near_input()
+    } else {
+        OptimizeOptions::default()
+    };
+    let (out, _) = optimize(&refined, &boundary_glides(&refined), &opts).map_err(|e| {
         FabricationError::Spec(format!("scenario `{}`: refinement: {e}", t.scenario.name))
     })?;
+    Ok(out)
+}
+
+/// `web` re-indexed so that its two A families run along u and v, as the refinement for
+/// shifted geodesics needs; a note says so when the indices (and so the node IDs) change.
+fn a_net_on_grid(web: Web, notes: &mut Vec<String>) -> Result<Web, FabricationError> {
+    let a = web.families().with_role(Role::A);
+    let [fa, fb] = a[..] else {
+        return Err(FabricationError::Spec(format!(
+            "shifted geodesics need two A families; this web has {}",
+            a.len()
+        )));
+    };
+    if (fa, fb) == (Family::U, Family::V) {
+        return Ok(web);
+    }
+    let (out, dropped) = lamella_core::regrid::regrid(&web, fa, fb)?;
+    notes.push(format!(
+        "web re-indexed onto its A-net ({} and {} as the grid's u and v) for the refinement: \
+         node IDs count along the A lamellas{}",
+        fa.name(),
+        fb.name(),
+        if dropped > 0 {
+            format!("; {dropped} corner vertices in no A-net quad are left out")
+        } else {
+            String::new()
+        }
+    ));
     Ok(out)
 }
 
@@ -146,7 +187,22 @@ fn grid_offset(small: &Web, big: &Web) -> Option<(i64, i64)> {
 /// piece), and the cropped web takes its positions from it: the two agree where they overlap,
 /// so its A lines continue smoothly to the plan edges.
 pub fn strip_web(t: &Template) -> Result<StripWeb, FabricationError> {
-    let coarse = scenario::web_from_template(t)?.web;
+    let mut made = scenario::web_from_template(t)?;
+    if t.web.file().is_some() {
+        let web = if t.lamellas.g.shifted {
+            let coarse = a_net_on_grid(made.web, &mut made.notes)?;
+            refined_exact(t, &coarse)?
+        } else {
+            made.web
+        };
+        return Ok(StripWeb {
+            web,
+            surround: None,
+            boundary_cuts: true,
+            notes: made.notes,
+        });
+    }
+    let coarse = made.web;
     // A surface that cannot be grown (its profile ends past the top level, say) only loses
     // the continuation to the plan edges: the build then reports the top edge as not built.
     let grown = scenario::surround_from_template(t, SURROUND_EDGES * coarse.mean_edge_length())
@@ -158,6 +214,8 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, FabricationError> {
         return Ok(StripWeb {
             web: coarse,
             surround,
+            boundary_cuts: false,
+            notes: Vec::new(),
         });
     }
     match around.and_then(|(big, off)| refined_inside(t, &coarse, &big, off)) {
@@ -184,6 +242,8 @@ fn refined_inside(t: &Template, coarse: &Web, big: &Web, off: (i64, i64)) -> Opt
     Some(StripWeb {
         web,
         surround: Some(Surround::new(big, offset)),
+        boundary_cuts: false,
+        notes: Vec::new(),
     })
 }
 
@@ -367,7 +427,10 @@ pub fn strips_and_slats(
     let top_curve = sw.surround.as_ref().map(|s| (s, &opts.curve));
     let edges = edges::edge_lines(web, t, &lines, top_curve);
     let missing_edges = edges.missing;
-    let end_planes = edges.end_planes;
+    let mut end_planes = edges.end_planes;
+    if sw.boundary_cuts {
+        end_planes.extend(boundary::end_planes(web, &lines, &planes, reach)?);
+    }
     let edge_ids: std::collections::BTreeSet<String> =
         edges.lines.iter().map(|(_, id)| id.clone()).collect();
     lines.extend(edges.lines);
@@ -412,6 +475,7 @@ pub fn strips_and_slats(
         slats,
         missing_edges,
         notes,
+        web_notes: sw.notes.clone(),
         end_planes,
     })
 }

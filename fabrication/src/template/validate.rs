@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use lamella_core::rotational::Profile;
 
-use super::{Bolt, Level, Template, TemplateIssue, WebSpec};
+use super::{Bolt, FileWeb, Level, RotationalWeb, Template, TemplateIssue, WebSpec};
 use crate::hardware::nut_and_washer;
 use crate::pipeline::EDGE_PLANES;
 
@@ -213,7 +213,11 @@ impl Template {
     }
 
     fn validate_web(&self) -> Result<(), TemplateIssue> {
-        let WebSpec {
+        let r = match &self.web {
+            WebSpec::Rotational(r) => r,
+            WebSpec::File(f) => return validate_file_web(f),
+        };
+        let RotationalWeb {
             profile,
             angle_step_deg,
             angle_range_deg: [a0, a1],
@@ -221,7 +225,7 @@ impl Template {
             first_step_m,
             crop,
             ..
-        } = &self.web;
+        } = r;
         range("web.angle_step_deg", *angle_step_deg, 0.1, 45.0, "°")?;
         for v in [a0, a1] {
             range("web.angle_range_deg", *v, -360.0, 360.0, "°")?;
@@ -486,4 +490,35 @@ impl Template {
         }
         Ok(())
     }
+}
+
+/// The keys of a web read from a file.
+fn validate_file_web(f: &FileWeb) -> Result<(), TemplateIssue> {
+    if f.file.trim().is_empty() {
+        return Err(issue(
+            "web.file",
+            "is empty: name an .obj or .json file".into(),
+        ));
+    }
+    positive("web.scale", f.scale, 1e6, "")?;
+    for v in f.origin_m {
+        range("web.origin_m", v, -MAX_SITE_M, MAX_SITE_M, " m")?;
+    }
+    positive(
+        "web.max_residual",
+        f.max_residual,
+        0.1,
+        " (relative to the mean edge)",
+    )?;
+    for (k, p) in f.boundary.iter().enumerate() {
+        let len = p.normal.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let far = p.point_m.iter().any(|x| !(x.abs() <= MAX_SITE_M));
+        if !(len.is_finite() && len > 0.0) || far {
+            return Err(issue(
+                &format!("web.boundary[{k}]"),
+                format!("needs a point within ±{MAX_SITE_M} m and a finite, non-zero normal"),
+            ));
+        }
+    }
+    Ok(())
 }
