@@ -109,8 +109,8 @@ impl Drop for Progress {
     }
 }
 
-/// Runs the pipeline for the template `arg` (built-in name or .toml file).
-pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError> {
+/// Checks the `--only` kinds.
+pub fn check_only(only: &[String]) -> Result<(), CliError> {
     for o in only {
         if !OUTPUT_KINDS.contains(&o.as_str()) {
             return Err(CliError::Input(format!(
@@ -119,10 +119,15 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
             )));
         }
     }
+    Ok(())
+}
+
+/// Runs the pipeline for the template `arg` (built-in name or .toml file).
+pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError> {
+    check_only(only)?;
     // One read: the manifest hashes the very text that was parsed.
-    let (text, name) = crate::scenario::template_text(arg)?;
-    let t = crate::scenario::parse_template(&text, &name)?;
-    build_template(&name, &text, t, only, quiet)
+    let p = crate::project::load(arg)?;
+    build_template(&p.origin, &p.text, p.template, only, quiet)
 }
 
 /// Runs the pipeline for an already loaded template (`text` is hashed into the manifest).
@@ -273,7 +278,11 @@ pub fn build_template(
     let parts: u32 = fab.parts.iter().map(|p| p.quantity).sum();
     let summary = vec![
         format!("Scenario: {} ({})", t.scenario.title, t.scenario.name),
-        format!("Web: {} vertices", set.web.vertex_count()),
+        format!(
+            "Construction system: {} ({})",
+            t.system.title, t.system.name
+        ),
+        format!("Web: {}", web_line(&t, &set)),
         format!("Strips: {}, slats: {}", set.strips.len(), set.slats.len()),
         format!(
             "Nodes: {}, mid-grid connections: {}",
@@ -303,6 +312,7 @@ pub fn build_template(
     }))
     .chain(fab.joint.iter().flat_map(joint_summary))
     .chain(std::iter::once(String::new()))
+    .chain(set.web_notes.iter().map(|n| format!("Note: {n}")))
     .chain(
         warnings
             .iter()
@@ -404,7 +414,9 @@ pub fn build_template(
         "version": 1,
         "lamella_version": env!("CARGO_PKG_VERSION"),
         "scenario": t.scenario.name,
+        "system": t.system.name,
         "template_sha256": sha256_hex(text.as_bytes()),
+        "web_file": web_file_json(&t)?,
         "units": {"web": "m", "fabrication": "mm"},
         "counts": {
             "strips": set.strips.len(),
@@ -445,6 +457,38 @@ pub fn build_template(
         files,
         report,
     })
+}
+
+/// The summary's description of the web: where it came from and its size.
+fn web_line(t: &Template, set: &StripSet) -> String {
+    let n = set.web.vertex_count();
+    match t.web.file() {
+        Some(f) => format!(
+            "{n} vertices, {} read from {}{}",
+            set.web
+                .web_type()
+                .map_or("untyped", lamella_core::WebType::name),
+            f.file,
+            f.units
+                .map_or(String::new(), |u| format!(" ({})", u.name()))
+        ),
+        None => format!("{n} vertices"),
+    }
+}
+
+/// The manifest's record of a user's web file: its path as the project gives it and the
+/// SHA-256 of its bytes (`null` for a generated web).
+fn web_file_json(t: &Template) -> Result<serde_json::Value, CliError> {
+    let Some(f) = t.web.file() else {
+        return Ok(serde_json::Value::Null);
+    };
+    let bytes = lamella_core::load::read_input(&f.path())?;
+    Ok(json!({
+        "path": f.file,
+        "sha256": sha256_hex(&bytes),
+        "units": f.units.map(|u| u.name()),
+        "scale": f.scale,
+    }))
 }
 
 /// The manifest's list of files: path, SHA-256 and size of each.

@@ -41,17 +41,53 @@ pub enum Command {
     /// Strip curves, strips and unrolled slats of a web or scenario: DIR/strips.json and
     /// DIR/slats.json.
     Strips(StripsArgs),
-    /// The whole pipeline of a scenario: strips, parts, schedules, nested cut sheets (DXF,
-    /// SVG), the PDF book and a manifest, in one output folder written atomically.
+    /// The whole pipeline of a scenario, a project, or a web file with a construction system:
+    /// strips, parts, schedules, nested cut sheets (DXF, SVG), the PDF book, 3D models and a
+    /// manifest, in one output folder written atomically.
     Build(BuildArgs),
+    /// List the built-in construction systems and the web types each builds.
+    Systems(SystemsArgs),
     /// Measure the optimizer on reference webs (seconds per iteration, iterations, total).
     Bench(BenchArgs),
 }
 
 #[derive(Args, Debug)]
 pub struct BuildArgs {
-    /// A built-in scenario name or a template file (.toml).
-    pub scenario: String,
+    /// A built-in scenario name or a project file (.toml); omitted with `--web`.
+    #[arg(required_unless_present = "web")]
+    pub scenario: Option<String>,
+    /// Build this web (an OBJ mesh or web.json) with the built-in construction system
+    /// `--system`, instead of a scenario or project.
+    #[arg(
+        long,
+        value_name = "FILE",
+        conflicts_with = "scenario",
+        requires = "system"
+    )]
+    pub web: Option<PathBuf>,
+    /// The construction system for `--web` (`lamella systems` lists them).
+    #[arg(long, value_name = "NAME", requires = "web")]
+    pub system: Option<String>,
+    /// Unit of the `--web` file's coordinates: m, cm, mm or in (required for OBJ).
+    #[arg(long, value_name = "UNIT", requires = "web")]
+    pub units: Option<String>,
+    /// Family roles of the `--web` file, e.g. `u=A,v=G,anti=A` (default: the file's own, or
+    /// detected).
+    #[arg(long, value_name = "ROLES", requires = "web")]
+    pub families: Option<String>,
+    /// Uniform scale of the `--web` file after its units (default 1).
+    #[arg(long, value_name = "FACTOR", requires = "web")]
+    pub scale: Option<f64>,
+    /// The `--web` file's up axis: z (default) or y (Rhino's "map Z to Y" export).
+    #[arg(long, value_name = "AXIS", requires = "web")]
+    pub up: Option<String>,
+    /// Largest residual of the `--web` file (relative to its mean edge) the build accepts
+    /// (default 1e-6).
+    #[arg(long, value_name = "X", requires = "web")]
+    pub max_residual: Option<f64>,
+    /// Polish the `--web` file to the nearest exact web first when it is above the gate.
+    #[arg(long, requires = "web")]
+    pub polish: bool,
     /// Output folder: new, empty, or an earlier Lamella output (replaced as a whole when the
     /// build succeeds).
     #[arg(short, long, value_name = "DIR")]
@@ -68,6 +104,13 @@ pub struct BuildArgs {
     /// No progress lines on standard error.
     #[arg(long)]
     pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SystemsArgs {
+    /// JSON on standard output: `[{"name", "title", "web_types"}]`.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]

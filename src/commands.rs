@@ -275,15 +275,42 @@ pub fn run_strips(a: StripsArgs) -> Result<(), CliError> {
 
 pub fn run_build(a: BuildArgs) -> Result<(), CliError> {
     let start = std::time::Instant::now();
-    let target = output::FolderTarget::prepare(&a.output, a.force.force, &input_file(&a.scenario))?;
-    let built = lamella::build::build(&a.scenario, &a.only, a.quiet)?;
+    lamella::build::check_only(&a.only)?;
+    let project = match (&a.scenario, &a.web) {
+        (Some(arg), _) => lamella::project::load(arg)?,
+        (None, Some(web)) => lamella::project::from_web_flags(&lamella::project::WebFlags {
+            web: web.clone(),
+            system: a.system.clone().unwrap_or_default(),
+            units: a.units.clone(),
+            families: a.families.clone(),
+            scale: a.scale,
+            up: a.up.clone(),
+            max_residual: a.max_residual,
+            polish: a.polish,
+        })?,
+        (None, None) => {
+            return Err(CliError::Input(
+                "build: name a scenario or project, or give --web FILE --system NAME".into(),
+            ));
+        }
+    };
+    let inputs: Vec<&std::path::Path> = project.inputs.iter().map(|p| p.as_path()).collect();
+    let target = output::FolderTarget::prepare(&a.output, a.force.force, &inputs)?;
+    let label = a.scenario.clone().unwrap_or_else(|| project.origin.clone());
+    let built = lamella::build::build_template(
+        &project.origin,
+        &project.text,
+        project.template,
+        &a.only,
+        a.quiet,
+    )?;
     target.write(&built.files)?;
     let r = &built.report;
     lamella::outln!(
         "{}: {} strips, {} slats, {} part types ({} pieces), {} sheets at {:.1} % utilization \
          ({:.1} % of the sheet-count bound), worst boundary deviation {:.4} mm, {} warnings, {} \
          files in {:.2} s -> {}",
-        a.scenario,
+        label,
         r.strips,
         r.slats,
         r.part_types,
@@ -303,6 +330,33 @@ pub fn run_build(a: BuildArgs) -> Result<(), CliError> {
             r.warnings.len(),
             r.warnings[0]
         )));
+    }
+    Ok(())
+}
+
+pub fn run_systems(a: SystemsArgs) -> Result<(), CliError> {
+    let systems = lamella_fabrication::system::builtin_systems();
+    if a.json {
+        let list: Vec<serde_json::Value> = systems
+            .iter()
+            .map(|s| {
+                serde_json::json!({
+                    "name": s.name,
+                    "title": s.title,
+                    "web_types": s.web_types.iter().map(|t| t.name()).collect::<Vec<_>>(),
+                })
+            })
+            .collect();
+        let text = serde_json::to_string_pretty(&list)
+            .map_err(|e| CliError::Failed(format!("systems: {e}")))?;
+        lamella::outln!("{text}");
+        return Ok(());
+    }
+    for s in &systems {
+        lamella::outln!("{:<24} {:<16} {}", s.name, s.types_list(), s.title);
+        if !s.description.is_empty() {
+            lamella::outln!("{:<24} {}", "", s.description);
+        }
     }
     Ok(())
 }

@@ -11,6 +11,7 @@ pub mod build;
 pub mod check;
 pub mod error;
 pub mod output;
+pub mod project;
 
 pub use lamella_exporters::{book, schedules, stripjson};
 pub use lamella_fabrication::{

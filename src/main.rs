@@ -41,6 +41,7 @@ fn main() -> ExitCode {
         Command::Refine(a) => run_refine(a),
         Command::Strips(a) => run_strips(a),
         Command::Build(a) => run_build(a),
+        Command::Systems(a) => run_systems(a),
     };
     match result {
         Ok(()) if output::stdout_failed() => ExitCode::from(3),

@@ -82,7 +82,7 @@ pub enum FabricationError {
     #[error(
         "web `{file}`: largest {kind} residual {measured:.3e} (at {at}) is above `web.max_residual` \
          = {limit:e} of the mean edge: run `lamella optimize {file} -o web.json` and build that, \
-         or set `polish = true` in [web] to polish it first"
+         or polish it first (`polish = true` in [web], `--polish` with `--web`)"
     )]
     ResidualAboveGate {
         file: String,

@@ -29,13 +29,25 @@ fn spec(key: &str, message: String) -> FabricationError {
 }
 
 /// `p` from the file's axes and unit to Lamella's (metres, z up), placed at `origin_m`.
-fn to_metres(p: &Vec3, f: &FileWeb, unit_m: f64) -> Vec3 {
+fn to_metres(p: &Vec3, f: &FileWeb, units: Units) -> Vec3 {
     let q = match f.up {
         UpAxis::Z => *p,
         // The file holds (x, z, −y): y = −file z, z = file y.
         UpAxis::Y => Vec3::new(p.x, -p.z, p.y),
     };
-    q * (unit_m * f.scale) + Vec3::from(f.origin_m)
+    let m = q.map(|v| units.to_metres(v));
+    let m = if f.scale == 1.0 { m } else { m * f.scale };
+    (m + Vec3::from(f.origin_m)).map(snap)
+}
+
+/// Grid (metres) user coordinates are snapped to: 2⁻³⁰ m, under a nanometre. The same web
+/// written in mm and in m reads back to doubles an ulp apart, and the strip fits turn an ulp
+/// into differences in the twelfth decimal of the cut files; on this grid both read to the
+/// same doubles, so they give the same package. Exact for coordinates within ±2²² m.
+const SNAP_M: f64 = 1.0 / (1u64 << 30) as f64;
+
+fn snap(v: f64) -> f64 {
+    (v / SNAP_M).round() * SNAP_M
 }
 
 /// Reads `f`, converts it, settles its families for `system` and checks it can be built: a
@@ -85,7 +97,7 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
     }
     let positions: Vec<Vec3> = raw
         .vertices()
-        .map(|(_, _, p)| to_metres(&p, f, units.metres()))
+        .map(|(_, _, p)| to_metres(&p, f, units))
         .collect();
     let mut web = raw.with_vertex_positions(&positions)?;
     let l = web.mean_edge_length();
@@ -224,12 +236,9 @@ fn settle(
     Ok(web)
 }
 
-/// `web` with the project's boundary planes recorded for its end cuts.
-fn with_boundary_planes(web: Web, f: &FileWeb) -> Result<Web, FabricationError> {
-    if f.boundary.is_empty() {
-        return Ok(web);
-    }
-    let mut crop = Crop::default();
+/// The project's boundary planes (`[[web.boundary]]`), normalized and labelled.
+pub fn boundary_planes(f: &FileWeb) -> Result<Vec<CropPlane>, FabricationError> {
+    let mut out = Vec::new();
     for (k, p) in f.boundary.iter().enumerate() {
         let n = Vec3::from(p.normal);
         if !(n.norm() > 0.0 && n.norm().is_finite()) || p.point_m.iter().any(|x| !x.is_finite()) {
@@ -239,7 +248,7 @@ fn with_boundary_planes(web: Web, f: &FileWeb) -> Result<Web, FabricationError> 
             ));
         }
         let n = n.normalize();
-        crop.boundaries.push(CropPlane {
+        out.push(CropPlane {
             point: p.point_m,
             normal: [n.x, n.y, n.z],
             label: if p.label.is_empty() {
@@ -249,5 +258,17 @@ fn with_boundary_planes(web: Web, f: &FileWeb) -> Result<Web, FabricationError> 
             },
         });
     }
+    Ok(out)
+}
+
+/// `web` with the project's boundary planes added to its crop's boundaries (where edge
+/// lamellas and supports look for them).
+fn with_boundary_planes(web: Web, f: &FileWeb) -> Result<Web, FabricationError> {
+    let planes = boundary_planes(f)?;
+    if planes.is_empty() {
+        return Ok(web);
+    }
+    let mut crop: Crop = web.crop().clone();
+    crop.boundaries.extend(planes);
     Ok(web.with_crop(crop))
 }

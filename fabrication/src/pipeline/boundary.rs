@@ -94,13 +94,14 @@ fn distance(pl: &CropPlane, p: &Vec3) -> f64 {
     (p - Vec3::from(pl.point)).dot(&n).abs()
 }
 
-/// The planes each line's slats end on, by strip ID: a project plane within `reach_m` of an
-/// end, else the web boundary's plane there. Every project plane must be taken by at least
-/// one strip end, or the project is refused naming it (it cuts nothing: wrong place or
-/// normal).
+/// The planes each line's slats end on, by strip ID: the nearest plane of `planes` (the
+/// web's crop, the project's boundary planes among them) within `reach_m` of an end, else
+/// the web boundary's plane there. Every project plane (`user`) must be taken by at least one
+/// strip end, or the project is refused naming it (it cuts nothing: wrong place or normal).
 pub fn end_planes(
     web: &Web,
     lines: &[(LamellaLine, String)],
+    planes: &[CropPlane],
     user: &[CropPlane],
     reach_m: f64,
 ) -> Result<BTreeMap<String, Vec<CropPlane>>, FabricationError> {
@@ -111,27 +112,28 @@ pub fn end_planes(
         if nodes.len() < 2 {
             continue;
         }
-        let ends = [
+        let tips = [
             (&nodes[0], nodes[1].position),
             (&nodes[nodes.len() - 1], nodes[nodes.len() - 2].position),
         ];
-        let mut planes = Vec::new();
-        for (end, inner) in ends {
-            let near = user
+        let mut ends = Vec::new();
+        for (end, inner) in tips {
+            let near = planes
                 .iter()
-                .enumerate()
-                .map(|(k, pl)| (k, distance(pl, &end.position)))
+                .map(|pl| (pl, distance(pl, &end.position)))
                 .filter(|(_, d)| *d <= reach_m)
                 .min_by(|a, b| a.1.total_cmp(&b.1));
             match near {
-                Some((k, _)) => {
-                    used[k] = true;
-                    planes.push(user[k].clone());
+                Some((pl, _)) => {
+                    if let Some(k) = user.iter().position(|u| u == pl) {
+                        used[k] = true;
+                    }
+                    ends.push(pl.clone());
                 }
-                None => planes.extend(boundary_plane(web, end, &inner)),
+                None => ends.extend(boundary_plane(web, end, &inner)),
             }
         }
-        out.insert(id.clone(), planes);
+        out.insert(id.clone(), ends);
     }
     if let Some(k) = used.iter().position(|u| !u) {
         return Err(FabricationError::Spec(format!(

@@ -429,7 +429,11 @@ pub fn strips_and_slats(
     let missing_edges = edges.missing;
     let mut end_planes = edges.end_planes;
     if sw.boundary_cuts {
-        end_planes.extend(boundary::end_planes(web, &lines, &planes, reach)?);
+        let user = match t.and_then(|t| t.web.file()) {
+            Some(f) => crate::userweb::boundary_planes(f)?,
+            None => Vec::new(),
+        };
+        end_planes.extend(boundary::end_planes(web, &lines, &planes, &user, reach)?);
     }
     let edge_ids: std::collections::BTreeSet<String> =
         edges.lines.iter().map(|(_, id)| id.clone()).collect();

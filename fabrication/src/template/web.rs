@@ -93,6 +93,18 @@ pub enum Units {
 }
 
 impl Units {
+    /// `v` in this unit as metres. Millimetres and centimetres divide by 1000 and 100 (one
+    /// correctly rounded step), so a web written in mm reads back to the same doubles as the
+    /// same decimals written in metres, where multiplying by the inexact 0.001 would not.
+    pub fn to_metres(self, v: f64) -> f64 {
+        match self {
+            Units::Metre => v,
+            Units::Centimetre => v / 100.0,
+            Units::Millimetre => v / 1000.0,
+            Units::Inch => v * 0.0254,
+        }
+    }
+
     /// Metres per unit.
     pub fn metres(self) -> f64 {
         match self {
