@@ -464,13 +464,16 @@ fn web_line(t: &Template, set: &StripSet) -> String {
     let n = set.web.vertex_count();
     match t.web.file() {
         Some(f) => format!(
-            "{n} vertices, {} read from {}{}",
+            "{} from {} ({n} vertices in the strip web{})",
             set.web
                 .web_type()
                 .map_or("untyped", lamella_core::WebType::name),
             f.file,
-            f.units
-                .map_or(String::new(), |u| format!(" ({})", u.name()))
+            if set.web.refinement().is_some() {
+                ", refined 2 × 2"
+            } else {
+                ""
+            }
         ),
         None => format!("{n} vertices"),
     }
@@ -486,7 +489,7 @@ fn web_file_json(t: &Template) -> Result<serde_json::Value, CliError> {
     Ok(json!({
         "path": f.file,
         "sha256": sha256_hex(&bytes),
-        "units": f.units.map(|u| u.name()),
+        "units": f.units.map_or("m", |u| u.name()),
         "scale": f.scale,
     }))
 }

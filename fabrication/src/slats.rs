@@ -89,7 +89,20 @@ pub struct EndCut {
     /// What the cut follows: `"node"` (square cut at a segment joint), `"square"`, or the label
     /// of the crop plane.
     pub along: String,
+    /// The plane (label) and angle (degrees from square) a cut near this end would have had
+    /// when it was too steep to cut along (beyond [`MAX_END_CUT_DEG`], short of a plane the
+    /// slat runs along) and the end is cut square instead: its corners then miss the plane by
+    /// up to half the width times its tangent.
+    pub too_steep: Option<(String, f64)>,
 }
+
+/// Steepest end cut (degrees from square) made along a plane: beyond it the slat end would be
+/// a sliver.
+pub const MAX_END_CUT_DEG: f64 = 75.0;
+
+/// A plane nearer than this to parallel with the slat (degrees from square) is one it runs
+/// along (a side plane under a meridian), not one it ends on.
+const ALONG_PLANE_DEG: f64 = 85.0;
 
 /// One unrolled slat.
 #[derive(Debug, Clone, PartialEq)]
@@ -194,6 +207,7 @@ fn end_cut(
         end,
         angle_deg: 0.0,
         along: along.into(),
+        too_steep: None,
     };
     if at_joint {
         return square("node");
@@ -215,18 +229,26 @@ fn end_cut(
     } else if ang <= -90.0 {
         ang += 180.0;
     }
-    // Keep the cut honest: beyond 75° the slat end would be a sliver.
-    if ang.abs() > 75.0 {
+    let along = if pl.label.is_empty() {
+        "crop plane".to_string()
+    } else {
+        pl.label.clone()
+    };
+    // Keep the cut honest: beyond the limit the slat end would be a sliver.
+    if ang.abs() > ALONG_PLANE_DEG {
         return square("square");
+    }
+    if ang.abs() > MAX_END_CUT_DEG {
+        return EndCut {
+            too_steep: Some((along.clone(), ang)),
+            ..square(&format!("square (too steep along {along})"))
+        };
     }
     EndCut {
         end,
         angle_deg: ang,
-        along: if pl.label.is_empty() {
-            "crop plane".into()
-        } else {
-            pl.label.clone()
-        },
+        along,
+        too_steep: None,
     }
 }
 

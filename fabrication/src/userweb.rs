@@ -114,6 +114,15 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
             ),
         ));
     }
+    notes.insert(
+        0,
+        format!(
+            "web `{shown}`: {} vertices read in {} (× {}), mean edge {l:.4} m",
+            web.vertex_count(),
+            units.name(),
+            f.scale
+        ),
+    );
     web = settle(web, f, system, &shown, &mut notes)?;
     let fams = web.families();
     let report = residuals(&web, &fams)?;

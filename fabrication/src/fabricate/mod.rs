@@ -301,10 +301,40 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
         // The overhang holds a joint's blocks or a hole's edge distance: a slat end with no
         // feature (an edge lamella cut on a neighbouring boundary) ends where its strip does.
         let bare = |s_mm: f64| slat.features.iter().all(|f| (f.s_mm - s_mm).abs() > 1e-3);
+        // A G slat's end hole keeps the clear distance of a square end at right angles to an
+        // angled cut: its overhang along the axis grows by 1 / cos θ.
+        let reach = |k: usize| {
+            let cos = slat.end_cuts[k].angle_deg.to_radians().cos();
+            if is_a || !(cos > 0.0) {
+                overhang
+            } else {
+                overhang / cos
+            }
+        };
         let overhang = [
-            if bare(0.0) { 0.0 } else { overhang },
-            if bare(slat.length_mm) { 0.0 } else { overhang },
+            if bare(0.0) { 0.0 } else { reach(0) },
+            if bare(slat.length_mm) { 0.0 } else { reach(1) },
         ];
+        // Ends planned on a plane (the web's boundary, an edge lamella's neighbour) that could
+        // not be cut along it.
+        let planned = set.end_planes.get(&slat.strip);
+        for c in &slat.end_cuts {
+            let Some((plane, deg)) = &c.too_steep else {
+                continue;
+            };
+            if planned.is_some_and(|ps| ps.iter().any(|p| &p.label == plane)) {
+                let deg = *deg;
+                warnings.push(format!(
+                    "slat {}: its {} end meets the plane it ends on at {deg:.1}° from square, \
+                     too steep to cut along (more than {}°): it is cut square, and its corners \
+                     miss the plane by up to {:.0} mm",
+                    slat.id,
+                    c.end,
+                    crate::slats::MAX_END_CUT_DEG,
+                    0.5 * slat.width_mm * deg.to_radians().tan().abs()
+                ));
+            }
+        }
         let total = slat.length_mm + overhang[0] + overhang[1];
         let cuts = if t.stock.allow_splice {
             split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {

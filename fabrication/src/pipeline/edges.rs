@@ -98,6 +98,7 @@ pub(super) fn edge_lines(
             );
         }
         let before = out.lines.len();
+        let no_planes = planes.is_empty();
         for (pl, kind, edge) in planes {
             let id = format!("{}-E-{:03}", t.scenario.id_prefix, out.lines.len() + 1);
             let (extra, ends, short) = match (edge, top) {
@@ -129,7 +130,14 @@ pub(super) fn edge_lines(
                 out.lines.push((line, id));
             }
         }
-        if out.lines.len() == before {
+        if out.lines.len() == before && no_planes {
+            // A user's web has no generator planes: say what would give it an edge lamella.
+            out.missing.push(format!(
+                "edge lamella along the {label} edge not built: the web has no boundary plane \
+                 labelled `{label}` (give one as [[web.boundary]] with label = \"{label}\"); \
+                 the outermost lamellas of each family form its edge"
+            ));
+        } else if out.lines.len() == before {
             out.missing.push(format!(
                 "edge lamella along the {label} edge not built: fewer than three web nodes or \
                  lamella ends lie on any of its planes"

@@ -1,0 +1,172 @@
+//! Issue 15 on the real webs: published webs from other optimizers become whole packages that
+//! the outside readers accept. `#[ignore]`d because they need the real webs and the validators;
+//! `scripts/test.sh` runs them.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::outputs::{check_cut_files, check_documents, check_gltf, check_step};
+use common::{code, lamella, stderr, webs_dir};
+use lamella_core::Family;
+use lamella_core::load::{TypeRequest, load_web};
+
+fn manifest(out: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
+        .expect("json")
+}
+
+fn run(args: &[&str]) {
+    let o = lamella(args);
+    assert_eq!(code(&o), 0, "{args:?}: {}", stderr(&o));
+}
+
+/// A project for `web` (in the webs folder) with the bamboo system, scaled ×7 (the published
+/// propagation web's mean edge of 0.057 becomes 0.40 m) and polished.
+fn propagation_project(dir: &Path, web: &str, units: &str, up: &str) -> PathBuf {
+    let p = dir.join(format!("{units}.toml"));
+    let file = webs_dir().join(web);
+    std::fs::write(
+        &p,
+        format!(
+            "[project]\nname = \"propagation\"\ntitle = \"Propagation AAG web\"\n\
+             id_prefix = \"P\"\n\n[web]\nfile = {:?}\nunits = \"{units}\"\nup = \"{up}\"\n\
+             scale = 7.0\npolish = true\n\n[system]\nname = \"bamboo-double-lamella\"\n",
+            file.to_str().expect("utf8")
+        ),
+    )
+    .expect("write");
+    p
+}
+
+/// Nodes of an AAG web whose A-net is u and the anti-diagonal: the vertices in at least one
+/// quad of that lattice (corners p, p + u, p + anti, p + u + anti), counted from the grid.
+fn a_net_nodes(obj: &Path) -> usize {
+    let web = load_web(obj, TypeRequest::Auto).expect("web").web;
+    let f = web.families();
+    assert_eq!(f.get(Family::U), Some(lamella_core::Role::A));
+    assert_eq!(f.get(Family::Anti), Some(lamella_core::Role::A));
+    let has = |i: i64, j: i64| i >= 0 && j >= 0 && web.position(i as usize, j as usize).is_some();
+    let quad =
+        |i: i64, j: i64| has(i, j) && has(i + 1, j) && has(i + 1, j + 1) && has(i + 2, j + 1);
+    web.vertices()
+        .filter(|&(i, j, _)| {
+            let (i, j) = (i as i64, j as i64);
+            quad(i, j) || quad(i - 1, j) || quad(i - 1, j - 1) || quad(i - 2, j - 1)
+        })
+        .count()
+}
+
+#[test]
+#[ignore = "needs the real webs and the validators that scripts/test.sh installs"]
+fn the_published_propagation_web_builds_with_the_bamboo_system() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let project = propagation_project(dir.path(), "propagation-aag-42x36.obj", "m", "z");
+    let out = dir.path().join("o");
+    // STEP is left out here: 190 MB for this web (issue 14 tracks the STEP size); the
+    // A-net web below is read by OCCT.
+    run(&[
+        "build",
+        project.to_str().expect("utf8"),
+        "-o",
+        out.to_str().expect("utf8"),
+        "--only",
+        "json,csv,dxf,svg,pdf,glb",
+        "--quiet",
+    ]);
+    let m = manifest(&out);
+    let nodes = a_net_nodes(&webs_dir().join("propagation-aag-42x36.obj"));
+    assert_eq!(m["counts"]["nodes"], nodes as u64, "nodes of the A-net");
+    let slats: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("slats.json")).expect("slats"))
+            .expect("json");
+    let mut ends = 0;
+    for s in slats["slats"].as_array().expect("slats") {
+        for c in s["end_cuts"].as_array().expect("cuts") {
+            let along = c["along"].as_str().unwrap_or("");
+            assert!(along.starts_with("web boundary at N"), "{}: {c}", s["id"]);
+            ends += 1;
+        }
+    }
+    assert!(ends >= 2 * 150, "{ends} ends judged");
+    check_cut_files(&out, 10.0);
+    check_documents(&out);
+    check_gltf(&out, "P");
+}
+
+#[test]
+#[ignore = "needs the real webs (scripts/test.sh sets LAMELLA_WEBS_DIR)"]
+fn the_rhino_export_in_mm_with_y_up_builds_the_same_package_as_the_original() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let build = |web: &str, units: &str, up: &str| {
+        let project = propagation_project(dir.path(), web, units, up);
+        let out = dir.path().join(format!("o-{units}"));
+        run(&[
+            "build",
+            project.to_str().expect("utf8"),
+            "-o",
+            out.to_str().expect("utf8"),
+            "--only",
+            "json,csv,dxf",
+            "--quiet",
+        ]);
+        manifest(&out)
+    };
+    let a = build("propagation-aag-42x36.obj", "m", "z");
+    let b = build("rhino-style-mm-yup-propagation-aag.obj", "mm", "y");
+    let files = |m: &serde_json::Value| -> Vec<(String, String)> {
+        m["files"]
+            .as_array()
+            .expect("files")
+            .iter()
+            .map(|f| (f["path"].to_string(), f["sha256"].to_string()))
+            .collect()
+    };
+    let (fa, fb) = (files(&a), files(&b));
+    assert!(fa.len() > 1000, "{} files compared", fa.len());
+    let differ: Vec<&(String, String)> = fa.iter().filter(|f| !fb.contains(f)).collect();
+    assert!(
+        differ.is_empty(),
+        "{} of {} files differ, first {:?}",
+        differ.len(),
+        fa.len(),
+        differ.first()
+    );
+    assert_eq!(fa.len(), fb.len());
+    assert_ne!(a["web_file"]["sha256"], b["web_file"]["sha256"]);
+}
+
+#[test]
+#[ignore = "needs the real webs and the validators that scripts/test.sh installs"]
+fn the_published_a_net_optimized_to_aag_builds_and_passes_the_readers() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = dir.path().join("aag.json");
+    let anet = webs_dir().join("dos-anet-21x21.obj");
+    run(&[
+        "optimize",
+        anet.to_str().expect("utf8"),
+        "--type",
+        "AAG",
+        "-o",
+        web.to_str().expect("utf8"),
+    ]);
+    let out = dir.path().join("o");
+    run(&[
+        "build",
+        "--web",
+        web.to_str().expect("utf8"),
+        "--system",
+        "bamboo-double-lamella",
+        "-o",
+        out.to_str().expect("utf8"),
+        "--quiet",
+    ]);
+    let m = manifest(&out);
+    // Every vertex of the 21 × 21 A-net is a node: its A-net is the grid itself.
+    assert_eq!(m["counts"]["nodes"], 441);
+    assert_eq!(m["system"], "bamboo-double-lamella");
+    check_cut_files(&out, 10.0);
+    check_documents(&out);
+    check_gltf(&out, "W");
+    check_step(&out);
+}
