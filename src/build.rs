@@ -265,6 +265,14 @@ pub fn build_template(
     }
     let (utilization, lower_bound_ratio) = utilization_and_bound(&fab, &sheets);
     let mut warnings = fab.warnings.clone();
+    let stresses = lamella_fabrication::feasibility::slat_stresses(&t, &set);
+    warnings.extend(lamella_fabrication::feasibility::stress_warnings(&stresses));
+    if want("csv") {
+        files.insert(
+            "schedules/slat_stresses.csv".into(),
+            lamella_exporters::schedules::stress_csv(&stresses),
+        );
+    }
     for s in &set.strips {
         for w in &s.warnings {
             warnings.push(format!("strip {}: {}", s.id, w.message));

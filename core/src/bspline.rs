@@ -222,7 +222,11 @@ impl BSpline {
     /// is nearly polynomial; where it swings (a short span bending sharply, a curve that stops
     /// and turns back) a single rule was off by up to 0.2 %.
     pub fn arc_length(&self, a: f64, b: f64) -> f64 {
-        if b <= a {
+        // An empty interval: `b <= a` alone recursed without end on `a == b` (and on NaN).
+        if !(b != a) {
+            return 0.0;
+        }
+        if b < a {
             return -self.arc_length(b, a);
         }
         let mut cuts = vec![a];

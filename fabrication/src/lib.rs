@@ -37,6 +37,7 @@
 pub mod assembly;
 pub mod edit;
 pub mod fabricate;
+pub mod feasibility;
 pub mod font;
 pub mod hardware;
 pub mod model3d;

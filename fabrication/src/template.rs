@@ -109,6 +109,14 @@ pub struct Material {
     /// Young's modulus (GPa), needed for bending checks.
     #[serde(default)]
     pub youngs_modulus_gpa: Option<f64>,
+    /// Shear modulus (GPa) for the twist of a slat; omitted: E / 2.6 for a metal, no shear
+    /// figure for a grained material.
+    #[serde(default)]
+    pub shear_modulus_gpa: Option<f64>,
+    /// Stress (MPa) a slat may take from being bent onto its strip; above it the build warns,
+    /// naming the slat (see `feasibility`). Omitted: the stresses are reported, not judged.
+    #[serde(default)]
+    pub strength_mpa: Option<f64>,
 }
 
 /// A rectangular cross-section cut from a material.

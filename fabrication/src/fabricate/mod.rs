@@ -302,13 +302,14 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
         // feature (an edge lamella cut on a neighbouring boundary) ends where its strip does.
         let bare = |s_mm: f64| slat.features.iter().all(|f| (f.s_mm - s_mm).abs() > 1e-3);
         // A G slat's end hole keeps the clear distance of a square end at right angles to an
-        // angled cut: its overhang along the axis grows by 1 / cos θ.
+        // angled cut (the overhang along the axis grows by 1 / cos θ), and the cut's far corner
+        // stays a hole's width beyond the hole's cross-section.
         let reach = |k: usize| {
-            let cos = slat.end_cuts[k].angle_deg.to_radians().cos();
-            if is_a || !(cos > 0.0) {
+            let ang = slat.end_cuts[k].angle_deg.to_radians();
+            if is_a || !(ang.cos() > 0.0) {
                 overhang
             } else {
-                overhang / cos
+                (overhang / ang.cos()).max(0.5 * slat.width_mm * ang.tan().abs() + g_hole_d)
             }
         };
         let overhang = [

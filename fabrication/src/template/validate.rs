@@ -121,6 +121,12 @@ impl Template {
             if let Some(e) = m.youngs_modulus_gpa {
                 positive(&key("youngs_modulus_gpa"), e, 1500.0, " GPa")?;
             }
+            if let Some(g) = m.shear_modulus_gpa {
+                positive(&key("shear_modulus_gpa"), g, 1000.0, " GPa")?;
+            }
+            if let Some(f) = m.strength_mpa {
+                positive(&key("strength_mpa"), f, 10_000.0, " MPa")?;
+            }
         }
         let material = |key: &str, name: &str| known(key, name, "material", &self.materials);
         for (name, s) in &self.sections {

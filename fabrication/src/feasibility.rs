@@ -1,0 +1,255 @@
+//! Can each slat be bent onto its strip? The stresses of forcing a straight, flat slat through
+//! its node axes, measured along the whole slat (not only at the nodes), before anything is cut.
+//!
+//! The slat's plane is the one the node axes fix: it holds the curve's tangent and the web
+//! normal (a standing A slat) or is normal to the web normal (a lying G slat); between nodes the
+//! node axes turn evenly with arc length. Along the curve, with `t` the tangent,
+//! `w` the width direction in the slat's plane and `a = w × t` the plane's normal:
+//!
+//! * weak-axis bending: curvature `κ_w = t′ · a`, stress `E · h/2 · κ_w` (h the thickness);
+//! * twist: the plane's rotation about the curve `θ′ = w′ · a` (the geodesic torsion of the
+//!   node-axis frame, not the Frenet torsion, which blows up where an A curve inflects), with
+//!   the shear `G · h · θ′` and the edge stress of a wide twisted strip `E · θ′² · b² / 12`
+//!   (b the width: the edges are stretched along the longer helices);
+//! * in-plane (strong-axis) curvature `κ_s = t′ · w`, which a flat slat cannot follow: its
+//!   stress `E · b/2 · κ_s` says how far the strip curve is from one a real slat takes.
+//!
+//! Units: metres and 1/m along the curve, MPa for stresses, mm in the schedule.
+
+use lamella_core::Vec3;
+use lamella_core::strips::Strip;
+
+use crate::pipeline::StripSet;
+use crate::slats::Slat;
+use crate::template::{MaterialKind, Template};
+
+/// Samples along a slat: enough to see a node span's curvature several times over.
+const SAMPLES_PER_SPAN: usize = 24;
+
+/// The bending figures of one slat.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SlatStress {
+    pub slat: String,
+    pub material: String,
+    /// Weak-axis bending: largest curvature (1/m), where (mm along the slat), stress (MPa).
+    pub weak_curvature_per_m: f64,
+    pub weak_at_mm: f64,
+    pub bending_mpa: f64,
+    /// Largest twist rate (rad/m), where, and the shear and edge stresses it gives (MPa; shear
+    /// `None` without a shear modulus for a grained material).
+    pub twist_per_m: f64,
+    pub twist_at_mm: f64,
+    pub shear_mpa: Option<f64>,
+    pub edge_mpa: f64,
+    /// Largest bending plus edge stress and its von Mises combination with the shear (MPa).
+    pub combined_mpa: f64,
+    pub von_mises_mpa: f64,
+    /// Largest in-plane curvature (1/m) and the strong-axis stress following it would take.
+    pub in_plane_curvature_per_m: f64,
+    pub in_plane_mpa: f64,
+    /// The material's strength (MPa), when the system gives one.
+    pub strength_mpa: Option<f64>,
+}
+
+impl SlatStress {
+    /// Von Mises stress over strength (`None` without a strength).
+    pub fn utilisation(&self) -> Option<f64> {
+        self.strength_mpa.map(|s| self.von_mises_mpa / s)
+    }
+}
+
+/// The node axis at `t`: the web normals of the span's two nodes, turned into each other at a
+/// constant rate per arc length (a slat twists evenly between two bolts; interpolating by the
+/// curve parameter instead put a 17 % peak into the twist of a helix, whose rate is constant).
+fn node_axis(strip: &Strip, t: f64) -> Vec3 {
+    let u = &strip.curve.node_params;
+    let k = u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1;
+    // The share of the span's arc length up to `t`, from the chords either side of it: a span
+    // between two nodes bends little, so the chords sum to its arc length within a fraction of
+    // a per cent, and the weight is exact at both nodes.
+    let c = &strip.curve.spline;
+    let p = c.point(t.clamp(u[k], u[k + 1]));
+    let (before, after) = ((p - c.point(u[k])).norm(), (c.point(u[k + 1]) - p).norm());
+    let w = if before + after > 0.0 {
+        before / (before + after)
+    } else {
+        0.0
+    };
+    let (a, b) = (
+        strip.line.nodes[k].normal.normalize(),
+        strip.line.nodes[k + 1].normal.normalize(),
+    );
+    let angle = a.dot(&b).clamp(-1.0, 1.0).acos();
+    if angle < 1e-9 {
+        return (a * (1.0 - w) + b * w).normalize();
+    }
+    // Spherical interpolation: equal angles for equal arc lengths.
+    ((a * ((1.0 - w) * angle).sin() + b * (w * angle).sin()) / angle.sin()).normalize()
+}
+
+/// Tangent, width direction and plane normal of the slat at `t`, and the curve's speed.
+fn frame(strip: &Strip, t: f64) -> Option<(Vec3, Vec3, Vec3, f64)> {
+    let d = strip.curve.spline.derivs(t, false);
+    let speed = d[1].norm();
+    if !(speed > 0.0) {
+        return None;
+    }
+    let tt = d[1] / speed;
+    let n = node_axis(strip, t);
+    let np = (n - tt * n.dot(&tt)).try_normalize(1e-12)?;
+    let w = if strip.line.role == lamella_core::Role::A {
+        np
+    } else {
+        np.cross(&tt)
+    };
+    Some((tt, w, w.cross(&tt), speed))
+}
+
+/// The figures of `slat` (on `strip`), with `e_mpa` and `g_mpa` the material's moduli.
+fn measure(strip: &Strip, slat: &Slat, e_mpa: f64, g_mpa: Option<f64>) -> Option<SlatStress> {
+    let (t0, t1) = (slat.t_start, slat.t_end);
+    // The node spans this slat covers (one for a facade segment, all for a roof slat).
+    let spans = strip
+        .curve
+        .node_params
+        .windows(2)
+        .filter(|w| w[1] > t0 && w[0] < t1)
+        .count()
+        .max(1);
+    let n = SAMPLES_PER_SPAN * spans;
+    let (h, b) = (slat.thickness_mm * 1e-3, slat.width_mm * 1e-3);
+    let mut out = SlatStress {
+        slat: slat.id.clone(),
+        material: String::new(),
+        weak_curvature_per_m: 0.0,
+        weak_at_mm: 0.0,
+        bending_mpa: 0.0,
+        twist_per_m: 0.0,
+        twist_at_mm: 0.0,
+        shear_mpa: None,
+        edge_mpa: 0.0,
+        combined_mpa: 0.0,
+        von_mises_mpa: 0.0,
+        in_plane_curvature_per_m: 0.0,
+        in_plane_mpa: 0.0,
+        strength_mpa: None,
+    };
+    let (mut s_m, mut last) = (0.0, None::<(f64, Vec3)>);
+    for k in 0..=n {
+        let t = t0 + (t1 - t0) * k as f64 / n as f64;
+        // Central differences over a small parameter step, inside the slat.
+        let dt = 1e-4 * (t1 - t0) / spans as f64;
+        let (ta, tb) = ((t - dt).max(t0), (t + dt).min(t1));
+        let (Some((t_a, w_a, _, _)), Some((t_b, w_b, _, _)), Some((_, w, a, speed))) =
+            (frame(strip, ta), frame(strip, tb), frame(strip, t))
+        else {
+            continue;
+        };
+        let p = strip.curve.spline.point(t);
+        if let Some((_, q)) = last {
+            s_m += (p - q).norm();
+        }
+        last = Some((t, p));
+        let ds = speed * (tb - ta);
+        if !(ds > 0.0) {
+            continue;
+        }
+        let dtan = (t_b - t_a) / ds;
+        let dw = (w_b - w_a) / ds;
+        let (kw, ks, tw) = (dtan.dot(&a).abs(), dtan.dot(&w).abs(), dw.dot(&a).abs());
+        let at_mm = s_m * 1e3;
+        if kw > out.weak_curvature_per_m {
+            out.weak_curvature_per_m = kw;
+            out.weak_at_mm = at_mm;
+        }
+        if tw > out.twist_per_m {
+            out.twist_per_m = tw;
+            out.twist_at_mm = at_mm;
+        }
+        out.in_plane_curvature_per_m = out.in_plane_curvature_per_m.max(ks);
+        let bending = e_mpa * 0.5 * h * kw;
+        let edge = e_mpa * tw * tw * b * b / 12.0;
+        let shear = g_mpa.map(|g| g * h * tw);
+        let combined = bending + edge;
+        let vm = (combined * combined + 3.0 * shear.unwrap_or(0.0).powi(2)).sqrt();
+        out.bending_mpa = out.bending_mpa.max(bending);
+        out.edge_mpa = out.edge_mpa.max(edge);
+        out.shear_mpa = match (out.shear_mpa, shear) {
+            (Some(x), Some(y)) => Some(x.max(y)),
+            (x, y) => x.or(y),
+        };
+        out.combined_mpa = out.combined_mpa.max(combined);
+        out.von_mises_mpa = out.von_mises_mpa.max(vm);
+    }
+    out.in_plane_mpa = e_mpa * 0.5 * b * out.in_plane_curvature_per_m;
+    out.weak_curvature_per_m.is_finite().then_some(out)
+}
+
+/// The figures of every slat bent onto its strip (the facade's mullions are straight pieces
+/// cut between nodes, and are left out), in slat order. Slats of a material without a Young's
+/// modulus are left out too: there is nothing to compute them with.
+pub fn slat_stresses(t: &Template, set: &StripSet) -> Vec<SlatStress> {
+    let mut out = Vec::new();
+    for slat in &set.slats {
+        let is_a = slat.role.is_a();
+        if !is_a && t.lamellas.a.segment_at_nodes {
+            continue;
+        }
+        let section = if is_a {
+            &t.lamellas.a.section
+        } else {
+            &t.lamellas.g.section
+        };
+        let Some(mat_name) = t.sections.get(section).map(|s| s.material.clone()) else {
+            continue;
+        };
+        let Some(m) = t.materials.get(&mat_name) else {
+            continue;
+        };
+        let Some(e_gpa) = m.youngs_modulus_gpa else {
+            continue;
+        };
+        // An isotropic metal's shear modulus follows from E (ν = 0.3); a grained one's does not.
+        let g_gpa = m.shear_modulus_gpa.or(match m.kind {
+            MaterialKind::Steel | MaterialKind::Aluminium => Some(e_gpa / 2.6),
+            _ => None,
+        });
+        let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
+            continue;
+        };
+        if let Some(mut s) = measure(strip, slat, e_gpa * 1e3, g_gpa.map(|g| g * 1e3)) {
+            s.material = mat_name.clone();
+            s.strength_mpa = m.strength_mpa;
+            out.push(s);
+        }
+    }
+    out
+}
+
+/// Warnings for the slats over their material's strength: one line per slat, naming the worst
+/// place (mm from the slat's start). The in-plane figure is reported, not judged: it is
+/// measured against the node axes interpolated between nodes, which the strip model uses but
+/// a real slat need not follow, so it is not yet a figure to refuse a slat on.
+pub fn stress_warnings(stresses: &[SlatStress]) -> Vec<String> {
+    let mut out = Vec::new();
+    for s in stresses {
+        let Some(limit) = s.strength_mpa else {
+            continue;
+        };
+        if s.von_mises_mpa > limit {
+            out.push(format!(
+                "slat {}: bending it onto its strip takes {:.0} MPa (von Mises; weak-axis \
+                 bending {:.0} MPa at {:.0} mm, twist {:.2} rad/m at {:.0} mm), over the \
+                 {limit:.0} MPa of {}",
+                s.slat,
+                s.von_mises_mpa,
+                s.bending_mpa,
+                s.weak_at_mm,
+                s.twist_per_m,
+                s.twist_at_mm,
+                s.material
+            ));
+        }
+    }
+    out
+}

@@ -1,0 +1,109 @@
+//! Issue 15, item 4: the stress of bending each slat onto its strip, checked against closed
+//! forms (helices on a cylinder) and against the figures measured independently on the shipped
+//! packages.
+
+use lamella::pipeline::{StripWeb, strip_web, strips_and_slats};
+use lamella::scenario::load_template;
+use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
+use lamella_fabrication::feasibility::slat_stresses;
+
+/// On a cylinder of radius R a helix at angle φ to the circles has normal curvature cos²φ / R
+/// and geodesic torsion sin φ cos φ / R; a lying slat along it bends about its weak axis by the
+/// first and twists by the second. The rulings are straight and keep their normal: neither.
+#[test]
+fn lying_slats_on_cylinder_helices_bend_and_twist_as_the_closed_forms_say() {
+    let (r, step) = (5.0, 0.4);
+    let web = cylinder_agg(&CylinderAggOptions {
+        radius_m: r,
+        arc_step_m: step,
+        height_step_m: step,
+        rows: 12,
+        cols: 12,
+    })
+    .expect("cylinder");
+    let t = load_template("bamboo-roof").expect("template");
+    let mut set =
+        strips_and_slats(&StripWeb::from(web), Some(&t), &Default::default()).expect("strips");
+    // The exact cylinder normals at the nodes: the web's own are one-sided estimates at the
+    // boundary, where they add up to 17 % to an end span's twist.
+    for strip in &mut set.strips {
+        for p in &mut strip.line.nodes {
+            let exact = lamella_core::Vec3::new(p.position.x, p.position.y, 0.0).normalize();
+            p.normal = if exact.dot(&p.normal) < 0.0 {
+                -exact
+            } else {
+                exact
+            };
+        }
+    }
+    let stresses = slat_stresses(&t, &set);
+    let phi: f64 = std::f64::consts::FRAC_PI_4; // equal arc and height steps
+    let (kn, tg) = (phi.cos().powi(2) / r, phi.sin() * phi.cos() / r);
+    let (e_mpa, h_m, b_m) = (11_000.0, 0.008, 0.08);
+    let mut helices = 0;
+    let mut rulings = 0;
+    for s in &stresses {
+        let slat = set.slats.iter().find(|x| x.id == s.slat).expect("slat");
+        if slat.role.is_a() {
+            assert!(s.weak_curvature_per_m < 1e-6, "{s:?}");
+            assert!(s.twist_per_m < 1e-6, "{s:?}");
+            rulings += 1;
+            continue;
+        }
+        assert!(
+            (s.weak_curvature_per_m - kn).abs() <= 0.03 * kn,
+            "{}: κ {} against {kn}",
+            s.slat,
+            s.weak_curvature_per_m
+        );
+        assert!(
+            (s.twist_per_m - tg).abs() <= 0.03 * tg,
+            "{}: twist {} against {tg}",
+            s.slat,
+            s.twist_per_m
+        );
+        let bending = e_mpa * 0.5 * h_m * kn;
+        assert!((s.bending_mpa - bending).abs() <= 0.03 * bending, "{s:?}");
+        let edge = e_mpa * tg * tg * b_m * b_m / 12.0;
+        assert!((s.edge_mpa - edge).abs() <= 0.07 * edge, "{s:?}");
+        // A helix lies on the cylinder: nothing in the slat's own plane but the error of the
+        // node axes interpolated linearly between nodes (6 % of κ here, 0.057 rad apart).
+        assert!(s.in_plane_curvature_per_m < 0.08 * kn, "{s:?}");
+        helices += 1;
+    }
+    assert!(
+        helices >= 10 && rulings >= 5,
+        "{helices} helices, {rulings} rulings"
+    );
+}
+
+/// The shipped packages against the figures measured independently of this code (issue 15):
+/// roof slats about 42 MPa, the facade's 200 × 5 steel beam strips about 183 MPa in bending.
+#[test]
+fn the_scenarios_take_the_stresses_measured_independently() {
+    let roof = load_template("bamboo-roof").expect("roof");
+    let set = strips_and_slats(
+        &strip_web(&roof).expect("web"),
+        Some(&roof),
+        &Default::default(),
+    )
+    .expect("strips");
+    let s = slat_stresses(&roof, &set);
+    assert_eq!(s.len(), set.slats.len(), "every roof slat is judged");
+    let vm = s.iter().map(|x| x.von_mises_mpa).fold(0.0, f64::max);
+    assert!((38.0..=46.0).contains(&vm), "roof {vm} MPa");
+    assert!(s.iter().all(|x| x.utilisation().is_some_and(|u| u < 1.0)));
+
+    let facade = load_template("steel-glass-facade").expect("facade");
+    let set = strips_and_slats(
+        &strip_web(&facade).expect("web"),
+        Some(&facade),
+        &Default::default(),
+    )
+    .expect("strips");
+    let s = slat_stresses(&facade, &set);
+    let beams = set.slats.iter().filter(|x| x.role.is_a()).count();
+    assert_eq!(s.len(), beams, "every beam strip is judged, no mullion");
+    let bending = s.iter().map(|x| x.bending_mpa).fold(0.0, f64::max);
+    assert!((175.0..=191.0).contains(&bending), "facade {bending} MPa");
+}
