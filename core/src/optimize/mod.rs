@@ -14,6 +14,7 @@ mod options;
 mod pick;
 mod problem;
 mod rows;
+mod step;
 
 use std::time::Instant;
 
@@ -24,6 +25,18 @@ use crate::web::Web;
 use normal::NormalSystem;
 use problem::Problem;
 use rows::Class;
+use step::{Damping, MU_MAX, PhaseWeights, RHO_REJECT, merit, predicted_decrease, pull_energy};
+
+/// Rejected steps in one iteration after which the gain-ratio control gives up.
+const MAX_REJECTED: usize = 10;
+/// Constraint max (relative) at which a web whose steps no longer gain counts as done.
+const STALLED_DONE: f64 = 1e-9;
+
+/// Why a step was not taken.
+enum Rejected {
+    Fold(String),
+    NoDecrease(f64),
+}
 
 pub use boundary::{MIN_PLANE_NODES, ON_PLANE_REL, boundary_planes, bounding_box_diagonal};
 pub use edits::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
@@ -101,6 +114,19 @@ pub fn optimize(
     let mut released = false;
     // The best anchored polishing iterate: (constraint max, variables).
     let mut best = (f64::INFINITY, Vec::new());
+    // AGG webs and G-nets keep the ε schedule: on 30 noisy cylindrical AGG webs (0.1–3 %
+    // noise) the gain ratio converged 21 near the input, the schedule 23; the gain ratio's
+    // misses crept at ~1e-9 at the iteration cap.
+    let tr_allowed = opts.trust_region && families.with_role(crate::web::Role::A).len() >= 2;
+    // The gain-ratio control takes over at the first rejected step: until then the ε schedule
+    // runs as before, which keeps every web it handled without a fold where it was (the
+    // published propagation web's noisy and clean copies land 0.73 noise apart with it,
+    // 3.2 with the gain ratio from the start).
+    let mut tr = false;
+    let mut damping = Damping { mu: opts.epsilon };
+    let mut rhs0 = vec![0.0; n];
+    let metric = problem.metric();
+    let mut stop = false;
     for it in 0..opts.max_iterations {
         let t0 = Instant::now();
         let ramp_done = !has_edits || it >= opts.handle_ramp_iterations;
@@ -121,7 +147,15 @@ pub fn optimize(
             phase = 2;
             phase_it = 0;
         }
-        if phase == 2 && last <= opts.tolerance && phase_it > 0 {
+        // The gain-ratio path stops a little below the tolerance: the residual report
+        // measures the same conditions in its own form and came out at 1.0–1.7e-12 on four
+        // steep funnels that stopped at 1e-12 here.
+        let stop_at = if tr {
+            0.25 * opts.tolerance
+        } else {
+            opts.tolerance
+        };
+        if phase == 2 && last <= stop_at && phase_it > 0 {
             break;
         }
         // Near the manifold the pull is released: each anchored step slides the web along the
@@ -163,6 +197,19 @@ pub fn optimize(
         } else {
             opts.epsilon
         };
+        let weights = PhaseWeights {
+            fair,
+            edits: edit_on,
+            prox: if phase < 2 { opts.proximity } else { 0.0 },
+        };
+        // With the gain ratio, ε of the schedule only weighs the pull towards the anchor and
+        // the damping μ is its own; μ never falls below ε's design value while designing.
+        let floor = if phase == 2 {
+            opts.polish_epsilon
+        } else {
+            opts.epsilon
+        };
+        damping.mu = damping.mu.max(floor);
         let mut rejected = 0usize;
         // While polishing converges fast, every other step reuses the last factorization
         // (a chord step): only the right-hand side is assembled and one solve is done.
@@ -194,37 +241,54 @@ pub fn optimize(
                 reuse = false;
                 continue;
             }
-            diag.fill(eps);
-            for d in &mut diag[..problem.vertex_vars] {
-                *d += close;
+            // With the gain ratio, μ damps towards the current iterate (more where edges are
+            // shorter than the mean, see `Problem::metric`) and ε of the schedule still weighs
+            // the pull, so it fades while polishing whatever μ does: a pull held at μ stalled
+            // the published propagation web at 2.7e-4, a compromise between the pull and the
+            // constraints.
+            let (damp, pull_w) = if tr {
+                (damping.mu, if pull.is_empty() { 0.0 } else { eps })
+            } else {
+                (eps, eps)
+            };
+            if tr {
+                for (k, d) in diag.iter_mut().enumerate() {
+                    *d = damp * metric[k].max(1.0);
+                    if k < vv {
+                        *d = d.max(pull_w) + close;
+                    }
+                }
+            } else {
+                diag.fill(damp);
+                for d in &mut diag[..problem.vertex_vars] {
+                    *d += close;
+                }
             }
             system.reset(&diag);
             rhs.fill(0.0);
+            let mut m0 = 0.0;
             for (r, row) in problem.rows.iter().enumerate() {
-                let w = row.weight
-                    * match row.class {
-                        Class::Hard => 1.0,
-                        Class::Fair => fair,
-                        Class::Edit if edit_on => 1.0,
-                        Class::Edit => 0.0,
-                        Class::Prox if phase < 2 => opts.proximity,
-                        Class::Prox => 0.0,
-                    };
+                let w = weights.of(row);
                 if w == 0.0 {
                     continue;
                 }
                 let g = &mut grad[..row.vars.len()];
                 let c = row.eval(&problem.x, g);
+                m0 += w * c * c;
                 system.add_row(r, w, g);
                 for (k, &v) in row.vars.iter().enumerate() {
                     rhs[v as usize] -= w * c * g[k];
                 }
             }
-            pull_to_anchor(&mut rhs, eps, &problem.x, pull);
-            factored_eps = eps;
+            pull_to_anchor(&mut rhs, pull_w, &problem.x, pull);
+            factored_eps = pull_w;
             if let Err(e) = system.factorize() {
                 // Too small a regularisation for a rank-deficient system: retry with more.
-                if eps < opts.epsilon {
+                if tr && damping.mu < MU_MAX {
+                    damping.mu *= 1e3;
+                    continue;
+                }
+                if !tr && eps < opts.epsilon {
                     eps = (eps * 1e3).min(opts.epsilon);
                     continue;
                 }
@@ -232,17 +296,76 @@ pub fn optimize(
             }
             factorizations += 1;
             refactor_at = Some(it);
+            if !tr {
+                system.solve(&mut rhs);
+                let fold = problem.try_step(&rhs, opts.fold_limit_deg);
+                match fold {
+                    None => break,
+                    Some(_) if tr_allowed => {
+                        rejected += 1;
+                        tr = true;
+                        damping.mu = (10.0 * eps).max(floor);
+                    }
+                    Some(what) => {
+                        rejected += 1;
+                        eps *= 10.0;
+                        if rejected > 6 {
+                            return Err(WebError::Optimize(format!(
+                                "optimization stopped at iteration {it}: every step folds the \
+                                 web ({what})"
+                            )));
+                        }
+                    }
+                }
+                continue;
+            }
+            rhs0.copy_from_slice(&rhs);
             system.solve(&mut rhs);
-            let fold = problem.try_step(&rhs, opts.fold_limit_deg);
-            match fold {
-                None => break,
-                Some(what) => {
-                    rejected += 1;
-                    eps *= 10.0;
-                    if rejected > 6 {
+            let new: Vec<f64> = problem.x.iter().zip(&rhs).map(|(a, d)| a + d).collect();
+            let why = match problem.check_step(&new, opts.fold_limit_deg) {
+                Some(what) => Rejected::Fold(what),
+                None => {
+                    m0 += pull_energy(&problem.x, pull_w, pull);
+                    let m1 = merit(&problem, &new, &weights, pull_w, pull, &mut grad);
+                    let pred = predicted_decrease(&rhs0, &rhs, &diag, pull_w, vv);
+                    let rho = if pred > 0.0 {
+                        (m0 - m1) / pred
+                    } else if m1 <= m0 {
+                        1.0
+                    } else {
+                        -1.0
+                    };
+                    if rho >= RHO_REJECT || problem.constraint_max_at(&new) <= opts.tolerance {
+                        problem.x = new;
+                        damping.accepted(rho, floor);
+                        break;
+                    }
+                    Rejected::NoDecrease(rho)
+                }
+            };
+            rejected += 1;
+            damping.rejected();
+            if damping.mu > MU_MAX || rejected > MAX_REJECTED {
+                match why {
+                    Rejected::Fold(what) => {
                         return Err(WebError::Optimize(format!(
                             "optimization stopped at iteration {it}: every step folds the web \
                              ({what})"
+                        )));
+                    }
+                    // At the least-squares floor of an overdetermined system (small AGG
+                    // cylinders level off at a few 1e-11) no step gains: the web is done.
+                    Rejected::NoDecrease(_) if last <= STALLED_DONE => {
+                        stop = true;
+                        break;
+                    }
+                    Rejected::NoDecrease(rho) => {
+                        return Err(WebError::Optimize(format!(
+                            "optimization stopped at iteration {it}: no step reduces the \
+                             residual any more (stalled at {last:.2e} of the mean edge; gain \
+                             ratio {rho:.2e} at damping {:.1e}): the web is too far from any \
+                             exact web of its type near it",
+                            damping.mu
                         )));
                     }
                 }
@@ -259,6 +382,9 @@ pub fn optimize(
             rejected,
             refactored: refactor_at == Some(it),
         });
+        if stop {
+            break;
+        }
     }
     let out = problem.web_from_x(web)?;
     let fin = residuals(&out, &families)?;

@@ -64,6 +64,15 @@ pub struct OptimizeOptions {
     pub handle_ramp_iterations: usize,
     /// Turning angle that counts as a fold (degrees, default 120).
     pub fold_limit_deg: f64,
+    /// Control the damping by the gain ratio (Levenberg–Marquardt; default false, true in
+    /// [`OptimizeOptions::near_input`]) once the ε schedule has had a step rejected, on webs
+    /// with A stars: a step is then kept when the merit of the phase falls by at least a
+    /// thousandth of what its linear model predicts, and the damping μ (≥ ε while designing,
+    /// ≥ `polish_epsilon` while polishing, more where edges are shorter than the mean) shrinks
+    /// tenfold after good steps and grows after poor or rejected ones; ε of the schedule then
+    /// only weighs the pull towards the input. Off, only folds make ε grow: the free projection
+    /// of the scenario pipelines, whose builds stay byte for byte as they were.
+    pub trust_region: bool,
 }
 
 impl Default for OptimizeOptions {
@@ -87,6 +96,7 @@ impl Default for OptimizeOptions {
             reuse_factorization: true,
             handle_ramp_iterations: 10,
             fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
+            trust_region: false,
         }
     }
 }
@@ -98,6 +108,7 @@ impl OptimizeOptions {
         OptimizeOptions {
             stay_near_input: true,
             keep_boundary_planes: true,
+            trust_region: true,
             ..OptimizeOptions::default()
         }
     }

@@ -39,7 +39,41 @@ pub(crate) struct Problem {
     quads: Vec<[u32; 4]>,
     /// Polylines of the web's families, as vertex bases, for the turning-angle test.
     lines: Vec<Vec<u32>>,
+    /// Edges of those polylines with their length at the input (scaled), for the collapse test.
+    edges: Vec<(u32, u32, f64)>,
 }
+
+impl Problem {
+    /// Weight of each variable in the distances the damping and the pull measure: for a vertex
+    /// coordinate `1/s²` with `s` the mean length of its edges at the input (relative to the
+    /// mean edge), 1 for auxiliaries. A move is then measured against the web's own size
+    /// there: the narrow end of a steep funnel, with edges 1/23 of the mean, was otherwise
+    /// moved in steps of its own size.
+    pub(crate) fn metric(&self) -> Vec<f64> {
+        let nv = self.vertex_vars / 3;
+        let (mut sum, mut count) = (vec![0.0; nv], vec![0usize; nv]);
+        for &(a, b, len) in &self.edges {
+            for v in [a, b] {
+                sum[v as usize / 3] += len;
+                count[v as usize / 3] += 1;
+            }
+        }
+        let mut out = vec![1.0; self.x.len()];
+        for k in 0..nv {
+            if count[k] > 0 && sum[k] > 0.0 {
+                let s = sum[k] / count[k] as f64;
+                out[3 * k..3 * k + 3].fill(1.0 / (s * s));
+            }
+        }
+        out
+    }
+}
+
+/// Fraction of its input length below which a step may not shrink a polyline edge. A vanished
+/// edge satisfies the planar-star and geodesic rows trivially, so projections slid into such
+/// degenerate webs: a steep funnel with 1 % noise (edges at its narrow end 1/23 of the mean)
+/// "converged" to 1e-12 with an anti-diagonal edge of 4e-14 m, its meridian turning 117°.
+pub(crate) const COLLAPSE_FRACTION: f64 = 0.1;
 
 impl Problem {
     pub(crate) fn build(web: &Web, edits: &Edits) -> Result<Problem, WebError> {
@@ -154,6 +188,7 @@ impl Problem {
         }
         // Fairness: second differences along every polyline of the web's families.
         let mut lines = Vec::new();
+        let mut edges = Vec::new();
         for (fam, _) in families.assigned() {
             for line in web.polylines(fam) {
                 let ids: Vec<u32> = line.iter().filter_map(|&(i, j)| base(i, j)).collect();
@@ -171,6 +206,10 @@ impl Problem {
                             1.0,
                         ));
                     }
+                }
+                for w in ids.windows(2) {
+                    let len = (pos(w[1], &x) - pos(w[0], &x)).norm();
+                    edges.push((w[0], w[1], len));
                 }
                 if ids.len() >= 3 {
                     lines.push(ids);
@@ -354,6 +393,7 @@ impl Problem {
             surfaces,
             quads,
             lines,
+            edges,
         })
     }
 
@@ -416,11 +456,16 @@ impl Problem {
 
     /// Largest absolute value of the hard rows at the current variables.
     pub(crate) fn constraint_max(&self) -> f64 {
+        self.constraint_max_at(&self.x)
+    }
+
+    /// Largest absolute value of the hard rows at `x`.
+    pub(crate) fn constraint_max_at(&self, x: &[f64]) -> f64 {
         let mut g = vec![0.0; self.rows.iter().map(|r| r.vars.len()).max().unwrap_or(0)];
         self.rows
             .iter()
             .filter(|r| r.class == Class::Hard)
-            .map(|r| r.eval(&self.x, &mut g[..r.vars.len()]).abs())
+            .map(|r| r.eval(x, &mut g[..r.vars.len()]).abs())
             .fold(0.0, f64::max)
     }
 
@@ -428,6 +473,15 @@ impl Problem {
     /// what it would have folded otherwise (and leaves `x` unchanged).
     pub(crate) fn try_step(&mut self, delta: &[f64], limit_deg: f64) -> Option<String> {
         let new: Vec<f64> = self.x.iter().zip(delta).map(|(a, d)| a + d).collect();
+        let fold = self.check_step(&new, limit_deg);
+        if fold.is_none() {
+            self.x = new;
+        }
+        fold
+    }
+
+    /// What moving from the current variables to `new` would fold (see [`Problem::try_step`]).
+    pub(crate) fn check_step(&self, new: &[f64], limit_deg: f64) -> Option<String> {
         if new.iter().any(|v| !v.is_finite()) {
             return Some("non-finite step".into());
         }
@@ -438,7 +492,7 @@ impl Problem {
         let limit = limit_deg.to_radians().cos();
         for line in &self.lines {
             for w in line.windows(3) {
-                let (a, b) = (p(&new, w[1]) - p(&new, w[0]), p(&new, w[2]) - p(&new, w[1]));
+                let (a, b) = (p(new, w[1]) - p(new, w[0]), p(new, w[2]) - p(new, w[1]));
                 let c = a.dot(&b) / (a.norm() * b.norm());
                 if c < limit {
                     let was = {
@@ -459,15 +513,25 @@ impl Problem {
                 }
             }
         }
+        for &(a, b, len) in &self.edges {
+            let now = (p(new, b) - p(new, a)).norm();
+            if now < COLLAPSE_FRACTION * len && now < (p(&self.x, b) - p(&self.x, a)).norm() {
+                return Some(format!(
+                    "edge {}–{} shrinks to {:.1} % of its length",
+                    self.name(a),
+                    self.name(b),
+                    100.0 * now / len
+                ));
+            }
+        }
         for q in &self.quads {
             let n_old =
                 (p(&self.x, q[2]) - p(&self.x, q[0])).cross(&(p(&self.x, q[3]) - p(&self.x, q[1])));
-            let n_new = (p(&new, q[2]) - p(&new, q[0])).cross(&(p(&new, q[3]) - p(&new, q[1])));
+            let n_new = (p(new, q[2]) - p(new, q[0])).cross(&(p(new, q[3]) - p(new, q[1])));
             if n_old.dot(&n_new) <= 0.0 {
                 return Some(format!("face flip at quad of {}", self.name(q[0])));
             }
         }
-        self.x = new;
         None
     }
 
