@@ -266,7 +266,7 @@ fn every_subcommand_has_help() {
     let top = stdout(&lamella(&["--help"]));
     assert!(top.contains("Exit codes"));
     let subs = [
-        "check", "import", "web", "optimize", "refine", "strips", "build", "bench",
+        "check", "import", "web", "optimize", "refine", "strips", "build", "systems", "bench",
     ];
     for sub in subs {
         assert!(
@@ -277,7 +277,7 @@ fn every_subcommand_has_help() {
         assert_eq!(code(&o), 0);
         assert!(stdout(&o).contains("Usage"), "{sub}");
         // Every command that writes an output offers --force.
-        if !matches!(sub, "check" | "bench") {
+        if !matches!(sub, "check" | "systems" | "bench") {
             assert!(stdout(&o).contains("--force"), "{sub} has no --force");
         }
     }
