@@ -191,25 +191,8 @@ fn a_web_in_millimetres_with_y_up_builds_the_same_package_as_in_metres() {
     let b = build(&mm, "mm", "y", "b");
     let ma = manifest(&a);
     let mb = manifest(&b);
-    let files = |m: &serde_json::Value| -> Vec<(String, String)> {
-        m["files"]
-            .as_array()
-            .expect("files")
-            .iter()
-            .map(|f| (f["path"].to_string(), f["sha256"].to_string()))
-            .collect()
-    };
-    let (fa, fb) = (files(&ma), files(&mb));
-    assert!(fa.len() > 20, "{} files", fa.len());
-    let differ: Vec<&(String, String)> = fa.iter().filter(|f| !fb.contains(f)).collect();
-    assert!(
-        differ.is_empty(),
-        "{} files differ, first {:?}",
-        differ.len(),
-        differ.first()
-    );
-    assert_eq!(fa.len(), fb.len());
-    assert_ne!(ma["web_file"]["sha256"], mb["web_file"]["sha256"]);
+    let compared = common::outputs::assert_same_packages(&ma, &mb);
+    assert!(compared > 20, "{compared} files compared");
 }
 
 #[test]

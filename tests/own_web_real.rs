@@ -114,26 +114,8 @@ fn the_rhino_export_in_mm_with_y_up_builds_the_same_package_as_the_original() {
     };
     let a = build("propagation-aag-42x36.obj", "m", "z");
     let b = build("rhino-style-mm-yup-propagation-aag.obj", "mm", "y");
-    let files = |m: &serde_json::Value| -> Vec<(String, String)> {
-        m["files"]
-            .as_array()
-            .expect("files")
-            .iter()
-            .map(|f| (f["path"].to_string(), f["sha256"].to_string()))
-            .collect()
-    };
-    let (fa, fb) = (files(&a), files(&b));
-    assert!(fa.len() > 1000, "{} files compared", fa.len());
-    let differ: Vec<&(String, String)> = fa.iter().filter(|f| !fb.contains(f)).collect();
-    assert!(
-        differ.is_empty(),
-        "{} of {} files differ, first {:?}",
-        differ.len(),
-        fa.len(),
-        differ.first()
-    );
-    assert_eq!(fa.len(), fb.len());
-    assert_ne!(a["web_file"]["sha256"], b["web_file"]["sha256"]);
+    let compared = common::outputs::assert_same_packages(&a, &b);
+    assert!(compared > 1000, "{compared} files compared");
 }
 
 #[test]

@@ -304,3 +304,29 @@ pub fn run_len(
     }
     n
 }
+
+/// Asserts that two build manifests list the same files with the same SHA-256 (the manifests
+/// themselves aside) and returns how many files were compared; the web files they were built
+/// from must differ, or the comparison would prove nothing.
+pub fn assert_same_packages(a: &serde_json::Value, b: &serde_json::Value) -> usize {
+    let files = |m: &serde_json::Value| -> Vec<(String, String)> {
+        m["files"]
+            .as_array()
+            .expect("files")
+            .iter()
+            .map(|f| (f["path"].to_string(), f["sha256"].to_string()))
+            .collect()
+    };
+    let (fa, fb) = (files(a), files(b));
+    let differ: Vec<&(String, String)> = fa.iter().filter(|f| !fb.contains(f)).collect();
+    assert!(
+        differ.is_empty(),
+        "{} of {} files differ, first {:?}",
+        differ.len(),
+        fa.len(),
+        differ.first()
+    );
+    assert_eq!(fa.len(), fb.len());
+    assert_ne!(a["web_file"]["sha256"], b["web_file"]["sha256"]);
+    fa.len()
+}
