@@ -153,7 +153,8 @@ def joint_and_spacer_holes(g, slat):
 sched = json.load(open(os.path.join(out, "schedules", "schedules.json")))
 slats = {s["id"]: s for s in json.load(open(os.path.join(out, "slats.json")))["slats"]}
 for g in sched["part_geometry"]:
-    slat = slats.get(g["id"])
+    # A spliced slat's pieces (`-p1`, `-p2`) are parts of their own: their source is the slat.
+    slat = slats.get(g.get("source") or g["id"])
     if slat is None or not g["holes"] or not g["nested"]:
         continue
     feats = {f["id"]: f for f in slat["features"]}

@@ -303,13 +303,14 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
         let bare = |s_mm: f64| slat.features.iter().all(|f| (f.s_mm - s_mm).abs() > 1e-3);
         // A G slat's end hole keeps the clear distance of a square end at right angles to an
         // angled cut (the overhang along the axis grows by 1 / cos θ), and the cut's far corner
-        // stays a hole's width beyond the hole's cross-section.
+        // stays two hole widths beyond the hole's centre: the 3D model's straight piece around
+        // the hole (its radius and 3 mm) must end inside the cut, the ruling's lean included.
         let reach = |k: usize| {
             let ang = slat.end_cuts[k].angle_deg.to_radians();
             if is_a || !(ang.cos() > 0.0) {
                 overhang
             } else {
-                (overhang / ang.cos()).max(0.5 * slat.width_mm * ang.tan().abs() + g_hole_d)
+                (overhang / ang.cos()).max(0.5 * slat.width_mm * ang.tan().abs() + 2.0 * g_hole_d)
             }
         };
         let overhang = [
