@@ -269,17 +269,3 @@ fn assemble(
         joint: tables.joint,
     })
 }
-
-/// The built-in system `name` with `scenario` and `web`: the project `lamella build --web FILE
-/// --system NAME` describes.
-pub fn project_with_system(
-    scenario: ScenarioInfo,
-    web: WebSpec,
-    name: &str,
-) -> Result<Template, FabricationError> {
-    let text = builtin_system_text(name).ok_or_else(|| unknown_system(name))?;
-    let sys = Document::parse(text)
-        .map_err(|e| FabricationError::Spec(format!("built-in system `{name}`: {e}")))?;
-    let info = sys.info(name).map_err(FabricationError::Spec)?;
-    assemble(scenario, web, info, sys)
-}
