@@ -424,7 +424,7 @@ pub fn build_template(
         "scenario": t.scenario.name,
         "system": t.system.name,
         "template_sha256": sha256_hex(text.as_bytes()),
-        "web_file": web_file_json(&t)?,
+        "web_file": web_file_json(&t, &set),
         "units": {"web": "m", "fabrication": "mm"},
         "counts": {
             "strips": set.strips.len(),
@@ -488,18 +488,17 @@ fn web_line(t: &Template, set: &StripSet) -> String {
 }
 
 /// The manifest's record of a user's web file: its path as the project gives it and the
-/// SHA-256 of its bytes (`null` for a generated web).
-fn web_file_json(t: &Template) -> Result<serde_json::Value, CliError> {
+/// SHA-256 of the bytes the build read (`null` for a generated web).
+fn web_file_json(t: &Template, set: &StripSet) -> serde_json::Value {
     let Some(f) = t.web.file() else {
-        return Ok(serde_json::Value::Null);
+        return serde_json::Value::Null;
     };
-    let bytes = lamella_core::load::read_input(&f.path())?;
-    Ok(json!({
+    json!({
         "path": f.file,
-        "sha256": sha256_hex(&bytes),
+        "sha256": set.web_source_sha256,
         "units": f.units.map_or("m", |u| u.name()),
         "scale": f.scale,
-    }))
+    })
 }
 
 /// The manifest's list of files: path, SHA-256 and size of each.

@@ -89,18 +89,23 @@ pub fn toml_text(bytes: &[u8], origin: &str) -> Result<String, String> {
 }
 
 pub fn read_web_file(path: &Path) -> Result<(Web, Vec<String>), WebError> {
-    let bytes = read_input(path)?;
+    web_from_bytes(&read_input(path)?, path)
+}
+
+/// A web from the bytes of the file at `path` (its extension says how to read them), for a
+/// caller that needs the bytes too (to hash the very bytes it built from).
+pub fn web_from_bytes(bytes: &[u8], path: &Path) -> Result<(Web, Vec<String>), WebError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("obj") => {
-            let mesh = parse_obj_bytes(&bytes)?;
+            let mesh = parse_obj_bytes(bytes)?;
             let g = grid_from_mesh(&mesh)?;
             Ok((g.web, g.warnings))
         }
-        Some("json") => Ok((from_json(utf8_text(&bytes)?)?, Vec::new())),
+        Some("json") => Ok((from_json(utf8_text(bytes)?)?, Vec::new())),
         _ => Err(WebError::Io {
             path: path.display().to_string(),
             source: std::io::Error::new(

@@ -121,6 +121,7 @@ pub fn web_from_template(t: &Template) -> Result<ScenarioWeb, FabricationError> 
             web: u.web,
             optimized: None,
             notes: u.notes,
+            source_sha256: Some(u.source_sha256),
         });
     }
     let w = web_grown(t, 0.0)?;
@@ -194,6 +195,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
             web,
             optimized: None,
             notes: Vec::new(),
+            source_sha256: None,
         });
     };
     let edits = edit
@@ -210,6 +212,7 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
         web: out,
         optimized: Some((edits, report)),
         notes: Vec::new(),
+        source_sha256: None,
     })
 }
 
@@ -245,4 +248,6 @@ pub struct ScenarioWeb {
     /// What reading a user's web did to it (detected families, polishing), for the build's
     /// notes.
     pub notes: Vec<String>,
+    /// SHA-256 of a user's web file as read (`None` for a generated web).
+    pub source_sha256: Option<String>,
 }

@@ -22,6 +22,9 @@ pub struct UserWeb {
     pub web: Web,
     /// What reading, detecting and polishing did, for the build's notes.
     pub notes: Vec<String>,
+    /// SHA-256 (hex) of the file's bytes as read: the manifest records the very bytes the
+    /// package was built from.
+    pub source_sha256: String,
 }
 
 fn spec(key: &str, message: String) -> FabricationError {
@@ -60,7 +63,9 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    let (raw, read_notes) = lamella_core::load::read_web_file(&path)?;
+    let bytes = lamella_core::load::read_input(&path)?;
+    let source_sha256 = sha256_hex(&bytes);
+    let (raw, read_notes) = lamella_core::load::web_from_bytes(&bytes, &path)?;
     let mut notes: Vec<String> = read_notes
         .into_iter()
         .map(|w| format!("web `{shown}`: {w}"))
@@ -178,7 +183,16 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
     Ok(UserWeb {
         web: with_boundary_planes(web, f)?,
         notes,
+        source_sha256,
     })
+}
+
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 /// The unit a mean edge of `l` (in the file's unit) suggests.

@@ -43,6 +43,8 @@ pub struct StripSet {
     /// What reading a user's web did to it (detected families, polishing): information for
     /// the book and the summary, not warnings.
     pub web_notes: Vec<String>,
+    /// SHA-256 of a user's web file as read (`None` for a generated web).
+    pub web_source_sha256: Option<String>,
     /// The planes an edge lamella that runs on to its neighbouring boundaries ends on (theirs,
     /// or a corner's mitre), by strip ID.
     pub end_planes: std::collections::BTreeMap<String, Vec<lamella_core::CropPlane>>,
@@ -77,6 +79,8 @@ pub struct StripWeb {
     pub boundary_cuts: bool,
     /// What reading the web did to it (detected families, polishing).
     pub notes: Vec<String>,
+    /// SHA-256 of a user's web file as read (`None` for a generated web).
+    pub source_sha256: Option<String>,
 }
 
 impl From<Web> for StripWeb {
@@ -86,6 +90,7 @@ impl From<Web> for StripWeb {
             surround: None,
             boundary_cuts: false,
             notes: Vec::new(),
+            source_sha256: None,
         }
     }
 }
@@ -200,6 +205,7 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, FabricationError> {
             surround: None,
             boundary_cuts: true,
             notes: made.notes,
+            source_sha256: made.source_sha256,
         });
     }
     let coarse = made.web;
@@ -216,6 +222,7 @@ pub fn strip_web(t: &Template) -> Result<StripWeb, FabricationError> {
             surround,
             boundary_cuts: false,
             notes: Vec::new(),
+            source_sha256: None,
         });
     }
     match around.and_then(|(big, off)| refined_inside(t, &coarse, &big, off)) {
@@ -244,6 +251,7 @@ fn refined_inside(t: &Template, coarse: &Web, big: &Web, off: (i64, i64)) -> Opt
         surround: Some(Surround::new(big, offset)),
         boundary_cuts: false,
         notes: Vec::new(),
+        source_sha256: None,
     })
 }
 
@@ -480,6 +488,7 @@ pub fn strips_and_slats(
         missing_edges,
         notes,
         web_notes: sw.notes.clone(),
+        web_source_sha256: sw.source_sha256.clone(),
         end_planes,
     })
 }
