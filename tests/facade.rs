@@ -136,7 +136,35 @@ fn facade_gltf_passes_the_khronos_validator() {
 #[test]
 #[ignore = "needs the validators that scripts/test.sh installs"]
 fn facade_step_reads_in_opencascade_and_its_joints_fit() {
-    check_step(&shared_build("steel-glass-facade"));
+    let out = shared_build("steel-glass-facade");
+    let r = check_step(&out);
+    // Hardware repeats at every node: each kind's solid is written once and placed at every
+    // node, so the file keeps under 60 MB. What must be written one by one are the parts
+    // whose shape is their own: beam strips, mullion pieces, glass panels.
+    let quantity = |file: &str, kinds: &[&str]| -> u64 {
+        csv(&out, file)
+            .iter()
+            .filter(|r| kinds.contains(&r["kind"].as_str()))
+            .map(|r| r["quantity"].parse::<u64>().expect("quantity"))
+            .sum()
+    };
+    let own_shape = quantity("parts.csv", &["beam strip"])
+        + quantity("cutlist.csv", &["mullion", "press strip"])
+        + csv(&out, "panels.csv").len() as u64;
+    let written = r["written_solids"].as_u64().expect("written_solids");
+    let placed = r["solids"].as_u64().expect("solids");
+    assert!(
+        placed > 5 * written,
+        "{written} solids written for {placed} placed"
+    );
+    assert!(
+        written < own_shape + 40,
+        "{written} written, {own_shape} parts of their own shape"
+    );
+    let size = std::fs::metadata(out.join("model/assembly.step"))
+        .expect("step")
+        .len();
+    assert!(size < 60_000_000, "assembly.step is {size} bytes");
 }
 
 #[test]

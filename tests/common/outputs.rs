@@ -179,7 +179,7 @@ pub fn check_gltf(out: &Path, prefix: &str) {
 /// minus their holes (which are built into the solids), within the 0.1 % the 3D hand-off asks
 /// (measured 0.043 % on the roof: the twisted A slats, whose blanks are measured along their
 /// mid-width line).
-pub fn check_step(out: &Path) {
+pub fn check_step(out: &Path) -> serde_json::Value {
     let py = validator_python();
     let m: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("manifest.json")).expect("manifest"))
@@ -275,6 +275,7 @@ pub fn check_step(out: &Path) {
     // One ruled surface per strip; its three curves plus the surface's own four edges.
     assert_eq!(counts[0], strips, "strips.step surfaces");
     assert_eq!(counts[1], 7 * strips, "strips.step edges");
+    r
 }
 
 pub fn check_documents(out: &Path) {

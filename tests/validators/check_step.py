@@ -1,7 +1,7 @@
 """Reads a build's STEP assembly with OpenCASCADE (OCP, as cadquery ships it) through XDE.
 
 Usage: check_step.py <build folder> <relative volume limit>
-Checks: every solid valid (BRepCheck); one solid per schedule part piece, named with its ID
+Checks: every solid valid (BRepCheck); one placed solid per schedule part piece, named with its ID
 (the quantity of every ID in the schedules, in all `counts.parts` of the manifest) and the
 bolts besides (`counts.model_hardware_solids`); colours; slat volumes against
 length x width x thickness minus their holes; where the model has joint bolts (`-B-<node>-J`),
@@ -32,7 +32,8 @@ from OCP.Quantity import Quantity_Color
 from OCP.STEPCAFControl import STEPCAFControl_Reader
 from OCP.TCollection import TCollection_ExtendedString
 from OCP.TDataStd import TDataStd_Name
-from OCP.TDF import TDF_LabelSequence
+from OCP.TDF import TDF_Label, TDF_LabelSequence
+from OCP.TopLoc import TopLoc_Location
 from OCP.TDocStd import TDocStd_Document
 from OCP.TopAbs import TopAbs_SOLID
 from OCP.XCAFDoc import XCAFDoc_ColorType, XCAFDoc_DocumentTool
@@ -82,9 +83,48 @@ if reader.ReadFile(path) != IFSelect_RetDone or not reader.Transfer(doc):
     sys.exit("STEP file not read")
 shapes = XCAFDoc_DocumentTool.ShapeTool_s(doc.Main())
 colors = XCAFDoc_DocumentTool.ColorTool_s(doc.Main())
-labels = TDF_LabelSequence()
-shapes.GetShapes(labels)
+
+
+
+def label_name(lab):
+    attr = TDataStd_Name()
+    if lab.FindAttribute(TDataStd_Name.GetID_s(), attr):
+        return attr.Get().ToExtString()
+    return None
+
+
+def placements():
+    """Every solid where the assembly places it: (the placement's part ID, the solid moved
+    there, the label of the shape it places). A solid the file writes once and places many
+    times (a bolt, a joint plate) counts once per placement, under each placement's own ID
+    (`ID:k`, the suffix dropped)."""
+    out = []
+
+    def walk(lab, loc, placed_as):
+        if shapes.IsAssembly_s(lab):
+            comps = TDF_LabelSequence()
+            shapes.GetComponents_s(lab, comps)
+            for j in range(1, comps.Length() + 1):
+                comp = comps.Value(j)
+                ref = TDF_Label()
+                if not shapes.GetReferredShape_s(comp, ref):
+                    sys.exit(f"component {label_name(comp)} refers to no shape")
+                walk(ref, loc.Multiplied(shapes.GetLocation_s(comp)), label_name(comp))
+            return
+        shape = shapes.GetShape_s(lab)
+        nm = placed_as.rsplit(":", 1)[0] if placed_as else label_name(lab)
+        out.append((nm, shape.Moved(loc), lab))
+
+    roots = TDF_LabelSequence()
+    shapes.GetFreeShapes(roots)
+    for i in range(1, roots.Length() + 1):
+        walk(roots.Value(i), TopLoc_Location(), None)
+    return out
+
+
 solids, names, coloured, invalid = 0, {}, 0, []
+# Validity and volume are the same for every placement of one written solid.
+judged = {}
 beam_ids = {i for i, r in parts.items() if r["kind"] == "beam strip"}
 # Cylinder axes (point, unit direction, radius; mm) of beam strips' holes and joint bolts.
 beam_holes, joint_bolts = [], []
@@ -114,15 +154,9 @@ def cylinders(shape):
         exp.Next()
 
 
-for i in range(1, labels.Length() + 1):
-    lab = labels.Value(i)
-    shape = shapes.GetShape_s(lab)
+for nm, shape, lab in placements():
     if shape.ShapeType() != TopAbs_SOLID:
-        continue
-    attr = TDataStd_Name()
-    nm = None
-    if lab.FindAttribute(TDataStd_Name.GetID_s(), attr):
-        nm = attr.Get().ToExtString()
+        sys.exit(f"{nm}: a placed shape that is no solid ({shape.ShapeType()})")
     solids += 1
     if nm in beam_ids:
         beam_holes.extend((nm,) + c for c in cylinders(shape))
@@ -139,18 +173,23 @@ for i in range(1, labels.Length() + 1):
     elif kinds.get(nm) == "spacer":
         # A spacer on a node axis (level spacer, stud spacer): bored for the bolt through it.
         node_spacers.append((nm, list(cylinders(shape))))
-    if not BRepCheck_Analyzer(shape).IsValid():
+    key = lab.Tag()
+    if key not in judged:
+        c = Quantity_Color()
+        has_colour = bool(
+            colors.GetColor(shapes.GetShape_s(lab), XCAFDoc_ColorType.XCAFDoc_ColorSurf, c)
+            or colors.GetColor(lab, XCAFDoc_ColorType.XCAFDoc_ColorSurf, c)
+            or colors.GetColor(lab, XCAFDoc_ColorType.XCAFDoc_ColorGen, c))
+        # The adaptive integration (relative error 1e-9): the fixed-order default is off by
+        # whole percents on faces with many knot spans.
+        props = GProp_GProps()
+        BRepGProp.VolumeProperties_s(shape, props, 1e-9)
+        judged[key] = (BRepCheck_Analyzer(shape).IsValid(), has_colour, props.Mass())
+    valid, has_colour, volume = judged[key]
+    if not valid:
         invalid.append(nm)
-    c = Quantity_Color()
-    if colors.GetColor(shape, XCAFDoc_ColorType.XCAFDoc_ColorSurf, c) or \
-            colors.GetColor(lab, XCAFDoc_ColorType.XCAFDoc_ColorSurf, c) or \
-            colors.GetColor(lab, XCAFDoc_ColorType.XCAFDoc_ColorGen, c):
-        coloured += 1
-    # The adaptive integration (relative error 1e-9): the fixed-order default is off by whole
-    # percents on faces with many knot spans.
-    props = GProp_GProps()
-    BRepGProp.VolumeProperties_s(shape, props, 1e-9)
-    names.setdefault(nm, []).append(props.Mass())
+    coloured += int(has_colour)
+    names.setdefault(nm, []).append(volume)
 if invalid:
     sys.exit(f"{len(invalid)} invalid solids, e.g. {invalid[:3]}")
 counts = manifest["counts"]
@@ -339,7 +378,8 @@ for node in clash_nodes:
 if clash_nodes:
     fit.update({"clash_nodes": clash_nodes, "clash_pairs_checked": checked_pairs,
                 "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat})
-report = {"solids": solids, "part_pieces": counts["parts"], "bolts": extra,
+report = {"solids": solids, "written_solids": len(judged), "part_pieces": counts["parts"],
+          "bolts": extra,
           "ids": len(names), "coloured": coloured,
           "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst,
           "slotted_slats_checked": slotted_checked, "node_spacers_on_bolts": spacers_on_bolts,

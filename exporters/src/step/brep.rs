@@ -238,7 +238,7 @@ fn fine_point(p: [f64; 3]) -> String {
 }
 
 /// An `AXIS2_PLACEMENT_3D` at `origin` (millimetres) with unit `axis` and `ref_dir`.
-fn placement(o: &mut Out, origin: [f64; 3], axis: [f64; 3], ref_dir: [f64; 3]) -> usize {
+pub(super) fn placement(o: &mut Out, origin: [f64; 3], axis: [f64; 3], ref_dir: [f64; 3]) -> usize {
     let p = o.add(&fine_point(origin));
     let z = o.add(&format!(
         "DIRECTION('',({},{},{}))",

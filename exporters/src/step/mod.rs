@@ -3,7 +3,10 @@
 //! swept slats one ruled degree-1 B-spline band per long side between holes),
 //! a colour per family, and an assembly tree project → family → part built from
 //! NEXT_ASSEMBLY_USAGE_OCCURRENCE with context-dependent shape representations, so CAD importers
-//! (OCCT's XDE) see names, colours and structure. Millimetres; a fixed header (no time stamp).
+//! (OCCT's XDE) see names, colours and structure. A part that is a rigid motion of an earlier
+//! one is not written again: the earlier product is placed once more, moved, and the
+//! placement carries the part's ID (every placement is named `ID:k`). Millimetres; a fixed
+//! header (no time stamp).
 //!
 //! Written directly, not through a modelling kernel: the solids are the closed meshes of the
 //! glTF model (welded by position) with their B-rep faces where the mesh has them, so both
@@ -13,9 +16,10 @@ use std::collections::HashMap;
 use std::fmt::Write;
 
 mod brep;
+mod instances;
 
 use crate::fmt_fixed;
-use lamella_fabrication::assembly::{Finish, Group};
+use lamella_fabrication::assembly::{Finish, Group, MeshPart};
 
 use brep::solid;
 
@@ -150,8 +154,16 @@ fn document(what: &str, file: &str, project: &str, data: &str) -> String {
     )
 }
 
-/// Places `child` (identity transform) into `parent`.
-fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), label: &str) {
+/// Places `child` into `parent`, its own frame moved onto `target` (a placement in the
+/// parent's frame; the origin for parts drawn where they stand).
+fn link(
+    o: &mut Out,
+    ctx: &Ctx,
+    parent: (usize, usize),
+    child: (usize, usize),
+    label: &str,
+    target: usize,
+) {
     let nauo = o.add(&format!(
         "NEXT_ASSEMBLY_USAGE_OCCURRENCE('{l}','{l}','',#{},#{},$)",
         parent.0,
@@ -160,8 +172,8 @@ fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), l
     ));
     let pds = o.add(&format!("PRODUCT_DEFINITION_SHAPE('','',#{nauo})"));
     let idt = o.add(&format!(
-        "ITEM_DEFINED_TRANSFORMATION('','',#{},#{})",
-        ctx.origin, ctx.origin
+        "ITEM_DEFINED_TRANSFORMATION('','',#{},#{target})",
+        ctx.origin
     ));
     let rr = o.add(&format!(
         "(REPRESENTATION_RELATIONSHIP('','',#{},#{})REPRESENTATION_RELATIONSHIP_WITH_TRANSFORMATION(#{idt})SHAPE_REPRESENTATION_RELATIONSHIP())",
@@ -172,8 +184,47 @@ fn link(o: &mut Out, ctx: &Ctx, parent: (usize, usize), child: (usize, usize), l
     ));
 }
 
-/// The STEP text of `project` with its groups.
+/// The product name of a solid placed more than once: the parts' common ID, else what they
+/// are (`bolt M16 x 80 ISO 4014`, from the mesh's kind and designation), else the first ID.
+/// ASCII only: STEP strings would need escapes for the rest.
+fn shared_name(parts: &[&MeshPart]) -> String {
+    let first = &parts[0].name;
+    if parts.iter().all(|p| &p.name == first) {
+        return first.clone();
+    }
+    let e = &parts[0].extras;
+    match (e["kind"].as_str(), e["designation"].as_str()) {
+        (Some(k), Some(d)) => format!("{k} {d}")
+            .chars()
+            .map(|c| match c {
+                '\u{d7}' => 'x',
+                c if c.is_ascii() => c,
+                _ => '?',
+            })
+            .collect(),
+        _ => first.clone(),
+    }
+}
+
+/// The STEP text of `project` with its groups. A part that is a moved copy of an earlier
+/// one (bolts, joint plates, spacers) places that part's product again, moved; each
+/// placement is named with the part's own ID (`ID:k`), as every part is.
 pub fn step(project: &str, groups: &[Group]) -> String {
+    let all: Vec<&MeshPart> = groups.iter().flat_map(|g| &g.parts).collect();
+    // Which parts are moved copies of which (indices into `all`).
+    let mut shared = instances::Library::default();
+    let mut copy_of: Vec<Option<(usize, instances::Motion)>> = Vec::with_capacity(all.len());
+    let mut copies: HashMap<usize, Vec<&MeshPart>> = HashMap::new();
+    for (i, m) in all.iter().enumerate() {
+        let found = shared.find(m);
+        match found {
+            Some((p, _)) => copies.entry(p).or_insert_with(|| vec![all[p]]).push(m),
+            // The writer leaves out meshes too small to be solids; nothing copies them.
+            None if m.indices.len() >= 12 => shared.add(m, i),
+            None => {}
+        }
+        copy_of.push(found);
+    }
     let mut o = Out {
         text: String::new(),
         next: 1,
@@ -183,15 +234,35 @@ pub fn step(project: &str, groups: &[Group]) -> String {
     let root = product(&mut o, &ctx, project, &[origin], false);
     let mut styled = Vec::new();
     let mut styles: HashMap<u8, usize> = HashMap::new();
+    // Per written solid (index into `all`): its product definition and representation.
+    let mut written: HashMap<usize, (usize, usize)> = HashMap::new();
+    let mut i = 0;
     for g in groups {
         let fam = product(&mut o, &ctx, &g.name, &[origin], false);
-        link(&mut o, &ctx, root, fam, &g.name);
+        link(&mut o, &ctx, root, fam, &g.name, origin);
         for (k, m) in g.parts.iter().enumerate() {
+            let here = i;
+            i += 1;
+            let label = format!("{}:{}", m.name, k + 1);
+            if let Some((p, motion)) = copy_of[here] {
+                let target = brep::placement(
+                    &mut o,
+                    (motion.translation_m * 1e3).into(),
+                    motion.rotation.column(2).into(),
+                    motion.rotation.column(0).into(),
+                );
+                link(&mut o, &ctx, fam, written[&p], &label, target);
+                continue;
+            }
             let Some(brep) = solid(&mut o, m) else {
                 continue;
             };
-            let part = product(&mut o, &ctx, &m.name, &[brep, origin], true);
-            link(&mut o, &ctx, fam, part, &format!("{}:{}", m.name, k + 1));
+            let pname = copies
+                .get(&here)
+                .map_or_else(|| m.name.clone(), |c| shared_name(c));
+            let part = product(&mut o, &ctx, &pname, &[brep, origin], true);
+            written.insert(here, part);
+            link(&mut o, &ctx, fam, part, &label, origin);
             let key = m.finish as u8;
             let psa = match styles.get(&key) {
                 Some(&p) => p,

@@ -282,33 +282,21 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 let s_mm = h.x_mm - p.datum_x_mm;
                 debug_assert!(s_mm >= span[0] && s_mm <= span[1]);
                 let l = l0 + (l1 - l0) * h.y_mm / p.width_mm;
-                let half = 0.5 * spacer.width_mm * 1e-3;
-                let hole = [Hole3 {
-                    s_m: s_mm * 1e-3,
-                    lambda_m: l,
-                    radius_m: bore,
-                }];
-                let half_len = 0.5 * spacer.length_mm;
+                let Some((c, f)) = hole_centre(strip, table, s_mm * 1e-3, l, 0.0) else {
+                    continue;
+                };
+                // The bar as cut: a straight block bored through the gap, square to the
+                // strips at its bolt (the strips bend less than 0.02 mm over its length).
                 let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
-                sweep(
-                    strip,
-                    table,
-                    &Stretch {
-                        s_m: [(s_mm - half_len) * 1e-3, (s_mm + half_len) * 1e-3],
-                        lam_m: [l - half, l + half],
-                        offset_m: 0.0,
-                        thickness_m: a.twin_gap_mm * 1e-3,
-                        end_cut_tan: [0.0; 2],
-                        holes: &hole,
-                    },
-                    &mut m,
-                );
+                let half = [
+                    0.5 * spacer.length_mm * 1e-3,
+                    0.5 * spacer.width_mm * 1e-3,
+                    0.5 * a.twin_gap_mm * 1e-3,
+                ];
+                cuboid(c, [f.t, f.width_dir, f.across], half, bore, &mut m);
                 hw.push(m);
                 // The spacer bolt through both strips and the spacer, centred on the gap.
-                if let (Some(b), Some((c, f))) = (
-                    &t.hardware.spacer_bolt,
-                    hole_centre(strip, table, s_mm * 1e-3, l, 0.0),
-                ) {
+                if let Some(b) = &t.hardware.spacer_bolt {
                     let rest = p.id.strip_prefix(&format!("{}-", t.scenario.id_prefix));
                     let name = format!(
                         "{}-B-{}-SP{}",
