@@ -207,6 +207,23 @@ pub fn check_step(out: &Path) -> serde_json::Value {
         assert!(r["joint_holes_on_bolts"].as_u64().unwrap_or(0) > 0, "{r}");
         assert!(r["clash_pairs_checked"].as_u64().unwrap_or(0) > 0, "{r}");
     }
+    // Every plate and tube a bolt passes (joint plates, packers, sleeves) is bored in 3D as
+    // its flat part or cut-list entry is, each bore on a bolt.
+    let bored_pieces: u64 = ["parts.csv", "cutlist.csv"]
+        .iter()
+        .flat_map(|f| csv(out, f))
+        .filter(|r| ["joint plate", "packer", "sleeve"].contains(&r["kind"].as_str()))
+        .filter(|r| {
+            r.get("hole_count").is_some_and(|n| n != "0")
+                || r.get("section_mm").is_some_and(|s| s.contains("bore"))
+        })
+        .map(|r| r["quantity"].parse::<u64>().expect("quantity"))
+        .sum();
+    assert_eq!(
+        r["bored_plates_checked"].as_u64().unwrap_or(0),
+        bored_pieces,
+        "{r}"
+    );
     // Every spacer on a node axis (blocks_spacers.csv) is bored on its bolt's axis.
     let bar_cut: std::collections::BTreeSet<String> = csv(out, "cutlist.csv")
         .into_iter()

@@ -133,6 +133,15 @@ spacer_bolts, spacer_bores = [], []
 node_spacers = []
 cut_bored = {r["id"] for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv")))
              if r["kind"] == "spacer" and r["holes_at_mm"].strip()}
+# Plates and tubes a bolt passes: in 3D each is bored where its flat part (or its cut-list
+# entry) has a hole, every bore on a bolt's axis.
+DRILLED_KINDS = ("joint plate", "packer", "sleeve")
+drilled = []
+flat_holes = {g["id"]: g["holes"] for g in geometry["part_geometry"]}
+for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv"))):
+    if r["kind"] in DRILLED_KINDS and "bore" in r["section_mm"]:
+        bore_mm = float(r["section_mm"].split("bore")[1].strip().lstrip("Ø").split()[0])
+        flat_holes[r["id"]] = [{"diameter_mm": bore_mm}]
 # Solids of the node joints and the mullions, and the node bolts (by node), for the clash
 # check at the joints the manifest names.
 joint_solids, node_bolts = [], {}
@@ -162,6 +171,8 @@ for nm, shape, lab in placements():
         beam_holes.extend((nm,) + c for c in cylinders(shape))
     if kinds.get(nm) in ("joint plate", "packer", "sleeve", "mullion", "beam strip"):
         joint_solids.append((nm, shape))
+    if kinds.get(nm) in DRILLED_KINDS:
+        drilled.append((nm, list(cylinders(shape))))
     if nm and "-B-" in nm and "-SP" in nm.split("-B-")[1]:
         spacer_bolts.extend(cylinders(shape))
     elif nm and "-B-" in nm and "-J" not in nm.split("-B-")[1]:
@@ -249,6 +260,28 @@ if node_spacers:
             sys.exit(f"{nm}: a spacer on a node axis with no bore on a bolt "
                      f"({len(bores)} cylindrical faces)")
         spacers_on_bolts += 1
+# Bores of the plates and tubes on bolts: as many as the flat part's holes, of their
+# diameters, each on the axis of a bolt (node, joint, spacer bolt or stud) within 0.01 mm.
+all_bolts = bolt_axes + joint_bolts + spacer_bolts
+bored_parts, bores_on_bolts = 0, 0
+if drilled:
+    ap = np.array([b[0] for b in all_bolts]) if all_bolts else np.zeros((0, 3))
+    ad = np.array([b[1] for b in all_bolts]) if all_bolts else np.zeros((0, 3))
+    for nm, cyls in drilled:
+        want = sorted(round(h["diameter_mm"] / 2, 3) for h in flat_holes.get(nm, []))
+        bores = [c for c in cyls if round(c[2], 3) in want]
+        if sorted(round(c[2], 3) for c in bores) != want:
+            sys.exit(f"{nm}: {len(bores)} bores in 3D, its flat part has {len(want)} holes "
+                     f"(radii {want})")
+        for c, d, r in bores:
+            if len(ap) == 0:
+                sys.exit(f"{nm}: bored, but the model has no bolts")
+            off = np.linalg.norm(np.cross(ap - np.array(c), np.array(d)), axis=1)
+            par = np.linalg.norm(np.cross(ad, np.array(d)), axis=1)
+            if not np.any((off < 0.01) & (par < 1e-6)):
+                sys.exit(f"{nm}: a bore at {c} on no bolt's axis")
+            bores_on_bolts += 1
+        bored_parts += 1
 # Joint holes against joint bolts. A beam is modelled in its own curved shape, not sprung
 # into line with the straight web, so its hole axis may lean against the bolt: the hole's axis
 # must cross the bolt's axis (on the strip's mid-plane; 0.01 mm), and the lean moves the hole's
@@ -383,5 +416,6 @@ report = {"solids": solids, "written_solids": len(judged), "part_pieces": counts
           "ids": len(names), "coloured": coloured,
           "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst,
           "slotted_slats_checked": slotted_checked, "node_spacers_on_bolts": spacers_on_bolts,
+          "bored_plates_checked": bored_parts, "plate_bores_on_bolts": bores_on_bolts,
           **fit}
 print(json.dumps(report))

@@ -135,9 +135,9 @@ impl Brep<'_> {
         ))
     }
 
-    /// A disc bounded by rim `c`, its normal along the circle's axis or against it; the
-    /// bound runs anticlockwise about that normal.
-    fn disc_face(&mut self, o: &mut Out, c: usize, along: bool) -> usize {
+    /// A disc bounded by rim `c` (a ring, if `hole`), its normal along the circle's axis or
+    /// against it; the outer bound runs anticlockwise about that normal.
+    fn disc_face(&mut self, o: &mut Out, c: usize, hole: Option<usize>, along: bool) -> usize {
         let ci = self.circles[c];
         let n = if along {
             ci.axis
@@ -152,7 +152,12 @@ impl Brep<'_> {
         let oe = o.add(&format!("ORIENTED_EDGE('',*,*,#{e},{sense})"));
         let el = o.add(&format!("EDGE_LOOP('',(#{oe}))"));
         let fb = o.add(&format!("FACE_OUTER_BOUND('',#{el},.T.)"));
-        o.add(&format!("ADVANCED_FACE('',(#{fb}),#{pl},.T.)"))
+        let mut bounds = format!("#{fb}");
+        if let Some(h) = hole {
+            // The inner circle runs clockwise about the face normal.
+            bounds = format!("{bounds},{}", self.rim_bound(o, h, !along));
+        }
+        o.add(&format!("ADVANCED_FACE('',({bounds}),#{pl},.T.)"))
     }
 
     /// A planar face bounded by `outer` (already oriented) with circular holes.
@@ -324,8 +329,9 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
             Face::Shaft { rims } => round.push((rims[0], rims[1], true, 0)),
             Face::Disc {
                 rim,
+                hole,
                 outward_along_axis,
-            } => round.push((*rim, *rim, *outward_along_axis, 1)),
+            } => round.push((*rim, hole.unwrap_or(*rim), *outward_along_axis, 1)),
         }
     }
     let newell = |l: &[usize]| {
@@ -351,7 +357,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         faces.push(if kind == 0 {
             b.cylinder_face(o, a, c, outward)
         } else {
-            b.disc_face(o, a, outward)
+            b.disc_face(o, a, (c != a).then_some(c), outward)
         });
     }
     for (mut outer, inner, hint) in polys {

@@ -53,9 +53,11 @@ pub enum Face {
     /// at the start of the axis).
     Shaft { rims: [usize; 2] },
     /// A flat disc bounded by one circle, facing along its axis (`outward_along_axis`) or
-    /// against it: the end of a shank.
+    /// against it: the end of a shank; with `hole` (a smaller circle on the same axis and
+    /// plane) a ring, the end of a tube.
     Disc {
         rim: usize,
+        hole: Option<usize>,
         outward_along_axis: bool,
     },
 }

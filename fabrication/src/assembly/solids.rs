@@ -83,28 +83,81 @@ pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut Mes
     });
     mesh.faces.push(Face::Disc {
         rim: first,
+        hole: None,
         outward_along_axis: false,
     });
     mesh.faces.push(Face::Disc {
         rim: first + 1,
+        hole: None,
         outward_along_axis: true,
     });
+}
+
+/// A tube (a sleeve on a bolt) of outer and inner radius and length centred at `c` along
+/// `axis` (metres): a prism mesh, and in the B-rep a cylinder outside, a bore inside and a
+/// ring at each end.
+pub fn tube(c: Vec3, axis: Vec3, outer_m: f64, inner_m: f64, length: f64, mesh: &mut MeshPart) {
+    prism(c, axis, outer_m, length, 12, mesh);
+    let a = axis.normalize();
+    let u = perpendicular(a);
+    let first = mesh.circles.len();
+    for r in [outer_m, inner_m] {
+        for e in [-0.5, 0.5] {
+            let centre = c + a * (e * length);
+            mesh.circles.push(Circle {
+                centre: [centre.x, centre.y, centre.z],
+                axis: [a.x, a.y, a.z],
+                ref_dir: [u.x, u.y, u.z],
+                radius_m: r,
+            });
+        }
+    }
+    let (outer, inner) = ([first, first + 1], [first + 2, first + 3]);
+    mesh.faces.push(Face::Shaft { rims: outer });
+    mesh.faces.push(Face::Bore { rims: inner });
+    for k in 0..2 {
+        mesh.faces.push(Face::Disc {
+            rim: outer[k],
+            hole: Some(inner[k]),
+            outward_along_axis: k == 1,
+        });
+    }
 }
 
 /// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
 /// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
 /// faces; the glTF mesh stays whole).
 pub fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &mut MeshPart) {
+    let holes: &[[f64; 2]] = if hole_radius > 0.0 {
+        &[[0.0, 0.0]]
+    } else {
+        &[]
+    };
+    drilled_box(c, ax, half, holes, hole_radius, mesh);
+}
+
+/// A box as [`cuboid`], drilled along its third axis at each of `holes` (offsets from the
+/// centre along the first two axes, metres), every hole of radius `hole_radius`.
+pub fn drilled_box(
+    c: Vec3,
+    ax: [Vec3; 3],
+    half: [f64; 3],
+    holes: &[[f64; 2]],
+    hole_radius: f64,
+    mesh: &mut MeshPart,
+) {
     let corner = |i: usize, j: usize, k: usize| {
         let sign = |b: usize| if b == 0 { -1.0 } else { 1.0 };
         c + ax[0] * (sign(i) * half[0]) + ax[1] * (sign(j) * half[1]) + ax[2] * (sign(k) * half[2])
     };
-    let drilled = hole_radius > 0.0;
-    let mut rims = [0usize; 2];
-    if drilled {
+    // Per face k = 0 (−ax[2]) and k = 1 (+ax[2]): the rims of every hole on it.
+    let mut rims: [Vec<usize>; 2] = [Vec::new(), Vec::new()];
+    for h in holes {
+        let mut pair = [0usize; 2];
         for (q, e) in [-1.0, 1.0].into_iter().enumerate() {
-            let centre = c + ax[2] * (e * half[2]);
-            rims[q] = mesh.circles.len();
+            let centre = c + ax[0] * h[0] + ax[1] * h[1] + ax[2] * (e * half[2]);
+            pair[q] = mesh.circles.len();
+            rims[q].push(pair[q]);
             mesh.circles.push(Circle {
                 centre: [centre.x, centre.y, centre.z],
                 axis: [ax[2].x, ax[2].y, ax[2].z],
@@ -112,27 +165,43 @@ pub fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &m
                 radius_m: hole_radius,
             });
         }
-        mesh.faces.push(Face::Bore { rims });
+        mesh.faces.push(Face::Bore { rims: pair });
     }
     // Each face: its corners (i, j, k bits), outward normal and the rim it carries.
-    type BoxFace = ([(usize, usize, usize); 4], Vec3, Option<usize>);
+    type BoxFace = ([(usize, usize, usize); 4], Vec3, Vec<usize>);
     let faces: [BoxFace; 6] = [
         (
             [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0)],
             -ax[2],
-            Some(rims[0]),
+            rims[0].clone(),
         ),
         (
             [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1)],
             ax[2],
-            Some(rims[1]),
+            rims[1].clone(),
         ),
-        ([(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)], -ax[1], None),
-        ([(0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1)], ax[1], None),
-        ([(0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1)], -ax[0], None),
-        ([(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)], ax[0], None),
+        (
+            [(0, 0, 0), (1, 0, 0), (1, 0, 1), (0, 0, 1)],
+            -ax[1],
+            Vec::new(),
+        ),
+        (
+            [(0, 1, 0), (1, 1, 0), (1, 1, 1), (0, 1, 1)],
+            ax[1],
+            Vec::new(),
+        ),
+        (
+            [(0, 0, 0), (0, 1, 0), (0, 1, 1), (0, 0, 1)],
+            -ax[0],
+            Vec::new(),
+        ),
+        (
+            [(1, 0, 0), (1, 1, 0), (1, 1, 1), (1, 0, 1)],
+            ax[0],
+            Vec::new(),
+        ),
     ];
-    for (corners, n, rim) in faces {
+    for (corners, n, on_face) in faces {
         let base = mesh.positions.len() as u32;
         for (i, j, k) in corners {
             let p = corner(i, j, k);
@@ -143,7 +212,7 @@ pub fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &m
         push_quad(mesh, q);
         mesh.faces.push(Face::Polygon {
             outer: q.to_vec(),
-            holes: rim.filter(|_| drilled).into_iter().collect(),
+            holes: on_face,
         });
     }
     orient_outward(mesh);

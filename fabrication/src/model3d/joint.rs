@@ -8,7 +8,7 @@ use crate::parts::Part;
 use lamella_core::Vec3;
 
 use super::{extras, mesh};
-use crate::assembly::solids::{cuboid, prism};
+use crate::assembly::solids::{cuboid, drilled_box, tube};
 use crate::fabricate::JointReport;
 use crate::fabricate::joint::NodeJoint;
 use crate::template::Template;
@@ -66,14 +66,31 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
             };
             let zs = [u, [-u[1], -u[0]]];
             let web = if end.family == 0 { web_u } else { web_m };
+            // The joint bolts of this end pass square through the webs and packers (along
+            // `s`): each plate is drilled where a bolt's height lies within it.
+            let bolts_in = |z: [f64; 2], centre_d_m: f64| -> Vec<[f64; 2]> {
+                [-l.hole_offset_mm, l.hole_offset_mm]
+                    .into_iter()
+                    .filter(|b| *b > z[0] && *b < z[1])
+                    .map(|b| {
+                        [
+                            l.hole_from_axis_mm * mm - centre_d_m,
+                            (b - 0.5 * (z[0] + z[1])) * mm,
+                        ]
+                    })
+                    .collect()
+            };
             for z in &zs {
                 let c = j.position + d * web_c + j.axis * (0.5 * (z[0] + z[1]) * mm);
                 let half = [
                     web_h,
-                    0.5 * l.web_thickness_mm * mm,
                     0.5 * (z[1] - z[0]) * mm,
+                    0.5 * l.web_thickness_mm * mm,
                 ];
-                solid(web, &|m| cuboid(c, [d, s, j.axis], half, 0.0, m));
+                let holes = bolts_in(*z, web_c);
+                solid(web, &|m| {
+                    drilled_box(c, [d, j.axis, s], half, &holes, bore, m)
+                });
             }
             // Packers fill the gap either side of the web, from the beam end to the web's end.
             let (pk_c, pk_h) = along(crate::fabricate::JOINT_CLEARANCE_MM, l.web_reach_mm);
@@ -83,8 +100,11 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
                     + d * pk_c
                     + s * (e * 0.5 * (l.web_thickness_mm + l.packer_mm) * mm)
                     + j.axis * (0.5 * (z[0] + z[1]) * mm);
-                let half = [pk_h, 0.5 * l.packer_mm * mm, 0.5 * (z[1] - z[0]) * mm];
-                solid(packer, &|m| cuboid(c, [d, s, j.axis], half, 0.0, m));
+                let half = [pk_h, 0.5 * (z[1] - z[0]) * mm, 0.5 * l.packer_mm * mm];
+                let holes = bolts_in(z, pk_c);
+                solid(packer, &|m| {
+                    drilled_box(c, [d, j.axis, s], half, &holes, bore, m)
+                });
             }
         }
         // The seat plate on the top ear, under the mullion.
@@ -103,9 +123,8 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
         for k in 0..2 {
             let (a, b) = (l.ear_z_mm[k + 1][1], l.ear_z_mm[k][0]);
             let c = j.position + j.axis * (0.5 * (a + b) * mm);
-            solid(sleeve, &|m| {
-                prism(c, j.axis, 0.5 * l.sleeve_outer_mm * mm, (b - a) * mm, 12, m)
-            });
+            let outer = 0.5 * l.sleeve_outer_mm * mm;
+            solid(sleeve, &|m| tube(c, j.axis, outer, bore, (b - a) * mm, m));
         }
     }
     out
