@@ -1,5 +1,5 @@
 //! The PDF book (A3 landscape): a summary, the schedules, one page per sheet drawn to scale
-//! with part labels, and slat drawings with the ordinate of every hole and mark from the slat
+//! with part labels, the key plan, elevations and erection sequence, and slat drawings with the ordinate of every hole and mark from the slat
 //! start.
 
 use crate::fmt_fixed;
@@ -15,7 +15,7 @@ const BLUE: [f64; 3] = [0.0, 0.0, 0.85];
 const BLACK: [f64; 3] = [0.0, 0.0, 0.0];
 const GREY: [f64; 3] = [0.5, 0.5, 0.5];
 
-fn header(pg: &mut Page, title: &str, sub: &str, n: usize) {
+pub(crate) fn header(pg: &mut Page, title: &str, sub: &str, n: usize) {
     pg.text([15.0, 280.0], 7.0, Font::Sans, title);
     pg.text([15.0, 272.0], 3.5, Font::Sans, sub);
     pg.text([395.0, 10.0], 3.0, Font::Sans, &format!("page {n}"));
@@ -24,7 +24,13 @@ fn header(pg: &mut Page, title: &str, sub: &str, n: usize) {
 }
 
 /// Rows of fixed-width text, as many pages as needed.
-fn text_pages(pages: &mut Vec<Page>, title: &str, sub: &str, lines: &[String], size_mm: f64) {
+pub(crate) fn text_pages(
+    pages: &mut Vec<Page>,
+    title: &str,
+    sub: &str,
+    lines: &[String],
+    size_mm: f64,
+) {
     let per_page = ((250.0 / (size_mm * 1.35)) as usize).max(1);
     for (k, chunk) in lines.chunks(per_page).enumerate() {
         let mut pg = Page::new();
@@ -48,7 +54,7 @@ fn text_pages(pages: &mut Vec<Page>, title: &str, sub: &str, lines: &[String], s
 
 /// `lines` broken at spaces so that none is longer than `width` characters; a continued line
 /// is indented by four spaces under its first (a word longer than the line is left whole).
-fn wrap_lines(lines: &[String], width: usize) -> Vec<String> {
+pub(crate) fn wrap_lines(lines: &[String], width: usize) -> Vec<String> {
     let mut out = Vec::new();
     for l in lines {
         if l.chars().count() <= width {
@@ -425,6 +431,7 @@ pub fn book(
         joint_page(&mut pg, t, jr);
         pages.push(pg);
     }
+    crate::erection::erection_pages(&mut pages, &sub, &fab.erection);
     let slats: Vec<&Part> = fab
         .parts
         .iter()

@@ -25,6 +25,7 @@ pub mod blocks;
 pub mod book;
 pub mod csv;
 pub mod dxf_out;
+pub mod erection;
 pub use lamella_fabrication::font;
 pub mod gltf;
 pub mod pdf;

@@ -351,6 +351,9 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
     if !fab.blocks.is_empty() {
         doc["blocks"] = crate::blocks::blocks_json(&fab.blocks);
     }
+    let (nodes, stages) = crate::erection::erection_json(&fab.erection);
+    doc["nodes"] = nodes;
+    doc["erection"] = stages;
     let mut json_text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     json_text.push('\n');
     let mut out: Vec<(String, Vec<u8>)> = vec![
@@ -361,6 +364,14 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         ("schedules/cutlist.csv".into(), cut_csv.into_bytes()),
         ("schedules/materials.csv".into(), mat_csv.into_bytes()),
         ("schedules/schedules.json".into(), json_text.into_bytes()),
+        (
+            "schedules/nodes.csv".into(),
+            crate::erection::nodes_csv(&fab.erection),
+        ),
+        (
+            "schedules/erection.csv".into(),
+            crate::erection::erection_csv(&fab.erection),
+        ),
     ];
     if !fab.blocks.is_empty() {
         out.push((

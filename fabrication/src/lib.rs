@@ -36,6 +36,7 @@
 
 pub mod assembly;
 pub mod edit;
+pub mod erection;
 pub mod fabricate;
 pub mod feasibility;
 pub mod font;

@@ -49,23 +49,34 @@ pub fn shared_build(scenario: &str) -> std::path::PathBuf {
     out
 }
 
+/// The fields of one CSV record (RFC 4180 quoting; no line breaks inside fields here).
+pub fn csv_fields(line: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        match (c, quoted) {
+            ('"', true) if chars.peek() == Some(&'"') => {
+                chars.next();
+                out.last_mut().expect("field").push('"');
+            }
+            ('"', _) => quoted = !quoted,
+            (',', false) => out.push(String::new()),
+            (c, _) => out.last_mut().expect("field").push(c),
+        }
+    }
+    out
+}
+
 pub fn csv(out: &Path, name: &str) -> Vec<BTreeMap<String, String>> {
     let text = std::fs::read_to_string(out.join("schedules").join(name)).expect("csv");
     let mut lines = text.lines();
-    let header: Vec<String> = lines
-        .next()
-        .expect("header")
-        .split(',')
-        .map(String::from)
-        .collect();
+    let header = csv_fields(lines.next().expect("header"));
     lines
         .map(|l| {
-            // Designations hold no commas in these schedules; quoted fields are not expected.
-            header
-                .iter()
-                .cloned()
-                .zip(l.split(',').map(String::from))
-                .collect()
+            let fields = csv_fields(l);
+            assert_eq!(fields.len(), header.len(), "{name}: `{l}`");
+            header.iter().cloned().zip(fields).collect()
         })
         .collect()
 }
@@ -341,6 +352,7 @@ pub fn check_documents(out: &Path) {
         "pdftoppm: {}",
         String::from_utf8_lossy(&o.stderr)
     );
+    assert!(super::erection::check_erection(out) > 0, "no node compared");
 }
 
 /// Runs of present vertices along `family` through `(i, j)` (the vertex included).

@@ -60,6 +60,8 @@ pub struct Fabrication {
     /// What the construction system does by design that a reader should know (not warnings:
     /// nothing to act on).
     pub notes: Vec<String>,
+    /// Nodes, lamella lines and assembly stages for the erection drawings.
+    pub erection: crate::erection::Erection,
 }
 
 /// What [`joint`] made of the template's node joint.
@@ -109,9 +111,16 @@ fn edge_hole_mm(
 
 /// The parts and hardware of `set` as the template describes them.
 pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, FabricationError> {
-    if let Some(sd) = &t.saddle {
-        return single::fabricate(t, sd, set);
-    }
+    let mut fab = match &t.saddle {
+        Some(sd) => single::fabricate(t, sd, set)?,
+        None => lamellas_and_beams(t, set)?,
+    };
+    fab.erection = crate::erection::plan(&fab, set);
+    Ok(fab)
+}
+
+/// The parts of a double-lamella or segmented-beam system.
+fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, FabricationError> {
     let a = &t.lamellas.a;
     let sec = |name: &str| {
         t.sections
@@ -535,5 +544,6 @@ pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, Fabricatio
         single: None,
         blocks,
         notes,
+        erection: Default::default(),
     })
 }

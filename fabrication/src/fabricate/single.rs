@@ -409,5 +409,6 @@ pub(super) fn fabricate(
         single: Some(report),
         blocks: Vec::new(),
         notes: Vec::new(),
+        erection: Default::default(),
     })
 }

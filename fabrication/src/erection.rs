@@ -1,0 +1,261 @@
+//! What the site needs besides the parts: where every node is, which lamellas meet there, the
+//! lamellas' centre lines for the key plan and elevations, and the order the structure goes
+//! up in.
+//!
+//! The order follows the erection strategy of asymptotic gridshells: the two A families form a
+//! scissor grid that is assembled first (flat where its joints let it turn) and brought into
+//! shape; the geodesic family is threaded or attached after and locks the shape. What each
+//! stage does depends on the construction system (double lamellas with blocks, segmented
+//! beams with node joints, or single lamellas in half-laps).
+
+use std::collections::BTreeMap;
+
+use lamella_core::{Role, Vec3};
+
+use crate::fabricate::Fabrication;
+use crate::pipeline::StripSet;
+
+/// A point where lamellas meet (or a lamella ends): its ID, position (metres) and the
+/// lamellas (strip IDs) through it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NodeRow {
+    pub id: String,
+    pub position_m: Vec3,
+    pub lamellas: Vec<String>,
+}
+
+/// One lamella for the drawings: its ID, family label (`A1`, `A2`, `G`, `E` for an edge
+/// lamella), level, and its centre line through its nodes (metres).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LamellaPath {
+    pub id: String,
+    pub family: String,
+    pub level: String,
+    pub points_m: Vec<Vec3>,
+}
+
+/// One stage of the assembly: what is done, and the lamellas it takes in the order they go
+/// in (empty for a stage that adds none).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage {
+    pub action: String,
+    pub lamellas: Vec<String>,
+}
+
+/// The erection data of a package.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Erection {
+    /// Every node, sorted by ID.
+    pub nodes: Vec<NodeRow>,
+    /// Every lamella, in strip order.
+    pub lamellas: Vec<LamellaPath>,
+    pub stages: Vec<Stage>,
+}
+
+/// The nodes of `set`: every point of a strip's line (its nodes and its mid-grid points), with
+/// the strips that share it. Lying (G) lines may run on levels off the web (single lamellas):
+/// a node takes the mean of the standing (A) lines' points through it, or of all its lines'
+/// where no A line passes.
+pub fn nodes(set: &StripSet) -> Vec<NodeRow> {
+    // Per ID: sums and counts of the A lines' points and of all, and the strips.
+    type Acc = (Vec3, usize, Vec3, usize, Vec<String>);
+    let mut by_id: BTreeMap<&str, Acc> = BTreeMap::new();
+    for s in &set.strips {
+        let standing = s.line.role == Role::A;
+        let points = s.line.nodes.iter().chain(s.line.between.iter().flatten());
+        for p in points {
+            let e = by_id.entry(p.id.as_str()).or_insert((
+                Vec3::zeros(),
+                0,
+                Vec3::zeros(),
+                0,
+                Vec::new(),
+            ));
+            if standing {
+                e.0 += p.position;
+                e.1 += 1;
+            }
+            e.2 += p.position;
+            e.3 += 1;
+            if !e.4.contains(&s.id) {
+                e.4.push(s.id.clone());
+            }
+        }
+    }
+    by_id
+        .into_iter()
+        .map(|(id, (a, na, all, n, mut lamellas))| {
+            lamellas.sort();
+            NodeRow {
+                id: id.to_string(),
+                position_m: if na > 0 {
+                    a / na as f64
+                } else {
+                    all / n as f64
+                },
+                lamellas,
+            }
+        })
+        .collect()
+}
+
+/// Family label and level of every strip, from its first slat.
+fn families(set: &StripSet) -> BTreeMap<&str, (String, String)> {
+    let mut out = BTreeMap::new();
+    for sl in &set.slats {
+        out.entry(sl.strip.as_str()).or_insert_with(|| {
+            let r = &sl.role;
+            let family = match (r.role, r.edge) {
+                (_, true) => "E".to_string(),
+                (Role::A, false) => format!("A{}", r.family_rank + 1),
+                (Role::G, false) => "G".to_string(),
+            };
+            (family, sl.level.clone())
+        });
+    }
+    out
+}
+
+/// The lamellas with their family, level and centre line.
+pub fn lamellas(set: &StripSet) -> Vec<LamellaPath> {
+    let fam = families(set);
+    set.strips
+        .iter()
+        .map(|s| {
+            let (family, level) = fam.get(s.id.as_str()).cloned().unwrap_or_default();
+            LamellaPath {
+                id: s.id.clone(),
+                family,
+                level,
+                points_m: s.line.nodes.iter().map(|p| p.position).collect(),
+            }
+        })
+        .collect()
+}
+
+/// The assembly stages for what `fab` is built of.
+pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
+    let of = |f: &str| -> Vec<String> {
+        paths
+            .iter()
+            .filter(|p| p.family == f)
+            .map(|p| p.id.clone())
+            .collect()
+    };
+    let level = |f: &str| {
+        let code = paths
+            .iter()
+            .find(|p| p.family == f)
+            .map(|p| p.level.as_str());
+        match code {
+            Some("B") => "bottom",
+            Some("T") => "top",
+            Some("C") => "centred",
+            _ => "its",
+        }
+    };
+    let both_a: Vec<String> = of("A1").into_iter().chain(of("A2")).collect();
+    let stage = |action: String, lamellas: Vec<String>| Stage { action, lamellas };
+    let mut out = Vec::new();
+    if fab.single.is_some() {
+        out.push(stage(
+            "Slot the A slats of both families together at their half-laps (saddles.csv lists \
+             the slots), on the ground where the crossings can turn, else in place"
+                .into(),
+            both_a,
+        ));
+        out.push(stage(
+            "Bring the A grid into its shape and set it on its supports; check it against \
+             nodes.csv"
+                .into(),
+            Vec::new(),
+        ));
+        out.push(stage(
+            "Set the saddles on the A crossings and bolt the G lamellas into them; this \
+             locks the shape"
+                .into(),
+            of("G"),
+        ));
+    } else if fab.joint.is_some() {
+        out.push(stage(
+            "Bolt the two strips of every beam segment together over their spacers".into(),
+            both_a,
+        ));
+        out.push(stage(
+            "Set out the node joints at the positions in nodes.csv: ears and sleeves on \
+             their node bolts"
+                .into(),
+            Vec::new(),
+        ));
+        for f in ["A1", "A2"] {
+            out.push(stage(
+                format!(
+                    "Bolt the beam segments of family {f} to the webs of their joints (joint \
+                     bolts through packers either side)"
+                ),
+                of(f),
+            ));
+        }
+        out.push(stage(
+            "Lay the mullions (G) on the seat plates of the joints".into(),
+            of("G"),
+        ));
+        out.push(stage(
+            "Set the glass panels on the mullions, fix them with the press strips and \
+             tighten the node bolts"
+                .into(),
+            Vec::new(),
+        ));
+    } else {
+        if !fab.blocks.is_empty() {
+            out.push(stage(
+                "Couple the twin slats of every A lamella with their blocks (blocks.csv), \
+                 flat on the ground"
+                    .into(),
+                both_a,
+            ));
+        }
+        out.push(stage(
+            format!(
+                "Lay out family A1 flat on the {} level, side by side",
+                level("A1")
+            ),
+            of("A1"),
+        ));
+        out.push(stage(
+            format!(
+                "Lay family A2 across it on the {} level, set a level spacer at every node \
+                 and thread the node bolts loosely: the grid turns as a scissor mechanism",
+                level("A2")
+            ),
+            of("A2"),
+        ));
+        out.push(stage(
+            "Push the grid up into its shape, set it on its supports and bolt the edge \
+             lamellas to the A lamella ends"
+                .into(),
+            of("E"),
+        ));
+        out.push(stage(
+            "Thread the G lamellas between the levels and bolt them at their mid-grid \
+             points; this braces the grid"
+                .into(),
+            of("G"),
+        ));
+    }
+    out.push(stage(
+        "Check every node against nodes.csv, then tighten every bolt".into(),
+        Vec::new(),
+    ));
+    out
+}
+
+/// The whole erection data of a package.
+pub fn plan(fab: &Fabrication, set: &StripSet) -> Erection {
+    let lamellas = lamellas(set);
+    Erection {
+        nodes: nodes(set),
+        stages: stages(fab, &lamellas),
+        lamellas,
+    }
+}
