@@ -92,7 +92,7 @@ fn facade_build_counts_match_the_topology() {
         for x in r["holes_at_mm"].split_whitespace() {
             let x: f64 = x.parse().expect("hole");
             assert!(
-                x >= 1.2 * 17.5 && x <= len - 1.2 * 17.5,
+                x >= 1.2 * 18.0 && x <= len - 1.2 * 18.0,
                 "{}: hole at {x} of {len} mm",
                 r["id"]
             );
