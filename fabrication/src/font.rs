@@ -30,6 +30,11 @@ fn glyph(c: char) -> &'static str {
         'N' => "0,0 0,6 4,0 4,6",
         'O' => "0,0 4,0 4,6 0,6 0,0",
         'P' => "0,0 0,6 4,6 4,3 0,3",
+        // Lower case as the IDs use it (pieces `-p1`, segments `-s01`, mullions `-m01`), on
+        // the capital's grid with a 4-unit x-height and no descender, so the label's box holds.
+        'm' => "0,0 0,4; 0,3 1,4 2,3 2,0; 2,3 3,4 4,3 4,0",
+        'p' => "0,0 0,4 3,4 4,3 4,2 3,1 0,1",
+        's' => "4,4 1,4 0,3 1,2 3,2 4,1 3,0 0,0",
         'Q' => "0,0 4,0 4,6 0,6 0,0; 2,2 4,0",
         'R' => "0,0 0,6 4,6 4,3 0,3 4,0",
         'S' => "4,6 0,6 0,3 4,3 4,0 0,0",
@@ -59,13 +64,18 @@ fn glyph(c: char) -> &'static str {
 const ADVANCE: f64 = 5.5;
 
 /// The polylines of `text` with its lower left at `(x, y)` and capital height `height`
-/// (same units as the coordinates). Lower-case letters are drawn as capitals; characters the
-/// font lacks leave a space.
+/// (same units as the coordinates). Lower-case letters are drawn as capitals but for those
+/// the IDs use (`m`, `p`, `s`, `x`), so the engraving reads as the schedules do; characters
+/// the font lacks leave a space.
 pub fn text_polylines(text: &str, x: f64, y: f64, height: f64) -> Vec<Vec<[f64; 2]>> {
     let s = height / 6.0;
     let mut out = Vec::new();
     for (k, c) in text.chars().enumerate() {
-        let c = if c == 'x' { c } else { c.to_ascii_uppercase() };
+        let c = if matches!(c, 'x' | 'm' | 'p' | 's') {
+            c
+        } else {
+            c.to_ascii_uppercase()
+        };
         let ox = x + k as f64 * ADVANCE * s;
         for stroke in glyph(c).split(';') {
             let pts: Vec<[f64; 2]> = stroke
@@ -110,5 +120,20 @@ mod tests {
         }
         let w = text_width("R-A1-017", 6.0);
         assert!((w - (7.0 * 5.5 + 4.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_lower_case_of_ids_is_engraved_as_written_inside_the_capital_box() {
+        for c in ['m', 'p', 's', 'x'] {
+            let lower = text_polylines(&c.to_string(), 0.0, 0.0, 6.0);
+            let upper = text_polylines(&c.to_ascii_uppercase().to_string(), 0.0, 0.0, 6.0);
+            assert_ne!(lower, upper, "{c} is drawn as its capital");
+            for p in lower.iter().flatten() {
+                assert!(
+                    (0.0..=4.0).contains(&p[0]) && (0.0..=6.0).contains(&p[1]),
+                    "{c}"
+                );
+            }
+        }
     }
 }
