@@ -148,11 +148,11 @@ pub fn nest_parts(t: &Template, fab: &Fabrication) -> Result<Vec<Sheet>, CliErro
             width_mm: b.width_mm,
         })
         .collect();
-    let nest_opts = NestOptions {
-        part_gap_mm: t.nesting.part_gap_mm,
-        sheet_margin_mm: t.nesting.sheet_margin_mm,
-        kerf_mm: t.nesting.kerf_mm,
-    };
+    let nest_opts = NestOptions::new(
+        t.nesting.part_gap_mm,
+        t.nesting.sheet_margin_mm,
+        t.nesting.kerf_mm,
+    );
     Ok(nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?)
 }
 

@@ -133,11 +133,9 @@ pub fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
     } else {
         OptimizeOptions::near_input()
     };
-    let opts = OptimizeOptions {
-        max_iterations: a.iterations,
-        keep_boundary_planes: base.keep_boundary_planes && !a.free_boundary,
-        ..base
-    };
+    let mut opts = base;
+    opts.max_iterations = a.iterations;
+    opts.keep_boundary_planes = opts.keep_boundary_planes && !a.free_boundary;
     let (start, choice) = optimize_report::start_web(&a.web, request, &opts)?;
     let edits = match &a.edit {
         None => Edits::default(),

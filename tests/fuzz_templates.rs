@@ -157,10 +157,8 @@ fn read_edit(text: &str) {
         Ok(e) => e,
         Err(e) => return assert_sentence(&e.to_string()),
     };
-    let opts = OptimizeOptions {
-        max_iterations: 4,
-        ..OptimizeOptions::default()
-    };
+    let mut opts = OptimizeOptions::default();
+    opts.max_iterations = 4;
     if let Err(e) = optimize(roof_web(), &edits, &opts) {
         assert_sentence(&e.to_string());
     }

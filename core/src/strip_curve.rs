@@ -23,6 +23,7 @@ use crate::web::{Role, Vec3};
 
 /// Options of the fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct StripCurveOptions {
     /// Weight of `∫|c‴|²` against the squared distances to the in-between points, scaled by
     /// the mean knot spacing to the fifth so it does not depend on units (default 1e-3).

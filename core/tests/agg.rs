@@ -67,10 +67,8 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
     // AGG converges only linearly here (the AGG system is nearly square: 4 conditions per
     // vertex for 3 unknowns); measured 6e-9 after 200 iterations for this 0.3 m pull (8e-9
     // after 150), so it gets more iterations and a looser bound than AAG.
-    let opts = OptimizeOptions {
-        max_iterations: 200,
-        ..OptimizeOptions::default()
-    };
+    let mut opts = OptimizeOptions::default();
+    opts.max_iterations = 200;
     let (out, rep) = optimize(&web, &edits, &opts).expect("optimizes");
     let r = residuals(&out, &out.families()).expect("report");
     eprintln!(

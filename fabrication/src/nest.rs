@@ -25,6 +25,7 @@ pub struct SheetType {
 
 /// Nesting options (mm). Defaults: 6 mm gap, 10 mm margin, no kerf.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct NestOptions {
     pub part_gap_mm: f64,
     pub sheet_margin_mm: f64,
@@ -38,6 +39,18 @@ impl Default for NestOptions {
             part_gap_mm: 6.0,
             sheet_margin_mm: 10.0,
             kerf_mm: 0.0,
+        }
+    }
+}
+
+impl NestOptions {
+    /// Options with the gap between parts, the margin along the sheet edges and the kerf
+    /// (all mm; the options struct may grow, so callers outside the crate build it here).
+    pub fn new(part_gap_mm: f64, sheet_margin_mm: f64, kerf_mm: f64) -> Self {
+        NestOptions {
+            part_gap_mm,
+            sheet_margin_mm,
+            kerf_mm,
         }
     }
 }

@@ -113,11 +113,7 @@ pub fn nest_table(repeat: usize) -> Result<(), CliError> {
     for (label, o) in [
         (
             "reference 45 slats, no gap",
-            NestOptions {
-                part_gap_mm: 0.0,
-                sheet_margin_mm: 0.0,
-                kerf_mm: 0.0,
-            },
+            NestOptions::new(0.0, 0.0, 0.0),
         ),
         ("reference 45 slats, 6 mm gap", NestOptions::default()),
     ] {

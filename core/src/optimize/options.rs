@@ -6,6 +6,7 @@ use crate::residual::FOLD_TURNING_LIMIT_DEG;
 /// pipelines (refinement, the facade edit) were made with; [`OptimizeOptions::near_input`] is
 /// what `lamella optimize` runs: the exact web nearest the input.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub struct OptimizeOptions {
     /// Stay near the input (default false; true in [`OptimizeOptions::near_input`]): the
     /// regularisation `ε |X − X_c|²` of the vertices and the self-closeness ω₂ pull towards the

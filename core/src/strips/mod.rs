@@ -62,6 +62,7 @@ impl StripSpec {
 
 /// Options of strip building, with their defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct StripOptions {
     pub curve: StripCurveOptions,
     /// Boundary approximation tolerance (default 1e-5 m = 0.01 mm).
