@@ -17,9 +17,9 @@ use serde_json::json;
 use sha2::{Digest, Sha256};
 
 use crate::error::CliError;
-use crate::fabricate::{Fabrication, fabricate};
-use crate::pipeline::{StripSet, strip_web, strips_and_slats};
-use crate::template::{self, Template};
+use lamella_fabrication::fabricate::{Fabrication, fabricate};
+use lamella_fabrication::pipeline::{StripSet, strip_web, strips_and_slats};
+use lamella_fabrication::template::{self, Template};
 
 /// Output groups `--only` can select.
 pub const OUTPUT_KINDS: [&str; 7] = ["json", "csv", "dxf", "svg", "pdf", "glb", "step"];
@@ -218,14 +218,14 @@ pub fn build_template(
     if want("json") {
         files.insert(
             "strips.json".into(),
-            crate::stripjson::strips_json(&set).into_bytes(),
+            lamella_exporters::stripjson::strips_json(&set).into_bytes(),
         );
         files.insert(
             "slats.json".into(),
-            crate::stripjson::slats_json(&set).into_bytes(),
+            lamella_exporters::stripjson::slats_json(&set).into_bytes(),
         );
     }
-    let schedules = crate::schedules::schedules(&t, &fab, &sheets);
+    let schedules = lamella_exporters::schedules::schedules(&t, &fab, &sheets);
     for (n, b) in &schedules {
         let is_json = n.ends_with(".json");
         if (is_json && want("json")) || (!is_json && want("csv")) {
@@ -344,13 +344,13 @@ pub fn build_template(
     if want("pdf") {
         files.insert(
             "book.pdf".into(),
-            crate::book::book(&t, &fab, &sheets, &schedules, &summary),
+            lamella_exporters::book::book(&t, &fab, &sheets, &schedules, &summary),
         );
     }
     let (mut model_solids, mut hardware_solids) = (0, 0);
     if model {
         progress.stage("3D model");
-        let groups = crate::model3d::assembly(&t, &set, &fab);
+        let groups = lamella_fabrication::model3d::assembly(&t, &set, &fab);
         model_solids = groups.iter().map(|g| g.parts.len()).sum::<usize>();
         // Solids that are not schedule parts: the bolts.
         let ids: std::collections::BTreeSet<&str> =
@@ -530,7 +530,7 @@ pub fn add_manifest(files: &mut BTreeMap<String, Vec<u8>>, command: &str, source
 }
 
 /// The node joint's summary lines for the book: what it is made of, how the beams meet it.
-fn joint_summary(j: &crate::fabricate::JointReport) -> Vec<String> {
+fn joint_summary(j: &lamella_fabrication::fabricate::JointReport) -> Vec<String> {
     let (l, f) = (&j.layout, &j.fit);
     let mm = |v: f64| fmt_fixed(v, 2);
     vec![
@@ -570,7 +570,7 @@ fn joint_summary(j: &crate::fabricate::JointReport) -> Vec<String> {
 }
 
 /// The node joint's layout and fit for the manifest (mm, degrees), six decimals.
-fn joint_json(j: &crate::fabricate::JointReport) -> serde_json::Value {
+fn joint_json(j: &lamella_fabrication::fabricate::JointReport) -> serde_json::Value {
     let r = |v: f64| (v * 1e6).round() / 1e6;
     let (l, f) = (&j.layout, &j.fit);
     json!({

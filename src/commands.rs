@@ -2,9 +2,10 @@
 //! module, and say what happened.
 
 use lamella::error::CliError;
-use lamella::{check, output, scenario};
+use lamella::{check, output};
 use lamella_core::load::{LoadedWeb, TypeRequest, load_web};
 use lamella_core::{WebError, webjson};
+use lamella_fabrication::scenario;
 
 use crate::cli::*;
 use crate::optimize_report;
@@ -144,7 +145,7 @@ pub fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
             let bytes = lamella_core::load::read_input(path)?;
             let text = lamella_core::load::toml_text(&bytes, &origin).map_err(CliError::Input)?;
             let base = path.parent().unwrap_or(std::path::Path::new("."));
-            lamella::edit::EditSpec::from_toml(&text, &origin)?.resolve(&start, base)?
+            lamella_fabrication::edit::EditSpec::from_toml(&text, &origin)?.resolve(&start, base)?
         }
     };
     let (web, rep) = optimize(&start, &edits, &opts).map_err(|e| {
@@ -176,7 +177,7 @@ pub fn run_refine(a: RefineArgs) -> Result<(), CliError> {
             // The web the scenario's strips come from (boundary glides, surrounding web).
             let start = std::time::Instant::now();
             let coarse = scenario::web_from_template(&t)?.web;
-            let out = lamella::pipeline::strip_web(&t)?.web;
+            let out = lamella_fabrication::pipeline::strip_web(&t)?.web;
             let before = lamella_core::residual::residuals(&coarse, &coarse.families())?;
             let after = lamella_core::residual::residuals(&out, &out.families())?;
             target.write(webjson::to_json(&out).as_bytes())?;
@@ -221,8 +222,8 @@ pub fn run_refine(a: RefineArgs) -> Result<(), CliError> {
 }
 
 pub fn run_strips(a: StripsArgs) -> Result<(), CliError> {
-    use lamella::pipeline::{strip_web, strips_and_slats};
     use lamella_core::strips::StripOptions;
+    use lamella_fabrication::pipeline::{strip_web, strips_and_slats};
     let start = std::time::Instant::now();
     let path = std::path::Path::new(&a.web);
     let target = output::FolderTarget::prepare(&a.output, a.force.force, &input_file(&a.web))?;
@@ -241,11 +242,11 @@ pub fn run_strips(a: StripsArgs) -> Result<(), CliError> {
     let mut files = std::collections::BTreeMap::new();
     files.insert(
         "strips.json".to_string(),
-        lamella::stripjson::strips_json(&set).into_bytes(),
+        lamella_exporters::stripjson::strips_json(&set).into_bytes(),
     );
     files.insert(
         "slats.json".to_string(),
-        lamella::stripjson::slats_json(&set).into_bytes(),
+        lamella_exporters::stripjson::slats_json(&set).into_bytes(),
     );
     lamella::build::add_manifest(&mut files, "strips", &a.web);
     target.write(&files)?;

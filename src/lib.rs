@@ -3,8 +3,7 @@
 //!
 //! The domain lives in the library crates: geometry in `lamella-core`, templates, strips, parts,
 //! hardware and the assembly model in `lamella-fabrication`, the writers (and the book and
-//! schedules) in `lamella-exporters`. Their modules are re-exported here under the names the
-//! commands and tests have always used.
+//! schedules) in `lamella-exporters`; the commands and tests use them by those names.
 
 pub mod bench;
 pub mod build;
@@ -12,8 +11,3 @@ pub mod check;
 pub mod error;
 pub mod output;
 pub mod project;
-
-pub use lamella_exporters::{book, schedules, stripjson};
-pub use lamella_fabrication::{
-    edit, fabricate, hardware, model3d, panels, pipeline, scenario, template,
-};

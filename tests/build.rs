@@ -17,8 +17,10 @@ use lamella_core::{Family, VertexTag};
 /// A lamella of each family (≥ 3 nodes); a mid-grid connection is an A-edge midpoint on an A
 /// lamella and on a shifted G lamella (≥ 3 vertices).
 fn roof_topology() -> (u32, u32, u32, u32) {
-    let t = lamella::scenario::load_template("bamboo-roof").expect("template");
-    let web = lamella::scenario::web_from_template(&t).expect("web").web;
+    let t = lamella_fabrication::scenario::load_template("bamboo-roof").expect("template");
+    let web = lamella_fabrication::scenario::web_from_template(&t)
+        .expect("web")
+        .web;
     // Nodes on the base plane (z = 0), where the edge lamella runs.
     let base = web
         .vertices()
@@ -67,11 +69,13 @@ fn roof_topology() -> (u32, u32, u32, u32) {
 /// lamella's end there lies past the 4 m square's far edges (x or y beyond 4 m) exactly when
 /// the lamella is continued to that edge (a vertex still inside means it ends on a side).
 fn roof_edge_ends() -> u32 {
-    let text = lamella::scenario::template_text("bamboo-roof")
+    let text = lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("text")
         .0;
-    let t = lamella::scenario::parse_template(&text, "roof").expect("template");
-    let small = lamella::scenario::web_from_template(&t).expect("web").web;
+    let t = lamella_fabrication::scenario::parse_template(&text, "roof").expect("template");
+    let small = lamella_fabrication::scenario::web_from_template(&t)
+        .expect("web")
+        .web;
     let grown = text
         .replace("size_m = 4.0", "size_m = 6.0")
         .replace("z_range_m = [0.0, 2.8]", "z_range_m = [0.0, 3.6]");
@@ -79,8 +83,10 @@ fn roof_edge_ends() -> u32 {
         grown, text,
         "the template's square and range changed: update this test"
     );
-    let tb = lamella::scenario::parse_template(&grown, "grown").expect("grown");
-    let big = lamella::scenario::web_from_template(&tb).expect("web").web;
+    let tb = lamella_fabrication::scenario::parse_template(&grown, "grown").expect("grown");
+    let big = lamella_fabrication::scenario::web_from_template(&tb)
+        .expect("web")
+        .web;
     let (i0, j0, p0) = small.vertices().next().expect("a vertex");
     let (bi, bj, _) = big
         .vertices()
@@ -334,7 +340,7 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
 
 #[test]
 fn bad_template_values_are_refused_and_nothing_is_written() {
-    let base = lamella::scenario::template_text("bamboo-roof")
+    let base = lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("built-in scenario")
         .0;
     let cases = [
@@ -422,7 +428,7 @@ fn bamboo_roof_step_reads_in_opencascade() {
 #[ignore = "needs the validators that scripts/test.sh installs"]
 fn r12_cut_files_on_request() {
     let py = validator_python();
-    let base = lamella::scenario::template_text("bamboo-roof")
+    let base = lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("built-in scenario")
         .0;
     assert!(base.contains("dxf_version = \"R2000\""));

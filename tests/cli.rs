@@ -6,7 +6,7 @@ use common::*;
 
 use serde_json::Value;
 
-use lamella::scenario::BUILTIN;
+use lamella_fabrication::scenario::BUILTIN;
 
 fn path_str(p: &std::path::Path) -> &str {
     p.to_str().expect("utf-8 path")

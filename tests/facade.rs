@@ -12,8 +12,10 @@ use lamella_core::Family;
 #[test]
 fn facade_build_counts_match_the_topology() {
     let out = shared_build("steel-glass-facade");
-    let t = lamella::scenario::load_template("steel-glass-facade").expect("template");
-    let web = lamella::pipeline::strip_web(&t).expect("web").web;
+    let t = lamella_fabrication::scenario::load_template("steel-glass-facade").expect("template");
+    let web = lamella_fabrication::pipeline::strip_web(&t)
+        .expect("web")
+        .web;
     let any = |_: usize, _: usize| true;
     let mut nodes = 0;
     let mut segments = 0;
@@ -169,7 +171,7 @@ fn facade_step_reads_in_opencascade_and_its_joints_fit() {
 
 #[test]
 fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
-    let base = lamella::scenario::template_text("steel-glass-facade")
+    let base = lamella_fabrication::scenario::template_text("steel-glass-facade")
         .expect("built-in scenario")
         .0;
     let joint_start = base.find("[joint]").expect("joint table");

@@ -2,10 +2,10 @@
 //! forms (helices on a cylinder) and against the figures measured independently on the shipped
 //! packages.
 
-use lamella::pipeline::{StripWeb, strip_web, strips_and_slats};
-use lamella::scenario::load_template;
 use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
 use lamella_fabrication::feasibility::slat_stresses;
+use lamella_fabrication::pipeline::{StripWeb, strip_web, strips_and_slats};
+use lamella_fabrication::scenario::load_template;
 
 /// On a cylinder of radius R a helix at angle φ to the circles has normal curvature cos²φ / R
 /// and geodesic torsion sin φ cos φ / R; a lying slat along it bends about its weak axis by the

@@ -13,9 +13,9 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 
-use lamella::edit::EditSpec;
-use lamella::scenario::{BUILTIN, parse_template, web_from_template};
 use lamella_core::optimize::{OptimizeOptions, optimize};
+use lamella_fabrication::edit::EditSpec;
+use lamella_fabrication::scenario::{BUILTIN, parse_template, web_from_template};
 
 fn config(cases: u32) -> Config {
     Config {
@@ -141,7 +141,7 @@ fn apply(text: String, d: &Damage) -> String {
 fn roof_web() -> &'static lamella_core::Web {
     static WEB: std::sync::OnceLock<lamella_core::Web> = std::sync::OnceLock::new();
     WEB.get_or_init(|| {
-        let t = lamella::scenario::load_template("bamboo-roof").expect("roof");
+        let t = lamella_fabrication::scenario::load_template("bamboo-roof").expect("roof");
         web_from_template(&t).expect("roof web").web
     })
 }

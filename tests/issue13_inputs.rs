@@ -139,7 +139,7 @@ fn optimizer_errors_are_sentences() {
 }
 
 fn roof() -> String {
-    lamella::scenario::template_text("bamboo-roof")
+    lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("built-in scenario")
         .0
 }
@@ -343,7 +343,7 @@ fn refusals_do_not_speak_rust() {
 /// An edit inside a template is named by its full key path.
 #[test]
 fn a_bad_edit_in_a_template_names_its_key_path() {
-    let facade = lamella::scenario::template_text("steel-glass-facade")
+    let facade = lamella_fabrication::scenario::template_text("steel-glass-facade")
         .expect("built-in scenario")
         .0;
     let handle = facade.find("[[web.edit.handle]]").expect("a handle");

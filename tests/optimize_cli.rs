@@ -3,11 +3,11 @@
 mod common;
 use common::*;
 
-use lamella::scenario::{load_template, web_from_template};
 use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
 use lamella_core::residual::residuals;
 use lamella_core::revolution::fit_revolution;
 use lamella_core::{Families, Family, Role, Vec3};
+use lamella_fabrication::scenario::{load_template, web_from_template};
 
 fn points(web: &lamella_core::Web) -> Vec<Vec3> {
     web.vertices().map(|(_, _, p)| p).collect()

@@ -1,10 +1,10 @@
 //! The refined roof web: shifted geodesics through the A-edge midpoints made exact.
 
-use lamella::scenario::{load_template, web_from_template};
 use lamella_core::optimize::{Edits, OptimizeOptions, optimize};
 use lamella_core::refine::subdivide;
 use lamella_core::residual::{ResidualKind, residuals};
 use lamella_core::{Family, VertexTag, Web};
+use lamella_fabrication::scenario::{load_template, web_from_template};
 
 fn roof() -> Web {
     web_from_template(&load_template("bamboo-roof").expect("template"))
@@ -116,11 +116,15 @@ fn refine_command_writes_a_web_that_checks_exact() {
 /// base nodes kept on the base plane, where the edge lamella and the column are.
 #[test]
 fn the_refined_roof_web_is_exact_and_keeps_its_base_on_the_plane() {
-    let t = lamella::scenario::load_template("bamboo-roof").expect("template");
-    let web = lamella::pipeline::strip_web(&t).expect("web").web;
+    let t = lamella_fabrication::scenario::load_template("bamboo-roof").expect("template");
+    let web = lamella_fabrication::pipeline::strip_web(&t)
+        .expect("web")
+        .web;
     let r = lamella_core::residual::residuals(&web, &web.families()).expect("report");
     assert!(r.max_residual() <= 1e-10, "residual {:e}", r.max_residual());
-    let before = lamella::scenario::web_from_template(&t).expect("web").web;
+    let before = lamella_fabrication::scenario::web_from_template(&t)
+        .expect("web")
+        .web;
     let mut on_base = 0;
     for (i, j, p) in before.vertices() {
         if p.z.abs() < 1e-9 {

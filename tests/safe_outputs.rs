@@ -98,7 +98,7 @@ fn the_working_folder_is_refused() {
 fn an_existing_file_is_not_turned_into_a_folder() {
     let dir = tempfile::tempdir().expect("tmp");
     let template = dir.path().join("roof.toml");
-    let text = lamella::scenario::template_text("bamboo-roof")
+    let text = lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("built-in scenario")
         .0;
     std::fs::write(&template, &text).expect("write");
@@ -334,7 +334,7 @@ fn odd_output_paths_are_refused_or_work() {
 #[test]
 fn templates_with_lone_cr_line_ends_are_read() {
     let dir = tempfile::tempdir().expect("tmp");
-    let text = lamella::scenario::template_text("bamboo-roof")
+    let text = lamella_fabrication::scenario::template_text("bamboo-roof")
         .expect("built-in scenario")
         .0;
     let cr = dir.path().join("cr.toml");

@@ -5,11 +5,11 @@
 
 mod common;
 
-use lamella::pipeline::{StripSet, strip_web, strips_and_slats};
-use lamella::scenario::load_template;
 use lamella_core::Vec3;
 use lamella_core::strip_curve::osculating_error_deg;
 use lamella_core::strips::{StripModel, StripOptions};
+use lamella_fabrication::pipeline::{StripSet, strip_web, strips_and_slats};
+use lamella_fabrication::scenario::load_template;
 
 fn scenario(name: &str) -> StripSet {
     let t = load_template(name).expect("template");

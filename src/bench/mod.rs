@@ -167,12 +167,12 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
         "files",
         "total ms"
     );
-    let mut rows: Vec<(String, crate::template::Template, String)> = Vec::new();
+    let mut rows: Vec<(String, lamella_fabrication::template::Template, String)> = Vec::new();
     for name in ["bamboo-roof", "steel-glass-facade"] {
-        let (text, origin) = crate::scenario::template_text(name)?;
+        let (text, origin) = lamella_fabrication::scenario::template_text(name)?;
         rows.push((
             name.into(),
-            crate::scenario::parse_template(&text, &origin)?,
+            lamella_fabrication::scenario::parse_template(&text, &origin)?,
             text,
         ));
     }
@@ -180,8 +180,8 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
         ("bamboo-roof 2x nodes", 2f64.sqrt()),
         ("bamboo-roof 4x nodes", 2.0),
     ] {
-        let (text, origin) = crate::scenario::template_text("bamboo-roof")?;
-        let mut t = crate::scenario::parse_template(&text, &origin)?;
+        let (text, origin) = lamella_fabrication::scenario::template_text("bamboo-roof")?;
+        let mut t = lamella_fabrication::scenario::parse_template(&text, &origin)?;
         if let Some(r) = t.web.rotational_mut() {
             r.angle_step_deg /= f;
         }
@@ -212,18 +212,18 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
 }
 
 fn strips_table(cases: &[(String, Web)], repeat: usize) -> Result<(), CliError> {
-    use crate::pipeline::{strip_web, strips_and_slats};
     use lamella_core::strips::StripOptions;
+    use lamella_fabrication::pipeline::{strip_web, strips_and_slats};
     let mut rows: Vec<(
         String,
-        crate::pipeline::StripWeb,
-        Option<crate::template::Template>,
+        lamella_fabrication::pipeline::StripWeb,
+        Option<lamella_fabrication::template::Template>,
     )> = Vec::new();
     if let Some((_, w)) = cases.iter().find(|(n, _)| n.starts_with("propagation")) {
         rows.push(("propagation-aag".into(), w.clone().into(), None));
     }
     for name in ["bamboo-roof", "steel-glass-facade"] {
-        let t = crate::scenario::load_template(name)?;
+        let t = lamella_fabrication::scenario::load_template(name)?;
         rows.push((name.into(), strip_web(&t)?, Some(t)));
     }
     crate::outln!("");

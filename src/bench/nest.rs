@@ -137,10 +137,11 @@ pub fn nest_table(repeat: usize) -> Result<(), CliError> {
         );
     }
     for name in ["bamboo-roof", "steel-glass-facade"] {
-        let t = crate::scenario::load_template(name)?;
-        let web = crate::pipeline::strip_web(&t)?;
-        let set = crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default())?;
-        let fab = crate::fabricate::fabricate(&t, &set)?;
+        let t = lamella_fabrication::scenario::load_template(name)?;
+        let web = lamella_fabrication::pipeline::strip_web(&t)?;
+        let set =
+            lamella_fabrication::pipeline::strips_and_slats(&web, Some(&t), &Default::default())?;
+        let fab = lamella_fabrication::fabricate::fabricate(&t, &set)?;
         let mut best = f64::INFINITY;
         let mut sheets = Vec::new();
         for _ in 0..repeat.max(1) {
