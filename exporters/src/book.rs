@@ -3,7 +3,7 @@
 //! start.
 
 use crate::fmt_fixed;
-use crate::pdf::{A3_LANDSCAPE_MM, Font, Page, document};
+use crate::pdf::{A3_LANDSCAPE_MM, DocInfo, Font, Page, document};
 use lamella_fabrication::nest::{Placed, Sheet};
 use lamella_fabrication::parts::{Mark, Part, PartKind};
 
@@ -445,7 +445,15 @@ pub fn book(
         }
         pages.push(pg);
     }
-    document(&pages, A3_LANDSCAPE_MM)
+    let info = DocInfo {
+        title: format!("{}: fabrication book", t.scenario.title),
+        subject: format!(
+            "{} ({}), construction system {}",
+            t.scenario.title, t.scenario.name, t.system.title
+        ),
+        keywords: format!("{} gridshell fabrication Lamella", t.scenario.id_prefix),
+    };
+    document(&pages, A3_LANDSCAPE_MM, &info)
 }
 
 #[cfg(test)]

@@ -138,7 +138,16 @@ impl Page {
 }
 
 /// Writes the pages as one PDF document of `size_mm` pages.
-pub fn document(pages: &[Page], size_mm: (f64, f64)) -> Vec<u8> {
+/// What a PDF reader shows of the document (its Info dictionary). No dates: the same build
+/// gives the same bytes.
+#[derive(Debug, Clone, Default)]
+pub struct DocInfo {
+    pub title: String,
+    pub subject: String,
+    pub keywords: String,
+}
+
+pub fn document(pages: &[Page], size_mm: (f64, f64), info: &DocInfo) -> Vec<u8> {
     let mut objects: Vec<String> = Vec::new();
     let n_pages = pages.len();
     // 1 catalog, 2 pages, 3 and 4 fonts, then page and content objects in pairs.
@@ -168,6 +177,14 @@ pub fn document(pages: &[Page], size_mm: (f64, f64)) -> Vec<u8> {
             page.ops
         ));
     }
+    objects.push(format!(
+        "<< /Title ({}) /Subject ({}) /Keywords ({}) /Creator (Lamella {}) /Producer (Lamella) >>",
+        escape(&info.title),
+        escape(&info.subject),
+        escape(&info.keywords),
+        env!("CARGO_PKG_VERSION")
+    ));
+    let info_id = objects.len();
     let mut out = b"%PDF-1.4\n%\xE2\xE3\xCF\xD3\n".to_vec();
     let mut offsets = Vec::new();
     for (k, o) in objects.iter().enumerate() {
@@ -181,7 +198,7 @@ pub fn document(pages: &[Page], size_mm: (f64, f64)) -> Vec<u8> {
     }
     let _ = write!(
         x,
-        "trailer\n<< /Size {} /Root 1 0 R >>\nstartxref\n{xref}\n%%EOF\n",
+        "trailer\n<< /Size {} /Root 1 0 R /Info {info_id} 0 R >>\nstartxref\n{xref}\n%%EOF\n",
         objects.len() + 1
     );
     out.extend_from_slice(x.as_bytes());
@@ -198,7 +215,7 @@ mod tests {
         pg.pen([1.0, 0.0, 0.0], 0.2);
         pg.line([10.0, 10.0], [100.0, 10.0]);
         pg.text([10.0, 20.0], 5.0, Font::Sans, "Lamella (test) Ø9");
-        let doc = document(&[pg], A3_LANDSCAPE_MM);
+        let doc = document(&[pg], A3_LANDSCAPE_MM, &DocInfo::default());
         let find = |needle: &[u8]| {
             doc.windows(needle.len())
                 .rposition(|w| w == needle)

@@ -353,6 +353,20 @@ pub fn check_documents(out: &Path) {
         String::from_utf8_lossy(&o.stderr)
     );
     assert!(super::erection::check_erection(out) > 0, "no node compared");
+    // The book says what it is to a PDF reader (poppler's pdfinfo).
+    let o = Command::new("pdfinfo")
+        .arg(&book)
+        .output()
+        .expect("pdfinfo runs");
+    let info = String::from_utf8_lossy(&o.stdout);
+    let field = |k: &str| {
+        info.lines()
+            .find_map(|l| l.strip_prefix(k).map(|v| v.trim().to_string()))
+            .unwrap_or_default()
+    };
+    assert!(field("Title:").ends_with(": fabrication book"), "{info}");
+    assert!(field("Creator:").starts_with("Lamella "), "{info}");
+    assert!(field("Subject:").contains("construction system"), "{info}");
 }
 
 /// Runs of present vertices along `family` through `(i, j)` (the vertex included).
