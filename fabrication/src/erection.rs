@@ -53,17 +53,24 @@ pub struct Erection {
 }
 
 /// The nodes of `set`: every point of a strip's line (its nodes and its mid-grid points), with
-/// the strips that share it. Lying (G) lines may run on levels off the web (single lamellas):
-/// a node takes the mean of the standing (A) lines' points through it, or of all its lines'
-/// where no A line passes.
+/// the strips that share it, where the standing (A) slats have them: a node where an A curve
+/// passes it, a mid-grid point where the A curve is between its nodes (the bolt hole's
+/// place, which on a rough web is not the web's edge midpoint). Lying (G) lines may run on
+/// levels off the web (single lamellas): where no A line passes, the mean of all lines'.
 pub fn nodes(set: &StripSet) -> Vec<NodeRow> {
     // Per ID: sums and counts of the A lines' points and of all, and the strips.
     type Acc = (Vec3, usize, Vec3, usize, Vec<String>);
     let mut by_id: BTreeMap<&str, Acc> = BTreeMap::new();
     for s in &set.strips {
         let standing = s.line.role == Role::A;
-        let points = s.line.nodes.iter().chain(s.line.between.iter().flatten());
-        for p in points {
+        let mids = s.line.between.iter().zip(&s.curve.mid_params);
+        let points = s
+            .line
+            .nodes
+            .iter()
+            .map(|p| (p, p.position))
+            .chain(mids.filter_map(|(p, &t)| p.as_ref().map(|p| (p, s.curve.spline.point(t)))));
+        for (p, at) in points {
             let e = by_id.entry(p.id.as_str()).or_insert((
                 Vec3::zeros(),
                 0,
@@ -72,10 +79,10 @@ pub fn nodes(set: &StripSet) -> Vec<NodeRow> {
                 Vec::new(),
             ));
             if standing {
-                e.0 += p.position;
+                e.0 += at;
                 e.1 += 1;
             }
-            e.2 += p.position;
+            e.2 += at;
             e.3 += 1;
             if !e.4.contains(&s.id) {
                 e.4.push(s.id.clone());

@@ -11,8 +11,9 @@ use std::process::Command;
 use super::outputs::csv;
 
 /// Every node point of every strip in `strips.json` (nodes and mid-grid points): where it
-/// should be (mm: the mean of the standing strips' node points, else of all strips' node
-/// points; lying strips may run on levels off the web) and the strips through it.
+/// should be (mm: the mean of the standing strips' points, their nodes and their mid-grid
+/// points on the curve, where the A slats are drilled; else of all strips' nodes, since lying
+/// strips may run on levels off the web) and the strips through it.
 fn strip_points(out: &Path) -> BTreeMap<String, ([f64; 3], BTreeSet<String>)> {
     let doc: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("strips.json")).expect("strips.json"))
@@ -32,16 +33,9 @@ fn strip_points(out: &Path) -> BTreeMap<String, ([f64; 3], BTreeSet<String>)> {
                 .entry(n["id"].as_str().expect("node id").to_string())
                 .or_insert(([0.0; 3], 0.0, [0.0; 3], 0.0, BTreeSet::new()));
             e.4.insert(sid.clone());
-            // Mid points in strips.json lie on the strip's curve, not on the web: they fix
-            // the position only of a point no strip has as a node (its first one kept).
-            if k >= nodes.len() {
-                if e.3 == 0.0 && e.1 == 0.0 {
-                    e.2 = mm;
-                }
+            // A lying strip's mid points are not where anything is drilled.
+            if k >= nodes.len() && !standing {
                 continue;
-            }
-            if e.3 == 0.0 {
-                e.2 = [0.0; 3];
             }
             for (i, v) in mm.iter().enumerate() {
                 if standing {
@@ -59,7 +53,6 @@ fn strip_points(out: &Path) -> BTreeMap<String, ([f64; 3], BTreeSet<String>)> {
                 a.map(|v| v / na)
             } else {
                 all.map(|v| v / n.max(1.0))
-                // (a point given only as a mid point keeps that point: n is 0)
             };
             (id, (p, through))
         })
@@ -91,9 +84,8 @@ pub fn check_erection(out: &Path) -> usize {
         let xyz = ["x_mm", "y_mm", "z_mm"].map(|k| r[k].parse::<f64>().expect("coordinate"));
         worst = worst.max((0..3).map(|i| (xyz[i] - p[i]).abs()).fold(0.0, f64::max));
     }
-    // Mid-grid points are given on the web; strips.json has them on the curve (within the
-    // strips' fit, well under a millimetre), the nodes to the 0.05 mm of one decimal.
-    assert!(worst < 1.0, "nodes.csv off strips.json by {worst} mm");
+    // To the 0.05 mm of one decimal.
+    assert!(worst < 0.051, "nodes.csv off strips.json by {worst} mm");
     // Every strip goes up in some stage, and no stage names a lamella that is not a strip.
     let strips: BTreeSet<String> = points.values().flat_map(|(_, s)| s.clone()).collect();
     let staged: BTreeSet<String> = csv(out, "erection.csv")
