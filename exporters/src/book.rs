@@ -83,14 +83,7 @@ pub(crate) fn wrap_lines(lines: &[String], width: usize) -> Vec<String> {
 
 fn csv_lines(csv: &[u8]) -> Vec<String> {
     let text = String::from_utf8_lossy(csv);
-    let rows: Vec<Vec<String>> = text
-        .lines()
-        .map(|l| {
-            l.split(',')
-                .map(|c| c.trim_matches('"').to_string())
-                .collect()
-        })
-        .collect();
+    let rows: Vec<Vec<String>> = text.lines().map(crate::csv::record).collect();
     let cols = rows.iter().map(|r| r.len()).max().unwrap_or(0);
     let widths: Vec<usize> = (0..cols)
         .map(|c| {
@@ -412,7 +405,9 @@ pub fn book(
     // Monospaced at 4 mm (0.6 em a character) across the 390 mm between the margins.
     let summary = wrap_lines(summary, (390.0 / (0.6 * 4.0)) as usize);
     text_pages(&mut pages, "Summary", &sub, &summary, 4.0);
-    for (name, bytes) in schedules.iter().filter(|(n, _)| n.ends_with(".csv")) {
+    // The erection schedule is printed whole as the sequence page.
+    let printed = |n: &str| n.ends_with(".csv") && !n.ends_with("erection.csv");
+    for (name, bytes) in schedules.iter().filter(|(n, _)| printed(n)) {
         let lines = csv_lines(bytes);
         if lines.len() <= 1 {
             continue;

@@ -9,6 +9,27 @@ pub fn field(s: &str) -> String {
     }
 }
 
+/// The fields of one record as [`field`] writes them (quotes around a field with a comma,
+/// a quote or a line break; a doubled quote inside).
+pub fn record(line: &str) -> Vec<String> {
+    let mut out = vec![String::new()];
+    let mut quoted = false;
+    let mut chars = line.chars().peekable();
+    while let Some(c) = chars.next() {
+        let last = out.last_mut().expect("a field");
+        match c {
+            '"' if quoted && chars.peek() == Some(&'"') => {
+                chars.next();
+                last.push('"');
+            }
+            '"' => quoted = !quoted,
+            ',' if !quoted => out.push(String::new()),
+            c => last.push(c),
+        }
+    }
+    out
+}
+
 /// A table with a header row, one record per line, `\n` line ends.
 pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
     let mut out = header
@@ -26,6 +47,13 @@ pub fn table(header: &[&str], rows: &[Vec<String>]) -> String {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn records_read_back_what_fields_wrote() {
+        let fields = ["plain", "a,b", "say \"hi\"", ""];
+        let line: Vec<String> = fields.iter().map(|f| super::field(f)).collect();
+        assert_eq!(super::record(&line.join(",")), fields);
+    }
+
     #[test]
     fn quotes_only_when_needed() {
         assert_eq!(super::field("M8 x 200"), "M8 x 200");

@@ -52,8 +52,8 @@ pub struct Erection {
     pub stages: Vec<Stage>,
 }
 
-/// The nodes of `set`: every point of a strip's line (its nodes and its mid-grid points), with
-/// the strips that share it, where the standing (A) slats have them: a node where an A curve
+/// The nodes of `set`: every point of a strip's line (its nodes and its mid-grid points) that
+/// two or more strips share, with those strips, where the standing (A) slats have them: a node where an A curve
 /// passes it, a mid-grid point where the A curve is between its nodes (the bolt hole's
 /// place, which on a rough web is not the web's edge midpoint). Lying (G) lines may run on
 /// levels off the web (single lamellas): where no A line passes, the mean of all lines'.
@@ -89,8 +89,10 @@ pub fn nodes(set: &StripSet) -> Vec<NodeRow> {
             }
         }
     }
+    // Where a lamella only ends or passes alone nothing is joined: not a node to set out.
     by_id
         .into_iter()
+        .filter(|(_, acc)| acc.4.len() >= 2)
         .map(|(id, (a, na, all, n, mut lamellas))| {
             lamellas.sort();
             NodeRow {
@@ -189,8 +191,10 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
             both_a,
         ));
         out.push(stage(
-            "Set out the node joints at the positions in nodes.csv: ears and sleeves on \
-             their node bolts"
+            "Set out the node joints at the positions in nodes.csv: ears and sleeves held \
+             on a temporary pin in the node bolt's hole (the node bolt also clamps the \
+             mullion, so it goes in at the mullion stage); prop each joint until its beams \
+             are bolted"
                 .into(),
             Vec::new(),
         ));
@@ -204,7 +208,10 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
             ));
         }
         out.push(stage(
-            "Lay the mullions (G) on the seat plates of the joints".into(),
+            "Lay the mullions (G) on the seat plates of the joints; at each node replace \
+             the pin by the node bolt, from the mullion's outer face through mullion, ears \
+             and sleeves"
+                .into(),
             of("G"),
         ));
         out.push(stage(

@@ -69,11 +69,8 @@ pub fn check_erection(out: &Path) -> usize {
     );
     let points = strip_points(out);
     let rows = csv(out, "nodes.csv");
-    assert_eq!(
-        rows.len(),
-        points.len(),
-        "one row per node point of the strips"
-    );
+    let joined = points.values().filter(|(_, s)| s.len() >= 2).count();
+    assert_eq!(rows.len(), joined, "one row per point two strips share");
     let mut worst: f64 = 0.0;
     for r in &rows {
         let (p, through) = points
