@@ -163,6 +163,10 @@ fn facade_step_reads_in_opencascade_and_its_joints_fit() {
         written < own_shape + 40,
         "{written} written, {own_shape} parts of their own shape"
     );
+    // Every joint piece and bar spacer is placed under a name saying where it is.
+    let joint_pieces = quantity("parts.csv", &["joint plate", "packer"])
+        + quantity("cutlist.csv", &["sleeve", "spacer"]);
+    assert_eq!(r["placed_at"].as_u64(), Some(joint_pieces), "{r}");
     let size = std::fs::metadata(out.join("model/assembly.step"))
         .expect("step")
         .len();

@@ -112,7 +112,9 @@ def placements():
                 walk(ref, loc.Multiplied(shapes.GetLocation_s(comp)), label_name(comp))
             return
         shape = shapes.GetShape_s(lab)
-        nm = placed_as.rsplit(":", 1)[0] if placed_as else label_name(lab)
+        placed_at[0] += int(bool(placed_as) and "@" in placed_as)
+        # `ID:k`, or `ID@place:k` for hardware placed at a node or on a beam segment.
+        nm = placed_as.rsplit(":", 1)[0].split("@")[0] if placed_as else label_name(lab)
         out.append((nm, shape.Moved(loc), lab))
 
     roots = TDF_LabelSequence()
@@ -123,6 +125,8 @@ def placements():
 
 
 solids, names, coloured, invalid = 0, {}, 0, []
+# Placements named with where they are (`ID@place:k`).
+placed_at = [0]
 # Validity and volume are the same for every placement of one written solid.
 judged = {}
 beam_ids = {i for i, r in parts.items() if r["kind"] == "beam strip"}
@@ -411,7 +415,8 @@ for node in clash_nodes:
 if clash_nodes:
     fit.update({"clash_nodes": clash_nodes, "clash_pairs_checked": checked_pairs,
                 "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat})
-report = {"solids": solids, "written_solids": len(judged), "part_pieces": counts["parts"],
+report = {"solids": solids, "written_solids": len(judged), "placed_at": placed_at[0],
+          "part_pieces": counts["parts"],
           "bolts": extra,
           "ids": len(names), "coloured": coloured,
           "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst,

@@ -5,7 +5,8 @@
 //! NEXT_ASSEMBLY_USAGE_OCCURRENCE with context-dependent shape representations, so CAD importers
 //! (OCCT's XDE) see names, colours and structure. A part that is a rigid motion of an earlier
 //! one is not written again: the earlier product is placed once more, moved, and the
-//! placement carries the part's ID (every placement is named `ID:k`). Millimetres; a fixed
+//! placement carries the part's ID (every placement is named `ID:k`, or `ID@place:k` for
+//! hardware that says where it is: its node, or its beam segment and spacer). Millimetres; a fixed
 //! header (no time stamp).
 //!
 //! Written directly, not through a modelling kernel: the solids are the closed meshes of the
@@ -243,7 +244,11 @@ pub fn step(project: &str, groups: &[Group]) -> String {
         for (k, m) in g.parts.iter().enumerate() {
             let here = i;
             i += 1;
-            let label = format!("{}:{}", m.name, k + 1);
+            // A part of a kind that repeats is named by where it is (`F-JNT-W@N009-010:5`).
+            let label = match m.extras["at"].as_str() {
+                Some(at) => format!("{}@{at}:{}", m.name, k + 1),
+                None => format!("{}:{}", m.name, k + 1),
+            };
             if let Some((p, motion)) = copy_of[here] {
                 let target = brep::placement(
                     &mut o,

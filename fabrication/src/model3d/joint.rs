@@ -31,14 +31,16 @@ pub(super) fn joint_meshes(t: &Template, jr: &JointReport, parts: &[Part]) -> Ve
     );
     let bore = 0.5 * t.hardware.hole_diameter_mm * mm;
     let mut out = Vec::new();
-    let mut solid = |p: Option<&Part>, build: &dyn Fn(&mut MeshPart)| {
-        if let Some(p) = p {
-            let mut m = mesh(&p.id, Finish::Hardware, extras(p));
-            build(&mut m);
-            out.push(m);
-        }
-    };
     for j in &jr.joints {
+        // Every piece of the joint says which node it is at (`extras.at`).
+        let mut solid = |p: Option<&Part>, build: &dyn Fn(&mut MeshPart)| {
+            if let Some(p) = p {
+                let mut m = mesh(&p.id, Finish::Hardware, extras(p));
+                m.extras["at"] = serde_json::json!(j.node);
+                build(&mut m);
+                out.push(m);
+            }
+        };
         let frame = |fam: usize, sign: f64| {
             let d = j.dirs[fam] * sign;
             (d, j.axis.cross(&d))

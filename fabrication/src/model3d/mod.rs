@@ -194,6 +194,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         };
         let lam = strip.spec.boundary_offsets_m();
         let mut m = mesh(&block.id, Finish::Hardware, extras(block));
+        m.extras["at"] = json!(format!("{}/{}", b.node, b.slat));
         sweep(
             strip,
             table,
@@ -288,6 +289,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 // The bar as cut: a straight block bored through the gap, square to the
                 // strips at its bolt (the strips bend less than 0.02 mm over its length).
                 let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
+                m.extras["at"] = json!(format!("{}-SP{}", p.id, k + 1));
                 let half = [
                     0.5 * spacer.length_mm * 1e-3,
                     0.5 * spacer.width_mm * 1e-3,
@@ -402,6 +404,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             .map_or(0.0, |h| 0.5 * h.diameter_mm * 1e-3);
         for p in nodes.iter().filter(|p| !fab.edge_nodes.contains(&p.id)) {
             let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
+            m.extras["at"] = json!(p.id);
             let n = p.normal.normalize();
             let u = perpendicular(n);
             let half = 0.5 * spacer.width_mm * 1e-3;
