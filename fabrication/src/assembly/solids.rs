@@ -63,9 +63,9 @@ pub fn prism(c: Vec3, axis: Vec3, radius: f64, length: f64, sides: usize, mesh: 
     orient_outward(mesh);
 }
 
-/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
-/// and a disc at each end (metres).
-pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
+/// The circles of radius `radius` (metres) at both ends of a cylinder of `length` centred at
+/// `c` along `axis`, starting where the prism's ring starts; their indices, start end first.
+fn end_circles(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) -> [usize; 2] {
     let a = axis.normalize();
     let u = perpendicular(a);
     let first = mesh.circles.len();
@@ -78,19 +78,21 @@ pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut Mes
             radius_m: radius,
         });
     }
-    mesh.faces.push(Face::Shaft {
-        rims: [first, first + 1],
-    });
-    mesh.faces.push(Face::Disc {
-        rim: first,
-        hole: None,
-        outward_along_axis: false,
-    });
-    mesh.faces.push(Face::Disc {
-        rim: first + 1,
-        hole: None,
-        outward_along_axis: true,
-    });
+    [first, first + 1]
+}
+
+/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
+/// and a disc at each end (metres).
+pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
+    let rims = end_circles(c, axis, radius, length, mesh);
+    mesh.faces.push(Face::Shaft { rims });
+    for (k, rim) in rims.into_iter().enumerate() {
+        mesh.faces.push(Face::Disc {
+            rim,
+            hole: None,
+            outward_along_axis: k == 1,
+        });
+    }
 }
 
 /// A tube (a sleeve on a bolt) of outer and inner radius and length centred at `c` along
@@ -98,21 +100,8 @@ pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut Mes
 /// ring at each end.
 pub fn tube(c: Vec3, axis: Vec3, outer_m: f64, inner_m: f64, length: f64, mesh: &mut MeshPart) {
     prism(c, axis, outer_m, length, 12, mesh);
-    let a = axis.normalize();
-    let u = perpendicular(a);
-    let first = mesh.circles.len();
-    for r in [outer_m, inner_m] {
-        for e in [-0.5, 0.5] {
-            let centre = c + a * (e * length);
-            mesh.circles.push(Circle {
-                centre: [centre.x, centre.y, centre.z],
-                axis: [a.x, a.y, a.z],
-                ref_dir: [u.x, u.y, u.z],
-                radius_m: r,
-            });
-        }
-    }
-    let (outer, inner) = ([first, first + 1], [first + 2, first + 3]);
+    let outer = end_circles(c, axis, outer_m, length, mesh);
+    let inner = end_circles(c, axis, inner_m, length, mesh);
     mesh.faces.push(Face::Shaft { rims: outer });
     mesh.faces.push(Face::Bore { rims: inner });
     for k in 0..2 {
