@@ -58,8 +58,17 @@ fn on_grid(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
 
+/// A STEP string: quotes doubled, and ASCII only (the rest would need `\X2\` escapes): `×`
+/// as `x`, anything else as `?`.
 fn name(s: &str) -> String {
-    s.replace('\'', "''")
+    s.chars()
+        .map(|c| match c {
+            '\u{d7}' => 'x',
+            c if c.is_ascii() => c,
+            _ => '?',
+        })
+        .collect::<String>()
+        .replace('\'', "''")
 }
 
 fn rgb(f: Finish) -> [f64; 3] {
@@ -186,8 +195,7 @@ fn link(
 }
 
 /// The product name of a solid placed more than once: the parts' common ID, else what they
-/// are (`bolt M16 x 80 ISO 4014`, from the mesh's kind and designation), else the first ID.
-/// ASCII only: STEP strings would need escapes for the rest.
+/// are (`bolt M16 × 80 ISO 4014`, from the mesh's kind and designation), else the first ID.
 fn shared_name(parts: &[&MeshPart]) -> String {
     let first = &parts[0].name;
     if parts.iter().all(|p| &p.name == first) {
@@ -195,14 +203,7 @@ fn shared_name(parts: &[&MeshPart]) -> String {
     }
     let e = &parts[0].extras;
     match (e["kind"].as_str(), e["designation"].as_str()) {
-        (Some(k), Some(d)) => format!("{k} {d}")
-            .chars()
-            .map(|c| match c {
-                '\u{d7}' => 'x',
-                c if c.is_ascii() => c,
-                _ => '?',
-            })
-            .collect(),
+        (Some(k), Some(d)) => format!("{k} {d}"),
         _ => first.clone(),
     }
 }
