@@ -13,6 +13,18 @@ pub struct BSpline {
     degree: usize,
     knots: Vec<f64>,
     ctrl: Vec<Vec3>,
+    /// Per knot span `s` (indexed by the span's knot index; empty spans left zero): the
+    /// span's polynomial as Taylor coefficients `c⁽ʲ⁾(m) / j!` about the span's middle `m`.
+    /// Evaluating a piece by Horner costs a fraction of the de Boor basis recursion, and the
+    /// strips evaluate their curves a few hundred thousand times.
+    pieces: Vec<Piece>,
+}
+
+/// One polynomial piece of a curve: its expansion point and Taylor coefficients.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    mid: f64,
+    coef: [Vec3; 6],
 }
 
 /// Nodes and weights of 16-point Gauss–Legendre quadrature on [−1, 1], to full double
@@ -49,11 +61,47 @@ impl BSpline {
         if knots.windows(2).any(|w| !(w[1] >= w[0])) || knots.iter().any(|k| !k.is_finite()) {
             return Err("knots must be finite and non-decreasing".into());
         }
-        Ok(BSpline {
+        let mut curve = BSpline {
             degree,
             knots,
             ctrl,
-        })
+            pieces: Vec::new(),
+        };
+        if degree <= 5 {
+            curve.pieces = curve.taylor_pieces();
+        }
+        Ok(curve)
+    }
+
+    /// The Taylor coefficients of every non-empty span about its middle (see `pieces`).
+    fn taylor_pieces(&self) -> Vec<Piece> {
+        let p = self.degree;
+        let empty = Piece {
+            mid: 0.0,
+            coef: [Vec3::zeros(); 6],
+        };
+        let mut out = vec![empty; self.knots.len()];
+        for s in p..self.ctrl.len() {
+            let (a, b) = (self.knots[s], self.knots[s + 1]);
+            if !(b > a) {
+                continue;
+            }
+            let mid = 0.5 * (a + b);
+            let d = self.basis_derivs(s, mid, p);
+            let mut fact = 1.0;
+            for j in 0..=p {
+                if j > 0 {
+                    fact *= j as f64;
+                }
+                let mut c = Vec3::zeros();
+                for r in 0..=p {
+                    c += self.ctrl[s - p + r] * d[j][r];
+                }
+                out[s].coef[j] = c / fact;
+            }
+            out[s].mid = mid;
+        }
+        out
     }
 
     pub fn degree(&self) -> usize {
@@ -194,6 +242,30 @@ impl BSpline {
     /// Position and derivatives up to order 3 at `u`; `left` takes left limits at knots.
     pub fn derivs(&self, u: f64, left: bool) -> [Vec3; 4] {
         let s = self.span(u, left);
+        if self.pieces.is_empty() {
+            return self.derivs_de_boor(s, u);
+        }
+        let Piece { mid, coef } = &self.pieces[s];
+        let h = u - mid;
+        // Horner's scheme carrying the first three derivatives along (synthetic division):
+        // after the loop d[k] holds c⁽ᵏ⁾(u) / k!.
+        let mut d = [
+            coef[self.degree],
+            Vec3::zeros(),
+            Vec3::zeros(),
+            Vec3::zeros(),
+        ];
+        for j in (0..self.degree).rev() {
+            d[3] = d[3] * h + d[2];
+            d[2] = d[2] * h + d[1];
+            d[1] = d[1] * h + d[0];
+            d[0] = d[0] * h + coef[j];
+        }
+        [d[0], d[1], d[2] * 2.0, d[3] * 6.0]
+    }
+
+    /// `derivs` by the basis recursion (curves above degree 5 and the tests' reference).
+    fn derivs_de_boor(&self, s: usize, u: f64) -> [Vec3; 4] {
         let d = self.basis_derivs(s, u, 3);
         let mut out = [Vec3::zeros(); 4];
         for (k, o) in out.iter_mut().enumerate() {
@@ -290,6 +362,18 @@ pub fn gauss_legendre_points(a: f64, b: f64) -> Vec<(f64, f64)> {
     GL16.iter()
         .flat_map(|&(x, w)| [(m - h * x, w * h), (m + h * x, w * h)])
         .collect()
+}
+
+/// The 3 Gauss–Legendre points of [a, b] with their weights: exact for polynomials up to
+/// degree 5, such as the product of two third derivatives of quintic basis functions.
+pub fn gauss_legendre3_points(a: f64, b: f64) -> [(f64, f64); 3] {
+    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
+    let x = (0.6f64).sqrt();
+    [
+        (m - h * x, h * 5.0 / 9.0),
+        (m, h * 8.0 / 9.0),
+        (m + h * x, h * 5.0 / 9.0),
+    ]
 }
 
 /// 16-point Gauss–Legendre quadrature of `f` over [a, b].

@@ -13,9 +13,7 @@
 // Numeric kernels here index several arrays in step; index loops read better than zips.
 #![allow(clippy::needless_range_loop)]
 
-use faer::Mat;
-
-use crate::bspline::{BSpline, gauss_legendre_points};
+use crate::bspline::{BSpline, gauss_legendre3_points};
 
 const FAIR_ORDER: usize = 3;
 use crate::error::WebError;
@@ -221,18 +219,21 @@ pub fn fit_strip_curve(
     let hbar = u[n_seg] / (n_seg * if opts.split_spans { 2 } else { 1 }) as f64;
     let lambda = opts.fairness * hbar.powi(2 * FAIR_ORDER as i32 - 1);
     // Quadratic objective in the 3m unknowns (x, y, z per control point are coupled by
-    // the normal conditions; the objective itself is separable per coordinate).
-    let nx = 3 * m;
-    let mut q = Mat::<f64>::zeros(nx, nx);
-    let mut rhs = vec![0.0; nx];
+    // the normal conditions; the objective itself is separable per coordinate), kept as one
+    // m × m band: control points interact only within one basis support, |a − b| ≤ p.
+    let mut q1 = vec![[0.0f64; 6]; m];
+    let mut rhs = vec![0.0; 3 * m];
+    let mut add = |i: usize, j: usize, v: f64| {
+        if j >= i {
+            q1[i][j - i] += v;
+        }
+    };
     for b in between {
         let (um, pt) = (u_mid[b.span], b.point);
         let (first, row) = basis.basis_row(um, 0, false);
         for (a, &ba) in row.iter().enumerate() {
             for (b, &bb) in row.iter().enumerate() {
-                for d in 0..3 {
-                    q[(3 * (first + a) + d, 3 * (first + b) + d)] += ba * bb;
-                }
+                add(first + a, first + b, ba * bb);
             }
             for d in 0..3 {
                 rhs[3 * (first + a) + d] += ba * pt[d];
@@ -240,12 +241,13 @@ pub fn fit_strip_curve(
         }
     }
     for w in basis.breakpoints().windows(2) {
-        // ∫ over the span of |c‴|², by Gauss–Legendre on the (polynomial) integrand's rows.
+        // ∫ over the span of |c‴|²: the integrand is a polynomial of degree 2(p − 3), which
+        // the 3-point rule integrates exactly.
         let (a0, a1) = (w[0], w[1]);
         let mid = 0.5 * (a0 + a1);
         let (first, _) = basis.basis_row(mid, FAIR_ORDER, false);
-        let mut block = vec![vec![0.0; p + 1]; p + 1];
-        for (t, w) in gauss_legendre_points(a0, a1) {
+        let mut block = [[0.0; 6]; 6];
+        for (t, w) in gauss_legendre3_points(a0, a1) {
             let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
             debug_assert_eq!(f, first);
             for a in 0..=p {
@@ -256,12 +258,19 @@ pub fn fit_strip_curve(
         }
         for a in 0..=p {
             for b in 0..=p {
-                for d in 0..3 {
-                    q[(3 * (first + a) + d, 3 * (first + b) + d)] += lambda * block[a][b];
-                }
+                add(first + a, first + b, lambda * block[a][b]);
             }
         }
     }
+    let nx = 3 * m;
+    let q_at = |i: usize, j: usize| -> f64 {
+        let (ci, cj) = (i / 3, j / 3);
+        if i % 3 != j % 3 {
+            return 0.0;
+        }
+        let (lo, hi) = if ci <= cj { (ci, cj) } else { (cj, ci) };
+        if hi - lo > p { 0.0 } else { q1[lo][hi - lo] }
+    };
     let mut result = None;
     let mut err = f64::INFINITY;
     for _pass in 0..opts.max_passes.max(1) {
@@ -304,7 +313,7 @@ pub fn fit_strip_curve(
         let band = 3 * p + 2;
         for i in 0..nx {
             for j in i.saturating_sub(band)..(i + band + 1).min(nx) {
-                let v = q[(i, j)] + if i == j { 1e-12 } else { 0.0 };
+                let v = q_at(i, j) + if i == j { 1e-12 } else { 0.0 };
                 if v != 0.0 {
                     entries.push((perm[i], perm[j], v));
                 }
@@ -313,7 +322,8 @@ pub fn fit_strip_curve(
         }
         for (c, (row, val)) in crow.iter().enumerate() {
             let r = perm[nx + c];
-            for &(i, v) in row {
+            // Zero coefficients (basis functions that vanish at a knot) would only widen the band.
+            for &(i, v) in row.iter().filter(|e| e.1 != 0.0) {
                 entries.push((r, perm[i], v));
                 entries.push((perm[i], r, v));
             }
@@ -324,9 +334,8 @@ pub fn fit_strip_curve(
                 "the strip-curve system is singular (degenerate nodes or normals)".into(),
             )
         })?;
-        let b = Mat::<f64>::from_fn(size, 1, |i, _| sol[perm[i]]);
         let ctrl: Vec<Vec3> = (0..m)
-            .map(|i| Vec3::new(b[(3 * i, 0)], b[(3 * i + 1, 0)], b[(3 * i + 2, 0)]))
+            .map(|i| Vec3::new(sol[perm[3 * i]], sol[perm[3 * i + 1]], sol[perm[3 * i + 2]]))
             .collect();
         if ctrl.iter().any(|c| !c.iter().all(|v| v.is_finite())) {
             return Err(WebError::Generator(

@@ -83,6 +83,34 @@ proptest! {
         prop_assert!((fd2 - d[2]).norm() <= 1e-5 * scale2, "c'' off by {}", (fd2 - d[2]).norm());
     }
 
+    /// The evaluation by per-span Taylor coefficients equals the basis-function sum of the
+    /// control points (the de Boor recursion behind `basis_row`) for position and the first
+    /// three derivatives, anywhere in the domain and with left limits at the knots: within
+    /// 1e-9 of each derivative's scale. The third derivative also matches a central difference
+    /// of the second (1e-5).
+    #[test]
+    fn taylor_evaluation_matches_the_basis_sum(c in spline(), f in 0.0f64..1.0, at_knot in any::<bool>()) {
+        let bp = c.breakpoints();
+        let u = if at_knot { bp[((f * bp.len() as f64) as usize).min(bp.len() - 1)] } else { f };
+        let left = at_knot && u > 0.0;
+        let d = c.derivs(u, left);
+        for (k, dk) in d.iter().enumerate() {
+            let (first, row) = c.basis_row(u, k, left);
+            let sum = row.iter().enumerate().fold(Vec3::zeros(), |acc, (r, &b)| {
+                acc + c.control_points()[first + r] * b
+            });
+            let scale = sum.norm().max(1.0);
+            prop_assert!((sum - dk).norm() <= 1e-9 * scale, "order {k} at {u}: {dk:?} vs {sum:?}");
+        }
+        if let Some(u) = inside_a_span(&c, f) {
+            let h = 1e-5;
+            let fd3 = (c.derivs(u + h, false)[2] - c.derivs(u - h, false)[2]) / (2.0 * h);
+            let d3 = c.derivs(u, false)[3];
+            let off = (fd3 - d3).norm();
+            prop_assert!(off <= 1e-5 * d3.norm().max(1.0), "third derivative off by {off}");
+        }
+    }
+
     /// Arc length agrees with a 20,000-segment polyline (which is shorter by O(κ²h²)), adds up
     /// over a split, and `param_at_length` inverts it.
     #[test]

@@ -203,17 +203,22 @@ fn speed(strip: &Strip, d: f64, t: f64, (a, b): (f64, f64)) -> f64 {
     if v.is_finite() { v } else { c1.norm() }
 }
 
-/// The crop plane an end node lies near (within `reach_m`), if any.
+/// The crop plane an end node lies nearest (within `reach_m`), if any; where the node lies
+/// on several (a corner node), the first of them in `planes` order, so that rounding in the
+/// point cannot swap the label.
 fn nearest_plane<'a>(planes: &'a [CropPlane], p: &Vec3, reach_m: f64) -> Option<&'a CropPlane> {
-    planes
+    /// Planes this close to the nearest one (metres) count as passing through the point.
+    const TIE_M: f64 = 1e-6;
+    let dist = |pl: &CropPlane| {
+        let n = Vec3::from(pl.normal).normalize();
+        (p - Vec3::from(pl.point)).dot(&n).abs()
+    };
+    let best = planes
         .iter()
-        .map(|pl| {
-            let n = Vec3::from(pl.normal).normalize();
-            (pl, (p - Vec3::from(pl.point)).dot(&n).abs())
-        })
-        .filter(|(_, d)| *d <= reach_m)
-        .min_by(|a, b| a.1.total_cmp(&b.1))
-        .map(|(pl, _)| pl)
+        .map(dist)
+        .filter(|d| *d <= reach_m)
+        .reduce(f64::min)?;
+    planes.iter().find(|pl| dist(pl) <= best + TIE_M)
 }
 
 fn end_cut(

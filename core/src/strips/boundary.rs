@@ -9,8 +9,6 @@
 //! boundaries of one strip share their knot vector, so the strip surface is the exact ruled
 //! B-spline surface on their control points.
 
-use nalgebra::{DMatrix, Matrix3xX};
-
 use crate::bspline::BSpline;
 use crate::web::Vec3;
 
@@ -43,10 +41,15 @@ const MAX_INTERIOR_KNOTS: usize = 63;
 fn cubic_basis(knots: &[f64], t: f64) -> (usize, [f64; 4]) {
     let p = 3;
     let n = knots.len() - p - 1;
-    let mut s = p;
-    while s + 1 < n && knots[s + 1] <= t {
-        s += 1;
-    }
+    // The interior knots are uniform: the span follows from `t` directly.
+    let (a, b) = (knots[p], knots[n]);
+    let pieces = n - p;
+    let q = ((t - a) / (b - a) * pieces as f64).floor();
+    let s = p + if q > 0.0 {
+        (q as usize).min(pieces - 1)
+    } else {
+        0
+    };
     let mut nb = [0.0f64; 4];
     nb[0] = 1.0;
     let mut left = [0.0f64; 4];
@@ -74,6 +77,49 @@ fn span_knots(a: f64, b: f64, n_int: usize) -> Vec<f64> {
     k
 }
 
+/// Solves `A x = b` for a symmetric positive definite `A` of half-bandwidth 3 given by its
+/// upper band (`upper[i][k] = A(i, i + k)`), by Cholesky; `None` when `A` is not positive
+/// definite to working precision.
+fn band_cholesky_solve(upper: &[[f64; 4]], b: &[Vec3]) -> Option<Vec<Vec3>> {
+    let n = upper.len();
+    // `low[i][k] = L(i, i − k)`.
+    let mut low = vec![[0.0f64; 4]; n];
+    for i in 0..n {
+        for j in i.saturating_sub(3)..=i {
+            let mut sum = upper[j][i - j];
+            for k in i.saturating_sub(3)..j {
+                sum -= low[i][i - k] * low[j][j - k];
+            }
+            if i == j {
+                if !(sum > 0.0) {
+                    return None;
+                }
+                low[i][0] = sum.sqrt();
+            } else {
+                low[i][i - j] = sum / low[j][0];
+            }
+        }
+    }
+    let mut x = b.to_vec();
+    for i in 0..n {
+        for k in i.saturating_sub(3)..i {
+            let v = x[k] * low[i][i - k];
+            x[i] -= v;
+        }
+        x[i] /= low[i][0];
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..(i + 4).min(n) {
+            let v = x[k] * low[k][k - i];
+            x[i] -= v;
+        }
+        x[i] /= low[i][0];
+    }
+    x.iter()
+        .all(|v| v.iter().all(|c| c.is_finite()))
+        .then_some(x)
+}
+
 /// Least-squares cubic on one span through both end samples; control points and the largest
 /// sample deviation.
 fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
@@ -82,10 +128,11 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
     let first = s.p[0];
     let last = s.p[s.p.len() - 1];
     let free = nc - 2;
-    let mut ata = DMatrix::<f64>::zeros(free, free);
-    let mut atb = Matrix3xX::<f64>::zeros(free);
-    for (&t, p) in s.t.iter().zip(&s.p) {
-        let (f, nb) = cubic_basis(&knots, t);
+    // The normal equations: a cubic's control points interact only within four of each other.
+    let mut ata = vec![[0.0f64; 4]; free];
+    let mut atb = vec![Vec3::zeros(); free];
+    let bases: Vec<(usize, [f64; 4])> = s.t.iter().map(|&t| cubic_basis(&knots, t)).collect();
+    for (&(f, nb), p) in bases.iter().zip(&s.p) {
         let mut r = *p;
         for (q, &v) in nb.iter().enumerate() {
             let idx = f + q;
@@ -105,20 +152,16 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
                 if i2 == 0 || i2 == nc - 1 {
                     continue;
                 }
-                ata[(i1 - 1, i2 - 1)] += v1 * v2;
+                if i2 >= i1 {
+                    ata[i1 - 1][i2 - i1] += v1 * v2;
+                }
             }
-            let mut col = atb.column_mut(i1 - 1);
-            col += r * v1;
+            atb[i1 - 1] += r * v1;
         }
     }
     let mut ctrl = vec![first];
-    match ata.clone().cholesky() {
-        Some(ch) => {
-            let x = ch.solve(&atb.transpose());
-            for r in 0..free {
-                ctrl.push(Vec3::new(x[(r, 0)], x[(r, 1)], x[(r, 2)]));
-            }
-        }
+    match band_cholesky_solve(&ata, &atb) {
+        Some(x) => ctrl.extend(x),
         None => {
             // Too few samples for the knots: linear interpolation keeps the result finite.
             for r in 0..free {
@@ -129,8 +172,7 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
     }
     ctrl.push(last);
     let mut dev: f64 = 0.0;
-    for (&t, p) in s.t.iter().zip(&s.p) {
-        let (f, nb) = cubic_basis(&knots, t);
+    for (&(f, nb), p) in bases.iter().zip(&s.p) {
         let mut q = Vec3::zeros();
         for (k, &v) in nb.iter().enumerate() {
             q += ctrl[f + k] * v;
