@@ -10,9 +10,8 @@ use std::io::Write;
 
 use lamella_core::strips::StripOptions;
 use lamella_exporters::dxf_out::{DxfVersion, part_dxf, sheet_dxf};
-use lamella_exporters::fmt_fixed;
 use lamella_exporters::svg::sheet_svg;
-use lamella_fabrication::nest::{NestOptions, Sheet, SheetType, nest};
+use lamella_fabrication::nest::Sheet;
 use serde_json::json;
 use sha2::{Digest, Sha256};
 
@@ -131,69 +130,6 @@ pub fn build(arg: &str, only: &[String], quiet: bool) -> Result<Built, CliError>
 }
 
 /// Runs the pipeline for an already loaded template (`text` is hashed into the manifest).
-/// Warnings other than the strips' listed on the book's summary page (all of them go to
-/// `warnings.txt`; the strips' are grouped by kind).
-const BOOK_WARNINGS: usize = 40;
-
-/// Nests the fabrication's sheet parts on the template's boards with its gap, margin and kerf.
-pub fn nest_parts(t: &Template, fab: &Fabrication) -> Result<Vec<Sheet>, CliError> {
-    let stock: Vec<SheetType> = t
-        .stock
-        .boards
-        .iter()
-        .map(|b| SheetType {
-            material: b.material.clone(),
-            thickness_mm: b.thickness_mm,
-            length_mm: b.length_mm,
-            width_mm: b.width_mm,
-        })
-        .collect();
-    let nest_opts = NestOptions::new(
-        t.nesting.part_gap_mm,
-        t.nesting.sheet_margin_mm,
-        t.nesting.kerf_mm,
-    );
-    Ok(nest(&fab.parts, &stock, &nest_opts, &t.scenario.id_prefix)?)
-}
-
-/// Utilization of `sheets` (Σ nested part area / Σ sheet area) and how close their count comes
-/// to its lower bound: Σ over stock types of ⌈Σ part area / sheet area⌉ sheets, as a share of
-/// the sheet area used.
-pub fn utilization_and_bound(fab: &Fabrication, sheets: &[Sheet]) -> (f64, f64) {
-    let part_area: f64 = fab
-        .parts
-        .iter()
-        .filter(|p| p.nested)
-        .map(|p| p.area_mm2() * p.quantity as f64)
-        .sum();
-    let sheet_area: f64 = sheets.iter().map(Sheet::area_mm2).sum();
-    let mut bound_area = 0.0;
-    let mut seen: Vec<String> = Vec::new();
-    for s in sheets {
-        let key = format!("{}|{}", s.stock.material, s.stock.thickness_mm);
-        if seen.contains(&key) {
-            continue;
-        }
-        seen.push(key);
-        let area: f64 = fab
-            .parts
-            .iter()
-            .filter(|p| {
-                p.nested
-                    && p.material == s.stock.material
-                    && (p.thickness_mm - s.stock.thickness_mm).abs() < 1e-9
-            })
-            .map(|p| p.area_mm2() * p.quantity as f64)
-            .sum();
-        let one = s.area_mm2();
-        bound_area += (area / one).ceil() * one;
-    }
-    (
-        part_area / sheet_area.max(1e-9),
-        bound_area / sheet_area.max(1e-9),
-    )
-}
-
 pub fn build_template(
     name: &str,
     text: &str,
@@ -212,7 +148,7 @@ pub fn build_template(
     progress.stage("parts");
     let fab = fabricate(&t, &set)?;
     progress.stage("nesting");
-    let sheets = nest_parts(&t, &fab)?;
+    let sheets = lamella_fabrication::nest::nest_for(&t, &fab.parts)?;
     progress.stage("files");
     let mut files: BTreeMap<String, Vec<u8>> = BTreeMap::new();
     if want("json") {
@@ -243,7 +179,7 @@ pub fn build_template(
         let named = |s: &Sheet| {
             (
                 format!("sheets/{}.dxf", s.id),
-                sheet_dxf(s, &fab.parts, version),
+                sheet_dxf(s, &fab.parts, &t.scenario, version),
             )
         };
         for (name, bytes) in parallel_map(&sheets, named) {
@@ -259,92 +195,59 @@ pub fn build_template(
         }
     }
     if want("svg") {
-        let named = |s: &Sheet| (format!("sheets/{}.svg", s.id), sheet_svg(s, &fab.parts));
+        let named = |s: &Sheet| {
+            (
+                format!("sheets/{}.svg", s.id),
+                sheet_svg(s, &fab.parts, &t.scenario),
+            )
+        };
         for (name, text) in parallel_map(&sheets, named) {
-            files.insert(name, text.into_bytes());
+            files.insert(name, text.map_err(export)?.into_bytes());
         }
     }
-    let (utilization, lower_bound_ratio) = utilization_and_bound(&fab, &sheets);
-    let mut warnings = fab.warnings.clone();
+    let (utilization, lower_bound_ratio) =
+        lamella_fabrication::nest::utilization_and_bound(&fab.parts, &sheets);
     let stresses = lamella_fabrication::feasibility::slat_stresses(&t, &set);
-    warnings.extend(lamella_fabrication::feasibility::stress_warnings(&stresses));
     if want("csv") {
         files.insert(
             "schedules/slat_stresses.csv".into(),
             lamella_exporters::schedules::stress_csv(&stresses),
         );
     }
-    let others = warnings.len();
-    let strip_messages = lamella_fabrication::report::strip_messages(&set);
-    warnings.extend(strip_messages.warnings.iter().cloned());
-    // The system's notes go to notes.txt; how the web was read (naming its file) only to the
-    // book, so that the same web in other units gives the same files.
-    let system_notes: Vec<String> = (fab.notes.iter().cloned())
-        .chain(strip_messages.note.clone())
-        .collect();
-    let notes: Vec<String> = (set.web_notes.iter().chain(&system_notes).cloned()).collect();
-    let worst_boundary_mm = set
-        .strips
-        .iter()
-        .flat_map(|s| s.boundaries.iter().map(|b| b.max_deviation_m * 1e3))
-        .fold(0.0, f64::max);
+    let found = lamella_fabrication::report::findings(
+        &set,
+        &fab.warnings,
+        &fab.notes,
+        lamella_fabrication::feasibility::stress_warnings(&stresses),
+    );
+    let summary = lamella_exporters::summary::summary_lines(
+        &t,
+        &set,
+        &fab,
+        &sheets,
+        &found,
+        (utilization, lower_bound_ratio),
+    );
     let parts: u32 = fab.parts.iter().map(|p| p.quantity).sum();
-    let summary = vec![
-        format!("Scenario: {} ({})", t.scenario.title, t.scenario.name),
-        format!(
-            "Construction system: {} ({})",
-            t.system.title, t.system.name
-        ),
-        format!("Web: {}", web_line(&t, &set)),
-        format!("Strips: {}, slats: {}", set.strips.len(), set.slats.len()),
-        format!(
-            "Nodes: {}, mid-grid connections: {}",
-            fab.node_count, fab.mid_count
-        ),
-        format!("Parts: {} types, {} pieces", fab.parts.len(), parts),
-        format!(
-            "Sheets: {}, utilization {} % (sheet-count lower bound reached to {} %)",
-            sheets.len(),
-            fmt_fixed(100.0 * utilization, 1),
-            fmt_fixed(100.0 * lower_bound_ratio, 1)
-        ),
-        format!(
-            "Worst strip boundary deviation: {} mm",
-            fmt_fixed(worst_boundary_mm, 4)
-        ),
-        format!("Warnings: {}", warnings.len()),
-        String::new(),
-        "Hardware:".into(),
-    ]
-    .into_iter()
-    .chain(fab.hardware.iter().map(|h| {
-        format!(
-            "  {} x {}  (+{} spare)  {}",
-            h.count, h.item, h.spare, h.designation
-        )
-    }))
-    .chain(fab.joint.iter().flat_map(joint_summary))
-    .chain(fab.single.iter().flat_map(|r| r.summary_lines()))
-    .chain(std::iter::once(String::new()))
-    .chain(lamella_fabrication::report::book_lines(
-        &notes,
-        &warnings[..others],
-        &strip_messages,
-        BOOK_WARNINGS,
-    ))
-    .collect::<Vec<_>>();
+    let (warnings, system_notes, strip_messages, worst_boundary_mm) = (
+        &found.warnings,
+        &found.system_notes,
+        &found.strips,
+        found.worst_boundary_mm,
+    );
     // Every warning, one per line: the book's summary page only has room for the first ones.
     let mut wtext: String = warnings.iter().map(|w| format!("{w}\n")).collect();
     if wtext.is_empty() {
         wtext.push_str("(no warnings)\n");
     }
     files.insert("warnings.txt".into(), wtext.into_bytes());
-    let ntext = lamella_fabrication::report::notes_text(&system_notes, &strip_messages);
+    let ntext = lamella_fabrication::report::notes_text(system_notes, strip_messages);
     files.insert("notes.txt".into(), ntext.into_bytes());
     if want("pdf") {
         files.insert(
             "book.pdf".into(),
-            lamella_exporters::book::book(&t, &fab, &sheets, &schedules, &summary),
+            lamella_exporters::book::book(&t, &fab, &sheets, &schedules, &summary)
+                .map_err(export)?,
         );
     }
     let (mut model_solids, mut hardware_solids) = (0, 0);
@@ -369,52 +272,19 @@ pub fn build_template(
             (glb, step)
         });
         if let Some(bytes) = glb {
-            files.insert("model/assembly.glb".into(), bytes);
+            files.insert("model/assembly.glb".into(), bytes.map_err(export)?);
         }
         if let Some(text) = step {
-            files.insert("model/assembly.step".into(), text.into_bytes());
+            files.insert(
+                "model/assembly.step".into(),
+                text.map_err(export)?.into_bytes(),
+            );
         }
     }
     if want("step") {
-        // Exact NURBS: centre curve and both boundaries of every strip.
-        let mut curves = Vec::new();
-        for s in &set.strips {
-            let as_curve = |n: String, b: &lamella_core::bspline::BSpline| {
-                lamella_exporters::step::NamedCurve {
-                    name: n,
-                    degree: b.degree(),
-                    knots: b.knots().to_vec(),
-                    control_points: b.control_points().iter().map(|p| [p.x, p.y, p.z]).collect(),
-                }
-            };
-            curves.push(as_curve(format!("{} centre", s.id), &s.curve.spline));
-            for (k, b) in s.boundaries.iter().enumerate() {
-                curves.push(as_curve(format!("{} boundary {}", s.id, k + 1), &b.spline));
-            }
-        }
-        // The strip surfaces: ruled between the two boundaries, which share their knots.
-        let surfaces: Vec<lamella_exporters::step::NamedSurface> = set
-            .strips
-            .iter()
-            .filter(|s| s.boundaries.len() == 2)
-            .filter(|s| s.boundaries[0].spline.knots() == s.boundaries[1].spline.knots())
-            .map(|s| lamella_exporters::step::NamedSurface {
-                name: format!("{} surface", s.id),
-                degree: s.boundaries[0].spline.degree(),
-                knots: s.boundaries[0].spline.knots().to_vec(),
-                rows: [0, 1].map(|k| {
-                    s.boundaries[k]
-                        .spline
-                        .control_points()
-                        .iter()
-                        .map(|p| [p.x, p.y, p.z])
-                        .collect()
-                }),
-            })
-            .collect();
         files.insert(
             "model/strips.step".into(),
-            lamella_exporters::step::strips_step(&t.scenario.name, &curves, &surfaces).into_bytes(),
+            lamella_exporters::step::strip_set_step(&t.scenario.name, &set).into_bytes(),
         );
     }
     let listed = file_list(&files);
@@ -457,7 +327,7 @@ pub fn build_template(
         utilization,
         lower_bound_ratio,
         worst_boundary_mm,
-        warnings,
+        warnings: warnings.clone(),
     };
     Ok(Built {
         template: t,
@@ -467,26 +337,6 @@ pub fn build_template(
         files,
         report,
     })
-}
-
-/// The summary's description of the web: where it came from and its size.
-fn web_line(t: &Template, set: &StripSet) -> String {
-    let n = set.web.vertex_count();
-    match t.web.file() {
-        Some(f) => format!(
-            "{} from {} ({n} vertices in the strip web{})",
-            set.web
-                .web_type()
-                .map_or("untyped", lamella_core::WebType::name),
-            f.file,
-            if set.web.refinement().is_some() {
-                ", refined 2 × 2"
-            } else {
-                ""
-            }
-        ),
-        None => format!("{n} vertices"),
-    }
 }
 
 /// The manifest's record of a user's web file: its path as the project gives it and the
@@ -527,46 +377,6 @@ pub fn add_manifest(files: &mut BTreeMap<String, Vec<u8>>, command: &str, source
     let mut text = serde_json::to_string_pretty(&manifest).unwrap_or_default();
     text.push('\n');
     files.insert("manifest.json".into(), text.into_bytes());
-}
-
-/// The node joint's summary lines for the book: what it is made of, how the beams meet it.
-fn joint_summary(j: &lamella_fabrication::fabricate::JointReport) -> Vec<String> {
-    let (l, f) = (&j.layout, &j.fit);
-    let mm = |v: f64| fmt_fixed(v, 2);
-    vec![
-        String::new(),
-        "Node joint (the same at every node; for the engineer's review):".into(),
-        format!(
-            "  3 ears {} x {} mm on the node bolt; webs {} mm thick from {} to {} mm off the \
-             axis; packers {} mm",
-            mm(l.ear_length_mm),
-            mm(l.ear_width_mm),
-            mm(l.web_thickness_mm),
-            mm(l.web_inner_mm),
-            mm(l.web_reach_mm),
-            mm(l.packer_mm)
-        ),
-        format!(
-            "  joint holes {} mm from the node, {} mm above and below mid-depth; smallest \
-             intersection angle {} deg",
-            mm(l.hole_from_axis_mm),
-            mm(l.hole_offset_mm),
-            fmt_fixed(l.smallest_angle_deg, 1)
-        ),
-        format!(
-            "  {} beam holes placed on their web holes' axes (within {} mm), moved up to {} mm \
-             from nominal ({})",
-            f.holes_placed,
-            fmt_fixed(f.max_misfit_mm, 4),
-            mm(f.max_hole_move_mm),
-            f.worst_hole_move
-        ),
-        format!(
-            "  beam strips sprung into line up to {} mm at their joint holes ({})",
-            mm(f.max_side_shift_mm),
-            f.worst_side_shift
-        ),
-    ]
 }
 
 /// The node joint's layout and fit for the manifest (mm, degrees), six decimals.

@@ -145,7 +145,7 @@ pub fn run_optimize(a: OptimizeArgs) -> Result<(), CliError> {
             let bytes = lamella_core::load::read_input(path)?;
             let text = lamella_core::load::toml_text(&bytes, &origin).map_err(CliError::Input)?;
             let base = path.parent().unwrap_or(std::path::Path::new("."));
-            lamella_fabrication::edit::EditSpec::from_toml(&text, &origin)?.resolve(&start, base)?
+            lamella_core::edit::EditSpec::from_toml(&text, &origin)?.resolve(&start, base)?
         }
     };
     let (web, rep) = optimize(&start, &edits, &opts).map_err(|e| {

@@ -55,9 +55,46 @@ impl CliError {
 
 impl From<lamella_fabrication::FabricationError> for CliError {
     fn from(e: lamella_fabrication::FabricationError) -> Self {
-        match e {
-            lamella_fabrication::FabricationError::Web(w) => w.into(),
-            e => CliError::Input(e.to_string()),
+        let io = fabrication_io(&e);
+        match io {
+            Some(source) => CliError::from_read(source, e.to_string()),
+            None => CliError::Input(e.to_string()),
         }
+    }
+}
+
+impl From<lamella_core::edit::EditError> for CliError {
+    fn from(e: lamella_core::edit::EditError) -> Self {
+        match edit_io(&e) {
+            Some(source) => CliError::from_read(source, e.to_string()),
+            None => CliError::Input(e.to_string()),
+        }
+    }
+}
+
+/// The read error anywhere in a fabrication error's chain: a failed read decides between bad
+/// input and I/O.
+fn fabrication_io(e: &lamella_fabrication::FabricationError) -> Option<&std::io::Error> {
+    use lamella_fabrication::FabricationError as F;
+    match e {
+        F::Edit(edit) => edit_io(edit),
+        F::In { source, .. } => fabrication_io(source),
+        F::Web(lamella_core::WebError::Io { source, .. })
+        | F::WebIn {
+            source: lamella_core::WebError::Io { source, .. },
+            ..
+        } => Some(source),
+        _ => None,
+    }
+}
+
+/// The read error behind an edit's reference surface, if that is what failed.
+fn edit_io(e: &lamella_core::edit::EditError) -> Option<&std::io::Error> {
+    match e {
+        lamella_core::edit::EditError::SurfaceRead { source, .. } => match source.as_ref() {
+            lamella_core::WebError::Io { source, .. } => Some(source),
+            _ => None,
+        },
+        _ => None,
     }
 }

@@ -127,6 +127,13 @@ fn facade_cut_files_pass_ezdxf_and_shapely() {
 #[ignore = "needs the validators that scripts/test.sh installs"]
 fn facade_documents_pass_rsvg_qpdf_and_poppler() {
     check_documents(&shared_build("steel-glass-facade"));
+    let n = common::title::check_title_blocks(
+        &shared_build("steel-glass-facade"),
+        "A",
+        "2026-12-23",
+        "preliminary",
+    );
+    assert!(n > 100, "{n} title blocks");
 }
 
 #[test]
@@ -265,4 +272,86 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         .count()
         / 2;
     assert_eq!(common::shop::sheet_lists_match(&out), sheets);
+}
+
+/// The glass can be ordered and labelled from the package: glass_order.csv and
+/// glass_labels.csv have one row per panel of panels.csv; each panel's sharpest corner is
+/// recomputed from its DXF outline (read with the `dxf` crate) and matches the order list to
+/// 0.1°, with the clip flag exactly where it is under 25°; the sticker sits inside the outline
+/// and names the panel's corner nodes; no glass DXF carries engraving strokes.
+#[test]
+fn facade_glass_can_be_ordered_and_labelled() {
+    use dxf::entities::EntityType;
+    let out = shared_build("steel-glass-facade");
+    let panels = csv(&out, "panels.csv");
+    let order = csv(&out, "glass_order.csv");
+    let labels = csv(&out, "glass_labels.csv");
+    assert!(panels.len() > 100, "{} panels", panels.len());
+    assert_eq!(order.len(), panels.len());
+    assert_eq!(labels.len(), panels.len());
+    let (mut clipped, mut compared) = (0, 0);
+    for ((p, o), l) in panels.iter().zip(&order).zip(&labels) {
+        let id = &p["id"];
+        assert_eq!((&o["id"], &l["panel"]), (id, id));
+        assert_eq!(
+            o["build_up"], "12.0 mm laminated of 2 x 6.0 mm plies",
+            "{id}"
+        );
+        assert_eq!(o["interlayer"], "PVB 1.52 mm", "{id}");
+        assert!(
+            l["sticker_text"].ends_with(&p["corners"]),
+            "{id}: {}",
+            l["sticker_text"]
+        );
+        let d = dxf::Drawing::load_file(out.join("parts").join(format!("{id}.dxf"))).expect("DXF");
+        let mut outline = Vec::new();
+        for e in d.entities() {
+            match &e.specific {
+                EntityType::LwPolyline(pl) if e.common.layer == "CUT_OUTER" => {
+                    outline = pl.vertices.iter().map(|v| [v.x, v.y]).collect::<Vec<_>>();
+                }
+                EntityType::LwPolyline(_) => {
+                    assert_ne!(e.common.layer, "MARK_TEXT", "{id}: engraved glass");
+                }
+                _ => {}
+            }
+        }
+        let n = outline.len();
+        assert!(n >= 3, "{id}: outline");
+        let sharpest = (0..n)
+            .map(|k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([a[0] - b[0], a[1] - b[1]], [c[0] - b[0], c[1] - b[1]]);
+                let dot = u[0] * v[0] + u[1] * v[1];
+                let cross = u[0] * v[1] - u[1] * v[0];
+                cross.abs().atan2(dot).to_degrees()
+            })
+            .fold(180.0, f64::min);
+        let listed: f64 = o["min_corner_deg"].parse().expect("angle");
+        assert!(
+            (listed - sharpest).abs() <= 0.051,
+            "{id}: {listed} vs {sharpest}"
+        );
+        assert_eq!(
+            o["clip_corner"] == "yes",
+            sharpest < 25.0,
+            "{id}: {sharpest}°"
+        );
+        clipped += usize::from(sharpest < 25.0);
+        // The sticker's point lies inside the (convex) outline: on the same side of every edge.
+        let at: [f64; 2] = ["x_mm", "y_mm"].map(|k| l[k].parse().expect("sticker"));
+        let sides: Vec<f64> = (0..n)
+            .map(|k| {
+                let (a, b) = (outline[k], outline[(k + 1) % n]);
+                (b[0] - a[0]) * (at[1] - a[1]) - (b[1] - a[1]) * (at[0] - a[0])
+            })
+            .collect();
+        assert!(
+            sides.iter().all(|s| *s > 0.0) || sides.iter().all(|s| *s < 0.0),
+            "{id}"
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, panels.len());
+    assert!(clipped > 0, "the review found panels down to 18.8°");
 }

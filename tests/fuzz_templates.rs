@@ -13,8 +13,8 @@ use std::time::{Duration, Instant};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence};
 
+use lamella_core::edit::EditSpec;
 use lamella_core::optimize::{OptimizeOptions, optimize};
-use lamella_fabrication::edit::EditSpec;
 use lamella_fabrication::scenario::{BUILTIN, parse_template, web_from_template};
 
 fn config(cases: u32) -> Config {

@@ -137,6 +137,8 @@ fn the_agg_package_passes_the_readers() {
     audit(&out);
     check_cut_files(&out, 10.0);
     check_documents(&out);
+    // A project without revision, date or status: the defaults, and no clock date.
+    assert!(common::title::check_title_blocks(&out, "A", "not dated", "preliminary") > 3);
     check_gltf(&out, "W");
     check_step(&out);
 }

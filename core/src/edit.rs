@@ -33,12 +33,104 @@ use serde::Deserialize;
 
 use std::path::Path;
 
-use lamella_core::optimize::{
+use thiserror::Error;
+
+use crate::error::WebError;
+use crate::optimize::{
     CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity,
 };
-use lamella_core::{Family, Vec3, Web, node_id};
+use crate::{Family, Vec3, Web, node_id};
 
-use crate::FabricationError;
+/// Why an edit file, or a template's `[web.edit]` table, cannot be used. Every variant names
+/// the entry at fault by its key path (`handle[0]`, `plane[1] \`slab\``, `node_angle.weight`).
+#[derive(Debug, Error)]
+pub enum EditError {
+    /// Not an edit document: TOML syntax, an unknown key, a value of the wrong type.
+    #[error("{origin}: {message}")]
+    Parse { origin: String, message: String },
+    /// An entry whose values cannot be used together or against this web.
+    #[error("{key}: {message}")]
+    Entry { key: String, message: String },
+    /// A point that is not finite or lies outside the coordinate range of a web; the source
+    /// names the key.
+    #[error("{source}")]
+    Position {
+        key: String,
+        #[source]
+        source: Box<WebError>,
+    },
+    /// The reference surface of a `[[surface]]` entry cannot be read.
+    #[error("{key}: {source}")]
+    SurfaceRead {
+        key: String,
+        #[source]
+        source: Box<WebError>,
+    },
+    /// The reference surface of a `[[surface]]` entry is not an OBJ mesh.
+    #[error("{key}: {path}: {source}")]
+    SurfaceMesh {
+        key: String,
+        path: String,
+        #[source]
+        source: Box<WebError>,
+    },
+}
+
+impl EditError {
+    /// The key path of the entry at fault (`None` for a document that does not parse).
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            EditError::Parse { .. } => None,
+            EditError::Entry { key, .. }
+            | EditError::Position { key, .. }
+            | EditError::SurfaceRead { key, .. }
+            | EditError::SurfaceMesh { key, .. } => Some(key),
+        }
+    }
+
+    /// The same error with its key path below `prefix` (`web.edit.` inside a template).
+    pub fn under(self, prefix: &str) -> EditError {
+        let up = |key: String| format!("{prefix}{key}");
+        match self {
+            EditError::Parse { .. } => self,
+            EditError::Entry { key, message } => EditError::Entry {
+                key: up(key),
+                message,
+            },
+            EditError::Position { key, source } => {
+                let source = Box::new(match *source {
+                    WebError::NonFinite(at) => WebError::NonFinite(up(at)),
+                    WebError::CoordinateRange { at, value, limit } => WebError::CoordinateRange {
+                        at: up(at),
+                        value,
+                        limit,
+                    },
+                    other => other,
+                });
+                EditError::Position {
+                    key: up(key),
+                    source,
+                }
+            }
+            EditError::SurfaceRead { key, source } => EditError::SurfaceRead {
+                key: up(key),
+                source,
+            },
+            EditError::SurfaceMesh { key, path, source } => EditError::SurfaceMesh {
+                key: up(key),
+                path,
+                source,
+            },
+        }
+    }
+}
+
+fn entry(key: &str, message: String) -> EditError {
+    EditError::Entry {
+        key: key.to_string(),
+        message,
+    }
+}
 
 /// Distance (metres) within which a node counts as lying on a plane for `select = "on_plane"`.
 pub const ON_PLANE_TOL_M: f64 = 1e-6;
@@ -65,7 +157,7 @@ pub struct EditSpec {
 #[serde(deny_unknown_fields)]
 pub struct CurveSpec {
     pub nodes: Vec<String>,
-    #[serde(deserialize_with = "crate::template::exact_vec")]
+    #[serde(deserialize_with = "crate::serde_exact::exact_vec")]
     pub points_m: Vec<[f64; 3]>,
     #[serde(default = "one")]
     pub weight: f64,
@@ -110,11 +202,11 @@ fn tenth() -> f64 {
 pub struct HandleSpec {
     #[serde(default)]
     pub node: Option<String>,
-    #[serde(default, deserialize_with = "crate::template::exact_opt")]
+    #[serde(default, deserialize_with = "crate::serde_exact::exact_opt")]
     pub near_m: Option<[f64; 3]>,
-    #[serde(default, deserialize_with = "crate::template::exact_opt")]
+    #[serde(default, deserialize_with = "crate::serde_exact::exact_opt")]
     pub target_m: Option<[f64; 3]>,
-    #[serde(default, deserialize_with = "crate::template::exact_opt")]
+    #[serde(default, deserialize_with = "crate::serde_exact::exact_opt")]
     pub offset_m: Option<[f64; 3]>,
     #[serde(default = "one")]
     pub weight: f64,
@@ -139,9 +231,9 @@ pub enum Select {
 pub struct PlaneSpec {
     #[serde(default)]
     pub label: String,
-    #[serde(default, deserialize_with = "crate::template::exact_opt")]
+    #[serde(default, deserialize_with = "crate::serde_exact::exact_opt")]
     pub point_m: Option<[f64; 3]>,
-    #[serde(deserialize_with = "crate::template::exact")]
+    #[serde(deserialize_with = "crate::serde_exact::exact")]
     pub normal: [f64; 3],
     #[serde(default)]
     pub select: Option<Select>,
@@ -152,17 +244,17 @@ pub struct PlaneSpec {
 impl EditSpec {
     /// Parses an edit file.
     /// A UTF-8 byte order mark before the text is skipped.
-    pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, FabricationError> {
+    pub fn from_toml(text: &str, origin: &str) -> Result<EditSpec, EditError> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        toml::from_str(text).map_err(|e| {
-            let e = lamella_core::error::plain_types(&e.to_string());
-            FabricationError::Spec(format!("{origin}: {e}"))
+        toml::from_str(text).map_err(|e| EditError::Parse {
+            origin: origin.to_string(),
+            message: crate::error::plain_types(&e.to_string()),
         })
     }
 
     /// Resolves node names and selections against `web`; surface files are read relative to
     /// `base` (the edit file's folder).
-    pub fn resolve(&self, web: &Web, base: &Path) -> Result<Edits, FabricationError> {
+    pub fn resolve(&self, web: &Web, base: &Path) -> Result<Edits, EditError> {
         let mut edits = Edits::default();
         for (k, h) in self.handle.iter().enumerate() {
             let key = format!("handle[{k}]");
@@ -170,9 +262,10 @@ impl EditSpec {
                 (Some(name), None) => parse_node(web, name, &key)?,
                 (None, Some(p)) => nearest(web, Vec3::from(p)),
                 _ => {
-                    return Err(FabricationError::Spec(format!(
-                        "{key}: give exactly one of `node` and `near_m`"
-                    )));
+                    return Err(entry(
+                        &key,
+                        "give exactly one of `node` and `near_m`".into(),
+                    ));
                 }
             };
             let p = web.position(node.0, node.1).unwrap_or_else(Vec3::zeros);
@@ -180,9 +273,10 @@ impl EditSpec {
                 (Some(t), None) => Vec3::from(t),
                 (None, Some(d)) => p + Vec3::from(d),
                 _ => {
-                    return Err(FabricationError::Spec(format!(
-                        "{key}: give exactly one of `target_m` and `offset_m`"
-                    )));
+                    return Err(entry(
+                        &key,
+                        "give exactly one of `target_m` and `offset_m`".into(),
+                    ));
                 }
             };
             if let Some(p) = h.near_m {
@@ -205,9 +299,7 @@ impl EditSpec {
             let key = format!("plane[{k}] `{}`", pl.label);
             let n = Vec3::from(pl.normal);
             if !(n.norm() > 0.0 && n.norm().is_finite()) {
-                return Err(FabricationError::Spec(format!(
-                    "{key}: needs a non-zero normal"
-                )));
+                return Err(entry(&key, "needs a non-zero normal".into()));
             }
             let unit = n.normalize();
             let point = match (pl.point_m, pl.select) {
@@ -218,10 +310,12 @@ impl EditSpec {
                     .unwrap_or_else(Vec3::zeros),
                 (Some(p), Some(Select::OnPlane) | None) => Vec3::from(p),
                 _ => {
-                    return Err(FabricationError::Spec(format!(
-                        "{key}: give `point_m` (with select = \"on_plane\" or nodes), or \
-                         select = \"outermost\" without it"
-                    )));
+                    return Err(entry(
+                        &key,
+                        "give `point_m` (with select = \"on_plane\" or nodes), or select = \
+                         \"outermost\" without it"
+                            .into(),
+                    ));
                 }
             };
             in_range(&format!("{key}: point_m"), &[point.x, point.y, point.z])?;
@@ -235,9 +329,10 @@ impl EditSpec {
             }
             nodes.extend(parse_nodes(web, &pl.nodes, &key)?);
             if nodes.is_empty() {
-                return Err(FabricationError::Spec(format!(
-                    "{key}: selects no node (no node lies on it within {ON_PLANE_TOL_M} m)"
-                )));
+                return Err(entry(
+                    &key,
+                    format!("selects no node (no node lies on it within {ON_PLANE_TOL_M} m)"),
+                ));
             }
             edits.planes.push(PlaneGlide {
                 nodes,
@@ -251,9 +346,7 @@ impl EditSpec {
             let nodes = parse_nodes(web, &c.nodes, &key)?;
             let pts: Vec<Vec3> = c.points_m.iter().map(|p| Vec3::from(*p)).collect();
             if pts.len() < 2 {
-                return Err(FabricationError::Spec(format!(
-                    "{key}: needs at least two points"
-                )));
+                return Err(entry(&key, "needs at least two points".into()));
             }
             for (m, p) in c.points_m.iter().enumerate() {
                 in_range(&format!("{key}.points_m[{m}]"), p)?;
@@ -268,20 +361,28 @@ impl EditSpec {
         for (k, sf) in self.surface.iter().enumerate() {
             let key = format!("surface[{k}]");
             let path = base.join(&sf.obj);
-            let bytes = lamella_core::load::read_input(&path)
-                .map_err(|e| FabricationError::Spec(format!("{key}: {e}")))?;
-            let triangles = lamella_core::obj::parse_obj_triangles(&bytes)
-                .map_err(|e| FabricationError::Spec(format!("{key}: {}: {e}", path.display())))?;
+            let bytes =
+                crate::load::read_input(&path).map_err(|source| EditError::SurfaceRead {
+                    key: key.clone(),
+                    source: Box::new(source),
+                })?;
+            let triangles = crate::obj::parse_obj_triangles(&bytes).map_err(|source| {
+                EditError::SurfaceMesh {
+                    key: key.clone(),
+                    path: path.display().to_string(),
+                    source: Box::new(source),
+                }
+            })?;
             let nodes = parse_nodes(web, &sf.nodes, &key)?;
             edits.surfaces.push(SurfaceProximity { nodes, triangles });
         }
         for (k, kl) in self.keep_length.iter().enumerate() {
             let key = format!("keep_length[{k}]");
             let family = Family::parse(&kl.family).ok_or_else(|| {
-                FabricationError::Spec(format!(
-                    "{key}: unknown family `{}` (u, v, diag, anti)",
-                    kl.family
-                ))
+                entry(
+                    &key,
+                    format!("unknown family `{}` (u, v, diag, anti)", kl.family),
+                )
             })?;
             weight(&format!("{key}.weight"), kl.weight)?;
             edits.lengths.push(KeepLength {
@@ -292,10 +393,10 @@ impl EditSpec {
         }
         if let Some(na) = &self.node_angle {
             if !(na.degrees > 0.0 && na.degrees < 180.0) {
-                return Err(FabricationError::Spec(format!(
-                    "node_angle.degrees: {} must lie strictly between 0 and 180",
-                    na.degrees
-                )));
+                return Err(entry(
+                    "node_angle.degrees",
+                    format!("{} must lie strictly between 0 and 180", na.degrees),
+                ));
             }
             weight("node_angle.weight", na.weight)?;
             edits.node_angle = Some(NodeAngle {
@@ -312,19 +413,24 @@ impl EditSpec {
 pub const MAX_EDIT_WEIGHT: f64 = 1e3;
 
 /// `Ok` for a weight in (0, [`MAX_EDIT_WEIGHT`]], else an error naming `key`.
-fn weight(key: &str, w: f64) -> Result<(), FabricationError> {
+fn weight(key: &str, w: f64) -> Result<(), EditError> {
     if w > 0.0 && w <= MAX_EDIT_WEIGHT {
         return Ok(());
     }
-    Err(FabricationError::Spec(format!(
-        "{key}: {w} must be positive and at most {MAX_EDIT_WEIGHT:e}"
-    )))
+    Err(entry(
+        key,
+        format!("{w} must be positive and at most {MAX_EDIT_WEIGHT:e}"),
+    ))
 }
 
 /// `Ok` for a point whose coordinates are finite and within the web's coordinate range.
-fn in_range(key: &str, p: &[f64; 3]) -> Result<(), FabricationError> {
-    lamella_core::web::check_position(&Vec3::from(*p), || key.to_string())
-        .map_err(|e| FabricationError::Spec(e.to_string()))
+fn in_range(key: &str, p: &[f64; 3]) -> Result<(), EditError> {
+    crate::web::check_position(&Vec3::from(*p), || key.to_string()).map_err(|source| {
+        EditError::Position {
+            key: key.to_string(),
+            source: Box::new(source),
+        }
+    })
 }
 
 fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
@@ -334,24 +440,16 @@ fn nearest(web: &Web, p: Vec3) -> (usize, usize) {
 }
 
 /// Parses a list of node IDs.
-fn parse_nodes(
-    web: &Web,
-    names: &[String],
-    key: &str,
-) -> Result<Vec<(usize, usize)>, FabricationError> {
+fn parse_nodes(web: &Web, names: &[String], key: &str) -> Result<Vec<(usize, usize)>, EditError> {
     names.iter().map(|n| parse_node(web, n, key)).collect()
 }
 
 /// Parses `N005-007` and checks the web has that node.
-fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), FabricationError> {
-    let (i, j) = lamella_core::webjson::parse_node_id(name).ok_or_else(|| {
-        FabricationError::Spec(format!("{key}: `{name}` is not a node ID like N005-007"))
-    })?;
+fn parse_node(web: &Web, name: &str, key: &str) -> Result<(usize, usize), EditError> {
+    let (i, j) = crate::webjson::parse_node_id(name)
+        .ok_or_else(|| entry(key, format!("`{name}` is not a node ID like N005-007")))?;
     if web.position(i, j).is_none() {
-        return Err(FabricationError::Spec(format!(
-            "{key}: the web has no node {}",
-            node_id(i, j)
-        )));
+        return Err(entry(key, format!("the web has no node {}", node_id(i, j))));
     }
     Ok((i, j))
 }

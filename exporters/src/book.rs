@@ -8,19 +8,35 @@ use lamella_fabrication::nest::{Placed, Sheet};
 use lamella_fabrication::parts::{Mark, Part, PartKind};
 
 use lamella_fabrication::fabricate::Fabrication;
-use lamella_fabrication::template::Template;
+use lamella_fabrication::template::{ScenarioInfo, Template};
 
 const RED: [f64; 3] = [0.85, 0.0, 0.0];
 const BLUE: [f64; 3] = [0.0, 0.0, 0.85];
 const BLACK: [f64; 3] = [0.0, 0.0, 0.0];
 const GREY: [f64; 3] = [0.5, 0.5, 0.5];
 
-pub(crate) fn header(pg: &mut Page, title: &str, sub: &str, n: usize) {
+pub(crate) fn header(pg: &mut Page, title: &str, sub: &str) {
     pg.text([15.0, 280.0], 7.0, Font::Sans, title);
     pg.text([15.0, 272.0], 3.5, Font::Sans, sub);
-    pg.text([395.0, 10.0], 3.0, Font::Sans, &format!("page {n}"));
     pg.pen(GREY, 0.2);
     pg.line([15.0, 268.0], [405.0, 268.0]);
+}
+
+/// The title block along the foot of every page, under a rule at 10.5 mm (page content stays
+/// above it): project, drawing number (`R-B007` for page 7 of the roof's book), revision,
+/// date and status from the project, and the page of the total.
+fn title_blocks(pages: &mut [Page], s: &ScenarioInfo) {
+    let total = pages.len();
+    for (k, pg) in pages.iter_mut().enumerate() {
+        let n = k + 1;
+        let line = format!(
+            "{} | page {n} of {total}",
+            s.title_block(&format!("{}-B{n:03}", s.id_prefix))
+        );
+        pg.pen(GREY, 0.2);
+        pg.line([15.0, 10.5], [405.0, 10.5]);
+        pg.text([15.0, 6.0], 2.8, Font::Sans, &line);
+    }
 }
 
 /// Rows of fixed-width text, as many pages as needed.
@@ -39,7 +55,7 @@ pub(crate) fn text_pages(
         } else {
             format!("{title} (continued)")
         };
-        header(&mut pg, &t, sub, pages.len() + 1);
+        header(&mut pg, &t, sub);
         for (r, l) in chunk.iter().enumerate() {
             pg.text(
                 [15.0, 260.0 - r as f64 * size_mm * 1.35],
@@ -105,7 +121,7 @@ fn csv_lines(csv: &[u8]) -> Vec<String> {
         .collect()
 }
 
-fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) {
+fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) -> Result<(), crate::ExportError> {
     let (l, w) = (sheet.stock.length_mm, sheet.stock.width_mm);
     // Whole-number scale that fits the drawing area of 390 × 230 mm.
     let scale = ((l / 390.0).max(w / 230.0)).ceil().max(1.0);
@@ -130,9 +146,12 @@ fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) {
     pg.pen(GREY, 0.2);
     pg.polyline(&[tr(0.0, 0.0), tr(l, 0.0), tr(l, w), tr(0.0, w)], true);
     for p in &sheet.placed {
-        let Some(part) = parts.get(p.part) else {
-            continue;
-        };
+        let part = parts
+            .get(p.part)
+            .ok_or_else(|| crate::ExportError::MissingPart {
+                sheet: sheet.id.clone(),
+                part: p.part,
+            })?;
         let at = |x: f64, y: f64| {
             let (a, b) = Placed::apply(p, x, y);
             tr(a, b)
@@ -178,8 +197,9 @@ fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) {
         lines.push("    ... the rest in schedules/parts.csv (column sheets)".into());
     }
     for (k, l) in lines.iter().enumerate() {
-        pg.text([15.0, 21.0 - 2.8 * k as f64], size, Font::Mono, l);
+        pg.text([15.0, 23.0 - 2.8 * k as f64], size, Font::Mono, l);
     }
+    Ok(())
 }
 
 /// The smallest standard drawing scale (1:n) at which `len_mm` fits `room_mm`.
@@ -399,7 +419,7 @@ pub fn book(
     sheets: &[Sheet],
     schedules: &[(String, Vec<u8>)],
     summary: &[String],
-) -> Vec<u8> {
+) -> Result<Vec<u8>, crate::ExportError> {
     let mut pages = Vec::new();
     let sub = format!("{} ({})", t.scenario.title, t.scenario.name);
     // Monospaced at 4 mm (0.6 em a character) across the 390 mm between the margins.
@@ -416,13 +436,13 @@ pub fn book(
     }
     for s in sheets {
         let mut pg = Page::new();
-        header(&mut pg, &format!("Sheet {}", s.id), &sub, pages.len() + 1);
-        sheet_page(&mut pg, s, &fab.parts);
+        header(&mut pg, &format!("Sheet {}", s.id), &sub);
+        sheet_page(&mut pg, s, &fab.parts)?;
         pages.push(pg);
     }
     if let Some(jr) = &fab.joint {
         let mut pg = Page::new();
-        header(&mut pg, "Node joint", &sub, pages.len() + 1);
+        header(&mut pg, "Node joint", &sub);
         joint_page(&mut pg, t, jr);
         pages.push(pg);
     }
@@ -434,7 +454,7 @@ pub fn book(
         .collect();
     for chunk in slats.chunks(6) {
         let mut pg = Page::new();
-        header(&mut pg, "Slat drawings", &sub, pages.len() + 1);
+        header(&mut pg, "Slat drawings", &sub);
         for (k, p) in chunk.iter().enumerate() {
             slat_drawing(&mut pg, p, 258.0 - 40.0 * k as f64);
         }
@@ -448,7 +468,8 @@ pub fn book(
         ),
         keywords: format!("{} gridshell fabrication Lamella", t.scenario.id_prefix),
     };
-    document(&pages, A3_LANDSCAPE_MM, &info)
+    title_blocks(&mut pages, &t.scenario);
+    Ok(document(&pages, A3_LANDSCAPE_MM, &info))
 }
 
 #[cfg(test)]

@@ -249,13 +249,16 @@ impl Writer {
         out.into_bytes()
     }
 
-    fn finish(self) -> Result<Vec<u8>, ExportError> {
+    /// The file's bytes; `what` names the drawing in an error.
+    fn finish(self, what: &str) -> Result<Vec<u8>, ExportError> {
         match &self.target {
             Target::R12(entities) => Ok(self.r12_document(entities)),
             Target::R2000(d) => {
                 let mut buf = Vec::new();
-                d.save(&mut buf)
-                    .map_err(|e| ExportError::Format(format!("DXF: {e}")))?;
+                d.save(&mut buf).map_err(|source| ExportError::Dxf {
+                    what: what.to_string(),
+                    source,
+                })?;
                 Ok(normalise_header(&buf))
             }
         }
@@ -297,6 +300,7 @@ fn normalise_header(bytes: &[u8]) -> Vec<u8> {
 pub fn sheet_dxf(
     sheet: &Sheet,
     parts: &[Part],
+    project: &lamella_fabrication::template::ScenarioInfo,
     version: DxfVersion,
 ) -> Result<Vec<u8>, ExportError> {
     let mut w = Writer::new(version);
@@ -307,8 +311,9 @@ pub fn sheet_dxf(
         true,
     );
     for p in &sheet.placed {
-        let part = parts.get(p.part).ok_or_else(|| {
-            ExportError::Format(format!("sheet {}: no part {}", sheet.id, p.part))
+        let part = parts.get(p.part).ok_or_else(|| ExportError::MissingPart {
+            sheet: sheet.id.clone(),
+            part: p.part,
         })?;
         let place = |x: f64, y: f64| Placed::apply(p, x, y);
         w.part(part, &place, false);
@@ -338,7 +343,8 @@ pub fn sheet_dxf(
             8.0,
         );
     }
-    w.finish()
+    w.info(&project.title_block(&sheet.id), 0.0, wd + 22.0, 8.0);
+    w.finish(&sheet.id)
 }
 
 /// The DXF of one part in its own frame (origin at the blank's lower left).
@@ -359,5 +365,5 @@ pub fn part_dxf(part: &Part, version: DxfVersion) -> Result<Vec<u8>, ExportError
         b[3] + 10.0,
         5.0,
     );
-    w.finish()
+    w.finish(&part.id)
 }

@@ -211,12 +211,12 @@ pub fn erection_pages(pages: &mut Vec<Page>, sub: &str, e: &Erection) {
     let legend = "A1 blue, A2 teal, G red, edge lamellas black, each ID beside the end of its \
                   line where fewer lines end (else the other end, a quarter point or the middle); dots are the nodes of nodes.csv";
     let mut pg = Page::new();
-    header(&mut pg, "Key plan", sub, pages.len() + 1);
+    header(&mut pg, "Key plan", sub);
     view(&mut pg, e, [0, 1], [15.0, 18.0, 405.0, 264.0], "Plan");
     pg.text([15.0, 12.0], 3.0, Font::Sans, legend);
     pages.push(pg);
     let mut pg = Page::new();
-    header(&mut pg, "Elevations", sub, pages.len() + 1);
+    header(&mut pg, "Elevations", sub);
     view(
         &mut pg,
         e,

@@ -39,8 +39,10 @@ fn pad4(buf: &mut Vec<u8>, fill: u8) {
     }
 }
 
-/// The GLB bytes of `project` with its groups.
-pub fn glb(project: &str, groups: &[Group]) -> Vec<u8> {
+/// The GLB bytes of `project` with its groups; refused when a part's mesh is not finite or
+/// indexes past its vertices.
+pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportError> {
+    crate::check_groups(groups)?;
     let mut bin: Vec<u8> = Vec::new();
     let mut views = Vec::new();
     let mut accessors = Vec::new();
@@ -143,5 +145,5 @@ pub fn glb(project: &str, groups: &[Group]) -> Vec<u8> {
     out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
     out.extend_from_slice(b"BIN\0");
     out.extend_from_slice(&bin);
-    out
+    Ok(out)
 }

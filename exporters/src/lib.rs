@@ -15,7 +15,7 @@
 //! let dxf = part_dxf(&fab.parts[0], DxfVersion::R2000).expect("DXF");
 //! assert!(String::from_utf8_lossy(&dxf).contains("AC1015"));
 //! // An (empty) assembly is still a valid GLB container.
-//! assert_eq!(&glb("demo", &[])[0..4], b"glTF");
+//! assert_eq!(&glb("demo", &[]).expect("GLB")[0..4], b"glTF");
 //! # Ok::<(), lamella_fabrication::FabricationError>(())
 //! ```
 
@@ -27,12 +27,14 @@ pub mod csv;
 pub mod dxf_out;
 pub mod erection;
 pub use lamella_fabrication::font;
+pub mod glass;
 pub mod gltf;
 pub mod pdf;
 pub mod saddles;
 pub mod schedules;
 pub mod step;
 pub mod stripjson;
+pub mod summary;
 pub mod svg;
 
 /// Errors of the exporters.
@@ -45,9 +47,61 @@ pub enum ExportError {
         #[source]
         source: std::io::Error,
     },
-    /// A document that cannot be written as asked.
-    #[error("{0}")]
-    Format(String),
+    /// A sheet that places a part index the part list does not have.
+    #[error("sheet {sheet}: no part {part}")]
+    MissingPart { sheet: String, part: usize },
+    /// A coordinate or size that is NaN or infinite (the file would not read back); `what`
+    /// names the part.
+    #[error("{what}: non-finite {field}")]
+    NonFinite { what: String, field: &'static str },
+    /// A triangle index past the part's vertices.
+    #[error("{what}: triangle index {index} past its {vertices} vertices")]
+    BadIndex {
+        what: String,
+        index: u32,
+        vertices: usize,
+    },
+    /// The DXF library refused the drawing of `what` (a part or sheet ID).
+    #[error("{what}: DXF: {source}")]
+    Dxf {
+        what: String,
+        #[source]
+        source: dxf::DxfError,
+    },
+}
+
+/// `Ok` when every part of `groups` is a mesh a reader can take: finite positions, normals
+/// and circles, and triangle indices inside the part's vertices.
+pub(crate) fn check_groups(
+    groups: &[lamella_fabrication::assembly::Group],
+) -> Result<(), ExportError> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    for m in groups.iter().flat_map(|g| &g.parts) {
+        let bad = |field| ExportError::NonFinite {
+            what: m.name.clone(),
+            field,
+        };
+        if !m.positions.iter().all(|p| finite(p)) {
+            return Err(bad("vertex position"));
+        }
+        if !m.normals.iter().all(|n| n.iter().all(|x| x.is_finite())) {
+            return Err(bad("vertex normal"));
+        }
+        let circle_ok = |c: &lamella_fabrication::assembly::Circle| {
+            finite(&c.centre) && finite(&c.axis) && finite(&c.ref_dir) && c.radius_m.is_finite()
+        };
+        if !m.circles.iter().all(circle_ok) {
+            return Err(bad("circle"));
+        }
+        if let Some(&index) = m.indices.iter().find(|&&i| i as usize >= m.positions.len()) {
+            return Err(ExportError::BadIndex {
+                what: m.name.clone(),
+                index,
+                vertices: m.positions.len(),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The one float formatter for text outputs: fixed decimals, no `-0`, so files diff cleanly.
@@ -65,7 +119,53 @@ pub fn fmt_fixed(value: f64, decimals: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::fmt_fixed;
+    use super::{ExportError, fmt_fixed};
+    use lamella_fabrication::assembly::{Finish, Group, MeshPart};
+
+    fn triangle(name: &str) -> MeshPart {
+        MeshPart {
+            name: name.into(),
+            finish: Finish::Hardware,
+            positions: vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
+            normals: vec![[0.0, 0.0, 1.0]; 3],
+            indices: vec![0, 1, 2],
+            faces: Vec::new(),
+            circles: Vec::new(),
+            extras: serde_json::Value::Null,
+        }
+    }
+
+    /// A NaN vertex or an index past the vertices is refused by both 3D writers, naming the
+    /// part; a clean mesh is written.
+    #[test]
+    fn the_3d_writers_refuse_a_broken_mesh_by_part() {
+        let group = |m: MeshPart| {
+            vec![Group {
+                name: "g".into(),
+                parts: vec![triangle("P-OK"), m],
+            }]
+        };
+        assert!(crate::gltf::glb("p", &group(triangle("P-2"))).is_ok());
+        assert!(crate::step::step("p", &group(triangle("P-2"))).is_ok());
+        let mut nan = triangle("P-NAN");
+        nan.positions[1][2] = f64::NAN;
+        for e in [
+            crate::gltf::glb("p", &group(nan.clone())).map(|_| ()),
+            crate::step::step("p", &group(nan.clone())).map(|_| ()),
+        ] {
+            assert!(
+                matches!(&e, Err(ExportError::NonFinite { what, .. }) if what == "P-NAN"),
+                "{e:?}"
+            );
+        }
+        let mut past = triangle("P-IDX");
+        past.indices[2] = 3;
+        let e = crate::gltf::glb("p", &group(past)).map(|_| ());
+        assert!(
+            matches!(&e, Err(ExportError::BadIndex { what, index: 3, vertices: 3 }) if what == "P-IDX"),
+            "{e:?}"
+        );
+    }
 
     #[test]
     fn negative_zero_prints_as_zero() {

@@ -18,6 +18,25 @@ fn density(t: &Template, material: &str) -> f64 {
     t.materials.get(material).map_or(0.0, |m| m.density_kg_m3)
 }
 
+/// `masses.csv`: the pieces and mass of the cut parts per material (density × outline area ×
+/// thickness, quantities included) and their total. Bolts, nuts, washers, screws and glue
+/// are not weighed.
+fn masses_csv(t: &Template, fab: &Fabrication) -> String {
+    let mut by: std::collections::BTreeMap<&str, (u64, f64)> = std::collections::BTreeMap::new();
+    for p in &fab.parts {
+        let e = by.entry(p.material.as_str()).or_default();
+        e.0 += u64::from(p.quantity);
+        e.1 += p.mass_kg(density(t, &p.material)) * f64::from(p.quantity);
+    }
+    let (pieces, kg) = by.values().fold((0, 0.0), |a, v| (a.0 + v.0, a.1 + v.1));
+    let mut rows: Vec<Vec<String>> = by
+        .iter()
+        .map(|(m, (n, kg))| vec![m.to_string(), n.to_string(), fmt_fixed(*kg, 1)])
+        .collect();
+    rows.push(vec!["total".into(), pieces.to_string(), fmt_fixed(kg, 1)]);
+    table(&["material", "pieces", "mass_kg"], &rows)
+}
+
 /// Bars needed for cut-list pieces of one material and section: first-fit decreasing on the
 /// longest bar of that material (with the part gap as saw allowance).
 fn bars_needed(lengths: &mut [f64], bar: f64, gap: f64) -> usize {
@@ -307,6 +326,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         ],
         &mat_rows,
     );
+    let masses_csv = masses_csv(t, fab);
     let to_json = |header: &[&str], rows: &[Vec<String>]| -> Value {
         Value::Array(
             rows.iter()
@@ -363,6 +383,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         ("schedules/panels.csv".into(), panels_csv.into_bytes()),
         ("schedules/cutlist.csv".into(), cut_csv.into_bytes()),
         ("schedules/materials.csv".into(), mat_csv.into_bytes()),
+        ("schedules/masses.csv".into(), masses_csv.into_bytes()),
         ("schedules/schedules.json".into(), json_text.into_bytes()),
         (
             "schedules/nodes.csv".into(),
@@ -383,6 +404,16 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         out.push((
             "schedules/saddles.csv".into(),
             crate::saddles::saddles_csv(r),
+        ));
+    }
+    if let (Some(spec), false) = (&t.panels, fab.panels.is_empty()) {
+        out.push((
+            "schedules/glass_order.csv".into(),
+            crate::glass::glass_order_csv(spec, &fab.panels),
+        ));
+        out.push((
+            "schedules/glass_labels.csv".into(),
+            crate::glass::glass_labels_csv(&fab.panels),
         ));
     }
     out

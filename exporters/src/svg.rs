@@ -7,6 +7,7 @@ use std::fmt::Write;
 
 use lamella_fabrication::nest::{Placed, Sheet};
 use lamella_fabrication::parts::{Mark, Part};
+use lamella_fabrication::template::ScenarioInfo;
 
 use crate::fmt_fixed;
 use crate::font::text_polylines;
@@ -20,8 +21,22 @@ fn n(v: f64) -> String {
     fmt_fixed(v, 3)
 }
 
-/// The SVG of one nested sheet.
-pub fn sheet_svg(sheet: &Sheet, parts: &[Part]) -> String {
+/// `text` with the XML special characters escaped.
+fn xml(text: &str) -> String {
+    text.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The SVG of one nested sheet, its title block in `<desc>`; refused when it places a part
+/// `parts` does not have. Strokes are one screen pixel whatever the zoom
+/// (`non-scaling-stroke`): a tenth of a millimetre vanished in previews.
+pub fn sheet_svg(
+    sheet: &Sheet,
+    parts: &[Part],
+    project: &ScenarioInfo,
+) -> Result<String, crate::ExportError> {
     let (l, w) = (sheet.stock.length_mm, sheet.stock.width_mm);
     let mut s = String::new();
     let _ = writeln!(
@@ -34,18 +49,22 @@ pub fn sheet_svg(sheet: &Sheet, parts: &[Part]) -> String {
         n(w)
     );
     let _ = writeln!(s, "<title>{}</title>", sheet.id);
+    let _ = writeln!(s, "<desc>{}</desc>", xml(&project.title_block(&sheet.id)));
     let fy = |y: f64| w - y;
     let _ = writeln!(
         s,
         "<rect x=\"0\" y=\"0\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"{SHEET}\" \
-         stroke-width=\"0.1\"/>",
+         stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>",
         n(l),
         n(w)
     );
     for p in &sheet.placed {
-        let Some(part) = parts.get(p.part) else {
-            continue;
-        };
+        let part = parts
+            .get(p.part)
+            .ok_or_else(|| crate::ExportError::MissingPart {
+                sheet: sheet.id.clone(),
+                part: p.part,
+            })?;
         let at = |x: f64, y: f64| {
             let (a, b) = Placed::apply(p, x, y);
             (a, fy(b))
@@ -56,7 +75,7 @@ pub fn sheet_svg(sheet: &Sheet, parts: &[Part]) -> String {
             let _ = writeln!(
                 s,
                 "<circle cx=\"{}\" cy=\"{}\" r=\"{}\" fill=\"none\" stroke=\"{DRILL}\" \
-                 stroke-width=\"0.1\"/>",
+                 stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>",
                 n(x),
                 n(y),
                 n(0.5 * h.diameter_mm)
@@ -81,7 +100,7 @@ pub fn sheet_svg(sheet: &Sheet, parts: &[Part]) -> String {
                     .collect();
                 let _ = writeln!(
                     s,
-                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{MARK}\" stroke-width=\"0.1\"/>",
+                    "<polyline points=\"{}\" fill=\"none\" stroke=\"{MARK}\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>",
                     pts.join(" ")
                 );
             }
@@ -96,10 +115,10 @@ pub fn sheet_svg(sheet: &Sheet, parts: &[Part]) -> String {
             .collect();
         let _ = writeln!(
             s,
-            "<polygon points=\"{}\" fill=\"none\" stroke=\"{CUT}\" stroke-width=\"0.1\"/>\n</g>",
+            "<polygon points=\"{}\" fill=\"none\" stroke=\"{CUT}\" stroke-width=\"1\" vector-effect=\"non-scaling-stroke\"/>\n</g>",
             pts.join(" ")
         );
     }
     s.push_str("</svg>\n");
-    s
+    Ok(s)
 }

@@ -2,6 +2,7 @@
 //! template's washers on each, with the spare allowance (percent, rounded up).
 
 use crate::template::{Bolt, Hardware};
+use crate::{BoltError, FabricationError};
 
 /// A hardware line of the schedule.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,22 +29,28 @@ pub struct BoltUse<'a> {
 
 /// `percent` of `count`, rounded up, in exact integer arithmetic on hundredths of a percent
 /// (the template keeps `spare_percent` within 0–100, so the spare never exceeds the count).
-pub(crate) fn spare(count: u32, percent: f64) -> Result<u32, String> {
+pub(crate) fn spare(count: u32, percent: f64) -> Result<u32, FabricationError> {
     let hundredths = (percent * 100.0).round();
     if !(0.0..=1e4).contains(&hundredths) {
-        return Err(format!(
-            "`hardware.spare_percent`: {percent} is outside the range 0–100 %"
+        return Err(FabricationError::key(
+            "hardware.spare_percent",
+            format!("{percent} is outside the range 0–100 %"),
         ));
     }
     let s = (u64::from(count) * hundredths as u64).div_ceil(10_000);
-    u32::try_from(s).map_err(|_| format!("spare count {s} does not fit the schedule"))
+    u32::try_from(s).map_err(|_| FabricationError::CountOverflow {
+        what: "spare".into(),
+    })
 }
 
 /// The hardware lines for `bolts` (each with a nut and the template's washers), then the nuts
 /// and washers of all of them. Counts are added and multiplied with overflow checks; kinds
 /// with no bolts are left out.
-pub fn hardware_lines(hw: &Hardware, bolts: &[BoltUse]) -> Result<Vec<HardwareLine>, String> {
-    let overflow = |what: &str| format!("the {what} count overflows the schedule");
+pub fn hardware_lines(
+    hw: &Hardware,
+    bolts: &[BoltUse],
+) -> Result<Vec<HardwareLine>, FabricationError> {
+    let overflow = |what: &str| FabricationError::CountOverflow { what: what.into() };
     let sp = hw.spare_percent;
     let mut out = Vec::new();
     let mut total: u32 = 0;
@@ -172,9 +179,18 @@ const PREFERRED_MM: [f64; 30] = [
 /// [`bolt_length_needed_mm`]), or so long a plain shank that the nut would run onto the end
 /// of the thread before it bears (see [`plain_shank_mm`]). The message names the shortest
 /// preferred length of the same standard that fits, when there is one.
-pub fn check_bolt_length(key: &str, bolt: &Bolt, grip_mm: f64, washers: u32) -> Result<(), String> {
-    let need = bolt_length_needed_mm(bolt.diameter_mm(), grip_mm, washers)
-        .ok_or_else(|| format!("`{key}`: no nut and washer table for {}", bolt.thread))?;
+pub fn check_bolt_length(
+    key: &str,
+    bolt: &Bolt,
+    grip_mm: f64,
+    washers: u32,
+) -> Result<(), BoltError> {
+    let need = bolt_length_needed_mm(bolt.diameter_mm(), grip_mm, washers).ok_or_else(|| {
+        BoltError::NoNutTable {
+            key: key.to_string(),
+            thread: bolt.thread.clone(),
+        }
+    })?;
     let washer = nut_and_washer(bolt.diameter_mm()).map_or(0.0, |f| f.washer_thickness_mm);
     let clamp = grip_mm + washers as f64 * washer;
     let shank = |b: &Bolt| plain_shank_mm(b);
@@ -194,31 +210,32 @@ pub fn check_bolt_length(key: &str, bolt: &Bolt, grip_mm: f64, washers: u32) -> 
             })
     };
     if bolt.length_mm < need {
-        return Err(format!(
-            "`{key}`: a {} × {} mm bolt is too short: it clamps {grip_mm:.1} mm and needs \
-             {need:.1} mm with {washers} washers, the nut and a thread pitch past it{}",
-            bolt.thread,
-            bolt.length_mm,
-            advice()
-        ));
+        return Err(BoltError::TooShort {
+            key: key.to_string(),
+            thread: bolt.thread.clone(),
+            length_mm: bolt.length_mm,
+            grip_mm,
+            need_mm: need,
+            washers,
+            advice: advice(),
+        });
     }
-    let plain = shank(bolt).ok_or_else(|| {
-        format!(
-            "`{key}`: `{}` is not a bolt standard Lamella knows the thread length of ({})",
-            bolt.standard,
-            STANDARDS.join(", ")
-        )
+    let plain = shank(bolt).ok_or_else(|| BoltError::UnknownStandard {
+        key: key.to_string(),
+        standard: bolt.standard.clone(),
+        known: STANDARDS.join(", "),
     })?;
     if plain > clamp {
-        return Err(format!(
-            "`{key}`: the {} {} × {} mm bolt cannot clamp: its plain shank is {plain:.1} mm, \
-             longer than the {clamp:.1} mm it clamps with {washers} washers, so the nut runs \
-             out of thread before it bears{}",
-            bolt.standard,
-            bolt.thread,
-            bolt.length_mm,
-            advice()
-        ));
+        return Err(BoltError::CannotClamp {
+            key: key.to_string(),
+            standard: bolt.standard.clone(),
+            thread: bolt.thread.clone(),
+            length_mm: bolt.length_mm,
+            shank_mm: plain,
+            clamp_mm: clamp,
+            washers,
+            advice: advice(),
+        });
     }
     Ok(())
 }
@@ -263,12 +280,21 @@ mod tests {
     fn a_bolt_whose_nut_cannot_bear_is_refused_with_the_length_that_fits() {
         let e =
             check_bolt_length("k", &bolt("ISO 4014", "M8", 200.0), 168.0, 2).expect_err("refused");
-        assert!(e.contains("cannot clamp") && e.contains("172.0"), "{e}");
-        assert!(e.contains("ISO 4014 × 180 mm would fit"), "{e}");
+        let BoltError::CannotClamp {
+            shank_mm, advice, ..
+        } = &e
+        else {
+            panic!("not a clamping refusal: {e}");
+        };
+        assert!((shank_mm - 172.0).abs() < 1e-9, "{e}");
+        assert_eq!(advice, " (ISO 4014 × 180 mm would fit)");
         assert!(check_bolt_length("k", &bolt("ISO 4014", "M8", 180.0), 168.0, 2).is_ok());
         let e =
             check_bolt_length("k", &bolt("ISO 4014", "M8", 170.0), 168.0, 2).expect_err("refused");
-        assert!(e.contains("too short") && e.contains("179.2"), "{e}");
+        let BoltError::TooShort { need_mm, .. } = &e else {
+            panic!("not a length refusal: {e}");
+        };
+        assert!((need_mm - 179.25).abs() < 1e-9, "{e}");
         // A fully threaded screw of the same length clamps.
         assert!(check_bolt_length("k", &bolt("ISO 4017", "M8", 200.0), 168.0, 2).is_ok());
     }

@@ -35,10 +35,11 @@
 //! ```
 
 pub mod assembly;
-pub mod edit;
 pub mod erection;
+mod error;
 pub mod fabricate;
 pub mod feasibility;
+pub mod fixings;
 pub mod font;
 pub mod hardware;
 pub mod model3d;
@@ -55,46 +56,8 @@ pub mod template;
 pub mod userweb;
 pub mod validate;
 
+pub use error::{BoltError, FabricationError};
 use lamella_core::{Web, WebError, WebType};
-use thiserror::Error;
-
-/// Errors of the fabrication layer.
-#[derive(Debug, Error)]
-pub enum FabricationError {
-    /// The web cannot be fabricated (wrong type, bad geometry).
-    #[error(transparent)]
-    Web(#[from] WebError),
-    /// A part that cannot be made as specified, named by its ID.
-    #[error("part {part}: {message}")]
-    Part { part: String, message: String },
-    /// A template, construction system, edit file or value that cannot be built; the message
-    /// names the key path, node, strip or part at fault.
-    #[error("{0}")]
-    Spec(String),
-    /// A construction system name that is not built in.
-    #[error("unknown construction system `{name}` (built in: {available})")]
-    UnknownSystem { name: String, available: String },
-    /// The web's type is not one the construction system builds.
-    #[error("construction system `{system}` does not build {web_type} webs (it builds {accepted})")]
-    WebTypeNotAccepted {
-        system: String,
-        web_type: String,
-        accepted: String,
-    },
-    /// A user's web too far from exact for its strips to close on their nodes.
-    #[error(
-        "web `{file}`: largest {kind} residual {measured:.3e} (at {at}) is above `web.max_residual` \
-         = {limit:e} of the mean edge: run `lamella optimize {file} -o web.json` and build that, \
-         or polish it first (`polish = true` in [web], `--polish` with `--web`)"
-    )]
-    ResidualAboveGate {
-        file: String,
-        kind: String,
-        measured: f64,
-        at: String,
-        limit: f64,
-    },
-}
 
 /// Refuses webs Lamella does not turn into slats, with the reason in words.
 pub fn ensure_fabricable(web: &Web) -> Result<WebType, FabricationError> {

@@ -13,6 +13,7 @@
 use crate::FabricationError;
 use crate::parts::{Grain, Part};
 use crate::slide::{Shape, clear_x};
+use crate::template::Template;
 
 /// A board or sheet that parts are cut from (mm). `length_mm` runs along x (the grain).
 #[derive(Debug, Clone, PartialEq)]
@@ -458,4 +459,61 @@ fn nest_group(
     let mut out: Vec<(SheetType, Open)> = sheets.into_iter().map(|s| ((*st).clone(), s)).collect();
     out.extend(tail_stock);
     Ok(out)
+}
+
+/// Nests the sheet parts on the template's boards with its gap, margin and kerf.
+pub fn nest_for(t: &Template, parts: &[Part]) -> Result<Vec<Sheet>, FabricationError> {
+    let stock: Vec<SheetType> = t
+        .stock
+        .boards
+        .iter()
+        .map(|b| SheetType {
+            material: b.material.clone(),
+            thickness_mm: b.thickness_mm,
+            length_mm: b.length_mm,
+            width_mm: b.width_mm,
+        })
+        .collect();
+    let nest_opts = NestOptions::new(
+        t.nesting.part_gap_mm,
+        t.nesting.sheet_margin_mm,
+        t.nesting.kerf_mm,
+    );
+    nest(parts, &stock, &nest_opts, &t.scenario.id_prefix)
+}
+
+/// Utilization of `sheets` (Σ nested part area / Σ sheet area) and how close their count comes
+/// to its lower bound: Σ over stock types of ⌈Σ part area / sheet area⌉ sheets, as a share of
+/// the sheet area used.
+pub fn utilization_and_bound(parts: &[Part], sheets: &[Sheet]) -> (f64, f64) {
+    let part_area: f64 = parts
+        .iter()
+        .filter(|p| p.nested)
+        .map(|p| p.area_mm2() * p.quantity as f64)
+        .sum();
+    let sheet_area: f64 = sheets.iter().map(Sheet::area_mm2).sum();
+    let mut bound_area = 0.0;
+    let mut seen: Vec<String> = Vec::new();
+    for s in sheets {
+        let key = format!("{}|{}", s.stock.material, s.stock.thickness_mm);
+        if seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        let area: f64 = parts
+            .iter()
+            .filter(|p| {
+                p.nested
+                    && p.material == s.stock.material
+                    && (p.thickness_mm - s.stock.thickness_mm).abs() < 1e-9
+            })
+            .map(|p| p.area_mm2() * p.quantity as f64)
+            .sum();
+        let one = s.area_mm2();
+        bound_area += (area / one).ceil() * one;
+    }
+    (
+        part_area / sheet_area.max(1e-9),
+        bound_area / sheet_area.max(1e-9),
+    )
 }

@@ -32,6 +32,24 @@ pub struct PanelInfo {
     pub bend_radius_m: f64,
     pub bend_stress_mpa: f64,
     pub bend_ok: bool,
+    /// The sharpest corner of the cut outline (degrees): corners under 25° chip when
+    /// toughened and are usually clipped; the glazier needs it to quote.
+    pub min_corner_deg: f64,
+    /// Where the sticker label goes (mm, in the panel's DXF frame): glass is not engraved.
+    pub sticker_at_mm: [f64; 2],
+}
+
+/// The smallest interior angle (degrees) of a polygon given by its vertices in order.
+fn min_corner_deg(q: &[[f64; 2]]) -> f64 {
+    let n = q.len();
+    (0..n)
+        .map(|k| {
+            let (p, a, b) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
+            let (u, v) = ([p[0] - a[0], p[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
+            let cos = (u[0] * v[0] + u[1] * v[1]) / (u[0].hypot(u[1]) * v[0].hypot(v[1]));
+            cos.clamp(-1.0, 1.0).acos().to_degrees()
+        })
+        .fold(180.0, f64::min)
 }
 
 /// Third vertex of a triangle with base from (0,0) to (d,0), sides `ra`, `rb`, on the side
@@ -94,7 +112,7 @@ pub fn glass_panels(
     };
     let (gi, gj) = gf.step();
     let mat = t.materials.get(&spec.material).ok_or_else(|| {
-        FabricationError::Spec(format!("panels.material `{}` is unknown", spec.material))
+        FabricationError::key("panels.material", format!("`{}` is unknown", spec.material))
     })?;
     let e_mpa = mat.youngs_modulus_gpa.unwrap_or(70.0) * 1e3;
     let mut parts = Vec::new();
@@ -217,8 +235,16 @@ pub fn glass_panels(
             },
             bend_stress_mpa: stress,
             bend_ok: ok,
+            min_corner_deg: min_corner_deg(&q),
+            sticker_at_mm: {
+                let k = q.len() as f64;
+                [
+                    q.iter().map(|p| p[0]).sum::<f64>() / k,
+                    q.iter().map(|p| p[1]).sum::<f64>() / k,
+                ]
+            },
         });
-        let mut part = Part {
+        let part = Part {
             id: id.clone(),
             kind: PartKind::GlassPanel,
             family: "glass".into(),
@@ -238,12 +264,8 @@ pub fn glass_panels(
             span_s_mm: None,
             nested: true,
         };
-        let lh = t.output.label_height_mm;
-        part.marks.push(crate::parts::Mark::Text {
-            at: [0.5 * w - 4.0 * lh, 0.5 * h],
-            height_mm: lh,
-            text: id,
-        });
+        // No engraving: a mark on glass is a flaw it breaks from; its ID goes on a sticker
+        // (schedules/glass_labels.csv).
         parts.push(part);
     }
     Ok((parts, infos))

@@ -34,6 +34,13 @@ struct Group<'a> {
     kind: WarningKind,
 }
 
+/// Whether `a` exceeds `b` by more than rounding: symmetric strips (the edge lamellas of a
+/// symmetric roof) reach the same worst value, and the first of them is named, whatever
+/// the last digits say.
+fn clearly_above(a: f64, b: f64) -> bool {
+    a > b + 1e-6 * a.abs().max(b.abs())
+}
+
 /// Sorts the strip warnings of `set`.
 pub fn strip_messages(set: &StripSet) -> StripMessages {
     let mut out = StripMessages::default();
@@ -49,7 +56,7 @@ pub fn strip_messages(set: &StripSet) -> StripMessages {
                 if !twisted.contains(&s.id.as_str()) {
                     twisted.push(&s.id);
                 }
-                if w.worst > twist_worst.0 {
+                if clearly_above(w.worst, twist_worst.0) {
                     twist_worst = (w.worst, &s.id);
                 }
                 continue;
@@ -67,7 +74,12 @@ pub fn strip_messages(set: &StripSet) -> StripMessages {
             if !g.strips.contains(&s.id.as_str()) {
                 g.strips.push(&s.id);
             }
-            if (higher_is_worse && w.worst > g.worst) || (!higher_is_worse && w.worst < g.worst) {
+            let worse = if higher_is_worse {
+                clearly_above(w.worst, g.worst)
+            } else {
+                clearly_above(g.worst, w.worst)
+            };
+            if worse {
                 g.worst = w.worst;
                 g.at = &s.id;
             }
@@ -131,4 +143,55 @@ pub fn notes_text(notes: &[String], strips: &StripMessages) -> String {
         text.push_str("(no notes)\n");
     }
     text
+}
+
+/// Everything a build has to say, gathered once for every output that says it: the summary
+/// page, `warnings.txt`, `notes.txt` and the manifest's counts.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Findings {
+    /// Every warning: the fabrication's, the slat stresses', then the strips'.
+    pub warnings: Vec<String>,
+    /// How many of `warnings` come before the strips' (those are grouped by kind).
+    pub others: usize,
+    /// The system's notes (for `notes.txt`): the fabrication's and the strips' design note.
+    pub system_notes: Vec<String>,
+    /// How the web was read, then the system's notes (for the book).
+    pub notes: Vec<String>,
+    /// The strips' messages sorted.
+    pub strips: StripMessages,
+    /// Largest deviation of a strip boundary from its exact curve (mm).
+    pub worst_boundary_mm: f64,
+}
+
+/// Gathers the findings of a build: `stress_warnings` are the slat stresses' warnings.
+pub fn findings(
+    set: &StripSet,
+    fabrication_warnings: &[String],
+    fabrication_notes: &[String],
+    stress_warnings: Vec<String>,
+) -> Findings {
+    let mut warnings = fabrication_warnings.to_vec();
+    warnings.extend(stress_warnings);
+    let others = warnings.len();
+    let strips = strip_messages(set);
+    warnings.extend(strips.warnings.iter().cloned());
+    // The system's notes go to notes.txt; how the web was read (naming its file) only to the
+    // book, so that the same web in other units gives the same files.
+    let system_notes: Vec<String> = (fabrication_notes.iter().cloned())
+        .chain(strips.note.clone())
+        .collect();
+    let notes = (set.web_notes.iter().chain(&system_notes).cloned()).collect();
+    let worst_boundary_mm = set
+        .strips
+        .iter()
+        .flat_map(|s| s.boundaries.iter().map(|b| b.max_deviation_m * 1e3))
+        .fold(0.0, f64::max);
+    Findings {
+        warnings,
+        others,
+        system_notes,
+        notes,
+        strips,
+        worst_boundary_mm,
+    }
 }

@@ -56,18 +56,18 @@ pub fn template_text(arg: &str) -> Result<(String, String), FabricationError> {
     if path.extension().and_then(|e| e.to_str()) == Some("toml") {
         let bytes = lamella_core::load::read_input(path)?;
         let origin = path.display().to_string();
-        let text =
-            lamella_core::load::toml_text(&bytes, &origin).map_err(FabricationError::Spec)?;
+        let text = lamella_core::load::toml_text(&bytes, &origin)
+            .map_err(|message| FabricationError::Document { message })?;
         return Ok((text, origin));
     }
-    Err(FabricationError::Spec(format!(
-        "`{arg}` is neither a built-in scenario ({}) nor a .toml file",
-        BUILTIN
+    Err(FabricationError::UnknownScenario {
+        arg: arg.to_string(),
+        available: BUILTIN
             .iter()
             .map(|(n, _)| *n)
             .collect::<Vec<_>>()
-            .join(", ")
-    )))
+            .join(", "),
+    })
 }
 
 /// Reads and validates a template.
@@ -96,15 +96,12 @@ pub fn parse_template(text: &str, origin: &str) -> Result<Template, FabricationE
 
 /// Parses and validates a project's text, its web file's path relative to `dir`.
 pub fn parse_project(text: &str, origin: &str, dir: &Path) -> Result<Template, FabricationError> {
-    let mut t = crate::system::resolve(text).map_err(|e| match e {
-        FabricationError::Spec(m) => FabricationError::Spec(format!("{origin}: {m}")),
-        e => e,
-    })?;
+    let mut t = crate::system::resolve(text).map_err(|e| e.within(origin))?;
     if let Some(f) = t.web.file_mut() {
         f.base_dir = dir.to_path_buf();
     }
     t.validate()
-        .map_err(|e| FabricationError::Spec(format!("{origin}: {e}")))?;
+        .map_err(|e| FabricationError::key(e.key, e.message).within(origin))?;
     Ok(t)
 }
 
@@ -154,10 +151,9 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
         edit,
     }) = t.web.rotational()
     else {
-        return Err(FabricationError::Spec(format!(
-            "scenario `{}`: the web is read from a file, not generated",
-            t.scenario.name
-        )));
+        return Err(FabricationError::NotGenerated {
+            scenario: t.scenario.name.clone(),
+        });
     };
     let mut c = Crop::default();
     if let Some(spec) = crop {
@@ -182,8 +178,10 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
         first_step_m: *first_step_m,
         crop: c,
     };
-    let web = rotational_aag(&opts)
-        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let web = rotational_aag(&opts).map_err(|source| FabricationError::WebIn {
+        context: format!("scenario `{}`", t.scenario.name),
+        source,
+    })?;
     if grow_m == 0.0 {
         check_node_budget(
             &format!("scenario `{}`", t.scenario.name),
@@ -198,16 +196,16 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
             source_sha256: None,
         });
     };
-    let edits = edit
-        .resolve(&web, std::path::Path::new("."))
-        .map_err(|e| match e {
-            FabricationError::Spec(m) => {
-                FabricationError::Spec(format!("scenario `{}`: web.edit.{m}", t.scenario.name))
-            }
-            e => e,
-        })?;
-    let (out, report) = optimize(&web, &edits, &OptimizeOptions::default())
-        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let edits = edit.resolve(&web, std::path::Path::new(".")).map_err(|e| {
+        FabricationError::Edit(e.under("web.edit."))
+            .within(format!("scenario `{}`", t.scenario.name))
+    })?;
+    let (out, report) = optimize(&web, &edits, &OptimizeOptions::default()).map_err(|source| {
+        FabricationError::WebIn {
+            context: format!("scenario `{}`", t.scenario.name),
+            source,
+        }
+    })?;
     Ok(ScenarioWeb {
         web: out,
         optimized: Some((edits, report)),
@@ -226,18 +224,16 @@ pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), FabricationErro
     if nodes <= MAX_BUILD_NODES {
         return Ok(());
     }
-    Err(FabricationError::Spec(
-        lamella_core::WebError::TooLarge {
-            what: what.to_string(),
-            count: nodes,
-            limit: MAX_BUILD_NODES,
-            unit: "nodes",
-            why: "the build's budget, about a minute on two cores; use a coarser grid \
-                  (a larger angle_step_deg) or a smaller range"
-                .into(),
-        }
-        .to_string(),
-    ))
+    Err(lamella_core::WebError::TooLarge {
+        what: what.to_string(),
+        count: nodes,
+        limit: MAX_BUILD_NODES,
+        unit: "nodes",
+        why: "the build's budget, about a minute on two cores; use a coarser grid \
+              (a larger angle_step_deg) or a smaller range"
+            .into(),
+    }
+    .into())
 }
 
 /// A scenario's web, with the optimization that made it when the template has an edit.

@@ -222,8 +222,8 @@ pub fn builtin_systems() -> Vec<SystemInfo> {
 /// source and the construction system's tables, from the project itself or the built-in
 /// system it names. `Err` is a message naming the key.
 pub(crate) fn resolve(text: &str) -> Result<Template, FabricationError> {
-    let doc = Document::parse(text).map_err(FabricationError::Spec)?;
-    let spec = |m: String| FabricationError::Spec(m);
+    let doc = Document::parse(text).map_err(|message| FabricationError::Document { message })?;
+    let spec = |message: String| FabricationError::Document { message };
     let scenario = doc
         .scenario
         .clone()
@@ -260,7 +260,7 @@ fn assemble(
     tables: Document,
 ) -> Result<Template, FabricationError> {
     let whose = format!("construction system `{}`", info.name);
-    let spec = FabricationError::Spec;
+    let spec = |message: String| FabricationError::Document { message };
     Ok(Template {
         scenario,
         web,

@@ -17,7 +17,7 @@ pub use web::{
 
 use std::collections::BTreeMap;
 
-use serde::{Deserialize, Deserializer};
+use serde::Deserialize;
 
 /// A project resolved: its web source and its construction system's tables (from the project
 /// file itself or the built-in system it names, see [`crate::system`]).
@@ -54,6 +54,39 @@ pub struct ScenarioInfo {
     pub id_prefix: String,
     #[serde(default)]
     pub description: String,
+    /// Revision of the drawings (title blocks of the book, the sheets' INFO layer and SVG
+    /// titles; default `A`).
+    #[serde(default = "first_revision")]
+    pub revision: String,
+    /// Issue date of the drawings, `YYYY-MM-DD`, from the project (never the clock, so a
+    /// rebuild gives the same files); absent prints as "not dated".
+    #[serde(default)]
+    pub date: Option<String>,
+    /// Status of the drawings (default `preliminary`; e.g. `for review`, `for fabrication`).
+    #[serde(default = "preliminary")]
+    pub status: String,
+}
+
+fn first_revision() -> String {
+    "A".into()
+}
+
+fn preliminary() -> String {
+    "preliminary".into()
+}
+
+impl ScenarioInfo {
+    /// The title-block line of drawing `number`: project, drawing number, revision, date,
+    /// status.
+    pub fn title_block(&self, number: &str) -> String {
+        format!(
+            "{} | drawing {number} | revision {} | {} | {}",
+            self.title,
+            self.revision,
+            self.date.as_deref().unwrap_or("not dated"),
+            self.status
+        )
+    }
 }
 
 /// A crop of the generated web.
@@ -309,6 +342,9 @@ pub struct Hardware {
     /// Spare allowance on hardware counts (percent, rounded up).
     #[serde(default)]
     pub spare_percent: f64,
+    /// Screws and glue of the blocks and splice plates between twin slats.
+    #[serde(default)]
+    pub fixings: Option<crate::fixings::Fixings>,
 }
 
 fn default_two() -> u32 {
@@ -409,6 +445,22 @@ pub struct Panels {
     pub max_bending_stress_mpa: f64,
     /// Clearance from the panel edge to the mullion axis (mm).
     pub edge_clearance_mm: f64,
+    /// What the glass order says of the plies, the interlayer (laminated panels) and the
+    /// edges.
+    #[serde(default = "heat_strengthened")]
+    pub heat_treatment: String,
+    #[serde(default)]
+    pub interlayer: Option<String>,
+    #[serde(default = "arrissed")]
+    pub edge_work: String,
+}
+
+fn heat_strengthened() -> String {
+    "heat-strengthened, EN 1863".into()
+}
+
+fn arrissed() -> String {
+    "arrissed edges, EN 12150".into()
 }
 
 /// An invalid template value, with the key path.
@@ -447,48 +499,9 @@ impl Template {
     /// types are errors that name the key. A UTF-8 byte order mark before the text is skipped.
     /// A web file's path is taken relative to the working folder (see
     /// [`crate::scenario::parse_template`] for a project file's own folder).
-    pub fn from_toml(text: &str) -> Result<Template, String> {
-        crate::system::resolve(text).map_err(|e| e.to_string())
+    pub fn from_toml(text: &str) -> Result<Template, crate::FabricationError> {
+        crate::system::resolve(text)
     }
 }
 
-/// Deserializes a fixed-size array that must have exactly `N` items (serde's own array impl
-/// would silently drop extra ones from a TOML array).
-pub(crate) fn exact<'de, D, T, const N: usize>(d: D) -> Result<[T; N], D::Error>
-where
-    D: Deserializer<'de>,
-    T: Deserialize<'de>,
-{
-    let v = Vec::<T>::deserialize(d)?;
-    let n = v.len();
-    v.try_into().map_err(|_| {
-        serde::de::Error::invalid_length(n, &format!("an array of exactly {N} items").as_str())
-    })
-}
-
-/// [`exact`] for an optional array.
-pub(crate) fn exact_opt<'de, D, T, const N: usize>(d: D) -> Result<Option<[T; N]>, D::Error>
-where
-    D: Deserializer<'de>,
-    T: Deserialize<'de>,
-{
-    #[derive(Deserialize)]
-    #[serde(bound = "T: Deserialize<'de>")]
-    struct W<T, const N: usize>(#[serde(deserialize_with = "exact")] [T; N]);
-    Ok(Option::<W<T, N>>::deserialize(d)?.map(|w| w.0))
-}
-
-/// [`exact`] for every item of a list of arrays.
-pub(crate) fn exact_vec<'de, D, T, const N: usize>(d: D) -> Result<Vec<[T; N]>, D::Error>
-where
-    D: Deserializer<'de>,
-    T: Deserialize<'de>,
-{
-    #[derive(Deserialize)]
-    #[serde(bound = "T: Deserialize<'de>")]
-    struct W<T, const N: usize>(#[serde(deserialize_with = "exact")] [T; N]);
-    Ok(Vec::<W<T, N>>::deserialize(d)?
-        .into_iter()
-        .map(|w| w.0)
-        .collect())
-}
+pub(crate) use lamella_core::serde_exact::{exact, exact_opt};

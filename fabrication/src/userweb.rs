@@ -28,7 +28,7 @@ pub struct UserWeb {
 }
 
 fn spec(key: &str, message: String) -> FabricationError {
-    FabricationError::Spec(format!("`{key}`: {message}"))
+    FabricationError::key(key, message)
 }
 
 /// `p` from the file's axes and unit to Lamella's (metres, z up), placed at `origin_m`.
@@ -137,12 +137,13 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
         .find(|t| t.max_deg > FOLD_TURNING_LIMIT_DEG)
     {
         let at = t.worst.map_or("?".into(), |(i, j)| node_id(i, j));
-        return Err(FabricationError::Spec(format!(
-            "web `{shown}` is folded: family {} turns {:.1}° at {at} (more than \
-             {FOLD_TURNING_LIMIT_DEG}°); no slat can follow it",
-            t.family.name(),
-            t.max_deg
-        )));
+        return Err(FabricationError::Folded {
+            file: shown,
+            family: t.family.name().to_string(),
+            turn_deg: t.max_deg,
+            at,
+            limit_deg: FOLD_TURNING_LIMIT_DEG,
+        });
     }
     let worst = report
         .residuals
@@ -161,13 +162,16 @@ pub fn load_user_web(f: &FileWeb, system: &SystemInfo) -> Result<UserWeb, Fabric
             });
         }
         let (out, rep) = optimize(&web, &Edits::default(), &OptimizeOptions::near_input())
-            .map_err(|e| FabricationError::Spec(format!("web `{shown}`: polishing: {e}")))?;
+            .map_err(|source| FabricationError::WebIn {
+                context: format!("web `{shown}`: polishing"),
+                source,
+            })?;
         if !(rep.residual_final <= f.max_residual) {
-            return Err(FabricationError::Spec(format!(
-                "web `{shown}`: polishing reached a residual of {:.3e}, still above \
-                 `web.max_residual` = {:e}",
-                rep.residual_final, f.max_residual
-            )));
+            return Err(FabricationError::PolishShort {
+                file: shown,
+                reached: rep.residual_final,
+                limit: f.max_residual,
+            });
         }
         notes.push(format!(
             "web `{shown}` polished from residual {measured:.3e} to {:.3e} in {} iterations: \

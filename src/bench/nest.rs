@@ -146,11 +146,12 @@ pub fn nest_table(repeat: usize) -> Result<(), CliError> {
         let mut sheets = Vec::new();
         for _ in 0..repeat.max(1) {
             let start = std::time::Instant::now();
-            sheets = crate::build::nest_parts(&t, &fab)?;
+            sheets = lamella_fabrication::nest::nest_for(&t, &fab.parts)?;
             best = best.min(start.elapsed().as_secs_f64());
         }
         let pieces: u32 = sheets.iter().map(|s| s.placed.len() as u32).sum();
-        let (utilization, bound) = crate::build::utilization_and_bound(&fab, &sheets);
+        let (utilization, bound) =
+            lamella_fabrication::nest::utilization_and_bound(&fab.parts, &sheets);
         crate::outln!(
             "{:<34} {:>6} {:>10} {:>10} {:>8.1} {:>9.1}",
             name,

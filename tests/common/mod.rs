@@ -5,6 +5,7 @@ pub mod erection;
 pub mod outputs;
 pub mod saddles;
 pub mod shop;
+pub mod title;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

@@ -121,7 +121,15 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
     let n = |k: &str| r[k].as_u64().unwrap_or(0);
     assert!(n("holes_checked") > 0, "no hole was compared: {r}");
     assert!(n("part_files") > 0 && n("sheets") > 0, "{r}");
-    assert_eq!(n("labels_checked"), n("part_files"), "labels checked: {r}");
+    // Glass panels carry a sticker, not an engraving (counted apart, never engraved).
+    assert_eq!(
+        n("labels_checked") + n("glass_unmarked"),
+        n("part_files"),
+        "labels checked: {r}"
+    );
+    // Glass panels are scheduled in panels.csv, not parts.csv.
+    let glass = csv(out, "panels.csv").len() as u64;
+    assert_eq!(n("glass_unmarked"), glass, "glass part files: {r}");
     // Labels 5 mm clear of edges, holes and marks on all but the smallest parts.
     assert_eq!(
         n("labels_5mm_clear") + n("labels_small_parts"),

@@ -30,7 +30,9 @@ fn nut_washer_pitch(thread: &str) -> (f64, f64, f64) {
 pub fn bolts_clamp(out: &Path, washers: f64) -> usize {
     let mut judged = 0;
     for r in csv(out, "hardware.csv") {
-        if r["length_mm"].is_empty() {
+        // Nuts and washers have no length; wood screws (the fillers' fixings) clamp no grip
+        // with a nut: tests/build.rs checks their length against slat and gap.
+        if r["length_mm"].is_empty() || r["item"].ends_with(" screw") {
             continue;
         }
         let l: f64 = r["length_mm"].parse().expect("length");

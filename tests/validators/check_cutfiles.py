@@ -70,7 +70,13 @@ for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
         # onto the neighbouring part, is a wrong mark).
         strokes = [e for e in msp.query("LWPOLYLINE") if e.dxf.layer == "MARK_TEXT"]
         pts = [(q[0], q[1]) for e in strokes for q in e.get_points("xy")]
-        if pts and polys:
+        info = " ".join(e.dxf.text for e in msp.query("TEXT") if e.dxf.layer == "INFO")
+        if " glass panel " in info:
+            # Glass is labelled by sticker (glass_labels.csv): an engraved mark is a flaw.
+            if strokes:
+                fail(f"{path}: a glass panel is engraved ({len(strokes)} strokes)")
+            report["glass_unmarked"] = report.get("glass_unmarked", 0) + 1
+        elif pts and polys:
             xs, ys = [q[0] for q in pts], [q[1] for q in pts]
             box = Polygon([(min(xs), min(ys)), (max(xs), min(ys)), (max(xs), max(ys)),
                            (min(xs), max(ys))]).buffer(0.01)

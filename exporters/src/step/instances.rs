@@ -221,7 +221,7 @@ mod tests {
                 bolt("B-2", Vec3::new(0.0, 2.0, 1.0), Vec3::new(1.0, 1.0, 0.0)),
             ],
         }];
-        let text = super::super::step("p", &groups);
+        let text = super::super::step("p", &groups).expect("a finite model");
         let count = |what: &str| text.matches(what).count();
         // Two solids written (the bolt once, the box), four placements (the group, 3 parts).
         assert_eq!(count("MANIFOLD_SOLID_BREP("), 2);

@@ -210,8 +210,10 @@ fn shared_name(parts: &[&MeshPart]) -> String {
 
 /// The STEP text of `project` with its groups. A part that is a moved copy of an earlier
 /// one (bolts, joint plates, spacers) places that part's product again, moved; each
-/// placement is named with the part's own ID (`ID:k`), as every part is.
-pub fn step(project: &str, groups: &[Group]) -> String {
+/// placement is named with the part's own ID (`ID:k`), as every part is. Refused when a
+/// part's mesh is not finite or indexes past its vertices.
+pub fn step(project: &str, groups: &[Group]) -> Result<String, crate::ExportError> {
+    crate::check_groups(groups)?;
     let all: Vec<&MeshPart> = groups.iter().flat_map(|g| &g.parts).collect();
     // Which parts are moved copies of which (indices into `all`).
     let mut shared = instances::Library::default();
@@ -298,7 +300,12 @@ pub fn step(project: &str, groups: &[Group]) -> String {
         "MECHANICAL_DESIGN_GEOMETRIC_PRESENTATION_REPRESENTATION('',({}),#{geo})",
         list.join(",")
     ));
-    document("Lamella assembly", "assembly.step", project, &o.text)
+    Ok(document(
+        "Lamella assembly",
+        "assembly.step",
+        project,
+        &o.text,
+    ))
 }
 
 /// A B-spline curve for `strips_step`: degree, knot vector (full, clamped), control points in
@@ -411,4 +418,44 @@ pub fn strips_step(project: &str, curves: &[NamedCurve], surfaces: &[NamedSurfac
     ));
     o.add(&format!("SHAPE_DEFINITION_REPRESENTATION(#{pds},#{rep})"));
     document("Lamella strip curves", "strips.step", project, &o.text)
+}
+
+/// `strips_step` of every strip of `set`: its centre curve and boundaries as exact NURBS
+/// curves, and the ruled surface between the two boundaries where they share their knots.
+pub fn strip_set_step(project: &str, set: &lamella_fabrication::pipeline::StripSet) -> String {
+    // Exact NURBS: centre curve and both boundaries of every strip.
+    let mut curves = Vec::new();
+    for s in &set.strips {
+        let as_curve = |n: String, b: &lamella_core::bspline::BSpline| NamedCurve {
+            name: n,
+            degree: b.degree(),
+            knots: b.knots().to_vec(),
+            control_points: b.control_points().iter().map(|p| [p.x, p.y, p.z]).collect(),
+        };
+        curves.push(as_curve(format!("{} centre", s.id), &s.curve.spline));
+        for (k, b) in s.boundaries.iter().enumerate() {
+            curves.push(as_curve(format!("{} boundary {}", s.id, k + 1), &b.spline));
+        }
+    }
+    // The strip surfaces: ruled between the two boundaries, which share their knots.
+    let surfaces: Vec<NamedSurface> = set
+        .strips
+        .iter()
+        .filter(|s| s.boundaries.len() == 2)
+        .filter(|s| s.boundaries[0].spline.knots() == s.boundaries[1].spline.knots())
+        .map(|s| NamedSurface {
+            name: format!("{} surface", s.id),
+            degree: s.boundaries[0].spline.degree(),
+            knots: s.boundaries[0].spline.knots().to_vec(),
+            rows: [0, 1].map(|k| {
+                s.boundaries[k]
+                    .spline
+                    .control_points()
+                    .iter()
+                    .map(|p| [p.x, p.y, p.z])
+                    .collect()
+            }),
+        })
+        .collect();
+    strips_step(project, &curves, &surfaces)
 }

@@ -63,10 +63,13 @@ impl<'a> Beams<'a> {
         let mut spacers = 0;
         let len = slat.length_mm - 2.0 * JOINT_CLEARANCE_MM;
         if !(len > 2.0 * JOINT_HOLE_FROM_END_MM + self.hole_d) {
-            return Err(FabricationError::Spec(format!(
-                "part {}: segment of {:.0} mm leaves no room between its joints",
-                slat.id, slat.length_mm
-            )));
+            return Err(FabricationError::Part {
+                part: slat.id.clone(),
+                message: format!(
+                    "segment of {:.0} mm leaves no room between its joints",
+                    slat.length_mm
+                ),
+            });
         }
         let mut p = slat_part(
             slat.id.clone(),

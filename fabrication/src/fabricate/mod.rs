@@ -125,7 +125,9 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     let sec = |name: &str| {
         t.sections
             .get(name)
-            .ok_or_else(|| FabricationError::Spec(format!("unknown section `{name}`")))
+            .ok_or_else(|| FabricationError::UnknownSection {
+                section: name.to_string(),
+            })
     };
     let hole_d = t.hardware.hole_diameter_mm;
     let label_h = t.output.label_height_mm;
@@ -471,11 +473,9 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             &t.hardware.node_bolt,
             grips[0],
             w,
-        )
-        .map_err(FabricationError::Spec)?;
+        )?;
         if let (Some(b), true) = (&t.hardware.mid_bolt, mid_count > 0) {
-            crate::hardware::check_bolt_length("hardware.mid_bolt.length_mm", b, grips[1], w)
-                .map_err(FabricationError::Spec)?;
+            crate::hardware::check_bolt_length("hardware.mid_bolt.length_mm", b, grips[1], w)?;
         }
     }
     if let Some(jr) = &joint_report {
@@ -490,8 +490,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             b,
             spacer_grip,
             t.hardware.washers_per_bolt,
-        )
-        .map_err(FabricationError::Spec)?;
+        )?;
     }
     let mut panels = Vec::new();
     if let Some(pspec) = &t.panels {
@@ -529,7 +528,13 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             grip_mm: spacer_grip,
         });
     }
-    let hardware = hardware_lines(&t.hardware, &uses).map_err(FabricationError::Spec)?;
+    let mut hardware = hardware_lines(&t.hardware, &uses)?;
+    if let Some(fx) = &t.hardware.fixings {
+        if a.double {
+            fx.check_screw(a_sec.thickness_mm, a.twin_gap_mm)?;
+        }
+        hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
+    }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,

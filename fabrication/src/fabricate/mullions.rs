@@ -21,19 +21,19 @@ pub(super) fn mullion_pieces(
     // butted midway between nodes, drilled at every node they pass; past a line's end
     // node they run on by the overhang so its hole keeps its edge distance.
     let usable = usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
-        FabricationError::Spec(format!(
-            "part {}: no {} bar {} mm thick",
-            slat.id, g_sec.material, g_sec.thickness_mm
-        ))
+        FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!("no {} bar {} mm thick", g_sec.material, g_sec.thickness_mm),
+        }
     })?;
     let over = [G_OVERHANG_MM; 2];
-    let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| {
-        FabricationError::Spec(format!(
-            "part {}: {:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
-            slat.id,
+    let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| FabricationError::Part {
+        part: slat.id.clone(),
+        message: format!(
+            "{:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
             slat.length_mm + 2.0 * G_OVERHANG_MM,
             g_sec.material
-        ))
+        ),
     })?;
     let mut bounds = vec![-over[0]];
     bounds.extend(cuts.iter().copied());
@@ -71,7 +71,9 @@ pub(super) fn mullion_pieces(
             let ps = t
                 .sections
                 .get(ps)
-                .ok_or_else(|| FabricationError::Spec(format!("unknown section `{ps}`")))?;
+                .ok_or_else(|| FabricationError::UnknownSection {
+                    section: ps.to_string(),
+                })?;
             let mut p = m;
             p.id = format!("{}-p{:02}", slat.strip, k + 1);
             p.kind = PartKind::PressStrip;

@@ -203,12 +203,11 @@ pub(super) fn cut_plan(
     overhang: [f64; 2],
     warnings: &mut Vec<String>,
 ) -> Result<Vec<f64>, FabricationError> {
-    let usable = usable_length(t, mat, slat.thickness_mm).ok_or_else(|| {
-        FabricationError::Spec(format!(
-            "part {}: no {mat} stock {} mm thick",
-            slat.id, slat.thickness_mm
-        ))
-    })?;
+    let usable =
+        usable_length(t, mat, slat.thickness_mm).ok_or_else(|| FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!("no {mat} stock {} mm thick", slat.thickness_mm),
+        })?;
     // End cuts lengthen the blank beyond its axis length by up to width·|tan θ|.
     let lean = slat.width_mm
         * slat
@@ -240,18 +239,24 @@ pub(super) fn cut_plan(
     let total = slat.length_mm + overhang[0] + overhang[1];
     if t.stock.allow_splice {
         split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
-            FabricationError::Spec(format!(
-                "part {}: {:.0} mm cannot be split between its features into pieces of at \
+            FabricationError::Part {
+                part: slat.id.clone(),
+                message: format!(
+                    "{:.0} mm cannot be split between its features into pieces of at \
                  most {usable:.0} mm",
-                slat.id, total
-            ))
+                    total
+                ),
+            }
         })
     } else if total > usable {
-        Err(FabricationError::Spec(format!(
-            "part {}: {:.0} mm is longer than every {mat} board ({usable:.0} mm usable) \
+        Err(FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!(
+                "{:.0} mm is longer than every {mat} board ({usable:.0} mm usable) \
              and the template forbids splices",
-            slat.id, total
-        )))
+                total
+            ),
+        })
     } else {
         Ok(Vec::new())
     }

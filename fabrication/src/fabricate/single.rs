@@ -142,7 +142,9 @@ pub(super) fn fabricate(
     let sec = |name: &str| -> Result<&Section, FabricationError> {
         t.sections
             .get(name)
-            .ok_or_else(|| FabricationError::Spec(format!("unknown section `{name}`")))
+            .ok_or_else(|| FabricationError::UnknownSection {
+                section: name.to_string(),
+            })
     };
     let a_sec = sec(&t.lamellas.a.section)?;
     let g_sec = sec(&t.lamellas.g.section)?;
@@ -208,9 +210,10 @@ pub(super) fn fabricate(
         let crossing = if a_here.len() >= 2 {
             let (p, q) = (&a_here[0], &a_here[1]);
             let (Some(fp), Some(fq)) = (frame(p), frame(q)) else {
-                return Err(FabricationError::Spec(format!(
-                    "node {node}: an A strip has no frame there"
-                )));
+                return Err(FabricationError::Node {
+                    node: node.to_string(),
+                    message: "an A strip has no frame there".into(),
+                });
             };
             let cross = geometry::Crossing::new(&fp, &fq, n);
             if cross.angle_deg < MIN_CROSSING_DEG {

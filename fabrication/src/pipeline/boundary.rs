@@ -136,12 +136,11 @@ pub fn end_planes(
         out.insert(id.clone(), ends);
     }
     if let Some(k) = used.iter().position(|u| !u) {
-        return Err(FabricationError::Spec(format!(
-            "`web.boundary[{k}]` (`{}`) ends no strip: no strip end lies within {:.0} mm of it; \
-             check its point and normal",
-            user[k].label,
-            reach_m * 1e3
-        )));
+        return Err(FabricationError::UnusedBoundary {
+            index: k,
+            label: user[k].label.clone(),
+            reach_mm: reach_m * 1e3,
+        });
     }
     Ok(out)
 }

@@ -124,8 +124,12 @@ fn boundary_glides(web: &Web) -> Edits {
 
 /// `coarse` refined 2 × 2 and made exact with its shifted geodesics.
 fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, FabricationError> {
-    let refined = lamella_core::refine::subdivide(coarse, true)
-        .map_err(|e| FabricationError::Spec(format!("scenario `{}`: {e}", t.scenario.name)))?;
+    let refined = lamella_core::refine::subdivide(coarse, true).map_err(|source| {
+        FabricationError::WebIn {
+            context: format!("scenario `{}`", t.scenario.name),
+            source,
+        }
+    })?;
     // A user's web is the designer's: the refined copy stays nearest to it. The generated
     // webs keep the plain projection their outputs were made with.
     let opts = if t.web.file().is_some() {
@@ -133,8 +137,11 @@ fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, FabricationError> {
     } else {
         OptimizeOptions::default()
     };
-    let (out, _) = optimize(&refined, &boundary_glides(&refined), &opts).map_err(|e| {
-        FabricationError::Spec(format!("scenario `{}`: refinement: {e}", t.scenario.name))
+    let (out, _) = optimize(&refined, &boundary_glides(&refined), &opts).map_err(|source| {
+        FabricationError::WebIn {
+            context: format!("scenario `{}`: refinement", t.scenario.name),
+            source,
+        }
     })?;
     Ok(out)
 }
@@ -144,10 +151,7 @@ fn refined_exact(t: &Template, coarse: &Web) -> Result<Web, FabricationError> {
 fn a_net_on_grid(web: Web, notes: &mut Vec<String>) -> Result<Web, FabricationError> {
     let a = web.families().with_role(Role::A);
     let [fa, fb] = a[..] else {
-        return Err(FabricationError::Spec(format!(
-            "shifted geodesics need two A families; this web has {}",
-            a.len()
-        )));
+        return Err(FabricationError::NeedsTwoAFamilies { found: a.len() });
     };
     if (fa, fb) == (Family::U, Family::V) {
         return Ok(web);
@@ -320,10 +324,10 @@ fn specs(
     };
     let section = |name: &str| {
         t.sections.get(name).ok_or_else(|| {
-            FabricationError::Spec(format!(
-                "scenario `{}`: unknown section `{name}`",
-                t.scenario.name
-            ))
+            FabricationError::UnknownSection {
+                section: name.to_string(),
+            }
+            .within(format!("scenario `{}`", t.scenario.name))
         })
     };
     match line.role {
@@ -429,7 +433,7 @@ pub fn strips_and_slats(
         .filter(|&(i, j, _)| matches!(web.tag(i, j), None | Some(VertexTag::Node { .. })))
         .count();
     scenario::check_node_budget("the web", nodes)?;
-    crate::ensure_fabricable(web).map_err(|e| FabricationError::Spec(e.to_string()))?;
+    crate::ensure_fabricable(web)?;
     let prefix = t.map_or("W", |t| t.scenario.id_prefix.as_str());
     let labels = family_labels(web);
     let planes = crop_planes(web.crop());
@@ -484,16 +488,12 @@ pub fn strips_and_slats(
                 .position(|f| *f == line.family)
                 .unwrap_or(0);
             let (spec, slat_specs) = specs(line, rank, edge_ids.contains(&id), t, &id)?;
-            let strip = build_strip(&id, line, &spec, opts)
-                .map_err(|e| FabricationError::Spec(e.to_string()))?;
+            let strip = build_strip(&id, line, &spec, opts)?;
             let mut slats = Vec::new();
             // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
             let ends = end_planes.get(&id).unwrap_or(&planes);
             for s in &slat_specs {
-                slats.extend(
-                    unroll(&strip, s, ends, reach)
-                        .map_err(|e| FabricationError::Spec(e.to_string()))?,
-                );
+                slats.extend(unroll(&strip, s, ends, reach)?);
             }
             Ok((strip, slats))
         };
@@ -505,9 +505,7 @@ pub fn strips_and_slats(
         slats.extend(s);
     }
     if strips.is_empty() {
-        return Err(FabricationError::Spec(
-            "the web has no lamella line of two or more nodes".into(),
-        ));
+        return Err(FabricationError::NoLamellaLines);
     }
     Ok(StripSet {
         web: web.clone(),
@@ -531,16 +529,29 @@ pub fn parallel_map<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -
     if threads <= 1 {
         return items.iter().map(&f).collect();
     }
-    let chunk = items.len().div_ceil(threads);
-    let f = &f;
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = items
-            .chunks(chunk)
-            .map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>()))
+    // Items are handed out one at a time (strips differ tenfold in work, so fixed chunks left
+    // one core idle); each result goes back to its item's index, so the order is the input's.
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let (f, next) = (&f, &next);
+    let mut done: Vec<(usize, R)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(move || {
+                    let mut out = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(item) = items.get(i) else { break };
+                        out.push((i, f(item)));
+                    }
+                    out
+                })
+            })
             .collect();
         handles
             .into_iter()
             .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
             .collect()
-    })
+    });
+    done.sort_unstable_by_key(|(i, _)| *i);
+    done.into_iter().map(|(_, r)| r).collect()
 }

@@ -76,7 +76,7 @@ pub struct RotationalWeb {
     pub first_step_m: Option<f64>,
     pub crop: Option<CropSpec>,
     /// A design edit: the generated web is then optimized with it (handles, gliding planes).
-    pub edit: Option<crate::edit::EditSpec>,
+    pub edit: Option<lamella_core::edit::EditSpec>,
 }
 
 /// Length unit of a web file's coordinates.
@@ -204,7 +204,7 @@ pub struct RawWeb {
     #[serde(default)]
     crop: Option<CropSpec>,
     #[serde(default)]
-    edit: Option<crate::edit::EditSpec>,
+    edit: Option<lamella_core::edit::EditSpec>,
     #[serde(default)]
     file: Option<String>,
     #[serde(default)]

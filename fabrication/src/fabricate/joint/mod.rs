@@ -188,7 +188,7 @@ pub fn layout(
     j: &JointSpec,
     joints: &[NodeJoint],
 ) -> Result<JointLayout, FabricationError> {
-    let bad = |key: &str, msg: String| FabricationError::Spec(format!("`joint.{key}`: {msg}"));
+    let bad = |key: &str, msg: String| FabricationError::key(format!("joint.{key}"), msg);
     let a = &t.lamellas.a;
     let h = t.sections.get(&a.section).map_or(0.0, |s| s.width_mm);
     let (e, c, tw) = (j.ear_thickness_mm, j.clearance_mm, j.web_thickness_mm);
@@ -242,10 +242,10 @@ pub fn layout(
     }
     let bolt_d = t.hardware.node_bolt.diameter_mm();
     let nw = nut_and_washer(bolt_d).ok_or_else(|| {
-        FabricationError::Spec(format!(
-            "`hardware.node_bolt.thread`: no nut and washer table for {}",
-            t.hardware.node_bolt.thread
-        ))
+        FabricationError::from(crate::BoltError::NoNutTable {
+            key: "hardware.node_bolt.thread".into(),
+            thread: t.hardware.node_bolt.thread.clone(),
+        })
     })?;
     let (smallest, smallest_node) = joints
         .iter()
@@ -484,18 +484,21 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
     // under the press strip (which is drilled for it).
     if let (true, Some(p)) = (t.lamellas.g.on_outer_face, &t.panels) {
         let f = nut_and_washer(hw.node_bolt.diameter_mm()).ok_or_else(|| {
-            FabricationError::Spec(format!(
-                "`hardware.node_bolt.thread`: no nut and washer table for {}",
-                hw.node_bolt.thread
-            ))
+            FabricationError::from(crate::BoltError::NoNutTable {
+                key: "hardware.node_bolt.thread".into(),
+                thread: hw.node_bolt.thread.clone(),
+            })
         })?;
         let need = 0.5 * f.washer_outer_mm + HEAD_CLEARANCE_MM;
         if p.edge_clearance_mm < need {
-            return Err(FabricationError::Spec(format!(
-                "`panels.edge_clearance_mm`: {} mm leaves the node bolt's Ø{} washer on the \
+            return Err(FabricationError::key(
+                "panels.edge_clearance_mm",
+                format!(
+                    "{} mm leaves the node bolt's Ø{} washer on the \
                  mullion against the glass edges; at least {need} mm",
-                p.edge_clearance_mm, f.washer_outer_mm
-            )));
+                    p.edge_clearance_mm, f.washer_outer_mm
+                ),
+            ));
         }
         let press = t
             .lamellas
@@ -506,15 +509,18 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
             .map_or(0.0, |s| s.thickness_mm);
         let head = f.washer_thickness_mm + f.head_height_mm;
         if head > p.thickness_mm + press {
-            return Err(FabricationError::Spec(format!(
-                "`hardware.node_bolt`: its head and washer ({head:.1} mm) stand higher than the \
+            return Err(FabricationError::key(
+                "hardware.node_bolt",
+                format!(
+                    "its head and washer ({head:.1} mm) stand higher than the \
                  glass and the press strip over the mullion ({:.1} mm)",
-                p.thickness_mm + press
-            )));
+                    p.thickness_mm + press
+                ),
+            ));
         }
     }
     for (key, bolt, grip) in checks {
-        check_bolt_length(key, bolt, grip, hw.washers_per_bolt).map_err(FabricationError::Spec)?;
+        check_bolt_length(key, bolt, grip, hw.washers_per_bolt)?;
     }
     Ok(checks.map(|c| c.2))
 }

@@ -77,10 +77,10 @@ impl Geometry {
         _g: &Section,
     ) -> Result<Geometry, FabricationError> {
         let nw = nut_and_washer(sd.cross_bolt.diameter_mm()).ok_or_else(|| {
-            FabricationError::Spec(format!(
-                "`saddle.cross_bolt.thread`: no nut and washer table for {}",
-                sd.cross_bolt.thread
-            ))
+            FabricationError::from(crate::BoltError::NoNutTable {
+                key: "saddle.cross_bolt.thread".into(),
+                thread: sd.cross_bolt.thread.clone(),
+            })
         })?;
         Ok(Geometry {
             a_thick: a.thickness_mm,
@@ -147,10 +147,13 @@ impl Geometry {
             let length_mm = self.min_length;
             let bolt_x_mm = 0.5 * length_mm - edge;
             if bolt_x_mm < 0.5 * (self.hole + edge) {
-                return Err(FabricationError::Spec(format!(
-                    "`saddle.length_mm`: {length_mm} mm leaves no room for two cross bolts \
+                return Err(FabricationError::key(
+                    "saddle.length_mm",
+                    format!(
+                        "{length_mm} mm leaves no room for two cross bolts \
                      {edge} mm from the saddle's ends"
-                )));
+                    ),
+                ));
             }
             return Ok(SaddleType {
                 id: format!("{prefix}-SAD-P"),

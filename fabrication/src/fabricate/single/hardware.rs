@@ -22,7 +22,6 @@ pub(super) fn lines(
 ) -> Result<Vec<HardwareLine>, FabricationError> {
     let hw = &t.hardware;
     let w = hw.washers_per_bolt;
-    let spec = FabricationError::Spec;
     let saddles = r.saddles.len() as u32;
     let gg = r.gg_bolts.len() as u32;
     // The stud takes every G level above the cap (a spacer fills an empty lower one).
@@ -30,16 +29,15 @@ pub(super) fn lines(
     let cross_grip = a.thickness_mm + 2.0 * (sd.clearance_mm + sd.plate_thickness_mm);
     let gg_grip = 2.0 * g.thickness_mm;
     if saddles > 0 {
-        check_bolt_length("saddle.stud.length_mm", &sd.stud, stud_grip, STUD_WASHERS)
-            .map_err(spec)?;
-        check_bolt_length("saddle.cross_bolt.length_mm", &sd.cross_bolt, cross_grip, w)
-            .map_err(spec)?;
+        check_bolt_length("saddle.stud.length_mm", &sd.stud, stud_grip, STUD_WASHERS)?;
+        check_bolt_length("saddle.cross_bolt.length_mm", &sd.cross_bolt, cross_grip, w)?;
     }
     if gg > 0 {
-        check_bolt_length("hardware.node_bolt.length_mm", &hw.node_bolt, gg_grip, w)
-            .map_err(spec)?;
+        check_bolt_length("hardware.node_bolt.length_mm", &hw.node_bolt, gg_grip, w)?;
     }
-    let overflow = || spec("the hardware count overflows the schedule".into());
+    let overflow = || FabricationError::CountOverflow {
+        what: "hardware".into(),
+    };
     let cross = saddles.checked_mul(2).ok_or_else(overflow)?;
     let bolts = cross.checked_add(gg).ok_or_else(overflow)?;
     let nuts = bolts.checked_add(saddles).ok_or_else(overflow)?;
@@ -81,7 +79,7 @@ pub(super) fn lines(
                 item: item.into(),
                 designation,
                 count: n,
-                spare: spare(n, hw.spare_percent).map_err(spec)?,
+                spare: spare(n, hw.spare_percent)?,
                 length_mm,
                 grip_mm,
             });

@@ -1,0 +1,101 @@
+//! The glass schedules a glazier orders and labels from: `glass_order.csv`, one row per
+//! panel with its size, build-up, heat treatment, interlayer, edge work and sharpest corner,
+//! and `glass_labels.csv`, the sticker for each panel (glass is not engraved), with where it
+//! goes.
+
+use lamella_fabrication::panels::PanelInfo;
+use lamella_fabrication::template::Panels;
+
+use crate::csv::table;
+use crate::fmt_fixed;
+
+/// Corners sharper than this (degrees) are flagged for clipping in the order list.
+pub const CLIP_BELOW_DEG: f64 = 25.0;
+
+/// The build-up in words: `12.0 mm laminated of 2 x 6.0 mm plies` or `12.0 mm monolithic`.
+pub fn build_up(spec: &Panels) -> String {
+    match spec.ply_thickness_mm {
+        Some(ply) if ply < spec.thickness_mm => {
+            let n = (spec.thickness_mm / ply).round().max(2.0);
+            format!(
+                "{} mm laminated of {} x {} mm plies",
+                fmt_fixed(spec.thickness_mm, 1),
+                n,
+                fmt_fixed(ply, 1)
+            )
+        }
+        _ => format!("{} mm monolithic", fmt_fixed(spec.thickness_mm, 1)),
+    }
+}
+
+/// `glass_order.csv`.
+pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
+    let laminated = spec
+        .ply_thickness_mm
+        .is_some_and(|ply| ply < spec.thickness_mm);
+    let interlayer = match (&spec.interlayer, laminated) {
+        (Some(i), _) => i.clone(),
+        (None, true) => "PVB 1.52 mm".into(),
+        (None, false) => String::new(),
+    };
+    let rows: Vec<Vec<String>> = panels
+        .iter()
+        .map(|p| {
+            vec![
+                p.id.clone(),
+                fmt_fixed(p.width_mm, 1),
+                fmt_fixed(p.height_mm, 1),
+                fmt_fixed(p.area_m2, 4),
+                fmt_fixed(p.mass_kg, 2),
+                build_up(spec),
+                spec.heat_treatment.clone(),
+                interlayer.clone(),
+                spec.edge_work.clone(),
+                fmt_fixed(p.min_corner_deg, 1),
+                if p.min_corner_deg < CLIP_BELOW_DEG {
+                    "yes"
+                } else {
+                    "no"
+                }
+                .into(),
+                fmt_fixed(p.bend_radius_m, 2),
+            ]
+        })
+        .collect();
+    table(
+        &[
+            "id",
+            "width_mm",
+            "height_mm",
+            "area_m2",
+            "mass_kg",
+            "build_up",
+            "heat_treatment",
+            "interlayer",
+            "edge_work",
+            "min_corner_deg",
+            "clip_corner",
+            "bend_radius_m",
+        ],
+        &rows,
+    )
+    .into_bytes()
+}
+
+/// `glass_labels.csv`: the sticker text of each panel (its ID and corner nodes) and where it
+/// goes: the inner face, at the centroid of the cut outline (mm in the panel's DXF frame).
+pub fn glass_labels_csv(panels: &[PanelInfo]) -> Vec<u8> {
+    let rows: Vec<Vec<String>> = panels
+        .iter()
+        .map(|p| {
+            vec![
+                p.id.clone(),
+                format!("{} | corners {}", p.id, p.corners.join(" ")),
+                "inner".into(),
+                fmt_fixed(p.sticker_at_mm[0], 1),
+                fmt_fixed(p.sticker_at_mm[1], 1),
+            ]
+        })
+        .collect();
+    table(&["panel", "sticker_text", "face", "x_mm", "y_mm"], &rows).into_bytes()
+}
