@@ -7,6 +7,7 @@
 
 mod saddle;
 mod validate;
+mod validate_info;
 mod web;
 
 pub use saddle::SaddleSpec;
