@@ -431,7 +431,8 @@ fn bamboo_roof_step_reads_in_opencascade() {
     check_step(&shared_build("bamboo-roof"));
 }
 
-/// R12 on request: POLYLINE outlines (R12 has no LWPOLYLINE), still audited clean by ezdxf.
+/// R12 on request: POLYLINE outlines (R12 has no LWPOLYLINE), still audited clean by ezdxf,
+/// each naming its part in LAMELLA XDATA.
 #[test]
 #[ignore = "needs the validators that scripts/test.sh installs"]
 fn r12_cut_files_on_request() {
@@ -468,6 +469,8 @@ fn r12_cut_files_on_request() {
                   \x20   assert not a.errors, (f, [e.message for e in a.errors[:2]])\n\
                   \x20   outer = d.modelspace().query('POLYLINE[layer==\"CUT_OUTER\"]')\n\
                   \x20   assert len(outer) > 0 and all(p.is_closed for p in outer), f\n\
+                  \x20   names = [p.get_xdata('LAMELLA')[0].value for p in outer]\n\
+                  \x20   assert all(names), f\n\
                   print(len(files))\n";
     let o = Command::new(py)
         .args(["-c", script])

@@ -5,19 +5,26 @@
 //! sheet's lower left. R12 has neither LWPOLYLINE nor `$INSUNITS`: outlines become POLYLINE
 //! entities and the units are only the convention (millimetres).
 //!
+//! Every part outline carries extended data (XDATA) of the application `LAMELLA`: the part's
+//! ID, then its kind, so CAM software can name what it nests and cuts without reading the
+//! engraving.
+//!
 //! The `dxf` crate stamps the creation/update times and two random GUIDs into the header; they
 //! are replaced by fixed values after writing so the same input gives the same bytes.
 
 use dxf::entities::{Circle, Entity, EntityType, Line, LwPolyline, Text};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
-use dxf::tables::Layer;
-use dxf::{Color, Drawing, LwPolylineVertex, Point};
+use dxf::tables::{AppId, Layer};
+use dxf::{Color, Drawing, LwPolylineVertex, Point, XData, XDataItem};
 use lamella_fabrication::nest::{Placed, Sheet};
 use lamella_fabrication::parts::{Mark, Part};
 
 use crate::ExportError;
 use crate::fmt_fixed;
 use crate::font::text_polylines;
+
+/// The registered application name of the outlines' extended data.
+pub const XDATA_APP: &str = "LAMELLA";
 
 /// Which DXF release to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +62,10 @@ impl Writer {
                 d.header.version = AcadVersion::R2000;
                 d.header.default_drawing_units = Units::Millimeters;
                 d.header.drawing_units = DrawingUnits::Metric;
+                d.add_app_id(AppId {
+                    name: XDATA_APP.into(),
+                    ..Default::default()
+                });
                 Target::R2000(Box::new(d))
             }
         };
@@ -128,6 +139,17 @@ impl Writer {
     }
 
     fn polyline(&mut self, layer: &str, pts: &[(f64, f64, f64)], closed: bool) {
+        self.polyline_tagged(layer, pts, closed, &[]);
+    }
+
+    /// A polyline with the strings `tag` as its `LAMELLA` extended data (none when empty).
+    fn polyline_tagged(
+        &mut self,
+        layer: &str,
+        pts: &[(f64, f64, f64)],
+        closed: bool,
+        tag: &[String],
+    ) {
         if let Target::R12(r12) = &mut self.target {
             // R12 has no LWPOLYLINE: the old POLYLINE with VERTEX entities.
             let g = |v: f64| fmt_fixed(v, 6);
@@ -135,6 +157,12 @@ impl Writer {
                 "0\nPOLYLINE\n8\n{layer}\n66\n1\n10\n0.0\n20\n0.0\n30\n0.0\n70\n{}\n",
                 u8::from(closed)
             ));
+            if !tag.is_empty() {
+                r12.push_str(&format!("1001\n{XDATA_APP}\n"));
+                for t in tag {
+                    r12.push_str(&format!("1000\n{t}\n"));
+                }
+            }
             for &(x, y, bulge) in pts {
                 r12.push_str(&format!(
                     "0\nVERTEX\n8\n{layer}\n10\n{}\n20\n{}\n30\n0.0\n42\n{}\n",
@@ -159,7 +187,17 @@ impl Writer {
             ..Default::default()
         };
         p.set_is_closed(closed);
-        self.add(layer, EntityType::LwPolyline(p));
+        if let Target::R2000(d) = &mut self.target {
+            let mut ent = Entity::new(EntityType::LwPolyline(p));
+            ent.common.layer = layer.to_string();
+            if !tag.is_empty() {
+                ent.common.x_data.push(XData {
+                    application_name: XDATA_APP.into(),
+                    items: tag.iter().cloned().map(XDataItem::Str).collect(),
+                });
+            }
+            d.add_entity(ent);
+        }
     }
 
     fn part(&mut self, part: &Part, place: &dyn Fn(f64, f64) -> (f64, f64), flip: bool) {
@@ -210,7 +248,8 @@ impl Writer {
                 (x, y, if flip { -v.bulge } else { v.bulge })
             })
             .collect();
-        self.polyline("CUT_OUTER", &pts, true);
+        let tag = [part.id.clone(), part.kind.name().to_string()];
+        self.polyline_tagged("CUT_OUTER", &pts, true, &tag);
     }
 
     fn info(&mut self, text: &str, x: f64, y: f64, h: f64) {
@@ -243,6 +282,9 @@ impl Writer {
                 "0\nLAYER\n2\n{name}\n70\n0\n62\n{color}\n6\nCONTINUOUS\n"
             ));
         }
+        out.push_str(&format!(
+            "0\nENDTAB\n0\nTABLE\n2\nAPPID\n70\n1\n0\nAPPID\n2\n{XDATA_APP}\n70\n0\n"
+        ));
         out.push_str("0\nENDTAB\n0\nENDSEC\n0\nSECTION\n2\nENTITIES\n");
         out.push_str(entities);
         out.push_str("0\nENDSEC\n0\nEOF\n");

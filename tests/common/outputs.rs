@@ -121,6 +121,12 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
     let n = |k: &str| r[k].as_u64().unwrap_or(0);
     assert!(n("holes_checked") > 0, "no hole was compared: {r}");
     assert!(n("part_files") > 0 && n("sheets") > 0, "{r}");
+    // Every outline, on every part file and sheet, names its part in XDATA.
+    assert_eq!(
+        n("outlines_named"),
+        n("part_files") + n("parts_on_sheets"),
+        "named outlines: {r}"
+    );
     // Glass panels carry a sticker, not an engraving (counted apart, never engraved).
     assert_eq!(
         n("labels_checked") + n("glass_unmarked"),

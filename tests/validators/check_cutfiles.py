@@ -56,6 +56,23 @@ for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
     report["dxf_files"] += 1
     msp = doc.modelspace()
     polys = outlines(msp)
+    # Every outline names its part for CAM software: LAMELLA extended data, the part ID first
+    # (the file's own name on a part file, a part listed on the sheet's INFO layer on a sheet).
+    info_text = " ".join(e.dxf.text for e in msp.query("TEXT") if e.dxf.layer == "INFO")
+    stem = os.path.splitext(os.path.basename(path))[0]
+    for e in msp.query("LWPOLYLINE"):
+        if e.dxf.layer != "CUT_OUTER":
+            continue
+        if not e.has_xdata("LAMELLA"):
+            fail(f"{path}: outline {e.dxf.handle} has no LAMELLA XDATA")
+        names = [v for code, v in e.get_xdata("LAMELLA") if code == 1000]
+        if len(names) < 2:
+            fail(f"{path}: outline {e.dxf.handle} XDATA {names}")
+        if "/parts/" in path and names[0] != stem:
+            fail(f"{path}: outline names {names[0]}")
+        if "/sheets/" in path and f"{names[0]} x " not in info_text:
+            fail(f"{path}: outline names {names[0]}, not on the sheet's part list")
+        report["outlines_named"] = report.get("outlines_named", 0) + 1
     holes = circles(msp)
     for (x, y, r, layer) in holes:
         want = "DRILL_D" + (f"{2 * r:.3f}".rstrip("0").rstrip("."))
