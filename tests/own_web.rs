@@ -160,7 +160,12 @@ fn a_project_reads_its_web_relative_to_the_project_file() {
 fn a_web_in_millimetres_with_y_up_builds_the_same_package_as_in_metres() {
     let dir = tempfile::tempdir().expect("tmp");
     let web = from_json(&std::fs::read_to_string(roof_web(dir.path())).expect("read")).expect("w");
-    let (m, mm) = (dir.path().join("m.obj"), dir.path().join("mm.obj"));
+    // One file name in two folders: the `--web` project is titled by the file's stem, and the
+    // title block on every sheet would differ by name alone.
+    for sub in ["m", "mm"] {
+        std::fs::create_dir(dir.path().join(sub)).expect("mkdir");
+    }
+    let (m, mm) = (dir.path().join("m/web.obj"), dir.path().join("mm/web.obj"));
     write_obj(&web, &m, 1.0, false);
     write_obj(&web, &mm, 1000.0, true);
     let build = |obj: &Path, units: &str, up: &str, out: &str| {
