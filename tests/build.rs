@@ -482,8 +482,8 @@ fn r12_cut_files_on_request() {
 
 /// Every block and splice plate of the roof has its screws and glue on the hardware schedule:
 /// counted here from parts.csv (quantities × the system's 4 and 8 screws; 250 g/m² on both
-/// faces of each filler, its outline the length × width of the part row) and compared with
-/// hardware.csv, spares included.
+/// faces of a block and one of a splice plate, each the length × width of its part row) and
+/// compared with hardware.csv, spares included.
 #[test]
 fn roof_fillers_have_their_screws_and_glue() {
     let out = shared_build("bamboo-roof");
@@ -506,7 +506,9 @@ fn roof_fillers_have_their_screws_and_glue() {
         .filter(|r| r["kind"] == "block" || r["kind"] == "splice plate")
         .map(|r| {
             let f = |k: &str| r[k].parse::<f64>().expect("number");
-            2.0 * f("length_mm") * f("width_mm") * 1e-6 * f("quantity")
+            // Both faces of a block, the lapping face of a splice plate.
+            let faces = if r["kind"] == "block" { 2.0 } else { 1.0 };
+            faces * f("length_mm") * f("width_mm") * 1e-6 * f("quantity")
         })
         .sum();
     let line = |item: &str| {
@@ -516,16 +518,20 @@ fn roof_fillers_have_their_screws_and_glue() {
             .unwrap_or_else(|| panic!("hardware.csv has no {item}"))
     };
     let spare = |n: u32| (n * 5).div_ceil(100);
-    for (item, n) in [("block screw", 4 * blocks), ("splice screw", 8 * plates)] {
+    // A block screw goes through an 8 mm slat and the 8 mm block into the far 8 mm slat, 2 mm
+    // short of its outer face (16 < l <= 22 mm); a splice screw through the 8 mm plate at
+    // least half into the 8 mm slat it laps, 2 mm short of its far face (12 <= l <= 14 mm).
+    for (item, n, (lo, hi), size) in [
+        ("block screw", 4 * blocks, (16.001, 22.0), "4 x 20"),
+        ("splice screw", 8 * plates, (12.0, 14.0), "4 x 14"),
+    ] {
         let r = line(item);
         assert_eq!(r["count"], n.to_string(), "{item}");
         assert_eq!(r["total"], (n + spare(n)).to_string(), "{item} total");
-        // Through an 8 mm slat and the 8 mm filler into the far 8 mm slat, 2 mm short of
-        // its outer face: longer than 16 mm, at most 22 mm.
         let l: f64 = r["length_mm"].parse().expect("length");
-        assert!(l > 16.0 && l <= 22.0, "{item}: {l} mm");
+        assert!(l >= lo && l <= hi, "{item}: {l} mm");
         assert!(
-            r["designation"].contains("4 x 20"),
+            r["designation"].contains(size),
             "{item}: {}",
             r["designation"]
         );
@@ -576,7 +582,7 @@ fn roof_masses_add_up_the_parts() {
     let t = rows.last().expect("total");
     assert_eq!(
         (t["material"].as_str(), t["pieces"].clone()),
-        ("total", pieces.to_string())
+        ("total cut parts", pieces.to_string())
     );
     let got: f64 = t["mass_kg"].parse().expect("mass");
     assert!(

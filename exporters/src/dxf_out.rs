@@ -359,6 +359,15 @@ pub fn sheet_dxf(
         })?;
         let place = |x: f64, y: f64| Placed::apply(p, x, y);
         w.part(part, &place, false);
+        if part.kind == lamella_fabrication::parts::PartKind::GlassPanel {
+            // Glass carries no engraving: its ID stands at its centroid on INFO (not cut), so
+            // the table operator can tell near-identical panels apart.
+            let n = part.outline.len().max(1) as f64;
+            let cx = part.outline.iter().map(|v| v.x_mm).sum::<f64>() / n;
+            let cy = part.outline.iter().map(|v| v.y_mm).sum::<f64>() / n;
+            let (x, y) = place(cx, cy);
+            w.info(&part.id, x, y, 40.0);
+        }
     }
     w.info(
         &format!(

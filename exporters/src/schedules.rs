@@ -33,7 +33,11 @@ fn masses_csv(t: &Template, fab: &Fabrication) -> String {
         .iter()
         .map(|(m, (n, kg))| vec![m.to_string(), n.to_string(), fmt_fixed(*kg, 1)])
         .collect();
-    rows.push(vec!["total".into(), pieces.to_string(), fmt_fixed(kg, 1)]);
+    rows.push(vec![
+        "total cut parts".into(),
+        pieces.to_string(),
+        fmt_fixed(kg, 1),
+    ]);
     table(&["material", "pieces", "mass_kg"], &rows)
 }
 

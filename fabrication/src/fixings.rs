@@ -1,6 +1,7 @@
-//! Screws and glue for the fillers between twin slats: every block and every splice plate of
-//! a double lamella is glued on both faces and screwed through one slat into the filler and
-//! on into the far slat. A schedule that lists the blocks without their screws leaves the shop
+//! Screws and glue of the blocks and splice plates. A block fills the gap between twin slats:
+//! glued on both faces, screwed through one slat and the block into the far slat. A splice
+//! plate laps the butt joint of one slat on one face: glued on that face, screwed through the
+//! plate into the slat. A schedule that lists the blocks without their screws leaves the shop
 //! to guess; these lines are counted from the parts, not estimated.
 
 use serde::Deserialize;
@@ -13,10 +14,14 @@ use crate::parts::{Part, PartKind};
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Fixings {
-    /// The screw's designation (`Wood screw DIN 7997 - 4 x 20 - A2`).
+    /// The block screw's designation (`Wood screw DIN 7997 - 4 x 20 - A2`).
     pub screw: String,
-    /// Its length (mm): through one slat and the filler, into the far slat with cover left.
+    /// Its length (mm): through one slat and the block, into the far slat with cover left.
     pub screw_length_mm: f64,
+    /// The splice plate's screw and its length (mm): through the plate into the slat it laps,
+    /// with cover left at the slat's far face.
+    pub splice_screw: String,
+    pub splice_screw_length_mm: f64,
     /// Screws per block and per splice plate.
     pub screws_per_block: u32,
     pub screws_per_splice_plate: u32,
@@ -29,8 +34,8 @@ pub struct Fixings {
 pub const SCREW_COVER_MM: f64 = 2.0;
 
 impl Fixings {
-    /// `Ok` when the screw reaches into the far slat of a twin pair (`slat_mm` thick each,
-    /// `gap_mm` apart) and stops [`SCREW_COVER_MM`] short of its outer face.
+    /// `Ok` when the block screw reaches into the far slat of a twin pair (`slat_mm` thick
+    /// each, `gap_mm` apart) and stops [`SCREW_COVER_MM`] short of its outer face.
     pub fn check_screw(&self, slat_mm: f64, gap_mm: f64) -> Result<(), FabricationError> {
         let (least, most) = (slat_mm + gap_mm, 2.0 * slat_mm + gap_mm - SCREW_COVER_MM);
         let l = self.screw_length_mm;
@@ -40,16 +45,38 @@ impl Fixings {
         Err(FabricationError::key(
             "hardware.fixings.screw_length_mm",
             format!(
-                "{l} mm: a screw through a {slat_mm} mm slat and the {gap_mm} mm filler must be \
+                "{l} mm: a screw through a {slat_mm} mm slat and the {gap_mm} mm block must be \
                  longer than {least} mm to reach the far slat and at most {most} mm to stay \
                  {SCREW_COVER_MM} mm inside it"
             ),
         ))
     }
 
+    /// `Ok` when the splice screw bites into the slat (`slat_mm`) through the plate
+    /// (`plate_mm`) by at least half the slat and stops [`SCREW_COVER_MM`] short of its far
+    /// face.
+    pub fn check_splice_screw(&self, plate_mm: f64, slat_mm: f64) -> Result<(), FabricationError> {
+        let (least, most) = (
+            plate_mm + 0.5 * slat_mm,
+            plate_mm + slat_mm - SCREW_COVER_MM,
+        );
+        let l = self.splice_screw_length_mm;
+        if l >= least && l <= most {
+            return Ok(());
+        }
+        Err(FabricationError::key(
+            "hardware.fixings.splice_screw_length_mm",
+            format!(
+                "{l} mm: a screw through a {plate_mm} mm splice plate into a {slat_mm} mm slat \
+                 must be {least}–{most} mm long (half the slat's thickness of bite, \
+                 {SCREW_COVER_MM} mm of cover at its far face)"
+            ),
+        ))
+    }
+
     /// The schedule lines for the blocks and splice plates among `parts` (quantities
-    /// included): screws of each, and the glue for both faces of every filler, in grams
-    /// rounded up. Kinds with no parts are left out.
+    /// included): screws of each, and the glue for both faces of every block and the lapping
+    /// face of every splice plate, in grams rounded up. Kinds with no parts are left out.
     pub fn lines(
         &self,
         parts: &[Part],
@@ -65,15 +92,31 @@ impl Fixings {
                 })
         };
         let (blocks, plates) = (count(PartKind::Block)?, count(PartKind::SplicePlate)?);
+        let faces = |p: &Part| match p.kind {
+            PartKind::Block => 2.0,
+            PartKind::SplicePlate => 1.0,
+            _ => 0.0,
+        };
         let face_m2: f64 = parts
             .iter()
-            .filter(|p| matches!(p.kind, PartKind::Block | PartKind::SplicePlate))
-            .map(|p| 2.0 * p.area_mm2() * 1e-6 * f64::from(p.quantity))
+            .map(|p| faces(p) * p.area_mm2() * 1e-6 * f64::from(p.quantity))
             .sum();
         let mut out = Vec::new();
-        for (item, fillers, per) in [
-            ("block screw", blocks, self.screws_per_block),
-            ("splice screw", plates, self.screws_per_splice_plate),
+        for (item, fillers, per, screw, length) in [
+            (
+                "block screw",
+                blocks,
+                self.screws_per_block,
+                &self.screw,
+                self.screw_length_mm,
+            ),
+            (
+                "splice screw",
+                plates,
+                self.screws_per_splice_plate,
+                &self.splice_screw,
+                self.splice_screw_length_mm,
+            ),
         ] {
             let n = fillers.checked_mul(per).ok_or_else(|| overflow(item))?;
             if n == 0 {
@@ -81,10 +124,10 @@ impl Fixings {
             }
             out.push(HardwareLine {
                 item: item.into(),
-                designation: self.screw.clone(),
+                designation: screw.clone(),
                 count: n,
                 spare: spare(n, spare_percent)?,
-                length_mm: Some(self.screw_length_mm),
+                length_mm: Some(length),
                 grip_mm: None,
             });
         }
@@ -97,7 +140,7 @@ impl Fixings {
             out.push(HardwareLine {
                 item: "glue (g)".into(),
                 designation: format!(
-                    "{}, {} g/m² on both faces of every filler",
+                    "{}, {} g/m² on both faces of every block and one of every splice plate",
                     self.glue, self.glue_g_per_m2
                 ),
                 count: g,

@@ -461,7 +461,7 @@ fn heat_strengthened() -> String {
 }
 
 fn arrissed() -> String {
-    "arrissed edges, EN 12150".into()
+    "ground arrissed edges".into()
 }
 
 /// An invalid template value, with the key path.

@@ -136,6 +136,8 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
     // Glass panels are scheduled in panels.csv, not parts.csv.
     let glass = csv(out, "panels.csv").len() as u64;
     assert_eq!(n("glass_unmarked"), glass, "glass part files: {r}");
+    // ... and on the sheets its ID stands inside each outline (INFO, not cut).
+    assert_eq!(n("glass_ids_on_sheets"), glass, "glass IDs on sheets: {r}");
     // Labels 5 mm clear of edges, holes and marks on all but the smallest parts.
     assert_eq!(
         n("labels_5mm_clear") + n("labels_small_parts"),

@@ -72,6 +72,13 @@ for path in sorted(glob.glob(os.path.join(out, "sheets", "*.dxf")) +
             fail(f"{path}: outline names {names[0]}")
         if "/sheets/" in path and f"{names[0]} x " not in info_text:
             fail(f"{path}: outline names {names[0]}, not on the sheet's part list")
+        if "/sheets/" in path and names[1] == "glass panel":
+            # Unengraved glass: its ID stands inside its outline on INFO.
+            shape = Polygon([(q[0], q[1]) for q in e.get_points("xy")])
+            if not any(t.dxf.text == names[0] and shape.contains(Point(t.dxf.insert.x, t.dxf.insert.y))
+                       for t in msp.query("TEXT") if t.dxf.layer == "INFO"):
+                fail(f"{path}: glass {names[0]} has no ID inside its outline")
+            report["glass_ids_on_sheets"] = report.get("glass_ids_on_sheets", 0) + 1
         report["outlines_named"] = report.get("outlines_named", 0) + 1
     holes = circles(msp)
     for (x, y, r, layer) in holes:

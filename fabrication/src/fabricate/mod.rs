@@ -533,6 +533,14 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         if a.double {
             fx.check_screw(a_sec.thickness_mm, a.twin_gap_mm)?;
         }
+        if parts
+            .iter()
+            .any(|p| p.kind == crate::parts::PartKind::SplicePlate)
+        {
+            // The plate is cut from the A section; it laps A and G slats alike.
+            let slat = a_sec.thickness_mm.min(g_sec.thickness_mm);
+            fx.check_splice_screw(a_sec.thickness_mm, slat)?;
+        }
         hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));

@@ -36,7 +36,11 @@ pub(super) fn scenario(s: &ScenarioInfo) -> Result<(), TemplateIssue> {
 /// `hardware.fixings`: product names, screw length, screws per filler, glue per m².
 pub(super) fn fixings(fx: &Fixings) -> Result<(), TemplateIssue> {
     let key = |f: &str| format!("hardware.fixings.{f}");
-    for (k, v) in [("screw", &fx.screw), ("glue", &fx.glue)] {
+    for (k, v) in [
+        ("screw", &fx.screw),
+        ("splice_screw", &fx.splice_screw),
+        ("glue", &fx.glue),
+    ] {
         if v.trim().is_empty() || v.len() > 120 {
             return Err(issue(
                 &key(k),
@@ -44,13 +48,12 @@ pub(super) fn fixings(fx: &Fixings) -> Result<(), TemplateIssue> {
             ));
         }
     }
-    range(
-        &key("screw_length_mm"),
-        fx.screw_length_mm,
-        5.0,
-        500.0,
-        " mm",
-    )?;
+    for (k, l) in [
+        ("screw_length_mm", fx.screw_length_mm),
+        ("splice_screw_length_mm", fx.splice_screw_length_mm),
+    ] {
+        range(&key(k), l, 5.0, 500.0, " mm")?;
+    }
     for (k, n) in [
         ("screws_per_block", fx.screws_per_block),
         ("screws_per_splice_plate", fx.screws_per_splice_plate),
@@ -170,7 +173,7 @@ mod tests {
             ),
             (
                 &facade,
-                "edge_work = \"arrissed edges, EN 12150\"",
+                "edge_work = \"ground arrissed edges\"",
                 "edge_work = \" \"",
                 "panels.edge_work",
             ),
