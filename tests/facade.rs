@@ -278,7 +278,8 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
 /// glass_labels.csv have one row per panel of panels.csv; each panel's sharpest corner is
 /// recomputed from its DXF outline (read with the `dxf` crate) and matches the order list to
 /// 0.1°, with the clip flag exactly where it is under 25°; the sticker sits inside the outline
-/// and names the panel's corner nodes; no glass DXF carries engraving strokes.
+/// and names the panel's corner nodes; no glass DXF carries engraving strokes; the glazing's
+/// gasket length and setting blocks are counted from the same outlines.
 #[test]
 fn facade_glass_can_be_ordered_and_labelled() {
     use dxf::entities::EntityType;
@@ -289,7 +290,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
     assert!(panels.len() > 100, "{} panels", panels.len());
     assert_eq!(order.len(), panels.len());
     assert_eq!(labels.len(), panels.len());
-    let (mut clipped, mut compared) = (0, 0);
+    let (mut clipped, mut compared, mut edge_mm) = (0, 0, 0.0);
     for ((p, o), l) in panels.iter().zip(&order).zip(&labels) {
         let id = &p["id"];
         assert_eq!((&o["id"], &l["panel"]), (id, id));
@@ -318,6 +319,12 @@ fn facade_glass_can_be_ordered_and_labelled() {
         }
         let n = outline.len();
         assert!(n >= 3, "{id}: outline");
+        edge_mm += (0..n)
+            .map(|k| {
+                let (a, b) = (outline[k], outline[(k + 1) % n]);
+                (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .sum::<f64>();
         let sharpest = (0..n)
             .map(|k| {
                 let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
@@ -354,4 +361,21 @@ fn facade_glass_can_be_ordered_and_labelled() {
     }
     assert_eq!(compared, panels.len());
     assert!(clipped > 0, "the review found panels down to 18.8°");
+    // Glazing: a gasket on both faces of every edge (whole metres, rounded up) and two setting
+    // blocks a panel, against the outlines just read.
+    let hardware = csv(&out, "hardware.csv");
+    let count = |item: &str| -> u64 {
+        hardware
+            .iter()
+            .find(|r| r["item"] == item)
+            .unwrap_or_else(|| panic!("hardware.csv has no {item}"))["count"]
+            .parse()
+            .expect("count")
+    };
+    let gasket_m = (2.0 * edge_mm * 1e-3).ceil() as u64;
+    assert!(
+        count("glazing gasket (m)").abs_diff(gasket_m) <= 1,
+        "{gasket_m} m"
+    );
+    assert_eq!(count("setting block"), 2 * panels.len() as u64);
 }

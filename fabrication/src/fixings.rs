@@ -30,6 +30,83 @@ pub struct Fixings {
     pub glue_g_per_m2: f64,
 }
 
+/// `[panels.glazing]`: what seats the glass between mullion and press strip.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Glazing {
+    /// The gasket's designation; it runs along every edge of a panel on both faces.
+    pub gasket: String,
+    /// The setting block's designation and how many carry each panel.
+    pub setting_block: String,
+    pub setting_blocks_per_panel: u32,
+}
+
+impl Glazing {
+    /// The gasket (metres, rounded up to whole metres: both faces of every edge of every
+    /// glass panel among `parts`) and setting block lines; none without glass.
+    pub fn lines(
+        &self,
+        parts: &[Part],
+        spare_percent: f64,
+    ) -> Result<Vec<HardwareLine>, FabricationError> {
+        let glass: Vec<&Part> = parts
+            .iter()
+            .filter(|p| p.kind == PartKind::GlassPanel)
+            .collect();
+        if glass.is_empty() {
+            return Ok(Vec::new());
+        }
+        let edge_mm: f64 = glass
+            .iter()
+            .map(|p| {
+                let o = &p.outline;
+                let n = o.len();
+                let per: f64 = (0..n)
+                    .map(|k| {
+                        let (a, b) = (&o[k], &o[(k + 1) % n]);
+                        (b.x_mm - a.x_mm).hypot(b.y_mm - a.y_mm)
+                    })
+                    .sum();
+                per * f64::from(p.quantity)
+            })
+            .sum();
+        let overflow = |what: &str| FabricationError::CountOverflow { what: what.into() };
+        let metres = (2.0 * edge_mm * 1e-3).ceil();
+        if !(metres < f64::from(u32::MAX)) {
+            return Err(overflow("gasket"));
+        }
+        let metres = metres as u32;
+        let panes = glass
+            .iter()
+            .try_fold(0u32, |n, p| n.checked_add(p.quantity))
+            .ok_or_else(|| overflow("panel"))?;
+        let blocks = panes
+            .checked_mul(self.setting_blocks_per_panel)
+            .ok_or_else(|| overflow("setting block"))?;
+        let line = |item: &str,
+                    designation: String,
+                    count: u32|
+         -> Result<HardwareLine, FabricationError> {
+            Ok(HardwareLine {
+                item: item.into(),
+                designation,
+                count,
+                spare: spare(count, spare_percent)?,
+                length_mm: None,
+                grip_mm: None,
+            })
+        };
+        Ok(vec![
+            line(
+                "glazing gasket (m)",
+                format!("{}, both faces of every panel edge", self.gasket),
+                metres,
+            )?,
+            line("setting block", self.setting_block.clone(), blocks)?,
+        ])
+    }
+}
+
 /// Cover (mm) a screw leaves at the far slat's outer face.
 pub const SCREW_COVER_MM: f64 = 2.0;
 

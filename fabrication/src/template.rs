@@ -454,6 +454,9 @@ pub struct Panels {
     pub interlayer: Option<String>,
     #[serde(default = "arrissed")]
     pub edge_work: String,
+    /// Gaskets and setting blocks of the glazing, counted from the panels.
+    #[serde(default)]
+    pub glazing: Option<crate::fixings::Glazing>,
 }
 
 fn heat_strengthened() -> String {

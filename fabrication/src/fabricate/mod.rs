@@ -543,6 +543,9 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
         hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
     }
+    if let Some(g) = t.panels.as_ref().and_then(|p| p.glazing.as_ref()) {
+        hardware.extend(g.lines(&parts, t.hardware.spare_percent)?);
+    }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {
         parts,

@@ -72,8 +72,28 @@ pub(super) fn fixings(fx: &Fixings) -> Result<(), TemplateIssue> {
     Ok(())
 }
 
-/// The glass order's words: heat treatment, interlayer, edge work (1–120 characters).
+/// The glass order's words: heat treatment, interlayer, edge work (1–120 characters); the
+/// glazing's gasket and setting block, 1–8 setting blocks a panel.
 pub(super) fn panel_words(p: &Panels) -> Result<(), TemplateIssue> {
+    if let Some(g) = &p.glazing {
+        for (key, v) in [
+            ("panels.glazing.gasket", &g.gasket),
+            ("panels.glazing.setting_block", &g.setting_block),
+        ] {
+            if v.trim().is_empty() || v.len() > 120 {
+                return Err(issue(
+                    key,
+                    "must name the product in 1 to 120 characters".into(),
+                ));
+            }
+        }
+        if !(1..=8).contains(&g.setting_blocks_per_panel) {
+            return Err(issue(
+                "panels.glazing.setting_blocks_per_panel",
+                format!("{} must lie within 1–8", g.setting_blocks_per_panel),
+            ));
+        }
+    }
     let words = [
         ("panels.heat_treatment", Some(&p.heat_treatment)),
         ("panels.interlayer", p.interlayer.as_ref()),
