@@ -146,12 +146,7 @@ fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) -> Result<(), crate:
     pg.pen(GREY, 0.2);
     pg.polyline(&[tr(0.0, 0.0), tr(l, 0.0), tr(l, w), tr(0.0, w)], true);
     for p in &sheet.placed {
-        let part = parts
-            .get(p.part)
-            .ok_or_else(|| crate::ExportError::MissingPart {
-                sheet: sheet.id.clone(),
-                part: p.part,
-            })?;
+        let part = crate::placed_part(sheet, parts, p)?;
         let at = |x: f64, y: f64| {
             let (a, b) = Placed::apply(p, x, y);
             tr(a, b)

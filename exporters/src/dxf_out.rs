@@ -353,10 +353,7 @@ pub fn sheet_dxf(
         true,
     );
     for p in &sheet.placed {
-        let part = parts.get(p.part).ok_or_else(|| ExportError::MissingPart {
-            sheet: sheet.id.clone(),
-            part: p.part,
-        })?;
+        let part = crate::placed_part(sheet, parts, p)?;
         let place = |x: f64, y: f64| Placed::apply(p, x, y);
         w.part(part, &place, false);
         if part.kind == lamella_fabrication::parts::PartKind::GlassPanel {

@@ -70,6 +70,21 @@ pub enum ExportError {
     },
 }
 
+/// The part a sheet places (`MissingPart` when the sheet's index is past `parts`): every
+/// sheet writer looks its parts up here.
+pub(crate) fn placed_part<'a>(
+    sheet: &lamella_fabrication::nest::Sheet,
+    parts: &'a [lamella_fabrication::parts::Part],
+    placed: &lamella_fabrication::nest::Placed,
+) -> Result<&'a lamella_fabrication::parts::Part, ExportError> {
+    parts
+        .get(placed.part)
+        .ok_or_else(|| ExportError::MissingPart {
+            sheet: sheet.id.clone(),
+            part: placed.part,
+        })
+}
+
 /// `Ok` when every part of `groups` is a mesh a reader can take: finite positions, normals
 /// and circles, and triangle indices inside the part's vertices.
 pub(crate) fn check_groups(
@@ -132,6 +147,42 @@ mod tests {
             faces: Vec::new(),
             circles: Vec::new(),
             extras: serde_json::Value::Null,
+        }
+    }
+
+    /// A sheet that places a part the list does not have is refused by the DXF and SVG sheet
+    /// writers, naming the sheet and the index (the SVG used to skip it silently).
+    #[test]
+    fn the_sheet_writers_refuse_a_missing_part() {
+        use lamella_fabrication::nest::{Placed, Sheet, SheetType};
+        let sheet = Sheet {
+            id: "X-S01".into(),
+            stock: SheetType {
+                material: "steel".into(),
+                thickness_mm: 5.0,
+                length_mm: 1000.0,
+                width_mm: 500.0,
+            },
+            placed: vec![Placed {
+                part: 3,
+                copy: 0,
+                rotation_deg: 0,
+                dx_mm: 0.0,
+                dy_mm: 0.0,
+            }],
+            utilization: 0.0,
+        };
+        let project: lamella_fabrication::template::ScenarioInfo =
+            serde_json::from_str(r#"{"name": "x", "title": "X", "id_prefix": "X"}"#).expect("info");
+        let svg = crate::svg::sheet_svg(&sheet, &[], &project).map(|_| ());
+        let dxf =
+            crate::dxf_out::sheet_dxf(&sheet, &[], &project, crate::dxf_out::DxfVersion::R2000)
+                .map(|_| ());
+        for e in [svg, dxf] {
+            assert!(
+                matches!(&e, Err(ExportError::MissingPart { sheet, part: 3 }) if sheet == "X-S01"),
+                "{e:?}"
+            );
         }
     }
 

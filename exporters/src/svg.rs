@@ -59,12 +59,7 @@ pub fn sheet_svg(
         n(w)
     );
     for p in &sheet.placed {
-        let part = parts
-            .get(p.part)
-            .ok_or_else(|| crate::ExportError::MissingPart {
-                sheet: sheet.id.clone(),
-                part: p.part,
-            })?;
+        let part = crate::placed_part(sheet, parts, p)?;
         let at = |x: f64, y: f64| {
             let (a, b) = Placed::apply(p, x, y);
             (a, fy(b))
