@@ -355,15 +355,6 @@ fn adaptive_gauss(a: f64, b: f64, whole: f64, f: &impl Fn(f64) -> f64, depth: u3
     adaptive_gauss(a, m, left, f, depth + 1) + adaptive_gauss(m, b, right, f, depth + 1)
 }
 
-/// The 16 Gauss–Legendre points of [a, b] with their weights (for integrals assembled from
-/// values computed once per point).
-pub fn gauss_legendre_points(a: f64, b: f64) -> Vec<(f64, f64)> {
-    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-    GL16.iter()
-        .flat_map(|&(x, w)| [(m - h * x, w * h), (m + h * x, w * h)])
-        .collect()
-}
-
 /// The 3 Gauss–Legendre points of [a, b] with their weights: exact for polynomials up to
 /// degree 5, such as the product of two third derivatives of quintic basis functions.
 pub fn gauss_legendre3_points(a: f64, b: f64) -> [(f64, f64); 3] {

@@ -143,15 +143,6 @@ impl FabricationError {
             message: message.into(),
         }
     }
-
-    /// The innermost web error of the chain, if the failure is the web's.
-    pub fn web_error(&self) -> Option<&WebError> {
-        match self {
-            FabricationError::Web(w) | FabricationError::WebIn { source: w, .. } => Some(w),
-            FabricationError::In { source, .. } => source.web_error(),
-            _ => None,
-        }
-    }
 }
 
 /// A bolt of the hardware schedule that cannot be used at its joint; `key` names the template

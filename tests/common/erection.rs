@@ -6,7 +6,6 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use std::process::Command;
 
 use super::outputs::csv;
 
@@ -92,19 +91,13 @@ pub fn check_erection(out: &Path) -> usize {
         .collect();
     assert_eq!(staged, strips, "erection.csv lamellas");
     // The key plan and each elevation name every lamella.
-    let o = Command::new("pdftotext")
-        .args(["-layout"])
-        .arg(out.join("book.pdf"))
-        .arg("-")
-        .output()
-        .expect("pdftotext runs");
-    assert!(o.status.success(), "pdftotext failed");
-    let text = String::from_utf8_lossy(&o.stdout);
+    let pages = super::outputs::pdf_pages(&out.join("book.pdf"), true);
     let page = |title: &str| {
-        text.split('\u{c}')
+        pages
+            .iter()
             .find(|p| p.trim_start().starts_with(title))
             .unwrap_or_else(|| panic!("the book has no {title} page"))
-            .to_string()
+            .clone()
     };
     for title in ["Key plan", "Elevations"] {
         let p = page(title);

@@ -435,3 +435,18 @@ pub fn assert_same_packages(a: &serde_json::Value, b: &serde_json::Value) -> usi
     assert_ne!(a["web_file"]["sha256"], b["web_file"]["sha256"]);
     fa.len()
 }
+
+/// The pages of the PDF `pdf` as poppler's `pdftotext` reads them (`-layout` keeps the columns
+/// where they stand), split at its form feeds; the last piece after the final feed included.
+pub fn pdf_pages(pdf: &Path, layout: bool) -> Vec<String> {
+    let mut cmd = Command::new("pdftotext");
+    if layout {
+        cmd.arg("-layout");
+    }
+    let o = cmd.arg(pdf).arg("-").output().expect("pdftotext runs");
+    assert!(o.status.success(), "pdftotext failed");
+    String::from_utf8_lossy(&o.stdout)
+        .split('\u{c}')
+        .map(str::to_string)
+        .collect()
+}

@@ -3,21 +3,13 @@
 //! project file gives them, and every SVG stroke keeps one screen pixel at any zoom.
 
 use std::path::Path;
-use std::process::Command;
 
 /// Checks the title blocks of the build in `out` against the project's `[scenario]` values
 /// `revision`, `date` (or "not dated") and `status`; returns how many were compared.
 pub fn check_title_blocks(out: &Path, revision: &str, date: &str, status: &str) -> usize {
     let tail = format!("| revision {revision} | {date} | {status}");
-    let o = Command::new("pdftotext")
-        .arg(out.join("book.pdf"))
-        .arg("-")
-        .output()
-        .expect("pdftotext runs");
-    assert!(o.status.success(), "pdftotext failed");
-    let text = String::from_utf8_lossy(&o.stdout);
-    let pages: Vec<&str> = text
-        .split('\u{c}')
+    let pages: Vec<String> = super::outputs::pdf_pages(&out.join("book.pdf"), false)
+        .into_iter()
         .filter(|p| !p.trim().is_empty())
         .collect();
     let total = pages.len();
