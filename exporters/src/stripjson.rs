@@ -102,6 +102,16 @@ pub fn strips_json(set: &StripSet) -> String {
                 "mids": mids,
                 "osculating_error_deg": r12(s.curve.osculating_error_deg),
                 "tangent_tilt_max_deg": r6(tilt),
+                "between_nodes": {
+                    "in_plane_curvature_max_per_m": r6(s.fidelity.in_plane_curvature_per_m),
+                    "in_plane_t": r12(s.fidelity.in_plane_at),
+                    "in_plane_near_node": s.fidelity.in_plane_node,
+                    "in_plane_bow_max_mm": r6(s.fidelity.in_plane_bow_m * 1e3),
+                    "in_plane_bow_span": [s.fidelity.bow_span.0, s.fidelity.bow_span.1],
+                    "in_between_points": s.fidelity.between_compared,
+                    "in_between_deviation_max_mm": r6(s.fidelity.between_deviation_m * 1e3),
+                    "in_between_worst_point": s.fidelity.between_point,
+                },
                 "warnings": warnings,
             })
         })

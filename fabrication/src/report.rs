@@ -103,6 +103,14 @@ pub fn strip_messages(set: &StripSet) -> StripMessages {
             WarningKind::Flat => format!("ill-defined rulings: curvature down to {worst:.4} 1/m"),
             WarningKind::NearAsymptotic => format!("near an asymptotic direction: {worst:.1}°"),
             WarningKind::Tolerance => format!("boundary off its tolerance: {worst:.4} m"),
+            WarningKind::InPlane => format!(
+                "bowed in the slat's plane between nodes: up to {:.1} mm",
+                worst * 1e3
+            ),
+            WarningKind::Between => format!(
+                "off the web's in-between points: up to {:.2} mm",
+                worst * 1e3
+            ),
         };
         out.grouped.push(format!(
             "{} {role} strip(s), {what} (on {at}; each in warnings.txt)",

@@ -11,6 +11,7 @@
 
 pub mod boundary;
 pub mod extend;
+pub mod fidelity;
 pub mod lines;
 
 use crate::bspline::BSpline;
@@ -18,6 +19,8 @@ use crate::error::WebError;
 use crate::families::Role;
 use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame};
 use crate::web::Vec3;
+
+use fidelity::{Fidelity, nearest_node, web_normal_at};
 
 pub use lines::{FeatureKind, LamellaLine, LinePoint, edge_line, lamella_lines, web_normals};
 
@@ -80,6 +83,13 @@ pub struct StripOptions {
     /// Angle between a G lamella and an asymptotic direction below which its rulings approach
     /// the tangent (warning, default 20°).
     pub near_asymptotic_deg: f64,
+    /// In-plane bow over a node span (see [`fidelity`]) above which a strip is warned about
+    /// (default 1e-3 m: beyond a millimetre the slat must be forced across its own plane, or
+    /// the model is that far from where the slat goes).
+    pub max_in_plane_bow_m: f64,
+    /// Distance from an in-between point to the curve above which a strip is warned about
+    /// (default 1e-3 m: the hole for a mid-grid feature would sit 1 mm off the web's point).
+    pub max_between_deviation_m: f64,
 }
 
 impl Default for StripOptions {
@@ -92,6 +102,8 @@ impl Default for StripOptions {
             max_ruling_deg: 75.0,
             flat_curvature_per_m: 0.02,
             near_asymptotic_deg: 20.0,
+            max_in_plane_bow_m: 1e-3,
+            max_between_deviation_m: 1e-3,
         }
     }
 }
@@ -118,6 +130,10 @@ pub enum WarningKind {
     NearAsymptotic,
     /// A boundary that did not meet its tolerance.
     Tolerance,
+    /// The curve bends in the slat's own plane between nodes more than a flat slat follows.
+    InPlane,
+    /// The curve passes an in-between point of the web too far off.
+    Between,
 }
 
 impl WarningKind {
@@ -127,6 +143,8 @@ impl WarningKind {
             WarningKind::Flat => "flat",
             WarningKind::NearAsymptotic => "near_asymptotic",
             WarningKind::Tolerance => "tolerance",
+            WarningKind::InPlane => "in_plane",
+            WarningKind::Between => "between",
         }
     }
 }
@@ -192,6 +210,8 @@ pub struct Strip {
     /// Largest angle between the Darboux ruling and the binormal (degrees).
     pub max_ruling_angle_deg: f64,
     pub boundaries: Vec<Boundary>,
+    /// How true the curve is between its nodes.
+    pub fidelity: Fidelity,
     pub warnings: Vec<StripWarning>,
 }
 
@@ -201,14 +221,6 @@ impl Strip {
     pub fn side_frame(&self, t: f64) -> Option<SideFrame> {
         side_frame(&self.curve, &self.line, t, self.model)
     }
-}
-
-fn web_normal_at(curve: &StripCurve, line: &LamellaLine, t: f64) -> Vec3 {
-    let u = &curve.node_params;
-    let k = u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1;
-    let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
-    let n = line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w;
-    n.normalize()
 }
 
 fn side_frame(
@@ -332,7 +344,7 @@ impl RunCollector {
                 "down to {v:.1}° from an asymptotic direction at {} node(s): the ruling approaches the tangent",
                 self.flagged
             ),
-            WarningKind::Tolerance => String::new(),
+            WarningKind::Tolerance | WarningKind::InPlane | WarningKind::Between => String::new(),
         };
         Some(StripWarning {
             kind: self.kind,
@@ -481,6 +493,8 @@ pub fn build_strip(
     if line.role == Role::G {
         warnings.extend(near_asymptotic(&curve, line, opts.near_asymptotic_deg));
     }
+    let fidelity = fidelity::measure(&curve, line);
+    warnings.extend(fidelity::warnings(&curve, &fidelity, opts));
     let fits = boundary::approximate_together(&samples, 0.5 * opts.boundary_tol_m).map_err(err)?;
     let mut boundaries = Vec::new();
     for (fit, &lam) in fits.into_iter().zip(&offsets) {
@@ -513,18 +527,9 @@ pub fn build_strip(
         model,
         max_ruling_angle_deg: max_angle,
         boundaries,
+        fidelity,
         warnings,
     })
-}
-
-fn nearest_node(curve: &StripCurve, line: &LamellaLine, t: f64) -> String {
-    let k = curve
-        .node_params
-        .iter()
-        .enumerate()
-        .min_by(|a, b| (a.1 - t).abs().total_cmp(&(b.1 - t).abs()))
-        .map_or(0, |(k, _)| k);
-    line.nodes[k].id.clone()
 }
 
 /// G strips whose tangent at a node comes within `limit_deg` of an asymptotic direction (an A
