@@ -215,9 +215,10 @@ fn web_grown(t: &Template, grow_m: f64) -> Result<ScenarioWeb, FabricationError>
 }
 
 /// Most nodes a scenario web may have for `web`, `refine`, `strips` and `build` (and a web
-/// file for `strips`): the build's time grows faster than its node count (a roof of 97 nodes
-/// builds in 0.9 s, 844 in 15 s, 2,316 in 53 s and 1.1 GB on two cores).
-pub const MAX_BUILD_NODES: usize = 2_500;
+/// file for `strips`): a build's time and memory grow about linearly with its nodes, and
+/// this keeps the largest builds within about half a minute and a few GB on two cores
+/// (`lamella bench` measures them; the README lists the figures).
+pub const MAX_BUILD_NODES: usize = 8_000;
 
 /// `Ok` when `nodes` is within [`MAX_BUILD_NODES`], else bad input naming `what`.
 pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), FabricationError> {
@@ -229,8 +230,8 @@ pub fn check_node_budget(what: &str, nodes: usize) -> Result<(), FabricationErro
         count: nodes,
         limit: MAX_BUILD_NODES,
         unit: "nodes",
-        why: "the build's budget, about a minute on two cores; use a coarser grid \
-              (a larger angle_step_deg) or a smaller range"
+        why: "the build's budget, about half a minute and a few GB on two cores; use a \
+              coarser grid (a larger angle_step_deg) or a smaller range"
             .into(),
     }
     .into())

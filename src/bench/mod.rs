@@ -150,13 +150,15 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
         }
     }
     strips_table(&cases, repeat)?;
-    build_table(repeat)?;
+    build_table(&dir, repeat)?;
     nest::nest_table(repeat)
 }
 
 /// End-to-end builds (every output, in memory) of both scenarios and of the roof at about two
-/// and four times the node density (angle step divided by √2 and 2).
-fn build_table(repeat: usize) -> Result<(), CliError> {
+/// and four times the node density (angle step divided by √2 and 2); the published
+/// propagation web (1512 vertices, from `dir`) with the single-lamella system, and the roof's
+/// surface with that system at about 1600, 3200 and 6400 nodes, for how the build grows.
+fn build_table(dir: &std::path::Path, repeat: usize) -> Result<(), CliError> {
     crate::outln!("");
     crate::outln!(
         "{:<30} {:>8} {:>7} {:>7} {:>7} {:>10}",
@@ -186,6 +188,38 @@ fn build_table(repeat: usize) -> Result<(), CliError> {
             r.angle_step_deg /= f;
         }
         rows.push((label.into(), t, text));
+    }
+    for (label, step) in [
+        ("single-lamella 1613 nodes", "1.8"),
+        ("single-lamella 2x nodes", "1.27"),
+        ("single-lamella 4x nodes", "0.9"),
+    ] {
+        // The project file as shipped, its `[system]` still a name to swap.
+        let (_, text) = lamella_fabrication::scenario::SCENARIO_FILES[0];
+        let text = text
+            .replace("angle_step_deg = 7.5", &format!("angle_step_deg = {step}"))
+            .replace(
+                "name = \"bamboo-double-lamella\"",
+                "name = \"single-lamella\"",
+            );
+        let t = lamella_fabrication::scenario::parse_template(&text, label)?;
+        rows.push((label.into(), t, text));
+    }
+    let web = dir.join("propagation-aag-42x36.obj");
+    if web.is_file() {
+        // As the real-web tests build it: scaled to a mean edge of 0.4 m and polished.
+        let text = format!(
+            "[project]\nname = \"propagation\"\ntitle = \"Propagation AAG web\"\n\
+             id_prefix = \"P\"\n\n[web]\nfile = {:?}\nunits = \"m\"\nscale = 7.0\n\
+             polish = true\n\n[system]\nname = \"single-lamella\"\n",
+            web.display().to_string()
+        );
+        let t = lamella_fabrication::scenario::parse_project(
+            &text,
+            "propagation",
+            std::path::Path::new(""),
+        )?;
+        rows.push(("propagation-aag single-lamella".into(), t, text));
     }
     for (label, t, text) in rows {
         let mut best = f64::INFINITY;
