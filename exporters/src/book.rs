@@ -420,8 +420,15 @@ pub fn book(
     // Monospaced at 4 mm (0.6 em a character) across the 390 mm between the margins.
     let summary = wrap_lines(summary, (390.0 / (0.6 * 4.0)) as usize);
     text_pages(&mut pages, "Summary", &sub, &summary, 4.0);
-    // The erection schedule is printed whole as the sequence page.
-    let printed = |n: &str| n.ends_with(".csv") && !n.ends_with("erection.csv");
+    if !t.specification.is_empty() {
+        let lines = crate::schedules::specification_lines(&t.specification);
+        let lines = wrap_lines(&lines, (390.0 / (0.6 * 3.2)) as usize);
+        text_pages(&mut pages, "Specification", &sub, &lines, 3.2);
+    }
+    // The erection schedule is printed whole as the sequence page, the specification above.
+    let printed = |n: &str| {
+        n.ends_with(".csv") && !n.ends_with("erection.csv") && !n.ends_with("specification.csv")
+    };
     for (name, bytes) in schedules.iter().filter(|(n, _)| printed(n)) {
         let lines = csv_lines(bytes);
         if lines.len() <= 1 {

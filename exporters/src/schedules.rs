@@ -398,6 +398,12 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             crate::erection::erection_csv(&fab.erection),
         ),
     ];
+    if !t.specification.is_empty() {
+        out.push((
+            "schedules/specification.csv".into(),
+            specification_csv(&t.specification).into_bytes(),
+        ));
+    }
     if !fab.blocks.is_empty() {
         out.push((
             "schedules/blocks.csv".into(),
@@ -419,6 +425,38 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "schedules/glass_labels.csv".into(),
             crate::glass::glass_labels_csv(&fab.panels),
         ));
+    }
+    out
+}
+
+/// `schedules/specification.csv`: one row per item, `subject,item,text`.
+pub fn specification_csv(spec: &lamella_fabrication::template::Specification) -> String {
+    let rows: Vec<Vec<String>> = spec
+        .iter()
+        .flat_map(|(subject, items)| {
+            items
+                .iter()
+                .map(move |(item, text)| vec![subject.clone(), item.clone(), text.clone()])
+        })
+        .collect();
+    table(&["subject", "item", "text"], &rows)
+}
+
+/// The specification as the book prints it: a heading per subject, then `item: text`.
+pub fn specification_lines(spec: &lamella_fabrication::template::Specification) -> Vec<String> {
+    let mut out = Vec::new();
+    for (subject, items) in spec {
+        if !out.is_empty() {
+            out.push(String::new());
+        }
+        let mut head: Vec<char> = subject.replace('_', " ").chars().collect();
+        if let Some(c) = head.first_mut() {
+            *c = c.to_ascii_uppercase();
+        }
+        out.push(head.into_iter().collect());
+        for (item, text) in items {
+            out.push(format!("  {}: {text}", item.replace('_', " ")));
+        }
     }
     out
 }

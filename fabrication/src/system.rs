@@ -118,6 +118,10 @@ struct Document {
     joint: Option<JointSpec>,
     #[serde(default)]
     saddle: Option<SaddleSpec>,
+    /// Not a system table alone: a project that names a built-in system may write its
+    /// own entries over the system's.
+    #[serde(default)]
+    specification: Option<crate::template::Specification>,
 }
 
 impl Document {
@@ -233,6 +237,8 @@ pub(crate) fn resolve(text: &str) -> Result<Template, FabricationError> {
         .clone()
         .ok_or_else(|| spec("the project has no `[web]` table".into()))?;
     let named = doc.system.as_ref().and_then(|h| h.name.clone());
+    // The project's own specification entries, laid over the system's below.
+    let own = doc.specification.clone().unwrap_or_default();
     let (info, tables) = match named {
         Some(name) if !doc.has_tables() => {
             let header = doc.system.clone().unwrap_or_default();
@@ -249,7 +255,11 @@ pub(crate) fn resolve(text: &str) -> Result<Template, FabricationError> {
         }
         _ => (doc.info(&scenario.title).map_err(spec)?, doc),
     };
-    assemble(scenario, web, info, tables)
+    let mut t = assemble(scenario, web, info, tables)?;
+    for (subject, items) in own {
+        t.specification.entry(subject).or_default().extend(items);
+    }
+    Ok(t)
 }
 
 /// A template from its parts: the system's tables from `tables`.
@@ -275,5 +285,6 @@ fn assemble(
         panels: tables.panels,
         joint: tables.joint,
         saddle: tables.saddle,
+        specification: tables.specification.unwrap_or_default(),
     })
 }

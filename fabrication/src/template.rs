@@ -42,7 +42,17 @@ pub struct Template {
     /// The saddle joining lying G slats to single standing A slats (single-lamella system;
     /// see `fabricate::single`).
     pub saddle: Option<SaddleSpec>,
+    /// The engineering specification: subject (`steel`, `bolts`, …) → item → text, from
+    /// the construction system with the project's own entries over it (see
+    /// [`Specification`]).
+    pub specification: Specification,
 }
+
+/// What the shop and the engineer need to know beyond the geometry: grades, execution class,
+/// coating, bolt tightening, welding, products. Subject → item → text, printed in that
+/// (sorted) order in `schedules/specification.csv` and on the book's Specification page.
+/// Which items a template must have depends on what it builds (see its validation).
+pub type Specification = BTreeMap<String, BTreeMap<String, String>>;
 
 /// Name and ID prefix of the scenario.
 #[derive(Debug, Clone, Deserialize)]

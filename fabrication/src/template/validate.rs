@@ -119,6 +119,7 @@ impl Template {
             ));
         }
         super::validate_info::scenario(&self.scenario)?;
+        super::validate_info::specification(self)?;
         self.validate_web()?;
         for (name, m) in &self.materials {
             let key = |f: &str| format!("materials.{name}.{f}");

@@ -1,8 +1,8 @@
 //! Validation of the descriptive values of a template: the title-block fields, the names of
-//! the fillers' fixings and of the glass order.
+//! the fillers' fixings and of the glass order, and the engineering specification.
 
 use super::validate::{issue, range};
-use super::{Panels, ScenarioInfo, TemplateIssue};
+use super::{MaterialKind, Panels, ScenarioInfo, Template, TemplateIssue};
 use crate::fixings::Fixings;
 
 /// `scenario.revision`, `status` (printable, 1–40 characters) and `date` (a calendar date).
@@ -133,6 +133,81 @@ fn is_iso_date(d: &str) -> bool {
         _ => return false,
     };
     (1900..3000).contains(&y) && (1..=days).contains(&day)
+}
+
+/// The name a material kind's entries go under in `specification`.
+fn subject_of(kind: MaterialKind) -> &'static str {
+    match kind {
+        MaterialKind::LaminatedBamboo => "bamboo",
+        MaterialKind::Timber => "timber",
+        MaterialKind::Steel => "steel",
+        MaterialKind::Aluminium => "aluminium",
+        MaterialKind::Glass => "glass",
+    }
+}
+
+/// The specification items a template must state, from what it builds: `(subject, item,
+/// why)`. Every system is bolted; each material its parts are made of needs its grade or
+/// product; steel its execution class and coating, welded steel (joints, saddles) its weld
+/// quality; glass panels their product standard.
+pub fn required_specification(t: &Template) -> Vec<(&'static str, &'static str, &'static str)> {
+    let mut used: Vec<&str> = t.sections.values().map(|s| s.material.as_str()).collect();
+    used.extend(t.panels.iter().map(|p| p.material.as_str()));
+    used.extend(t.joint.iter().map(|j| j.material.as_str()));
+    used.extend(t.saddle.iter().map(|s| s.material.as_str()));
+    let mut kinds: Vec<MaterialKind> = used
+        .iter()
+        .filter_map(|m| t.materials.get(*m).map(|m| m.kind))
+        .collect();
+    kinds.sort_by_key(|k| subject_of(*k));
+    kinds.dedup();
+    let mut out = vec![
+        ("bolts", "assembly", "every joint of the system is bolted"),
+        ("bolts", "tightening", "every joint of the system is bolted"),
+    ];
+    for kind in kinds {
+        let why = "parts of the system are made of it";
+        let items: &[&str] = match kind {
+            MaterialKind::Steel => &["grade", "execution_class", "corrosion_protection"],
+            MaterialKind::Aluminium => &["alloy", "finish"],
+            MaterialKind::Glass => &["product"],
+            MaterialKind::LaminatedBamboo | MaterialKind::Timber => {
+                &["product", "moisture_content"]
+            }
+        };
+        out.extend(items.iter().map(|i| (subject_of(kind), *i, why)));
+    }
+    if t.joint.is_some() || t.saddle.is_some() {
+        out.push(("steel", "welding", "the system's joints are welded"));
+    }
+    out
+}
+
+/// `specification`: every entry one line of text, and every item the template's parts need.
+pub(super) fn specification(t: &Template) -> Result<(), TemplateIssue> {
+    for (subject, items) in &t.specification {
+        for (item, text) in items {
+            if text.trim().is_empty() || text.len() > 300 || text.chars().any(char::is_control) {
+                return Err(issue(
+                    &format!("specification.{subject}.{item}"),
+                    "must be 1 to 300 characters of text on one line".into(),
+                ));
+            }
+        }
+    }
+    for (subject, item, why) in required_specification(t) {
+        let given = t
+            .specification
+            .get(subject)
+            .is_some_and(|items| items.contains_key(item));
+        if !given {
+            return Err(issue(
+                &format!("specification.{subject}.{item}"),
+                format!("is missing: {why}, and the shop needs it stated"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]
