@@ -39,6 +39,50 @@ fn chord_departure(s: &Strip) -> (f64, usize) {
     best
 }
 
+/// The largest in-plane bow of any node span (metres), from the curve's points alone: the
+/// curvature vector from three points 1 mm apart, along the width direction, integrated
+/// twice over the span by arc length with zero departure at both nodes.
+fn bow_by_points(s: &Strip) -> f64 {
+    let c = &s.curve.spline;
+    let u = &s.curve.node_params;
+    let mut worst: f64 = 0.0;
+    for k in 0..u.len() - 1 {
+        let n = 400;
+        let (mut len, mut slope, mut dev) = (0.0, 0.0, 0.0);
+        let mut rows: Vec<(f64, f64)> = Vec::new();
+        let mut last: Option<(Vec3, f64)> = None;
+        for q in 0..=n {
+            let t = u[k] + (u[k + 1] - u[k]) * q as f64 / n as f64;
+            let h = 1e-3 / c.derivs(t, false)[1].norm();
+            let (a, b, d) = (c.point(t - h), c.point(t), c.point(t + h));
+            let (e1, e2) = (b - a, d - b);
+            let kv = (e2.normalize() - e1.normalize()) / (0.5 * (e1.norm() + e2.norm()));
+            let tt = (d - a).normalize();
+            let nrm = web_normal_at(&s.curve, &s.line, t);
+            let across = (nrm - tt * nrm.dot(&tt)).normalize();
+            let width = match s.line.role {
+                Role::A => across,
+                Role::G => across.cross(&tt),
+            };
+            let kappa = kv.dot(&width);
+            if let Some((p, k0)) = last {
+                let ds = (b - p).norm();
+                let new_slope = slope + 0.5 * ds * (kappa + k0);
+                dev += 0.5 * ds * (slope + new_slope);
+                slope = new_slope;
+                len += ds;
+            }
+            rows.push((len, dev));
+            last = Some((b, kappa));
+        }
+        let end = rows.last().map_or(0.0, |r| r.1);
+        for (l, d) in &rows {
+            worst = worst.max((d - end * l / len).abs());
+        }
+    }
+    worst
+}
+
 fn strips(scenario: &str) -> Vec<Strip> {
     let t = load_template(scenario).expect("template");
     strips_and_slats(
@@ -59,18 +103,28 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
     for scenario in ["bamboo-roof", "steel-glass-facade"] {
         for s in strips(scenario) {
             let f = &s.fidelity;
-            let (geo, _) = chord_departure(&s);
-            // The chord measure holds the width direction fixed over the span, the reported
-            // bow lets it turn with the node normals: they agree closely where a span turns
-            // little, within about a quarter where the facade's beams turn most.
-            let tol = 0.3 * geo.max(f.in_plane_bow_m) + 1e-4;
+            let by_points = bow_by_points(&s);
             assert!(
-                (geo - f.in_plane_bow_m).abs() <= tol,
-                "{}: bow {:.3} mm reported, {:.3} mm from the chord",
+                (by_points - f.in_plane_bow_m).abs() <= 0.05 * by_points + 2e-5,
+                "{}: bow {:.3} mm reported, {:.3} mm from the curve's points",
                 s.id,
                 f.in_plane_bow_m * 1e3,
-                geo * 1e3
+                by_points * 1e3
             );
+            if !f.flattened {
+                // Where the slat hardly bends about its weak axis, the bow is the curve's
+                // departure from the chord of its span across the slat: a second, purely
+                // geometric reading (within 30 % where the facade's beams twist most).
+                let (geo, _) = chord_departure(&s);
+                let tol = 0.3 * geo.max(f.in_plane_bow_m) + 1e-4;
+                assert!(
+                    (geo - f.in_plane_bow_m).abs() <= tol,
+                    "{}: bow {:.3} mm reported, {:.3} mm from the chord",
+                    s.id,
+                    f.in_plane_bow_m * 1e3,
+                    geo * 1e3
+                );
+            }
             judged += 1;
             let warning = s.warnings.iter().find(|w| w.kind == WarningKind::InPlane);
             assert_eq!(
@@ -176,4 +230,69 @@ fn helices_on_a_cylinder_are_true_between_nodes() {
         helices += 1;
     }
     assert!(helices >= 8, "{helices} helices");
+}
+
+/// A strip that bows in its plane beyond the bound is fitted again with the flatness term,
+/// and the second fit is kept only where it takes less bending energy: the facade's beams
+/// (200 x 5 mm, 1600 times stiffer in their plane) straighten in it, the roof's shifted
+/// geodesics R-G-002/012, whose nodes zigzag sideways, keep their first fit.
+#[test]
+fn strips_that_bow_are_fitted_flat_where_a_flat_slat_can_pass_their_nodes() {
+    let t = load_template("steel-glass-facade").expect("facade");
+    let web = strip_web(&t).expect("web");
+    let mut plain_opts = StripOptions::default();
+    plain_opts.refit_flatness = 0.0;
+    let plain = strips_and_slats(&web, Some(&t), &plain_opts)
+        .expect("strips")
+        .strips;
+    let flat = strips_and_slats(&web, Some(&t), &StripOptions::default())
+        .expect("strips")
+        .strips;
+    let limit = StripOptions::default().max_in_plane_bow_m;
+    let over = |v: &[Strip]| {
+        v.iter()
+            .filter(|s| s.fidelity.in_plane_bow_m > limit)
+            .count()
+    };
+    assert!(over(&plain) >= 20, "{} bowed before", over(&plain));
+    assert!(over(&flat) <= 2, "{} bow after", over(&flat));
+    let mut flattened = 0;
+    for (a, b) in plain.iter().zip(&flat) {
+        assert_eq!(a.id, b.id);
+        if b.fidelity.flattened {
+            assert!(
+                a.fidelity.in_plane_bow_m > limit,
+                "{}: refitted below the bound",
+                a.id
+            );
+            assert!(
+                b.fidelity.in_plane_bow_m < a.fidelity.in_plane_bow_m,
+                "{}",
+                a.id
+            );
+            // Every node is still met, with its osculating plane.
+            for (k, p) in b.line.nodes.iter().enumerate() {
+                let q = b.curve.spline.point(b.curve.node_params[k]);
+                assert!((q - p.position).norm() < 1e-9, "{} node {}", b.id, p.id);
+            }
+            assert!(b.curve.osculating_error_deg <= 1e-3, "{}", b.id);
+            flattened += 1;
+        } else {
+            assert_eq!(a.curve.spline, b.curve.spline, "{}: untouched", a.id);
+        }
+    }
+    assert!(flattened >= 18, "{flattened} facade strips flattened");
+    let roof = strips("bamboo-roof");
+    for id in ["R-G-002", "R-G-012"] {
+        let s = roof.iter().find(|s| s.id == id).expect("strip");
+        assert!(
+            !s.fidelity.flattened,
+            "{id}: a flat fit bends it about its weak axis"
+        );
+        assert!(
+            s.fidelity.weak_curvature_per_m < 1.0,
+            "{id}: {:?}",
+            s.fidelity
+        );
+    }
 }

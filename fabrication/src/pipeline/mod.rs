@@ -289,6 +289,7 @@ fn centred(
 ) -> (StripSpec, Vec<SlatSpec>) {
     let spec = StripSpec {
         width_m: width_mm * 1e-3,
+        thickness_m: thickness_mm * 1e-3,
         placement: Placement::Centred,
         clearance_m: 0.0,
     };
@@ -346,6 +347,7 @@ fn specs(
             };
             let spec = StripSpec {
                 width_m: sec.width_mm * 1e-3,
+                thickness_m: sec.thickness_mm * 1e-3,
                 placement,
                 clearance_m: 0.5 * spacer * 1e-3,
             };
