@@ -335,16 +335,32 @@ fn facade_glass_can_be_ordered_and_labelled() {
             })
             .fold(180.0, f64::min);
         let listed: f64 = o["min_corner_deg"].parse().expect("angle");
-        assert!(
-            (listed - sharpest).abs() <= 0.051,
-            "{id}: {listed} vs {sharpest}"
-        );
-        assert_eq!(
-            o["clip_corner"] == "yes",
-            sharpest < 25.0,
-            "{id}: {sharpest}°"
-        );
-        clipped += usize::from(sharpest < 25.0);
+        // No corner of a cut outline under 25°: the panel's sharper ones are clipped, each by
+        // a 10 mm edge (two corners where there was one), and the order says how many.
+        assert!(sharpest >= 25.0, "{id}: a {sharpest}° corner left to chip");
+        if o["clip_corner"] == "no" {
+            assert_eq!(n, 4, "{id}");
+            assert!(
+                (listed - sharpest).abs() <= 0.051,
+                "{id}: {listed} vs {sharpest}"
+            );
+        } else {
+            let cut: usize = o["clip_corner"]
+                .strip_prefix("clipped ")
+                .and_then(|r| r.strip_suffix(" x 10 mm"))
+                .and_then(|k| k.parse().ok())
+                .unwrap_or_else(|| panic!("{id}: {}", o["clip_corner"]));
+            assert!(listed < 25.0, "{id}: clipped at {listed}°");
+            assert_eq!(n, 4 + cut, "{id}: {cut} corner(s) clipped");
+            let short = (0..n)
+                .map(|k| {
+                    let (a, b) = (outline[k], outline[(k + 1) % n]);
+                    (b[0] - a[0]).hypot(b[1] - a[1])
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((short - 10.0).abs() < 1e-3, "{id}: clip edge {short} mm");
+            clipped += 1;
+        }
         // The sticker's point lies inside the (convex) outline: on the same side of every edge.
         let at: [f64; 2] = ["x_mm", "y_mm"].map(|k| l[k].parse().expect("sticker"));
         let sides: Vec<f64> = (0..n)

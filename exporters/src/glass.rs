@@ -9,8 +9,7 @@ use lamella_fabrication::template::Panels;
 use crate::csv::table;
 use crate::fmt_fixed;
 
-/// Corners sharper than this (degrees) are flagged for clipping in the order list.
-pub const CLIP_BELOW_DEG: f64 = 25.0;
+use lamella_fabrication::template::CLIP_BELOW_DEG;
 
 /// The build-up in words: `12.0 mm laminated of 2 x 6.0 mm plies` or `12.0 mm monolithic`.
 pub fn build_up(spec: &Panels) -> String {
@@ -52,12 +51,11 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
                 interlayer.clone(),
                 spec.edge_work.clone(),
                 fmt_fixed(p.min_corner_deg, 1),
-                if p.min_corner_deg < CLIP_BELOW_DEG {
-                    "yes"
-                } else {
-                    "no"
-                }
-                .into(),
+                match (p.clipped_corners, p.min_corner_deg < CLIP_BELOW_DEG) {
+                    (0, false) => "no".into(),
+                    (0, true) => "yes, not clipped in the DXF".into(),
+                    (n, _) => format!("clipped {n} x {} mm", fmt_fixed(spec.corner_clip_mm, 0)),
+                },
                 fmt_fixed(p.bend_radius_m, 2),
             ]
         })

@@ -32,9 +32,11 @@ pub struct PanelInfo {
     pub bend_radius_m: f64,
     pub bend_stress_mpa: f64,
     pub bend_ok: bool,
-    /// The sharpest corner of the cut outline (degrees): corners under 25° chip when
-    /// toughened and are usually clipped; the glazier needs it to quote.
+    /// The sharpest corner of the panel before its corners are clipped (degrees): corners
+    /// under 25° chip when toughened; the glazier needs it to quote.
     pub min_corner_deg: f64,
+    /// How many corners the cut outline clips (see `Panels::corner_clip_mm`).
+    pub clipped_corners: usize,
     /// Where the sticker label goes (mm, in the panel's DXF frame): glass is not engraved.
     pub sticker_at_mm: [f64; 2],
 }
@@ -50,6 +52,37 @@ fn min_corner_deg(q: &[[f64; 2]]) -> f64 {
             cos.clamp(-1.0, 1.0).acos().to_degrees()
         })
         .fold(180.0, f64::min)
+}
+
+/// Cuts every corner of polygon `q` (convex, mm) sharper than `CLIP_BELOW_DEG` back by a
+/// short edge `clip_mm` long, square to the corner's bisector; returns how many it cut. The
+/// cut reaches at most 40 % along either edge of the corner.
+fn clip_corners(q: &mut Vec<[f64; 2]>, clip_mm: f64) -> usize {
+    if !(clip_mm > 0.0) {
+        return 0;
+    }
+    let n = q.len();
+    let mut out = Vec::with_capacity(n + 4);
+    let mut clipped = 0;
+    for k in 0..n {
+        let (p, a, b) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
+        let (u, v) = ([p[0] - a[0], p[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
+        let (lu, lv) = (u[0].hypot(u[1]), v[0].hypot(v[1]));
+        let cos = ((u[0] * v[0] + u[1] * v[1]) / (lu * lv)).clamp(-1.0, 1.0);
+        let angle = cos.acos();
+        if angle.to_degrees() >= crate::template::CLIP_BELOW_DEG || !(lu > 0.0 && lv > 0.0) {
+            out.push(a);
+            continue;
+        }
+        // Both cut points at the same distance from the corner: the short edge between them
+        // is `clip_mm` long when that distance is clip / (2 sin(angle / 2)).
+        let d = (0.5 * clip_mm / (0.5 * angle).sin()).min(0.4 * lu.min(lv));
+        out.push([a[0] + u[0] / lu * d, a[1] + u[1] / lu * d]);
+        out.push([a[0] + v[0] / lv * d, a[1] + v[1] / lv * d]);
+        clipped += 1;
+    }
+    *q = out;
+    clipped
 }
 
 /// Third vertex of a triangle with base from (0,0) to (d,0), sides `ra`, `rb`, on the side
@@ -183,6 +216,8 @@ pub fn glass_panels(
         if let Some((_, r)) = best {
             q = r;
         }
+        let sharpest = min_corner_deg(&q);
+        let clipped = clip_corners(&mut q, spec.corner_clip_mm);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         for p in &mut q {
@@ -235,7 +270,8 @@ pub fn glass_panels(
             },
             bend_stress_mpa: stress,
             bend_ok: ok,
-            min_corner_deg: min_corner_deg(&q),
+            min_corner_deg: sharpest,
+            clipped_corners: clipped,
             sticker_at_mm: {
                 let k = q.len() as f64;
                 [

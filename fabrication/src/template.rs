@@ -464,9 +464,21 @@ pub struct Panels {
     pub interlayer: Option<String>,
     #[serde(default = "arrissed")]
     pub edge_work: String,
+    /// Corners sharper than [`CLIP_BELOW_DEG`] are cut off by a short edge this long (mm,
+    /// default 10; 0 leaves them sharp and only flags them): a sharp corner of toughened or
+    /// heat-strengthened glass chips and breaks from there.
+    #[serde(default = "corner_clip")]
+    pub corner_clip_mm: f64,
     /// Gaskets and setting blocks of the glazing, counted from the panels.
     #[serde(default)]
     pub glazing: Option<crate::fixings::Glazing>,
+}
+
+/// Glass corners sharper than this (degrees) are clipped (see [`Panels::corner_clip_mm`]).
+pub const CLIP_BELOW_DEG: f64 = 25.0;
+
+fn corner_clip() -> f64 {
+    10.0
 }
 
 fn heat_strengthened() -> String {

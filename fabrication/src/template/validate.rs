@@ -226,6 +226,7 @@ impl Template {
                 1000.0,
                 " mm",
             )?;
+            range("panels.corner_clip_mm", p.corner_clip_mm, 0.0, 100.0, " mm")?;
             super::validate_info::panel_words(p)?;
         }
         self.validate_joint()?;
