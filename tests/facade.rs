@@ -91,6 +91,19 @@ fn facade_build_counts_match_the_topology() {
     {
         let len: f64 = r["length_mm"].parse().expect("length");
         assert!(len <= 6000.0, "{}: {len} mm", r["id"]);
+        // Each hole's diameter beside its position: Ø18 for the M16 node bolts.
+        let diameters: Vec<&str> = r["hole_diameters_mm"].split_whitespace().collect();
+        assert_eq!(
+            diameters.len(),
+            r["holes_at_mm"].split_whitespace().count(),
+            "{}",
+            r["id"]
+        );
+        assert!(
+            diameters.iter().all(|d| *d == "18.0"),
+            "{}: {diameters:?}",
+            r["id"]
+        );
         for x in r["holes_at_mm"].split_whitespace() {
             let x: f64 = x.parse().expect("hole");
             assert!(

@@ -217,6 +217,11 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                     .map(|h| f(h.x_mm, 1))
                     .collect::<Vec<_>>()
                     .join(" "),
+                p.holes
+                    .iter()
+                    .map(|h| f(h.diameter_mm, 1))
+                    .collect::<Vec<_>>()
+                    .join(" "),
             ]
         })
         .collect();
@@ -231,6 +236,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "end_angle_start_deg",
             "end_angle_end_deg",
             "holes_at_mm",
+            "hole_diameters_mm",
         ],
         &cut_rows,
     );
