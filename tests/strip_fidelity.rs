@@ -111,20 +111,18 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
                 f.in_plane_bow_m * 1e3,
                 by_points * 1e3
             );
-            if !f.flattened {
-                // Where the slat hardly bends about its weak axis, the bow is the curve's
-                // departure from the chord of its span across the slat: a second, purely
-                // geometric reading (within 30 % where the facade's beams twist most).
-                let (geo, _) = chord_departure(&s);
-                let tol = 0.3 * geo.max(f.in_plane_bow_m) + 1e-4;
-                assert!(
-                    (geo - f.in_plane_bow_m).abs() <= tol,
-                    "{}: bow {:.3} mm reported, {:.3} mm from the chord",
-                    s.id,
-                    f.in_plane_bow_m * 1e3,
-                    geo * 1e3
-                );
-            }
+            let (geo, _) = chord_departure(&s);
+            // The chord measure holds the width direction fixed over the span, the reported
+            // bow lets it turn with the node normals: they agree closely where a span turns
+            // little, within about a quarter where the facade's beams turn most.
+            let tol = 0.3 * geo.max(f.in_plane_bow_m) + 1e-4;
+            assert!(
+                (geo - f.in_plane_bow_m).abs() <= tol,
+                "{}: bow {:.3} mm reported, {:.3} mm from the chord",
+                s.id,
+                f.in_plane_bow_m * 1e3,
+                geo * 1e3
+            );
             judged += 1;
             let warning = s.warnings.iter().find(|w| w.kind == WarningKind::InPlane);
             assert_eq!(
@@ -230,69 +228,4 @@ fn helices_on_a_cylinder_are_true_between_nodes() {
         helices += 1;
     }
     assert!(helices >= 8, "{helices} helices");
-}
-
-/// A strip that bows in its plane beyond the bound is fitted again with the flatness term,
-/// and the second fit is kept only where it takes less bending energy: the facade's beams
-/// (200 x 5 mm, 1600 times stiffer in their plane) straighten in it, the roof's shifted
-/// geodesics R-G-002/012, whose nodes zigzag sideways, keep their first fit.
-#[test]
-fn strips_that_bow_are_fitted_flat_where_a_flat_slat_can_pass_their_nodes() {
-    let t = load_template("steel-glass-facade").expect("facade");
-    let web = strip_web(&t).expect("web");
-    let mut plain_opts = StripOptions::default();
-    plain_opts.refit_flatness = 0.0;
-    let plain = strips_and_slats(&web, Some(&t), &plain_opts)
-        .expect("strips")
-        .strips;
-    let flat = strips_and_slats(&web, Some(&t), &StripOptions::default())
-        .expect("strips")
-        .strips;
-    let limit = StripOptions::default().max_in_plane_bow_m;
-    let over = |v: &[Strip]| {
-        v.iter()
-            .filter(|s| s.fidelity.in_plane_bow_m > limit)
-            .count()
-    };
-    assert!(over(&plain) >= 20, "{} bowed before", over(&plain));
-    assert!(over(&flat) <= 2, "{} bow after", over(&flat));
-    let mut flattened = 0;
-    for (a, b) in plain.iter().zip(&flat) {
-        assert_eq!(a.id, b.id);
-        if b.fidelity.flattened {
-            assert!(
-                a.fidelity.in_plane_bow_m > limit,
-                "{}: refitted below the bound",
-                a.id
-            );
-            assert!(
-                b.fidelity.in_plane_bow_m < a.fidelity.in_plane_bow_m,
-                "{}",
-                a.id
-            );
-            // Every node is still met, with its osculating plane.
-            for (k, p) in b.line.nodes.iter().enumerate() {
-                let q = b.curve.spline.point(b.curve.node_params[k]);
-                assert!((q - p.position).norm() < 1e-9, "{} node {}", b.id, p.id);
-            }
-            assert!(b.curve.osculating_error_deg <= 1e-3, "{}", b.id);
-            flattened += 1;
-        } else {
-            assert_eq!(a.curve.spline, b.curve.spline, "{}: untouched", a.id);
-        }
-    }
-    assert!(flattened >= 18, "{flattened} facade strips flattened");
-    let roof = strips("bamboo-roof");
-    for id in ["R-G-002", "R-G-012"] {
-        let s = roof.iter().find(|s| s.id == id).expect("strip");
-        assert!(
-            !s.fidelity.flattened,
-            "{id}: a flat fit bends it about its weak axis"
-        );
-        assert!(
-            s.fidelity.weak_curvature_per_m < 1.0,
-            "{id}: {:?}",
-            s.fidelity
-        );
-    }
 }

@@ -367,20 +367,6 @@ pub fn gauss_legendre3_points(a: f64, b: f64) -> [(f64, f64); 3] {
     ]
 }
 
-/// The 4 Gauss–Legendre points of [a, b] with their weights: exact up to degree 7, such as
-/// the square of a quintic's second derivative (a cubic) times a slowly turning direction.
-pub fn gauss_legendre4_points(a: f64, b: f64) -> [(f64, f64); 4] {
-    let (m, h) = (0.5 * (a + b), 0.5 * (b - a));
-    let (x1, x2) = (0.339_981_043_584_856_3, 0.861_136_311_594_052_6);
-    let (w1, w2) = (0.652_145_154_862_546_1, 0.347_854_845_137_453_9);
-    [
-        (m - h * x2, h * w2),
-        (m - h * x1, h * w1),
-        (m + h * x1, h * w1),
-        (m + h * x2, h * w2),
-    ]
-}
-
 /// 16-point Gauss–Legendre quadrature of `f` over [a, b].
 pub fn gauss_legendre(a: f64, b: f64, f: impl Fn(f64) -> f64) -> f64 {
     let (m, h) = (0.5 * (a + b), 0.5 * (b - a));

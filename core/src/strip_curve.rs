@@ -13,14 +13,9 @@
 // Numeric kernels here index several arrays in step; index loops read better than zips.
 #![allow(clippy::needless_range_loop)]
 
-use crate::bspline::{BSpline, gauss_legendre3_points, gauss_legendre4_points};
+use crate::bspline::{BSpline, gauss_legendre3_points};
 
 const FAIR_ORDER: usize = 3;
-/// Unknowns one sample of the flatness term couples: x, y, z of the p + 1 control points.
-const COUPLED: usize = 18;
-/// Control-point move between passes (in mean knot spacings) below which the flatness
-/// term's directions have settled.
-const FLAT_SETTLED: f64 = 1e-9;
 use crate::error::WebError;
 use crate::web::{Role, Vec3};
 
@@ -44,15 +39,6 @@ pub struct StripCurveOptions {
     /// 1/m. The extra knot gives each span its own normal freedom and removes the ringing; the
     /// nodes stay segment ends and the spline stays a degree-5 B-spline with double knots.
     pub split_spans: bool,
-    /// Weight of `∫(c″ · d)²`, the curve's bending in the slat's own plane, over the node
-    /// spans without an in-between point (`d` across the tangent in the plane of the node
-    /// normals interpolated between nodes, as the strip model takes them, from the previous
-    /// pass's tangents), scaled by the mean knot spacing cubed so it does not depend on units
-    /// (default 0: off; the strip builder refits with it a strip that bows in its plane,
-    /// see `StripOptions::refit_flatness`). A span with nothing but its two nodes and their
-    /// osculating planes is free to bow sideways, which a flat slat cannot follow; where the
-    /// web gives an in-between point, the curve follows that point instead.
-    pub flatness: f64,
 }
 
 impl Default for StripCurveOptions {
@@ -62,7 +48,6 @@ impl Default for StripCurveOptions {
             osculating_tol_deg: 1e-3,
             max_passes: 12,
             split_spans: true,
-            flatness: 0.0,
         }
     }
 }
@@ -146,30 +131,6 @@ pub struct InBetween {
     pub span: usize,
     /// Position (metres).
     pub point: Vec3,
-}
-
-/// The node normals interpolated linearly in the parameter between the nodes `u` (as the
-/// strip model's twisted slats take them), unit length.
-fn lerp_normal(u: &[f64], normals: &[Vec3], t: f64) -> Vec3 {
-    let k = u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1;
-    let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
-    (normals[k] * (1.0 - w) + normals[k + 1] * w).normalize()
-}
-
-/// Adds `weight · (d · c⁽ᵏ⁾(u))²` to the coupled band `q3` (`q3[i][j − i]`, i ≤ j), for the
-/// basis row `row` of the k-th derivative starting at control point `first`.
-fn add_rank_one(q3: &mut [[f64; COUPLED]], first: usize, row: &[f64], d: &Vec3, weight: f64) {
-    let mut g = [0.0; COUPLED];
-    for (a, &ra) in row.iter().enumerate() {
-        for k in 0..3 {
-            g[3 * a + k] = ra * d[k];
-        }
-    }
-    for ia in 0..COUPLED {
-        for ib in ia..COUPLED {
-            q3[3 * first + ia][ib - ia] += weight * g[ia] * g[ib];
-        }
-    }
 }
 
 /// Coefficient row of `d · c⁽ᵏ⁾(u)` from a basis row of the k-th derivative.
@@ -302,7 +263,7 @@ pub fn fit_strip_curve(
         }
     }
     let nx = 3 * m;
-    let q_sep = |i: usize, j: usize| -> f64 {
+    let q_at = |i: usize, j: usize| -> f64 {
         let (ci, cj) = (i / 3, j / 3);
         if i % 3 != j % 3 {
             return 0.0;
@@ -310,46 +271,9 @@ pub fn fit_strip_curve(
         let (lo, hi) = if ci <= cj { (ci, cj) } else { (cj, ci) };
         if hi - lo > p { 0.0 } else { q1[lo][hi - lo] }
     };
-    // The flatness term over the node spans without an in-between point (see
-    // `StripCurveOptions::flatness`): it couples x, y and z, kept as a band over the 3m
-    // unknowns, rebuilt each pass from the previous pass's tangents.
-    let mu = opts.flatness.max(0.0) * hbar.powi(3);
-    let quad: Vec<(f64, f64)> = if mu > 0.0 {
-        basis
-            .breakpoints()
-            .windows(2)
-            .filter(|w| {
-                let mid = 0.5 * (w[0] + w[1]);
-                let span = u.partition_point(|&x| x <= mid).clamp(1, n_seg) - 1;
-                mid_pt[span].is_none()
-            })
-            .flat_map(|w| gauss_legendre4_points(w[0], w[1]))
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let mut q3 = vec![[0.0f64; COUPLED]; if quad.is_empty() { 0 } else { nx }];
-    let mut prev: Option<BSpline> = None;
     let mut result = None;
     let mut err = f64::INFINITY;
     for _pass in 0..opts.max_passes.max(1) {
-        q3.iter_mut().for_each(|r| *r = [0.0; COUPLED]);
-        if let Some(sp) = &prev {
-            for &(t, wt) in &quad {
-                let tan = sp.derivs(t, false)[1];
-                let d = plane_row_direction(&lerp_normal(&u, &normals, t), &tan, role);
-                let (f, r) = basis.basis_row(t, 2, false);
-                add_rank_one(&mut q3, f, &r, &d, mu * wt);
-            }
-        }
-        let q_at = |i: usize, j: usize| -> f64 {
-            let (lo, hi) = (i.min(j), i.max(j));
-            let coupled = q3
-                .get(lo)
-                .filter(|_| hi - lo < COUPLED)
-                .map_or(0.0, |r| r[hi - lo]);
-            q_sep(i, j) + coupled
-        };
         // Constraint rows: interpolation (3 per node) and the plane condition per node.
         let mut crow: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
         for (k, &uk) in u.iter().enumerate() {
@@ -430,20 +354,8 @@ pub fn fit_strip_curve(
                 tangents[k] = d1.normalize();
             }
         }
-        // With the flatness term, its directions must have settled too: the curve no longer
-        // moves between passes.
-        let settled = quad.is_empty()
-            || prev.as_ref().is_some_and(|old| {
-                old.control_points()
-                    .iter()
-                    .zip(spline.control_points())
-                    .all(|(a, b)| (a - b).norm() <= FLAT_SETTLED * hbar)
-            });
-        if !quad.is_empty() {
-            prev = Some(spline.clone());
-        }
         result = Some(spline);
-        if err <= opts.osculating_tol_deg && settled {
+        if err <= opts.osculating_tol_deg {
             break;
         }
     }

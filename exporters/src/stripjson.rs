@@ -108,7 +108,6 @@ pub fn strips_json(set: &StripSet) -> String {
                     "in_plane_near_node": s.fidelity.in_plane_node,
                     "in_plane_bow_max_mm": r6(s.fidelity.in_plane_bow_m * 1e3),
                     "in_plane_bow_span": [s.fidelity.bow_span.0, s.fidelity.bow_span.1],
-                    "flattened": s.fidelity.flattened,
                     "in_between_points": s.fidelity.between_compared,
                     "in_between_deviation_max_mm": r6(s.fidelity.between_deviation_m * 1e3),
                     "in_between_worst_point": s.fidelity.between_point,

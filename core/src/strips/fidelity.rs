@@ -38,11 +38,6 @@ pub struct Fidelity {
     /// at either end of that span.
     pub in_plane_bow_m: f64,
     pub bow_span: (String, String),
-    /// Largest curvature across the slat's plane (1/m): the weak-axis bending it takes.
-    pub weak_curvature_per_m: f64,
-    /// Whether the curve was fitted again with the flatness term because it bowed in its
-    /// plane beyond the bound (see `StripOptions::refit_flatness`).
-    pub flattened: bool,
     /// Largest distance (metres) from an in-between point to the curve's point at its
     /// parameter, and that point's ID (`None` for a line without in-between points).
     pub between_deviation_m: f64,
@@ -64,36 +59,29 @@ pub fn web_normal_at(curve: &StripCurve, line: &LamellaLine, t: f64) -> Vec3 {
 /// The signed in-plane curvature (1/m) at `t` (right limit at a knot); 0 where the curve
 /// has no speed.
 pub fn in_plane_curvature(curve: &StripCurve, line: &LamellaLine, t: f64) -> f64 {
-    curvature_parts(curve, line, t)[0]
-}
-
-/// The curvature vector's parts (1/m) at `t` along the slat's width direction (in its plane)
-/// and across its plane (the weak axis the slat bends about).
-fn curvature_parts(curve: &StripCurve, line: &LamellaLine, t: f64) -> [f64; 2] {
     let d = curve.spline.derivs(t, false);
     let speed2 = d[1].norm_squared();
     if !(speed2 > 0.0) {
-        return [0.0; 2];
+        return 0.0;
     }
     let tt = d[1] / speed2.sqrt();
     // The curvature vector: the second derivative's part across the tangent, over speed².
     let kv = (d[2] - tt * d[2].dot(&tt)) / speed2;
     let n = web_normal_at(curve, line, t);
     let Some(np) = (n - tt * n.dot(&tt)).try_normalize(1e-12) else {
-        return [0.0; 2];
+        return 0.0;
     };
     let width = match line.role {
         Role::A => np,
         Role::G => np.cross(&tt),
     };
-    [kv.dot(&width), kv.dot(&width.cross(&tt))]
+    kv.dot(&width)
 }
 
 /// Measures `curve` (fitted to `line`) between its nodes.
 pub fn measure(curve: &StripCurve, line: &LamellaLine) -> Fidelity {
     let mut worst = (0.0f64, curve.spline.domain().0);
     let mut bow = (0.0f64, 0usize);
-    let mut weak_max = 0.0f64;
     let u = &curve.node_params;
     for k in 0..u.len().saturating_sub(1) {
         let (a, b) = (u[k], u[k + 1]);
@@ -111,11 +99,10 @@ pub fn measure(curve: &StripCurve, line: &LamellaLine) -> Fidelity {
                 s_now += (p - l).norm();
             }
             last = Some(p);
-            let [kv, weak] = curvature_parts(curve, line, t);
+            let kv = in_plane_curvature(curve, line, t);
             if kv.abs() > worst.0 {
                 worst = (kv.abs(), t);
             }
-            weak_max = weak_max.max(weak.abs());
             s_m.push(s_now);
             kappa.push(kv);
         }
@@ -146,8 +133,6 @@ pub fn measure(curve: &StripCurve, line: &LamellaLine) -> Fidelity {
         in_plane_node: nearest_node(curve, line, worst.1),
         in_plane_bow_m: bow.0,
         bow_span,
-        weak_curvature_per_m: weak_max,
-        flattened: false,
         between_deviation_m: between.0,
         between_point: between.1,
         between_compared: compared,
@@ -175,32 +160,6 @@ pub fn sideways_bow(s_m: &[f64], kappa: &[f64]) -> f64 {
     (0..n)
         .map(|i| (delta[i] - delta[n - 1] * (s_m[i] - s_m[0]) / len).abs())
         .fold(0.0, f64::max)
-}
-
-/// Whether the flattened fit `new` (of `curve`, for a slat of `spec`) is the better one
-/// against `old`: it bows less in the slat's plane, meets the node conditions, leaves no
-/// in-between point farther off than the first fit or 1 mm, and takes less bending energy
-/// by its largest curvatures, `κ_weak² + (b/h)² κ_in-plane²` (the slat is (b/h)² stiffer in
-/// its plane). A web whose nodes zigzag sideways has no flat curve through them: flattening
-/// it would buy a sharp bend about the weak axis, and the first fit stays.
-pub fn flatter_and_sound(
-    old: &Fidelity,
-    new: &Fidelity,
-    curve: &StripCurve,
-    opts: &crate::strip_curve::StripCurveOptions,
-    spec: &super::StripSpec,
-) -> bool {
-    let ratio = if spec.thickness_m > 0.0 {
-        (spec.width_m / spec.thickness_m).powi(2)
-    } else {
-        100.0
-    };
-    let energy =
-        |f: &Fidelity| f.weak_curvature_per_m.powi(2) + ratio * f.in_plane_curvature_per_m.powi(2);
-    new.in_plane_bow_m < old.in_plane_bow_m
-        && curve.osculating_error_deg <= opts.osculating_tol_deg
-        && new.between_deviation_m <= old.between_deviation_m.max(1e-3)
-        && energy(new) < energy(old)
 }
 
 /// The ID of the node nearest to parameter `t`.

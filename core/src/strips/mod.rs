@@ -39,9 +39,6 @@ pub enum Placement {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StripSpec {
     pub width_m: f64,
-    /// Thickness of the slat on the strip (metres): with the width it says how much stiffer
-    /// the slat is in its own plane than across it.
-    pub thickness_m: f64,
     pub placement: Placement,
     /// Distance from the curve to the near edge for a non-centred strip (half the level
     /// spacer of a two-level structure); ignored when centred.
@@ -90,11 +87,6 @@ pub struct StripOptions {
     /// (default 1e-3 m: beyond a millimetre the slat must be forced across its own plane, or
     /// the model is that far from where the slat goes).
     pub max_in_plane_bow_m: f64,
-    /// Flatness weight (see `StripCurveOptions::flatness`) of the second fit of a strip that
-    /// bows in its plane beyond `max_in_plane_bow_m` (default 10; 0: no second fit). The
-    /// second fit is kept when it bows less without bending the slat much harder about its
-    /// weak axis (see `fidelity::flatter_and_sound`).
-    pub refit_flatness: f64,
     /// Distance from an in-between point to the curve above which a strip is warned about
     /// (default 1e-3 m: the hole for a mid-grid feature would sit 1 mm off the web's point).
     pub max_between_deviation_m: f64,
@@ -111,7 +103,6 @@ impl Default for StripOptions {
             flat_curvature_per_m: 0.02,
             near_asymptotic_deg: 20.0,
             max_in_plane_bow_m: 1e-3,
-            refit_flatness: 10.0,
             max_between_deviation_m: 1e-3,
         }
     }
@@ -407,25 +398,8 @@ pub fn build_strip(
     }
     let nodes: Vec<Vec3> = line.nodes.iter().map(|p| p.position).collect();
     let normals: Vec<Vec3> = line.nodes.iter().map(|p| p.normal).collect();
-    let between = line.in_between();
-    let mut curve = fit_strip_curve(&nodes, &normals, line.role, &between, &opts.curve)
+    let curve = fit_strip_curve(&nodes, &normals, line.role, &line.in_between(), &opts.curve)
         .map_err(|e| err(e.to_string()))?;
-    let mut fidelity = fidelity::measure(&curve, line);
-    if fidelity.in_plane_bow_m > opts.max_in_plane_bow_m && opts.refit_flatness > 0.0 {
-        let mut flat = opts.curve;
-        flat.flatness = opts.refit_flatness;
-        if let Ok(c) = fit_strip_curve(&nodes, &normals, line.role, &between, &flat) {
-            let f = fidelity::measure(&c, line);
-
-            if fidelity::flatter_and_sound(&fidelity, &f, &c, &opts.curve, spec) {
-                curve = c;
-                fidelity = Fidelity {
-                    flattened: true,
-                    ..f
-                };
-            }
-        }
-    }
     let offsets = spec.boundary_offsets_m();
     let mut frames: Vec<(usize, f64, SideFrame)> = Vec::new();
     let mut max_angle: f64 = 0.0;
@@ -519,6 +493,7 @@ pub fn build_strip(
     if line.role == Role::G {
         warnings.extend(near_asymptotic(&curve, line, opts.near_asymptotic_deg));
     }
+    let fidelity = fidelity::measure(&curve, line);
     warnings.extend(fidelity::warnings(&curve, &fidelity, opts));
     let fits = boundary::approximate_together(&samples, 0.5 * opts.boundary_tol_m).map_err(err)?;
     let mut boundaries = Vec::new();

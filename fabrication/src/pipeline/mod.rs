@@ -289,7 +289,6 @@ fn centred(
 ) -> (StripSpec, Vec<SlatSpec>) {
     let spec = StripSpec {
         width_m: width_mm * 1e-3,
-        thickness_m: thickness_mm * 1e-3,
         placement: Placement::Centred,
         clearance_m: 0.0,
     };
@@ -347,7 +346,6 @@ fn specs(
             };
             let spec = StripSpec {
                 width_m: sec.width_mm * 1e-3,
-                thickness_m: sec.thickness_mm * 1e-3,
                 placement,
                 clearance_m: 0.5 * spacer * 1e-3,
             };
