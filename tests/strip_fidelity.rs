@@ -5,7 +5,7 @@
 
 use lamella_core::strips::Strip;
 use lamella_core::strips::fidelity::web_normal_at;
-use lamella_core::strips::{StripOptions, WarningKind, build_strip};
+use lamella_core::strips::{StripModel, StripOptions, WarningKind, build_strip};
 use lamella_core::{Role, Vec3};
 use lamella_fabrication::pipeline::{strip_web, strips_and_slats};
 use lamella_fabrication::scenario::load_template;
@@ -100,6 +100,7 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
     let mut judged = 0;
     let mut warned = 0;
     let mut between_compared = 0;
+    let mut twisted = 0;
     for scenario in ["bamboo-roof", "steel-glass-facade"] {
         for s in strips(scenario) {
             let f = &s.fidelity;
@@ -124,6 +125,17 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
                 geo * 1e3
             );
             judged += 1;
+            // A twisted strip's rulings follow the web normal: a near-zero curvature leaves
+            // nothing ill-defined, so nothing is warned about (44 such facade warnings before).
+            if s.model == StripModel::Twisted {
+                assert!(
+                    s.warnings.iter().all(|w| w.kind != WarningKind::Flat),
+                    "{}: {:?}",
+                    s.id,
+                    s.warnings
+                );
+                twisted += 1;
+            }
             let warning = s.warnings.iter().find(|w| w.kind == WarningKind::InPlane);
             assert_eq!(
                 warning.is_some(),
@@ -182,6 +194,7 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
     }
     assert_eq!(judged, 39 + 81, "every strip of both scenarios judged");
     assert!(warned >= 10, "{warned} strips warned");
+    assert!(twisted >= 60, "{twisted} twisted strips judged");
     assert!(
         between_compared > 100,
         "{between_compared} in-between points"

@@ -463,10 +463,12 @@ pub fn build_strip(
             all[*span].p.push(f.point + dir * lam);
         }
     }
-    let mut warnings: Vec<StripWarning> = [warp.finish(), flat.finish()]
-        .into_iter()
-        .flatten()
-        .collect();
+    // A curvature near zero leaves the developable's rulings ill-defined; a twisted strip's
+    // run along the web normal whatever the curvature, so it is not warned about.
+    let flat = (model == StripModel::Developable)
+        .then(|| flat.finish())
+        .flatten();
+    let mut warnings: Vec<StripWarning> = [warp.finish(), flat].into_iter().flatten().collect();
     let twisted_why = match fold {
         Some(t) if max_angle <= opts.max_ruling_deg => Some(format!(
             "the developable's rulings cross within the strip's width near node {} (its edge \
