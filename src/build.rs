@@ -185,8 +185,12 @@ pub fn build_template(
         for (name, bytes) in parallel_map(&sheets, named) {
             files.insert(name, bytes.map_err(export)?);
         }
-        let nested: Vec<&lamella_fabrication::parts::Part> =
-            fab.parts.iter().filter(|p| p.nested).collect();
+        // A drawing per nested part, and per glass panel: glass is ordered made to size.
+        let nested: Vec<&lamella_fabrication::parts::Part> = fab
+            .parts
+            .iter()
+            .filter(|p| p.nested || p.kind == lamella_fabrication::parts::PartKind::GlassPanel)
+            .collect();
         let named = |p: &&lamella_fabrication::parts::Part| {
             (format!("parts/{}.dxf", p.id), part_dxf(p, version))
         };

@@ -182,7 +182,11 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         ],
         &panel_rows,
     );
-    let cut: Vec<&Part> = parts.iter().filter(|p| !p.nested).collect();
+    // Parts not nested here are cut from bars, or (glass) ordered made to size.
+    let cut: Vec<&Part> = parts
+        .iter()
+        .filter(|p| !p.nested && p.kind != PartKind::GlassPanel)
+        .collect();
     let cut_rows: Vec<Vec<String>> = cut
         .iter()
         .map(|p| {
@@ -276,6 +280,26 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             f(used * 1e-6, 3),
             f(sheet_area * 1e-6, 3),
             f(100.0 * used / sheet_area.max(1e-9), 1),
+        ]);
+    }
+    // Glass panels are bought made to size: their net area is what is ordered.
+    let glass: Vec<&Part> = parts
+        .iter()
+        .filter(|p| p.kind == PartKind::GlassPanel)
+        .collect();
+    if let Some(first) = glass.first() {
+        let area: f64 = glass.iter().map(|p| p.area_mm2() * p.quantity as f64).sum();
+        let count: u32 = glass.iter().map(|p| p.quantity).sum();
+        mat_rows.push(vec![
+            first.material.clone(),
+            "ordered panels".into(),
+            f(first.thickness_mm, 1),
+            String::new(),
+            String::new(),
+            count.to_string(),
+            f(area * 1e-6, 3),
+            f(area * 1e-6, 3),
+            f(100.0, 1),
         ]);
     }
     let mut bar_groups: Vec<(String, f64, f64, Vec<f64>, bool)> = Vec::new();

@@ -298,7 +298,10 @@ pub fn glass_panels(
             width_mm: h,
             end_cuts_deg: [0.0, 0.0],
             span_s_mm: None,
-            nested: true,
+            // Ordered, not cut here: heat-strengthened glass cannot be cut after its
+            // treatment, so the glazier makes each panel to its own drawing (the panel's DXF
+            // and schedules/glass_order.csv) and nests its float sheets itself.
+            nested: false,
         };
         // No engraving: a mark on glass is a flaw it breaks from; its ID goes on a sticker
         // (schedules/glass_labels.csv).

@@ -136,8 +136,22 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
     // Glass panels are scheduled in panels.csv, not parts.csv.
     let glass = csv(out, "panels.csv").len() as u64;
     assert_eq!(n("glass_unmarked"), glass, "glass part files: {r}");
-    // ... and on the sheets its ID stands inside each outline (INFO, not cut).
-    assert_eq!(n("glass_ids_on_sheets"), glass, "glass IDs on sheets: {r}");
+    // ... and ordered made to size, one drawing each: none is nested on a sheet.
+    assert_eq!(n("glass_ids_on_sheets"), 0, "glass nested on sheets: {r}");
+    if glass > 0 {
+        let order = csv(out, "glass_order.csv");
+        assert_eq!(order.len() as u64, glass, "every panel ordered");
+        for o in &order {
+            let dxf = out.join("parts").join(format!("{}.dxf", o["id"]));
+            assert!(dxf.is_file(), "{}: no drawing to order it by", o["id"]);
+        }
+        let bought = csv(out, "materials.csv");
+        let row = bought
+            .iter()
+            .find(|m| m["stock"] == "ordered panels")
+            .expect("glass bought as ordered panels");
+        assert_eq!(row["count"], glass.to_string(), "{row:?}");
+    }
     // Labels 5 mm clear of edges, holes and marks on all but the smallest parts.
     assert_eq!(
         n("labels_5mm_clear") + n("labels_small_parts"),
