@@ -27,14 +27,15 @@ pub(super) fn mullion_pieces(
         }
     })?;
     let over = [G_OVERHANG_MM; 2];
-    let cuts = split_points(slat, over, usable, 0.0).ok_or_else(|| FabricationError::Part {
-        part: slat.id.clone(),
-        message: format!(
-            "{:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
-            slat.length_mm + 2.0 * G_OVERHANG_MM,
-            g_sec.material
-        ),
-    })?;
+    let cuts =
+        split_points(slat, over, usable, 0.0, 0.0).ok_or_else(|| FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!(
+                "{:.0} mm cannot be cut between its nodes into {} bars of {usable:.0} mm",
+                slat.length_mm + 2.0 * G_OVERHANG_MM,
+                g_sec.material
+            ),
+        })?;
     let mut bounds = vec![-over[0]];
     bounds.extend(cuts.iter().copied());
     bounds.push(slat.length_mm + over[1]);

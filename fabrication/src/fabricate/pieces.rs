@@ -238,7 +238,14 @@ pub(super) fn cut_plan(
     }
     let total = slat.length_mm + overhang[0] + overhang[1];
     if t.stock.allow_splice {
-        split_points(slat, overhang, usable, t.stock.splice_length_mm).ok_or_else(|| {
+        // The second slat of a double lamella is cut a splice plate's length earlier than the
+        // first, so the two butt joints of one lamella do not fall at the same station.
+        let stagger = if slat.role.twin == Some(1) {
+            t.stock.splice_length_mm
+        } else {
+            0.0
+        };
+        split_points(slat, overhang, usable, t.stock.splice_length_mm, stagger).ok_or_else(|| {
             FabricationError::Part {
                 part: slat.id.clone(),
                 message: format!(
@@ -308,19 +315,29 @@ pub(super) fn slat_pieces(
 
 /// Splits a slat (datum to datum plus the overhang at its start and end) into pieces no longer than
 /// `usable` mm, cutting midway between two features: the positions along the slat (from the
-/// first feature) where it is cut.
+/// first feature) where it is cut. Each cut is the last one the board allows; with `stagger`,
+/// at least that far before the unstaggered cut where the features allow it (a twin slat's
+/// butts away from its twin's).
 pub(super) fn split_points(
     slat: &Slat,
     overhang: [f64; 2],
     usable: f64,
     splice: f64,
+    stagger: f64,
 ) -> Option<Vec<f64>> {
     let total = slat.length_mm + overhang[0] + overhang[1];
     if total <= usable {
         return Some(Vec::new());
     }
     let s: Vec<f64> = slat.features.iter().map(|f| f.s_mm).collect();
-    let mut cuts = Vec::new();
+    // Where the unstaggered cuts fall (the twin's, whose features sit at nearly the same
+    // places): each staggered cut stays `stagger` before its counterpart.
+    let plain = if stagger > 0.0 {
+        split_points(slat, overhang, usable, splice, 0.0)
+    } else {
+        None
+    };
+    let mut cuts: Vec<f64> = Vec::new();
     let mut start = -overhang[0];
     loop {
         if slat.length_mm + overhang[1] - start <= usable {
@@ -328,11 +345,17 @@ pub(super) fn split_points(
         }
         // The last feature gap whose midpoint keeps the piece within the board.
         let limit = start + usable - 0.5 * splice;
-        let cut = s
-            .windows(2)
-            .map(|w| 0.5 * (w[0] + w[1]))
-            .filter(|&m| m > start + 0.5 * splice && m <= limit)
-            .fold(None, |_, m| Some(m))?;
+        let last_within = |limit: f64| {
+            s.windows(2)
+                .map(|w| 0.5 * (w[0] + w[1]))
+                .filter(|&m| m > start + 0.5 * splice && m <= limit)
+                .fold(None, |_, m| Some(m))
+        };
+        let staggered = plain
+            .as_ref()
+            .and_then(|p| p.get(cuts.len()))
+            .map_or(limit - stagger, |&c| (c - stagger).min(limit));
+        let cut = last_within(staggered).or_else(|| last_within(limit))?;
         cuts.push(cut);
         start = cut;
     }
