@@ -222,7 +222,7 @@ pub fn build_template(
         &set,
         &fab.warnings,
         &fab.notes,
-        lamella_fabrication::feasibility::stress_warnings(&stresses),
+        lamella_fabrication::feasibility::stress_warnings(&stresses, &set),
     );
     let summary = lamella_exporters::summary::summary_lines(
         &t,

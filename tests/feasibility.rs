@@ -93,6 +93,31 @@ fn the_scenarios_take_the_stresses_measured_independently() {
     let vm = s.iter().map(|x| x.von_mises_mpa).fold(0.0, f64::max);
     assert!((38.0..=46.0).contains(&vm), "roof {vm} MPa");
     assert!(s.iter().all(|x| x.utilisation().is_some_and(|u| u < 1.0)));
+    // The in-plane figure over the strength is named where no bow warning covers the strip:
+    // the slats whose strips bow just under the 1 mm bound (R-A1-010, R-A2-001 and twins).
+    let named = lamella_fabrication::feasibility::stress_warnings(&s, &set);
+    let expected: Vec<&str> = s
+        .iter()
+        .filter(|x| x.in_plane_mpa > 80.0)
+        .filter(|x| {
+            let slat = set.slats.iter().find(|l| l.id == x.slat).expect("slat");
+            let strip = set
+                .strips
+                .iter()
+                .find(|st| st.id == slat.strip)
+                .expect("strip");
+            strip.fidelity.in_plane_bow_m <= 1e-3
+        })
+        .map(|x| x.slat.as_str())
+        .collect();
+    assert_eq!(named.len(), expected.len(), "{named:?}");
+    assert!(expected.len() >= 4, "{expected:?}");
+    for id in &expected {
+        assert!(
+            named.iter().any(|w| w.starts_with(&format!("slat {id}:"))),
+            "{id}"
+        );
+    }
 
     let facade = load_template("steel-glass-facade").expect("facade");
     let set = strips_and_slats(

@@ -227,15 +227,37 @@ pub fn slat_stresses(t: &Template, set: &StripSet) -> Vec<SlatStress> {
 }
 
 /// Warnings for the slats over their material's strength: one line per slat, naming the worst
-/// place (mm from the slat's start). The in-plane figure is reported, not judged: it is
-/// measured against the node axes interpolated between nodes, which the strip model uses but
-/// a real slat need not follow, so it is not yet a figure to refuse a slat on.
-pub fn stress_warnings(stresses: &[SlatStress]) -> Vec<String> {
+/// place (mm from the slat's start). The in-plane figure is not part of the von Mises stress:
+/// a real slat does not follow a curve that bends in its own plane, so the figure says how
+/// far the strip curve is from the slat rather than what the slat carries. Where it is over
+/// the strength on a strip whose bow in its plane stayed under the strips' bound (and so got
+/// no warning of its own), the slat is named with it here.
+pub fn stress_warnings(stresses: &[SlatStress], set: &StripSet) -> Vec<String> {
     let mut out = Vec::new();
     for s in stresses {
         let Some(limit) = s.strength_mpa else {
             continue;
         };
+        let strip = set
+            .slats
+            .iter()
+            .find(|x| x.id == s.slat)
+            .and_then(|slat| set.strips.iter().find(|st| st.id == slat.strip));
+        let bow_warned = strip.is_none_or(|st| {
+            st.warnings
+                .iter()
+                .any(|w| w.kind == lamella_core::strips::WarningKind::InPlane)
+        });
+        if s.in_plane_mpa > limit && !bow_warned {
+            let bow_mm = strip.map_or(0.0, |st| st.fidelity.in_plane_bow_m * 1e3);
+            out.push(format!(
+                "slat {}: its strip curve bends {:.3} 1/m in the slat's own plane, {:.0} MPa \
+                 about the strong axis were the slat to follow it (over the {limit:.0} MPa of \
+                 {}); it bows {bow_mm:.2} mm there, under the strips' bound, but the slat will \
+                 not follow it and sits up to about that far off the modelled curve",
+                s.slat, s.in_plane_curvature_per_m, s.in_plane_mpa, s.material
+            ));
+        }
         if s.von_mises_mpa > limit {
             out.push(format!(
                 "slat {}: bending it onto its strip takes {:.0} MPa (von Mises; weak-axis \
