@@ -83,7 +83,7 @@ fn bow_by_points(s: &Strip) -> f64 {
     worst
 }
 
-fn strips(scenario: &str) -> Vec<Strip> {
+fn strips(scenario: &str) -> lamella_fabrication::pipeline::StripSet {
     let t = load_template(scenario).expect("template");
     strips_and_slats(
         &strip_web(&t).expect("web"),
@@ -91,7 +91,6 @@ fn strips(scenario: &str) -> Vec<Strip> {
         &StripOptions::default(),
     )
     .expect("strips")
-    .strips
 }
 
 #[test]
@@ -101,10 +100,17 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
     let mut warned = 0;
     let mut between_compared = 0;
     let mut twisted = 0;
+    let mut compact_strips = 0;
     for scenario in ["bamboo-roof", "steel-glass-facade"] {
-        for s in strips(scenario) {
+        let set = strips(scenario);
+        for s in &set.strips {
+            // A compact bar (the facade's 60 x 50 mm mullions) bends about either axis alike:
+            // its bow is measured, not warned about.
+            let compact = set.slats.iter().filter(|l| l.strip == s.id).all(|l| {
+                l.width_mm < lamella_fabrication::pipeline::COMPACT_RATIO * l.thickness_mm
+            });
             let f = &s.fidelity;
-            let by_points = bow_by_points(&s);
+            let by_points = bow_by_points(s);
             assert!(
                 (by_points - f.in_plane_bow_m).abs() <= 0.05 * by_points + 2e-5,
                 "{}: bow {:.3} mm reported, {:.3} mm from the curve's points",
@@ -112,7 +118,7 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
                 f.in_plane_bow_m * 1e3,
                 by_points * 1e3
             );
-            let (geo, _) = chord_departure(&s);
+            let (geo, _) = chord_departure(s);
             // The chord measure holds the width direction fixed over the span, the reported
             // bow lets it turn with the node normals: they agree closely where a span turns
             // little, within about a quarter where the facade's beams turn most.
@@ -137,9 +143,10 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
                 twisted += 1;
             }
             let warning = s.warnings.iter().find(|w| w.kind == WarningKind::InPlane);
+            compact_strips += usize::from(compact);
             assert_eq!(
                 warning.is_some(),
-                f.in_plane_bow_m > limit_m,
+                f.in_plane_bow_m > limit_m && !compact,
                 "{}: bow {} m against the {limit_m} m bound",
                 s.id,
                 f.in_plane_bow_m
@@ -195,6 +202,10 @@ fn in_plane_bows_agree_with_the_chord_departure_and_are_warned_above_the_bound()
     assert_eq!(judged, 39 + 81, "every strip of both scenarios judged");
     assert!(warned >= 10, "{warned} strips warned");
     assert!(twisted >= 60, "{twisted} twisted strips judged");
+    assert!(
+        compact_strips >= 30,
+        "{compact_strips} mullion strips judged"
+    );
     assert!(
         between_compared > 100,
         "{between_compared} in-between points"

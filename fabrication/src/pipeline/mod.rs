@@ -304,6 +304,9 @@ fn centred(
     (spec, vec![slat])
 }
 
+/// Width over thickness below which a section is a compact bar rather than a flat slat.
+pub const COMPACT_RATIO: f64 = 3.0;
+
 /// The strip and slat specifications of one lamella line.
 fn specs(
     line: &LamellaLine,
@@ -488,7 +491,17 @@ pub fn strips_and_slats(
                 .position(|f| *f == line.family)
                 .unwrap_or(0);
             let (spec, slat_specs) = specs(line, rank, edge_ids.contains(&id), t, &id)?;
-            let strip = build_strip(&id, line, &spec, opts)?;
+            // A compact bar (a 60 x 50 mm mullion) bends about either axis alike: a bow in
+            // "the slat's plane" is ordinary bending there, not one a flat slat refuses, so
+            // it is measured (strips.json) but not warned about.
+            let compact = slat_specs
+                .first()
+                .is_some_and(|s| s.width_mm < COMPACT_RATIO * s.thickness_mm);
+            let mut strip_opts = *opts;
+            if compact {
+                strip_opts.max_in_plane_bow_m = f64::INFINITY;
+            }
+            let strip = build_strip(&id, line, &spec, &strip_opts)?;
             let mut slats = Vec::new();
             // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
             let ends = end_planes.get(&id).unwrap_or(&planes);
