@@ -156,16 +156,7 @@ fn a_project_writes_its_own_entries_over_its_systems() {
 fn the_package_carries_the_specification_as_a_schedule_and_a_book_page() {
     let dir = tempfile::tempdir().expect("tmp");
     let out = dir.path().join("o");
-    let o = lamella(&[
-        "build",
-        "steel-glass-facade",
-        "-o",
-        out.to_str().expect("utf8"),
-        "--only",
-        "csv,pdf",
-        "--quiet",
-    ]);
-    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    outputs::build_with("steel-glass-facade", &out, &["--only", "csv,pdf"]);
     let t = load_template("steel-glass-facade").expect("template");
     let mut seen = 0;
     for r in outputs::csv(&out, "specification.csv") {

@@ -15,7 +15,7 @@ pub fn build(scenario: &str, out: &Path) {
 }
 
 /// `lamella build scenario -o out --quiet` with `extra` arguments; asserts success.
-fn build_with(scenario: &str, out: &Path, extra: &[&str]) {
+pub fn build_with(scenario: &str, out: &Path, extra: &[&str]) {
     let mut args = vec![
         "build",
         scenario,
