@@ -21,8 +21,13 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
     let width = 2 * kl + ku + 1;
     let mut a = vec![0.0f64; n * width];
     let at = |i: usize, j: usize| i * width + (j + kl - i);
+    // The last column each row can hold a nonzero in: a row's own last entry, grown only by
+    // the rows subtracted from it. Elimination stops there instead of at the band's edge
+    // (without pivoting rows never reach it), skipping only products with exact zeros.
+    let mut row_end: Vec<usize> = (0..n).collect();
     for &(i, j, v) in entries {
         a[at(i, j)] += v;
+        row_end[i] = row_end[i].max(j);
     }
     let mut x = b.to_vec();
     let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -31,7 +36,6 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
     }
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
-        let last_col = (k + kl + ku).min(n - 1);
         let mut piv = k;
         for r in k + 1..=last_row {
             if a[at(r, k)].abs() > a[at(piv, k)].abs() {
@@ -42,14 +46,22 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
             return None;
         }
         if piv != k {
-            for j in k..=last_col {
+            let end = row_end[k].max(row_end[piv]);
+            for j in k..=end {
                 a.swap(at(k, j), at(piv, j));
             }
             x.swap(k, piv);
+            row_end.swap(k, piv);
         }
+        let last_col = row_end[k];
         let d = a[at(k, k)];
         for r in k + 1..=last_row {
-            let f = a[at(r, k)] / d;
+            // Rows without an entry in this column are skipped before dividing: most are.
+            let e = a[at(r, k)];
+            if e == 0.0 {
+                continue;
+            }
+            let f = e / d;
             if f == 0.0 {
                 continue;
             }
@@ -62,10 +74,11 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
                 *d -= f * s;
             }
             x[r] -= f * x[k];
+            row_end[r] = row_end[r].max(last_col);
         }
     }
     for k in (0..n).rev() {
-        let last_col = (k + kl + ku).min(n - 1);
+        let last_col = row_end[k];
         let mut s = x[k];
         for j in k + 1..=last_col {
             s -= a[at(k, j)] * x[j];

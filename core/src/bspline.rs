@@ -45,6 +45,21 @@ impl BSpline {
     /// Builds a curve; the knot vector must be non-decreasing with
     /// `knots.len() == ctrl.len() + degree + 1`.
     pub fn try_new(degree: usize, knots: Vec<f64>, ctrl: Vec<Vec3>) -> Result<Self, String> {
+        let mut curve = BSpline::try_basis(degree, knots, ctrl)?;
+        if degree <= 5 {
+            curve.pieces = curve.taylor_pieces();
+        }
+        Ok(curve)
+    }
+
+    /// A curve for its basis alone ([`Self::basis_row`], [`Self::span`]): checked like
+    /// [`Self::try_new`] but without the polynomial pieces, which a system's assembly does
+    /// not evaluate. Other evaluations fall back to the basis recursion.
+    pub(crate) fn try_basis(
+        degree: usize,
+        knots: Vec<f64>,
+        ctrl: Vec<Vec3>,
+    ) -> Result<Self, String> {
         if degree == 0 || ctrl.len() <= degree {
             return Err(format!(
                 "a degree-{degree} curve needs more than {degree} control points, got {}",
@@ -61,16 +76,12 @@ impl BSpline {
         if knots.windows(2).any(|w| !(w[1] >= w[0])) || knots.iter().any(|k| !k.is_finite()) {
             return Err("knots must be finite and non-decreasing".into());
         }
-        let mut curve = BSpline {
+        Ok(BSpline {
             degree,
             knots,
             ctrl,
             pieces: Vec::new(),
-        };
-        if degree <= 5 {
-            curve.pieces = curve.taylor_pieces();
-        }
-        Ok(curve)
+        })
     }
 
     /// The Taylor coefficients of every non-empty span about its middle (see `pieces`).
@@ -241,7 +252,12 @@ impl BSpline {
 
     /// Position and derivatives up to order 3 at `u`; `left` takes left limits at knots.
     pub fn derivs(&self, u: f64, left: bool) -> [Vec3; 4] {
-        let s = self.span(u, left);
+        self.derivs_in(self.span(u, left), u)
+    }
+
+    /// [`Self::derivs`] in knot span `s` (from [`Self::span`]), for loops that sample one
+    /// span many times.
+    pub(crate) fn derivs_in(&self, s: usize, u: f64) -> [Vec3; 4] {
         if self.pieces.is_empty() {
             return self.derivs_de_boor(s, u);
         }

@@ -214,8 +214,8 @@ pub fn fit_strip_curve(
         .map(|k| (nodes[(k + 1).min(n_seg)] - nodes[k.saturating_sub(1)]).normalize())
         .collect();
     // A template spline to evaluate basis rows (control points are irrelevant for the basis).
-    let basis =
-        BSpline::try_new(p, knots.clone(), vec![Vec3::zeros(); m]).map_err(WebError::Generator)?;
+    let basis = BSpline::try_basis(p, knots.clone(), vec![Vec3::zeros(); m])
+        .map_err(WebError::Generator)?;
     let hbar = u[n_seg] / (n_seg * if opts.split_spans { 2 } else { 1 }) as f64;
     let lambda = opts.fairness * hbar.powi(2 * FAIR_ORDER as i32 - 1);
     // Quadratic objective in the 3m unknowns (x, y, z per control point are coupled by
@@ -245,7 +245,7 @@ pub fn fit_strip_curve(
         // the 3-point rule integrates exactly.
         let (a0, a1) = (w[0], w[1]);
         let mid = 0.5 * (a0 + a1);
-        let (first, _) = basis.basis_row(mid, FAIR_ORDER, false);
+        let first = basis.span(mid, false) - p;
         let mut block = [[0.0; 6]; 6];
         for (t, w) in gauss_legendre3_points(a0, a1) {
             let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
@@ -309,10 +309,12 @@ pub fn fit_strip_curve(
         }
         let mut entries: Vec<(usize, usize, f64)> = Vec::new();
         let mut rhs_p = vec![0.0; size];
-        // Control points interact only within one basis support: |a − b| ≤ p.
-        let band = 3 * p + 2;
+        // Control points interact only within one basis support, |a − b| ≤ p, and only in
+        // the same coordinate.
         for i in 0..nx {
-            for j in i.saturating_sub(band)..(i + band + 1).min(nx) {
+            let (ci, d) = (i / 3, i % 3);
+            for cj in ci.saturating_sub(p)..(ci + p + 1).min(m) {
+                let j = 3 * cj + d;
                 let v = q_at(i, j) + if i == j { 1e-12 } else { 0.0 };
                 if v != 0.0 {
                     entries.push((perm[i], perm[j], v));
@@ -401,7 +403,11 @@ impl Frame {
 
 /// The frame at `u` (right limits at knots); `None` where the curve is straight.
 pub fn frame(spline: &BSpline, u: f64) -> Option<Frame> {
-    let d = spline.derivs(u, false);
+    frame_from(&spline.derivs(u, false))
+}
+
+/// The frame from a curve's position and first three derivatives at a point.
+pub(crate) fn frame_from(d: &[Vec3; 4]) -> Option<Frame> {
     let speed = d[1].norm();
     let c = d[1].cross(&d[2]);
     let cn = c.norm();

@@ -77,12 +77,11 @@ fn span_knots(a: f64, b: f64, n_int: usize) -> Vec<f64> {
     k
 }
 
-/// Solves `A x = b` for a symmetric positive definite `A` of half-bandwidth 3 given by its
-/// upper band (`upper[i][k] = A(i, i + k)`), by Cholesky; `None` when `A` is not positive
-/// definite to working precision.
-fn band_cholesky_solve(upper: &[[f64; 4]], b: &[Vec3]) -> Option<Vec<Vec3>> {
+/// The Cholesky factor of a symmetric positive definite matrix of half-bandwidth 3 given by
+/// its upper band (`upper[i][k] = A(i, i + k)`): `low[i][k] = L(i, i − k)`; `None` when the
+/// matrix is not positive definite to working precision.
+fn band_cholesky(upper: &[[f64; 4]]) -> Option<Vec<[f64; 4]>> {
     let n = upper.len();
-    // `low[i][k] = L(i, i − k)`.
     let mut low = vec![[0.0f64; 4]; n];
     for i in 0..n {
         for j in i.saturating_sub(3)..=i {
@@ -100,6 +99,13 @@ fn band_cholesky_solve(upper: &[[f64; 4]], b: &[Vec3]) -> Option<Vec<Vec3>> {
             }
         }
     }
+    Some(low)
+}
+
+/// Solves `L Lᵀ x = b` with a factor from [`band_cholesky`]; `None` if the result is not
+/// finite.
+fn band_cholesky_solve(low: &[[f64; 4]], b: &[Vec3]) -> Option<Vec<Vec3>> {
+    let n = low.len();
     let mut x = b.to_vec();
     for i in 0..n {
         for k in i.saturating_sub(3)..i {
@@ -120,28 +126,41 @@ fn band_cholesky_solve(upper: &[[f64; 4]], b: &[Vec3]) -> Option<Vec<Vec3>> {
         .then_some(x)
 }
 
-/// Least-squares cubic on one span through both end samples; control points and the largest
-/// sample deviation.
-fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
-    let knots = span_knots(s.a, s.b, n_int);
-    let nc = n_int + 4;
-    let first = s.p[0];
-    let last = s.p[s.p.len() - 1];
-    let free = nc - 2;
-    // The normal equations: a cubic's control points interact only within four of each other.
-    let mut ata = vec![[0.0f64; 4]; free];
-    let mut atb = vec![Vec3::zeros(); free];
-    let bases: Vec<(usize, [f64; 4])> = s.t.iter().map(|&t| cubic_basis(&knots, t)).collect();
-    for (&(f, nb), p) in bases.iter().zip(&s.p) {
-        let mut r = *p;
-        for (q, &v) in nb.iter().enumerate() {
-            let idx = f + q;
-            if idx == 0 {
-                r -= first * v;
-            } else if idx == nc - 1 {
-                r -= last * v;
+/// Least-squares cubics with `n_int` interior knots on one span, each through its own end
+/// samples: control points and the largest sample deviation, per entry of `spans`. Spans
+/// sampled at the same parameters (the boundaries of one strip are) share one basis
+/// evaluation and one factorization of the normal equations.
+///
+/// With `give_up_above`, the fits stop after the first whose deviation exceeds it (a knot
+/// count that is going to be refined needs no more).
+fn fit_spans(
+    spans: &[&SpanSamples],
+    n_int: usize,
+    give_up_above: Option<f64>,
+) -> Vec<(Vec<Vec3>, f64)> {
+    let Some(head) = spans.first() else {
+        return Vec::new();
+    };
+    if spans
+        .iter()
+        .any(|s| s.t != head.t || s.a != head.a || s.b != head.b)
+    {
+        let mut out = Vec::new();
+        for s in spans {
+            out.extend(fit_spans(&[*s], n_int, None));
+            if give_up_above.is_some_and(|tol| out[out.len() - 1].1 > tol) {
+                break;
             }
         }
+        return out;
+    }
+    let knots = span_knots(head.a, head.b, n_int);
+    let nc = n_int + 4;
+    let free = nc - 2;
+    let bases: Vec<(usize, [f64; 4])> = head.t.iter().map(|&t| cubic_basis(&knots, t)).collect();
+    // The normal equations: a cubic's control points interact only within four of each other.
+    let mut ata = vec![[0.0f64; 4]; free];
+    for &(f, nb) in &bases {
         for (q1, &v1) in nb.iter().enumerate() {
             let i1 = f + q1;
             if i1 == 0 || i1 == nc - 1 {
@@ -156,30 +175,61 @@ fn fit_span(s: &SpanSamples, n_int: usize) -> (Vec<Vec3>, f64) {
                     ata[i1 - 1][i2 - i1] += v1 * v2;
                 }
             }
-            atb[i1 - 1] += r * v1;
         }
     }
-    let mut ctrl = vec![first];
-    match band_cholesky_solve(&ata, &atb) {
-        Some(x) => ctrl.extend(x),
-        None => {
-            // Too few samples for the knots: linear interpolation keeps the result finite.
-            for r in 0..free {
-                let w = (r + 1) as f64 / (free + 1) as f64;
-                ctrl.push(first * (1.0 - w) + last * w);
+    let factor = band_cholesky(&ata);
+    let mut out = Vec::with_capacity(spans.len());
+    for s in spans {
+        let fit = {
+            let first = s.p[0];
+            let last = s.p[s.p.len() - 1];
+            let mut atb = vec![Vec3::zeros(); free];
+            for (&(f, nb), p) in bases.iter().zip(&s.p) {
+                let mut r = *p;
+                for (q, &v) in nb.iter().enumerate() {
+                    let idx = f + q;
+                    if idx == 0 {
+                        r -= first * v;
+                    } else if idx == nc - 1 {
+                        r -= last * v;
+                    }
+                }
+                for (q1, &v1) in nb.iter().enumerate() {
+                    let i1 = f + q1;
+                    if i1 != 0 && i1 != nc - 1 {
+                        atb[i1 - 1] += r * v1;
+                    }
+                }
             }
+            let mut ctrl = vec![first];
+            match factor.as_deref().and_then(|l| band_cholesky_solve(l, &atb)) {
+                Some(x) => ctrl.extend(x),
+                None => {
+                    // Too few samples for the knots: linear interpolation keeps it finite.
+                    for r in 0..free {
+                        let w = (r + 1) as f64 / (free + 1) as f64;
+                        ctrl.push(first * (1.0 - w) + last * w);
+                    }
+                }
+            }
+            ctrl.push(last);
+            let mut dev: f64 = 0.0;
+            for (&(f, nb), p) in bases.iter().zip(&s.p) {
+                let mut q = Vec3::zeros();
+                for (k, &v) in nb.iter().enumerate() {
+                    q += ctrl[f + k] * v;
+                }
+                dev = dev.max((q - p).norm());
+            }
+            (ctrl, dev)
+        };
+        let give_up = give_up_above.is_some_and(|tol| fit.1 > tol);
+        out.push(fit);
+        if give_up {
+            break;
         }
     }
-    ctrl.push(last);
-    let mut dev: f64 = 0.0;
-    for (&(f, nb), p) in bases.iter().zip(&s.p) {
-        let mut q = Vec3::zeros();
-        for (k, &v) in nb.iter().enumerate() {
-            q += ctrl[f + k] * v;
-        }
-        dev = dev.max((q - p).norm());
-    }
-    (ctrl, dev)
+    out
 }
 
 /// Approximates the boundaries of one strip, sampled span by span, within `tol_m` (metres),
@@ -212,16 +262,19 @@ pub fn approximate_together(
             }
         }
         let samples = first[k].t.len();
+        let spans: Vec<&SpanSamples> = boundaries.iter().map(|b| &b[k]).collect();
+        // Interior knots double (0, 1, 3, 7, ...) until every boundary meets the tolerance
+        // or the budget is spent; only the last count's fits need every boundary.
+        let refinable = |n_int: usize| n_int < MAX_INTERIOR_KNOTS && 2 * (2 * n_int + 5) <= samples;
         let mut n_int = 0;
-        let mut fits: Vec<(Vec<Vec3>, f64)> =
-            boundaries.iter().map(|b| fit_span(&b[k], n_int)).collect();
-        while fits.iter().any(|f| f.1 > tol_m)
-            && n_int < MAX_INTERIOR_KNOTS
-            && 2 * (2 * n_int + 5) <= samples
-        {
+        let fits = loop {
+            let last = !refinable(n_int);
+            let fits = fit_spans(&spans, n_int, (!last).then_some(tol_m));
+            if last || (fits.len() == nb && fits.iter().all(|f| f.1 <= tol_m)) {
+                break fits;
+            }
             n_int = 2 * n_int + 1;
-            fits = boundaries.iter().map(|b| fit_span(&b[k], n_int)).collect();
-        }
+        };
         let s = &first[k];
         for q in 1..=n_int {
             knots.push(s.a + (s.b - s.a) * q as f64 / (n_int + 1) as f64);

@@ -49,17 +49,34 @@ pub struct Fidelity {
 /// The web normal at `t` as the strip model takes it: the two nodes' normals of the span,
 /// interpolated linearly in the parameter, unit length.
 pub fn web_normal_at(curve: &StripCurve, line: &LamellaLine, t: f64) -> Vec3 {
+    web_normal_in_span(curve, line, node_span(curve, t), t).normalize()
+}
+
+/// The node span `k` (between nodes `k` and `k + 1`) holding `t`, right limits at nodes.
+pub fn node_span(curve: &StripCurve, t: f64) -> usize {
     let u = &curve.node_params;
-    let k = u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1;
+    u.partition_point(|&x| x <= t).clamp(1, u.len() - 1) - 1
+}
+
+/// [`web_normal_at`] for a `t` already known to lie in node span `k`, not yet of unit length:
+/// the sampling loops know their span (the search was a tenth of the strips' time), and a
+/// frame's sign needs no unit normal.
+pub(crate) fn web_normal_in_span(curve: &StripCurve, line: &LamellaLine, k: usize, t: f64) -> Vec3 {
+    let u = &curve.node_params;
     let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
-    let n = line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w;
-    n.normalize()
+    line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w
 }
 
 /// The signed in-plane curvature (1/m) at `t` (right limit at a knot); 0 where the curve
 /// has no speed.
 pub fn in_plane_curvature(curve: &StripCurve, line: &LamellaLine, t: f64) -> f64 {
     let d = curve.spline.derivs(t, false);
+    in_plane_from(&d, web_normal_at(curve, line, t), line.role)
+}
+
+/// The in-plane curvature from the curve's derivatives `d` at a point and the web normal
+/// `n` there.
+fn in_plane_from(d: &[Vec3; 4], n: Vec3, role: Role) -> f64 {
     let speed2 = d[1].norm_squared();
     if !(speed2 > 0.0) {
         return 0.0;
@@ -67,11 +84,10 @@ pub fn in_plane_curvature(curve: &StripCurve, line: &LamellaLine, t: f64) -> f64
     let tt = d[1] / speed2.sqrt();
     // The curvature vector: the second derivative's part across the tangent, over speed².
     let kv = (d[2] - tt * d[2].dot(&tt)) / speed2;
-    let n = web_normal_at(curve, line, t);
     let Some(np) = (n - tt * n.dot(&tt)).try_normalize(1e-12) else {
         return 0.0;
     };
-    let width = match line.role {
+    let width = match role {
         Role::A => np,
         Role::G => np.cross(&tt),
     };
@@ -94,12 +110,17 @@ pub fn measure(curve: &StripCurve, line: &LamellaLine) -> Fidelity {
             // Just inside the span at its ends, so the samples are the span's own.
             let e = 1e-9 * (b - a);
             let t = (a + (b - a) * q as f64 / SAMPLES_PER_NODE_SPAN as f64).clamp(a + e, b - e);
-            let p = curve.spline.point(t);
+            let d = curve.spline.derivs(t, false);
+            let p = d[0];
             if let Some(l) = last {
                 s_now += (p - l).norm();
             }
             last = Some(p);
-            let kv = in_plane_curvature(curve, line, t);
+            let kv = in_plane_from(
+                &d,
+                web_normal_in_span(curve, line, k, t).normalize(),
+                line.role,
+            );
             if kv.abs() > worst.0 {
                 worst = (kv.abs(), t);
             }

@@ -17,10 +17,10 @@ pub mod lines;
 use crate::bspline::BSpline;
 use crate::error::WebError;
 use crate::families::Role;
-use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame};
+use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame_from};
 use crate::web::Vec3;
 
-use fidelity::{Fidelity, nearest_node, web_normal_at};
+use fidelity::{Fidelity, nearest_node, node_span, web_normal_at, web_normal_in_span};
 
 pub use lines::{FeatureKind, LamellaLine, LinePoint, edge_line, lamella_lines, web_normals};
 
@@ -229,11 +229,24 @@ fn side_frame(
     t: f64,
     model: StripModel,
 ) -> Option<SideFrame> {
-    let n = web_normal_at(curve, line, t);
-    let f = frame(&curve.spline, t);
+    let span = (node_span(curve, t), curve.spline.span(t, false));
+    side_frame_in(curve, line, t, span, model)
+}
+
+/// [`side_frame`] at a `t` known to lie in node span `k` and knot span `s`.
+fn side_frame_in(
+    curve: &StripCurve,
+    line: &LamellaLine,
+    t: f64,
+    (k, s): (usize, usize),
+    model: StripModel,
+) -> Option<SideFrame> {
+    let n = web_normal_in_span(curve, line, k, t);
+    let d = curve.spline.derivs_in(s, t);
+    let f = frame_from(&d);
     if model == StripModel::Twisted || f.is_none() {
+        let n = n.normalize();
         // A straight piece: no Frenet frame; the web normal fixes the strip's plane.
-        let d = curve.spline.derivs(t, false);
         let d1 = d[1];
         if !(d1.norm() > 0.0) {
             return None;
@@ -401,18 +414,24 @@ pub fn build_strip(
     let curve = fit_strip_curve(&nodes, &normals, line.role, &line.in_between(), &opts.curve)
         .map_err(|e| err(e.to_string()))?;
     let offsets = spec.boundary_offsets_m();
-    let mut frames: Vec<(usize, f64, SideFrame)> = Vec::new();
+    let n = opts.samples_per_span.max(8);
+    let mut frames: Vec<(usize, f64, SideFrame)> =
+        Vec::with_capacity(curve.spline.breakpoints().len() * (n + 1));
     let mut max_angle: f64 = 0.0;
     let mut warp = RunCollector::new(WarningKind::Warping);
     let mut flat = RunCollector::new(WarningKind::Flat);
-    let n = opts.samples_per_span.max(8);
     for (span_index, w) in curve.spline.breakpoints().windows(2).enumerate() {
         let (a, b) = (w[0], w[1]);
+        // Nodes sit on breakpoints, so a knot span lies inside one node span.
+        let span = (
+            node_span(&curve, 0.5 * (a + b)),
+            curve.spline.span(0.5 * (a + b), false),
+        );
         for q in 0..=n {
             // Sample just inside the span at its ends, so the frame is the span's own.
             let e = 1e-9 * (b - a);
             let t = (a + (b - a) * q as f64 / n as f64).clamp(a + e, b - e);
-            let Some(f) = side_frame(&curve, line, t, StripModel::Developable) else {
+            let Some(f) = side_frame_in(&curve, line, t, span, StripModel::Developable) else {
                 return Err(err(format!(
                     "the curve stops (zero speed) at t = {t:.4} m near node {}",
                     nearest_node(&curve, line, t)
