@@ -30,10 +30,14 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
         row_end[i] = row_end[i].max(j);
     }
     let mut x = b.to_vec();
-    let scale = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // The largest entry (after summing duplicates): only the entries' own places can hold one.
+    let scale = entries
+        .iter()
+        .fold(0.0f64, |m, &(i, j, _)| m.max(a[at(i, j)].abs()));
     if !(scale > 0.0) {
         return None;
     }
+    let mut mult: Vec<(usize, f64)> = Vec::with_capacity(kl);
     for k in 0..n {
         let last_row = (k + kl).min(n - 1);
         let mut piv = k;
@@ -46,25 +50,27 @@ pub fn solve_banded(n: usize, entries: &[(usize, usize, f64)], b: &[f64]) -> Opt
             return None;
         }
         if piv != k {
-            let end = row_end[k].max(row_end[piv]);
-            for j in k..=end {
-                a.swap(at(k, j), at(piv, j));
-            }
+            let len = row_end[k].max(row_end[piv]) - k + 1;
+            let (head, tail) = a.split_at_mut(at(piv, k));
+            head[at(k, k)..at(k, k) + len].swap_with_slice(&mut tail[..len]);
             x.swap(k, piv);
             row_end.swap(k, piv);
         }
         let last_col = row_end[k];
         let d = a[at(k, k)];
+        // The multipliers first (independent divisions overlap), skipping rows without an
+        // entry in this column before dividing: most have none.
+        mult.clear();
         for r in k + 1..=last_row {
-            // Rows without an entry in this column are skipped before dividing: most are.
             let e = a[at(r, k)];
-            if e == 0.0 {
-                continue;
+            if e != 0.0 {
+                let f = e / d;
+                if f != 0.0 {
+                    mult.push((r, f));
+                }
             }
-            let f = e / d;
-            if f == 0.0 {
-                continue;
-            }
+        }
+        for &(r, f) in &mult {
             a[at(r, k)] = 0.0;
             // Columns k+1 ..= last_col are contiguous in both rows' storage.
             let len = last_col - k;

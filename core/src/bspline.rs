@@ -300,9 +300,16 @@ impl BSpline {
     /// The coefficients of control points `s − p ..= s` in the k-th derivative at `u`, for
     /// building linear systems; returns the first index and the row of coefficients.
     pub fn basis_row(&self, u: f64, order: usize, left: bool) -> (usize, Vec<f64>) {
+        let (first, row) = self.basis_row_array(u, order, left);
+        (first, row[..=self.degree.min(5)].to_vec())
+    }
+
+    /// [`Self::basis_row`] without an allocation, for curves up to degree 5 (entries past
+    /// the degree are zero); a system's assembly asks for a few hundred rows per curve.
+    pub(crate) fn basis_row_array(&self, u: f64, order: usize, left: bool) -> (usize, [f64; 6]) {
         let s = self.span(u, left);
         let d = self.basis_derivs(s, u, order);
-        (s - self.degree, d[order][..=self.degree].to_vec())
+        (s - self.degree, d[order])
     }
 
     /// Arc length from `a` to `b` (metres): 16-point Gauss–Legendre on every knot span, halved

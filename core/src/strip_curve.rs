@@ -230,7 +230,8 @@ pub fn fit_strip_curve(
     };
     for b in between {
         let (um, pt) = (u_mid[b.span], b.point);
-        let (first, row) = basis.basis_row(um, 0, false);
+        let (first, row) = basis.basis_row_array(um, 0, false);
+        let row = &row[..=p];
         for (a, &ba) in row.iter().enumerate() {
             for (b, &bb) in row.iter().enumerate() {
                 add(first + a, first + b, ba * bb);
@@ -248,7 +249,7 @@ pub fn fit_strip_curve(
         let first = basis.span(mid, false) - p;
         let mut block = [[0.0; 6]; 6];
         for (t, w) in gauss_legendre3_points(a0, a1) {
-            let (f, r) = basis.basis_row(t, FAIR_ORDER, false);
+            let (f, r) = basis.basis_row_array(t, FAIR_ORDER, false);
             debug_assert_eq!(f, first);
             for a in 0..=p {
                 for b in 0..=p {
@@ -278,7 +279,8 @@ pub fn fit_strip_curve(
         let mut crow: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
         for (k, &uk) in u.iter().enumerate() {
             let left = k == n_seg;
-            let (f0, r0) = basis.basis_row(uk, 0, left);
+            let (f0, r0) = basis.basis_row_array(uk, 0, left);
+            let r0 = &r0[..=p];
             for d in 0..3 {
                 crow.push((
                     r0.iter()
@@ -288,9 +290,10 @@ pub fn fit_strip_curve(
                     nodes[k][d],
                 ));
             }
-            let (f2, r2) = basis.basis_row(uk, 2, left);
+            let (f2, r2) = basis.basis_row_array(uk, 2, left);
+            let r2 = &r2[..=p];
             let target = plane_row_direction(&normals[k], &tangents[k], role);
-            crow.push((dir_row(f2, &r2, &target), 0.0));
+            crow.push((dir_row(f2, r2, &target), 0.0));
         }
         let nc = crow.len();
         let size = nx + nc;
@@ -307,7 +310,8 @@ pub fn fit_strip_curve(
         for (pos, &(_, var)) in key.iter().enumerate() {
             perm[var] = pos;
         }
-        let mut entries: Vec<(usize, usize, f64)> = Vec::new();
+        let coupled: usize = crow.iter().map(|(row, _)| 2 * row.len()).sum();
+        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(nx * (2 * p + 1) + coupled);
         let mut rhs_p = vec![0.0; size];
         // Control points interact only within one basis support, |a − b| ≤ p, and only in
         // the same coordinate.

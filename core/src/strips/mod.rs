@@ -20,7 +20,7 @@ use crate::families::Role;
 use crate::strip_curve::{StripCurve, StripCurveOptions, fit_strip_curve, frame_from};
 use crate::web::Vec3;
 
-use fidelity::{Fidelity, nearest_node, node_span, web_normal_at, web_normal_in_span};
+use fidelity::{Fidelity, nearest_node, node_span, web_normal_in_span};
 
 pub use lines::{FeatureKind, LamellaLine, LinePoint, edge_line, lamella_lines, web_normals};
 
@@ -175,8 +175,27 @@ pub struct SideFrame {
     pub tau: f64,
     /// Ruling scaled to unit component along `width_dir`: `width_dir + (±τ/κ)·t`.
     pub ruling: Vec3,
-    /// Angle between the ruling and the binormal (degrees).
-    pub ruling_angle_deg: f64,
+}
+
+impl SideFrame {
+    /// Angle between the developable's ruling and the binormal (degrees): `atan |τ/κ|`, 90°
+    /// where the curve is straight.
+    pub fn ruling_angle_deg(&self) -> f64 {
+        if self.kappa == 0.0 {
+            90.0
+        } else {
+            self.ruling_ratio().atan().to_degrees()
+        }
+    }
+
+    /// `|τ/κ|`, which grows with [`Self::ruling_angle_deg`] (infinite where straight).
+    fn ruling_ratio(&self) -> f64 {
+        if self.kappa == 0.0 {
+            f64::INFINITY
+        } else {
+            (self.tau / self.kappa).abs()
+        }
+    }
 }
 
 /// How a strip's surface is modelled.
@@ -265,7 +284,6 @@ fn side_frame_in(
             kappa: f.map_or(0.0, |f| f.kappa),
             tau: f.map_or(0.0, |f| f.tau),
             ruling: width_dir,
-            ruling_angle_deg: f.map_or(90.0, |f| (f.tau / f.kappa).abs().atan().to_degrees()),
         });
     }
     let f = f?;
@@ -283,7 +301,6 @@ fn side_frame_in(
         kappa: f.kappa,
         tau: f.tau,
         ruling: f.b * s + f.t * ratio,
-        ruling_angle_deg: (f.tau / f.kappa).abs().atan().to_degrees(),
     })
 }
 
@@ -294,10 +311,11 @@ fn twisted_width_dir(
     line: &LamellaLine,
     f: &SideFrame,
     t: f64,
-    span_start: f64,
+    (span_start, k): (f64, usize),
 ) -> Vec3 {
-    // At a span start the web normal is the right limit, as in the frame sampling.
-    let n = web_normal_at(curve, line, t.max(span_start));
+    // At a span start the web normal is the right limit, as in the frame sampling; knot
+    // span ends are inside node span `k` or at its end, where both spans give that node's.
+    let n = web_normal_in_span(curve, line, k, t.max(span_start)).normalize();
     let np = (n - f.t * n.dot(&f.t)).normalize();
     match line.role {
         Role::A => np,
@@ -418,6 +436,14 @@ pub fn build_strip(
     let mut frames: Vec<(usize, f64, SideFrame)> =
         Vec::with_capacity(curve.spline.breakpoints().len() * (n + 1));
     let mut max_angle: f64 = 0.0;
+    let mut max_ratio = f64::NEG_INFINITY;
+    let mut node_of_span = Vec::new();
+    // Below this |τ/κ| the ruling is at least a degree inside the warping limit.
+    let warp_ratio = if opts.warp_warn_deg > 1.0 && opts.warp_warn_deg < 90.0 {
+        (opts.warp_warn_deg - 1.0).to_radians().tan()
+    } else {
+        0.0
+    };
     let mut warp = RunCollector::new(WarningKind::Warping);
     let mut flat = RunCollector::new(WarningKind::Flat);
     for (span_index, w) in curve.spline.breakpoints().windows(2).enumerate() {
@@ -427,6 +453,7 @@ pub fn build_strip(
             node_span(&curve, 0.5 * (a + b)),
             curve.spline.span(0.5 * (a + b), false),
         );
+        node_of_span.push(span.0);
         for q in 0..=n {
             // Sample just inside the span at its ends, so the frame is the span's own.
             let e = 1e-9 * (b - a);
@@ -437,12 +464,15 @@ pub fn build_strip(
                     nearest_node(&curve, line, t)
                 )));
             };
-            max_angle = max_angle.max(f.ruling_angle_deg);
-            warp.push(
-                t,
-                (f.ruling_angle_deg > opts.warp_warn_deg).then_some(f.ruling_angle_deg),
-                f64::max,
-            );
+            // The angle grows with |τ/κ|: its arc tangent is taken only for a new largest
+            // ratio or one near the warping limit.
+            let ratio = f.ruling_ratio();
+            if ratio > max_ratio {
+                max_ratio = ratio;
+                max_angle = max_angle.max(f.ruling_angle_deg());
+            }
+            let angle = (ratio >= warp_ratio).then(|| f.ruling_angle_deg());
+            warp.push(t, angle.filter(|&a| a > opts.warp_warn_deg), f64::max);
             flat.push(
                 t,
                 (f.kappa < opts.flat_curvature_per_m).then_some(f.kappa),
@@ -475,7 +505,9 @@ pub fn build_strip(
     for (span, t, f) in &frames {
         let dir = match model {
             StripModel::Developable => f.ruling,
-            StripModel::Twisted => twisted_width_dir(&curve, line, f, *t, breaks[*span]),
+            StripModel::Twisted => {
+                twisted_width_dir(&curve, line, f, *t, (breaks[*span], node_of_span[*span]))
+            }
         };
         for (all, &lam) in samples.iter_mut().zip(&offsets) {
             all[*span].t.push(*t);
