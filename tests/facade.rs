@@ -408,3 +408,64 @@ fn facade_glass_can_be_ordered_and_labelled() {
     );
     assert_eq!(count("setting block"), 2 * panels.len() as u64);
 }
+
+/// Every press strip is screwed down: its holes (the cut list) are the press strip screws of
+/// hardware.csv one for one, at most 300 mm apart and from the strip's ends, each clear of
+/// the node bolts' heads under it (the mullion's holes at the same place of the bar: a
+/// Ø30 washer and 1 mm, plus the screw's own hole), and the screw is long enough for the
+/// 6 mm strip, the 5 + 12 + 5 mm glazing and 1.5 × 6 mm in the mullion.
+#[test]
+fn facade_press_strips_are_screwed_down() {
+    let out = shared_build("steel-glass-facade");
+    let rows = csv(&out, "cutlist.csv");
+    let floats = |s: &str| -> Vec<f64> {
+        s.split_whitespace()
+            .map(|v| v.parse().expect("number"))
+            .collect()
+    };
+    let mullion_holes: std::collections::BTreeMap<String, Vec<f64>> = rows
+        .iter()
+        .filter(|r| r["kind"] == "mullion")
+        .map(|r| (r["id"].replace("-m", "-p"), floats(&r["holes_at_mm"])))
+        .collect();
+    let (mut holes, mut strips) = (0u64, 0);
+    for r in rows.iter().filter(|r| r["kind"] == "press strip") {
+        let id = &r["id"];
+        let at = floats(&r["holes_at_mm"]);
+        let len: f64 = r["length_mm"].parse().expect("length");
+        assert!(!at.is_empty(), "{id}: no screw");
+        assert!(
+            floats(&r["hole_diameters_mm"]).iter().all(|&d| d == 6.6),
+            "{id}"
+        );
+        let mut edges = vec![0.0];
+        edges.extend(&at);
+        edges.push(len);
+        for w in edges.windows(2) {
+            assert!(
+                w[1] - w[0] <= 300.0 + 1e-6,
+                "{id}: {:.1} mm between screws",
+                w[1] - w[0]
+            );
+        }
+        for n in &mullion_holes[id] {
+            for x in &at {
+                assert!(
+                    (x - n).abs() >= 15.0 + 1.0 + 3.3 - 1e-6,
+                    "{id}: screw at {x} over the node bolt at {n}"
+                );
+            }
+        }
+        let q: u64 = r["quantity"].parse().expect("quantity");
+        holes += q * at.len() as u64;
+        strips += 1;
+    }
+    assert!(strips > 50, "{strips} press strips");
+    assert_eq!(holes, u64::from(hardware_count(&out, "press strip screw")));
+    let screw = csv(&out, "hardware.csv")
+        .into_iter()
+        .find(|r| r["item"] == "press strip screw")
+        .expect("screw line");
+    let length: f64 = screw["length_mm"].parse().expect("length");
+    assert!(length >= 6.0 + 22.0 + 9.0, "{length} mm screw");
+}

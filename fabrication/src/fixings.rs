@@ -39,6 +39,96 @@ pub struct Glazing {
     /// The setting block's designation and how many carry each panel.
     pub setting_block: String,
     pub setting_blocks_per_panel: u32,
+    /// The gasket's compressed thickness (mm, default 0): the glass sits this far off the
+    /// mullion's outer face, and the press strip this far off the glass.
+    #[serde(default)]
+    pub gasket_thickness_mm: f64,
+    /// The screws that clamp the press strips: through the press strip and the gap between
+    /// the glass edges into the mullion's screw port.
+    #[serde(default)]
+    pub press_strip_screw: Option<PressScrew>,
+}
+
+/// `[panels.glazing.press_strip_screw]`: a press strip's screws.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PressScrew {
+    /// The screw's designation (standard, thread, length, material).
+    pub designation: String,
+    /// Thread diameter and length (mm).
+    pub diameter_mm: f64,
+    pub length_mm: f64,
+    /// Largest distance between screws along a press strip (mm); the end screws sit
+    /// [`PRESS_SCREW_END_MM`] from the strip's ends.
+    pub spacing_mm: f64,
+    /// The press strip's hole (mm, default the medium clearance of ISO 273 for the
+    /// diameter, d + 0.6 mm for M6).
+    #[serde(default)]
+    pub hole_diameter_mm: Option<f64>,
+}
+
+/// Distance of a press strip's end screws from its ends (mm).
+pub const PRESS_SCREW_END_MM: f64 = 50.0;
+/// Thread a press strip screw keeps in the mullion's screw port, as a multiple of its
+/// diameter.
+pub const PRESS_SCREW_ENGAGEMENT: f64 = 1.5;
+
+impl PressScrew {
+    /// The clearance hole in the press strip (mm).
+    pub fn hole_mm(&self) -> f64 {
+        self.hole_diameter_mm.unwrap_or(self.diameter_mm + 0.6)
+    }
+
+    /// `Ok` when the screw passes the press strip (`press_mm`) and the glazing under it
+    /// (`stack_mm`: gaskets and glass) and keeps [`PRESS_SCREW_ENGAGEMENT`] diameters of thread
+    /// in the mullion.
+    pub fn check_length(&self, press_mm: f64, stack_mm: f64) -> Result<(), FabricationError> {
+        let need = press_mm + stack_mm + PRESS_SCREW_ENGAGEMENT * self.diameter_mm;
+        if self.length_mm >= need {
+            return Ok(());
+        }
+        Err(FabricationError::key(
+            "panels.glazing.press_strip_screw.length_mm",
+            format!(
+                "{} mm: through the {press_mm} mm press strip and {stack_mm} mm of gaskets and \
+                 glass it must keep {PRESS_SCREW_ENGAGEMENT} x its diameter in the mullion: at \
+                 least {need} mm",
+                self.length_mm
+            ),
+        ))
+    }
+
+    /// Places along a press strip `len_mm` long (mm from its start): evenly, at most
+    /// `spacing_mm` apart, the end ones [`PRESS_SCREW_END_MM`] in, and none nearer than
+    /// `keep_mm` to a node bolt at `nodes_mm` (moved off it, away from the node).
+    pub fn places(&self, len_mm: f64, nodes_mm: &[f64], keep_mm: f64) -> Vec<f64> {
+        let (a, b) = (PRESS_SCREW_END_MM, len_mm - PRESS_SCREW_END_MM);
+        if !(b > a) || !(self.spacing_mm > 0.0) {
+            return vec![0.5 * len_mm];
+        }
+        // A screw moved off a node lengthens one gap by up to `keep_mm`: plan them that much
+        // closer so no gap passes the spacing.
+        let plan = (self.spacing_mm - keep_mm).max(0.5 * self.spacing_mm);
+        let gaps = ((b - a) / plan).ceil().max(1.0) as usize;
+        (0..=gaps)
+            .map(|k| {
+                let mut x = a + (b - a) * k as f64 / gaps as f64;
+                for &n in nodes_mm {
+                    if (x - n).abs() < keep_mm {
+                        let away = if x >= n { 1.0 } else { -1.0 };
+                        let moved = n + away * keep_mm;
+                        // Stay on the strip: the other side of the node if need be.
+                        x = if moved > a && moved < b {
+                            moved
+                        } else {
+                            n - away * keep_mm
+                        };
+                    }
+                }
+                x
+            })
+            .collect()
+    }
 }
 
 impl Glazing {
@@ -96,16 +186,34 @@ impl Glazing {
                 grip_mm: None,
             })
         };
-        Ok(vec![
+        let mut out = vec![
             line(
                 "glazing gasket (m)",
                 format!("{}, both faces of every panel edge", self.gasket),
                 metres,
             )?,
             line("setting block", self.setting_block.clone(), blocks)?,
-        ])
+        ];
+        if let Some(screw) = &self.press_strip_screw {
+            let count = parts
+                .iter()
+                .filter(|p| p.kind == PartKind::PressStrip)
+                .map(|p| {
+                    let n = p.holes.iter().filter(|h| h.feature == PRESS_SCREW).count();
+                    u32::try_from(n).ok()?.checked_mul(p.quantity)
+                })
+                .try_fold(0u32, |acc, n| acc.checked_add(n?))
+                .ok_or_else(|| overflow("press strip screw"))?;
+            let mut l = line("press strip screw", screw.designation.clone(), count)?;
+            l.length_mm = Some(screw.length_mm);
+            out.push(l);
+        }
+        Ok(out)
     }
 }
+
+/// The feature name of a press strip's screw holes.
+pub const PRESS_SCREW: &str = "press strip screw";
 
 /// Cover (mm) a screw leaves at the far slat's outer face.
 pub const SCREW_COVER_MM: f64 = 2.0;

@@ -39,6 +39,13 @@ pub struct PanelInfo {
     pub clipped_corners: usize,
     /// Where the sticker label goes (mm, in the panel's DXF frame): glass is not engraved.
     pub sticker_at_mm: [f64; 2],
+    /// The panel's four corners (in the order of `corners`) on its mid-plane in space
+    /// (metres: the web nodes lifted along the web normal to the glass), and where the
+    /// development puts them in the DXF frame (mm). The flat panel is the two triangles
+    /// (corners 0, 3, 1) and (3, 2, 1) unfolded about their shared edge: the 3D model maps its
+    /// outline back onto them.
+    pub corners_m: [Vec3; 4],
+    pub flat_corners_mm: [[f64; 2]; 4],
 }
 
 /// The smallest interior angle (degrees) of a polygon given by its vertices in order.
@@ -150,12 +157,25 @@ pub fn glass_panels(
     let e_mpa = mat.youngs_modulus_gpa.unwrap_or(70.0) * 1e3;
     let mut parts = Vec::new();
     let mut infos = Vec::new();
-    for (i, j, pa) in web.vertices() {
+    // The glass lies on its gasket on the mullions, off the web: its size is that of the
+    // mid-plane there, not of the web (they differ by the lift over the bending radius).
+    let lift_m = t.glass_mid_mm() * 1e-3;
+    let normals = lamella_core::strips::web_normals(web);
+    let lifted = |a: usize, b: usize| -> Option<Vec3> {
+        let p = web.position(a, b)?;
+        if lift_m == 0.0 {
+            return Some(p);
+        }
+        let n = normals.get(a * web.cols() + b).copied().flatten()?;
+        Some(p + n.normalize() * lift_m)
+    };
+    for (i, j, _) in web.vertices() {
         let at = |di: i64, dj: i64| {
             web.offset(i, j, di, dj)
-                .and_then(|(a, b)| web.position(a, b).map(|p| ((a, b), p)))
+                .and_then(|(a, b)| lifted(a, b).map(|p| ((a, b), p)))
         };
-        let (Some((_, pc)), Some((_, pb)), Some((_, pd))) = (at(gi, gj), at(1, 0), at(gi + 1, gj))
+        let (Some((_, pa)), Some((_, pc)), Some((_, pb)), Some((_, pd))) =
+            (at(0, 0), at(gi, gj), at(1, 0), at(gi + 1, gj))
         else {
             continue;
         };
@@ -181,6 +201,7 @@ pub fn glass_panels(
             b2[1] + dl[0] * uy + dl[1] * ux,
         ];
         // Counter-clockwise: B, D, C, A (D lies on the far side of BC from A).
+        let mut flat_corners = [[0.0, 0.0], c2, d2, b2];
         let mut poly = vec![b2, d2, c2, [0.0, 0.0]];
         let area0: f64 = (0..4)
             .map(|k| poly[k][0] * poly[(k + 1) % 4][1] - poly[(k + 1) % 4][0] * poly[k][1])
@@ -210,17 +231,20 @@ pub fn glass_panels(
                     let hi = r.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max);
                     hi - lo
                 };
-                (ext(0) * ext(1), r)
+                (ext(0) * ext(1), r, (c, s))
             })
             .min_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((_, r)) = best {
+        if let Some((_, r, (c, s))) = best {
             q = r;
+            for p in &mut flat_corners {
+                *p = [p[0] * c + p[1] * s, -p[0] * s + p[1] * c];
+            }
         }
         let sharpest = min_corner_deg(&q);
         let clipped = clip_corners(&mut q, spec.corner_clip_mm);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-        for p in &mut q {
+        for p in q.iter_mut().chain(flat_corners.iter_mut()) {
             p[0] -= minx;
             p[1] -= miny;
         }
@@ -233,7 +257,7 @@ pub fn glass_panels(
         // Curvature of the two mullions at the panel's corners.
         let gpos = |a: (usize, usize), s: i64| {
             web.offset(a.0, a.1, gi * s, gj * s)
-                .and_then(|(x, y)| web.position(x, y))
+                .and_then(|(x, y)| lifted(x, y))
         };
         let mut kappa: f64 = 0.0;
         for (di, dj) in [(0, 0), (gi, gj), (1, 0), (gi + 1, gj)] {
@@ -272,6 +296,8 @@ pub fn glass_panels(
             bend_ok: ok,
             min_corner_deg: sharpest,
             clipped_corners: clipped,
+            corners_m: [pa, pc, pd, pb],
+            flat_corners_mm: flat_corners,
             sticker_at_mm: {
                 let k = q.len() as f64;
                 [

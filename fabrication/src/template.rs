@@ -521,6 +521,35 @@ impl Template {
         Some([base, base + g])
     }
 
+    /// The glazing's gasket thickness (mm; 0 without panels or a stated gasket).
+    pub fn gasket_mm(&self) -> f64 {
+        self.panels
+            .as_ref()
+            .and_then(|p| p.glazing.as_ref())
+            .map_or(0.0, |g| g.gasket_thickness_mm)
+    }
+
+    /// Height (mm, along the web normal) of the glass panels' mid-plane: on its gasket on the
+    /// mullions' outer faces where they lie on the joints, else on the web.
+    pub fn glass_mid_mm(&self) -> f64 {
+        let Some(p) = &self.panels else {
+            return 0.0;
+        };
+        self.g_outer_faces_mm()
+            .map_or(0.0, |f| f[1] + self.gasket_mm() + 0.5 * p.thickness_mm)
+    }
+
+    /// Height (mm) of the press strips' mid-plane above the mullions' axes: over the mullion's
+    /// outer half, the gasket, the glass and the gasket on the glass.
+    pub fn press_strip_above_mullion_mm(&self, press_thickness_mm: f64) -> f64 {
+        let mullion = self
+            .sections
+            .get(&self.lamellas.g.section)
+            .map_or(0.0, |s| s.thickness_mm);
+        let glass = self.panels.as_ref().map_or(0.0, |g| g.thickness_mm);
+        0.5 * mullion + 2.0 * self.gasket_mm() + glass + 0.5 * press_thickness_mm
+    }
+
     /// Parses a project's TOML text, with the built-in system it names; unknown keys and wrong
     /// types are errors that name the key. A UTF-8 byte order mark before the text is skipped.
     /// A web file's path is taken relative to the working folder (see

@@ -543,7 +543,21 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
         hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
     }
-    if let Some(g) = t.panels.as_ref().and_then(|p| p.glazing.as_ref()) {
+    if let Some((p, g)) = t
+        .panels
+        .as_ref()
+        .and_then(|p| Some((p, p.glazing.as_ref()?)))
+    {
+        if let Some(screw) = &g.press_strip_screw {
+            let press = t
+                .lamellas
+                .g
+                .press_strip_section
+                .as_ref()
+                .and_then(|s| t.sections.get(s))
+                .map_or(0.0, |s| s.thickness_mm);
+            screw.check_length(press, 2.0 * g.gasket_thickness_mm + p.thickness_mm)?;
+        }
         hardware.extend(g.lines(&parts, t.hardware.spare_percent)?);
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));

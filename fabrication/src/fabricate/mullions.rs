@@ -85,16 +85,38 @@ pub(super) fn mullion_pieces(
             // Over a node joint the press strip clears the node bolt's head.
             let head_hole = joint::press_strip_hole_mm(t)
                 .filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
+            let nodes_mm: Vec<f64> = p.holes.iter().map(|h| h.x_mm).collect();
             match head_hole {
                 Some(d) => {
-                    let (id, y) = (p.id.clone(), 0.5 * ps.width_mm);
-                    for (k, h) in p.holes.iter_mut().enumerate() {
-                        h.id = format!("{id}-H{:02}", k + 1);
+                    for h in &mut p.holes {
                         h.diameter_mm = d;
-                        h.y_mm = y;
+                        h.y_mm = 0.5 * ps.width_mm;
                     }
                 }
                 None => p.holes.clear(),
+            }
+            // Screwed to the mullion between the glass edges, clear of the node bolts' heads.
+            if let Some(screw) = t
+                .panels
+                .as_ref()
+                .and_then(|g| g.glazing.as_ref())
+                .and_then(|g| g.press_strip_screw.as_ref())
+            {
+                let keep = joint::node_head_keep_mm(t) + 0.5 * screw.hole_mm();
+                for x in screw.places(len, &nodes_mm, keep) {
+                    p.holes.push(Hole {
+                        id: String::new(),
+                        x_mm: x,
+                        y_mm: 0.5 * ps.width_mm,
+                        diameter_mm: screw.hole_mm(),
+                        feature: crate::fixings::PRESS_SCREW.into(),
+                    });
+                }
+                p.holes.sort_by(|a, b| a.x_mm.total_cmp(&b.x_mm));
+            }
+            let id = p.id.clone();
+            for (k, h) in p.holes.iter_mut().enumerate() {
+                h.id = format!("{id}-H{:02}", k + 1);
             }
             parts.push(p);
         }

@@ -1,6 +1,6 @@
 //! The assembly in 3D (metres, Z up): every slat swept along its strip, blocks and spacers as
-//! boxes on the strips, bolts as prisms on the node axes, glass panels as thin plates on their
-//! web triangles. The exporters get triangle meshes grouped by family.
+//! boxes on the strips, bolts as prisms on the node axes, glass panels as their cut outlines
+//! on the web triangles they were developed from. The exporters get triangle meshes grouped by family.
 //!
 //! A slat occupies, at centre-curve parameter `t`, the cross-section
 //! `c + λ·r̂ + (d + e)·a` for `λ` across the strip's width range and `e` within ±thickness/2,
@@ -16,13 +16,12 @@ use lamella_core::Vec3;
 use lamella_core::strips::{FeatureKind, Strip};
 use serde_json::json;
 
-use crate::assembly::sweep::{
-    Hole3, Stretch, arc_table, hole_centre, orient_outward, push_quad, sweep,
-};
+use crate::assembly::sweep::{Hole3, Stretch, arc_table, hole_centre, sweep};
 use crate::fabricate::Fabrication;
 use crate::pipeline::StripSet;
 use crate::template::Template;
 
+mod glass;
 mod joint;
 mod single;
 use crate::assembly::solids::{cuboid, perpendicular, prism, shank_faces};
@@ -131,15 +130,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 } else {
                     1.0
                 };
-                let glass = t.panels.as_ref().map_or(0.0, |g| g.thickness_mm);
-                outward
-                    * (0.5
-                        * t.sections
-                            .get(&t.lamellas.g.section)
-                            .map_or(0.0, |s| s.thickness_mm)
-                        + glass
-                        + 0.5 * p.thickness_mm)
-                    * 1e-3
+                outward * t.press_strip_above_mullion_mm(p.thickness_mm) * 1e-3
             } else {
                 0.0
             };
@@ -418,58 +409,16 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             hw.push(m);
         }
     }
-    // Glass: each panel over its four web corners, as a thin plate along the web normal; on
-    // the mullions' outer faces when they lie on the joints.
-    let lift = t.g_outer_faces_mm().map_or(0.0, |f| {
-        (f[1] + 0.5 * t.panels.as_ref().map_or(0.0, |g| g.thickness_mm)) * 1e-3
-    });
-    let normals = if fab.panels.is_empty() {
-        Vec::new()
-    } else {
-        lamella_core::strips::web_normals(&set.web)
-    };
+    // Glass: each panel's cut outline mapped back onto the web triangles it was developed
+    // from, on its gasket over the mullions (see `glass`).
     for info in &fab.panels {
-        let pts: Vec<Vec3> = info
-            .corners
-            .iter()
-            .filter_map(|id| lamella_core::webjson::parse_node_id(id))
-            .filter_map(|(i, j)| {
-                let n = normals.get(i * set.web.cols() + j).copied().flatten()?;
-                set.web.position(i, j).map(|p| p + n * lift)
-            })
-            .collect();
-        if pts.len() != 4 {
-            continue;
-        }
         let Some(part) = fab.parts.iter().find(|p| p.id == info.id) else {
             continue;
         };
-        let mut m = mesh(&info.id, Finish::Glass, extras(part));
-        let n = (pts[2] - pts[0]).cross(&(pts[3] - pts[1])).normalize();
-        let h = 0.5 * part.thickness_mm * 1e-3;
-        for side in [-1.0, 1.0] {
-            let base = m.positions.len() as u32;
-            for p in &pts {
-                let q = p + n * (side * h);
-                m.positions.push([q.x, q.y, q.z]);
-                let nn = n * side;
-                m.normals.push([nn.x as f32, nn.y as f32, nn.z as f32]);
-            }
-            push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
+        if let Some(m) = glass::glass_mesh(info, part, mesh(&info.id, Finish::Glass, extras(part)))
+        {
+            glass.push(m);
         }
-        // Edges of the plate, so it is a closed solid.
-        for k in 0..4 {
-            let (p, q) = (pts[k], pts[(k + 1) % 4]);
-            let out = ((p + q) * 0.5 - (pts[0] + pts[1] + pts[2] + pts[3]) * 0.25).normalize();
-            let base = m.positions.len() as u32;
-            for v in [p - n * h, q - n * h, q + n * h, p + n * h] {
-                m.positions.push([v.x, v.y, v.z]);
-                m.normals.push([out.x as f32, out.y as f32, out.z as f32]);
-            }
-            push_quad(&mut m, [base, base + 1, base + 2, base + 3]);
-        }
-        orient_outward(&mut m);
-        glass.push(m);
     }
     groups_of(a_parts, g_parts, hw, glass)
 }

@@ -182,3 +182,100 @@ fn slat_meshes_hold_the_blank_volume() {
         assert!(checked > 50, "{name}: only {checked} slats checked");
     }
 }
+
+/// The facade's glass in 3D is the panel the glazier makes and leaves the nodes free: every
+/// plate encloses its DXF outline's area × the glass thickness within 0.1 %, every point of
+/// it (vertices and edge midpoints) stays at least the edge clearance less 1 mm off the node
+/// axes at its corners (the web normal through the lifted node), and plates of panels that
+/// share a web edge stay at least 20 mm apart (twice the 16 mm clearance, less the bend).
+#[test]
+fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
+    let t = crate::scenario::load_template("steel-glass-facade").expect("template");
+    let web = crate::pipeline::strip_web(&t).expect("web");
+    let set =
+        crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+    let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+    let clearance = t.panels.as_ref().expect("panels").edge_clearance_mm * 1e-3;
+    let normals = lamella_core::strips::web_normals(&set.web);
+    let lift = t.glass_mid_mm() * 1e-3;
+    let groups = assembly(&t, &set, &fab);
+    let plates: std::collections::HashMap<&str, &MeshPart> = groups
+        .iter()
+        .flat_map(|g| &g.parts)
+        .filter(|m| m.finish == Finish::Glass)
+        .map(|m| (m.name.as_str(), m))
+        .collect();
+    // The plate's points: vertices and the midpoints of its triangles' edges.
+    let points = |m: &MeshPart| -> Vec<Vec3> {
+        let p = |i: u32| Vec3::from(m.positions[i as usize]);
+        let mut out: Vec<Vec3> = m.positions.iter().map(|&q| Vec3::from(q)).collect();
+        for t in m.indices.chunks(3) {
+            for k in 0..3 {
+                out.push((p(t[k]) + p(t[(k + 1) % 3])) * 0.5);
+            }
+        }
+        out
+    };
+    let (mut judged, mut axes, mut worst_axis) = (0, 0, f64::INFINITY);
+    for info in &fab.panels {
+        let part = fab.parts.iter().find(|p| p.id == info.id).expect("part");
+        let m = plates.get(info.id.as_str()).expect("plate");
+        let area = crate::parts::polygon_area(&part.outline) * 1e-6;
+        let rel = mesh_volume(m).abs() / (area * part.thickness_mm * 1e-3) - 1.0;
+        assert!(rel.abs() < 1e-3, "{}: volume off by {rel:+.5}", info.id);
+        judged += 1;
+        let pts = points(m);
+        for id in &info.corners {
+            let (i, j) = lamella_core::webjson::parse_node_id(id).expect("node id");
+            let n = normals[i * set.web.cols() + j].expect("normal").normalize();
+            let c = set.web.position(i, j).expect("node") + n * lift;
+            let d = pts
+                .iter()
+                .map(|q| ((q - c) - n * (q - c).dot(&n)).norm())
+                .fold(f64::INFINITY, f64::min);
+            worst_axis = worst_axis.min(d);
+            assert!(
+                d > clearance - 1e-3,
+                "{}: {:.1} mm from the axis at node {id}",
+                info.id,
+                d * 1e3
+            );
+            axes += 1;
+        }
+    }
+    assert!(
+        judged > 100 && axes == 4 * judged,
+        "{judged} plates, {axes} axes"
+    );
+    // Neighbours: panels sharing two corner nodes.
+    let mut pairs = 0;
+    let mut worst_gap = f64::INFINITY;
+    for (k, a) in fab.panels.iter().enumerate() {
+        for b in &fab.panels[k + 1..] {
+            let shared = a.corners.iter().filter(|c| b.corners.contains(c)).count();
+            if shared < 2 {
+                continue;
+            }
+            let (pa, pb) = (points(plates[a.id.as_str()]), points(plates[b.id.as_str()]));
+            let gap = pa
+                .iter()
+                .flat_map(|p| pb.iter().map(move |q| (p - q).norm()))
+                .fold(f64::INFINITY, f64::min);
+            worst_gap = worst_gap.min(gap);
+            assert!(
+                gap > 0.020,
+                "{} and {}: {:.1} mm apart",
+                a.id,
+                b.id,
+                gap * 1e3
+            );
+            pairs += 1;
+        }
+    }
+    assert!(pairs > 100, "{pairs} neighbouring pairs");
+    eprintln!(
+        "{judged} plates, {axes} node axes (nearest {:.1} mm), {pairs} neighbours (nearest {:.1} mm)",
+        worst_axis * 1e3,
+        worst_gap * 1e3
+    );
+}

@@ -87,6 +87,12 @@ pub(super) fn panel_words(p: &Panels) -> Result<(), TemplateIssue> {
                 ));
             }
         }
+        if !(0.0..=30.0).contains(&g.gasket_thickness_mm) {
+            return Err(issue(
+                "panels.glazing.gasket_thickness_mm",
+                format!("{} mm must lie within 0–30 mm", g.gasket_thickness_mm),
+            ));
+        }
         if !(1..=8).contains(&g.setting_blocks_per_panel) {
             return Err(issue(
                 "panels.glazing.setting_blocks_per_panel",

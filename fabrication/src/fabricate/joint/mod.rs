@@ -50,10 +50,24 @@ pub const SEAT_SIDE_MM: f64 = 40.0;
 /// press strip's hole over it.
 pub const HEAD_CLEARANCE_MM: f64 = 1.0;
 
-/// Diameter (mm) of the press strip's hole over a node bolt's head and washer.
+/// Diameter (mm) of the press strip's hole over a node bolt's head and washer, where they
+/// reach it: the head stands on the mullion's outer face, the press strip over the gaskets
+/// and the glass.
 pub fn press_strip_hole_mm(t: &Template) -> Option<f64> {
+    let f = nut_and_washer(t.hardware.node_bolt.diameter_mm())?;
+    let under = 2.0 * t.gasket_mm() + t.panels.as_ref().map_or(0.0, |p| p.thickness_mm);
+    let head = f.washer_thickness_mm + f.head_height_mm;
+    (head + HEAD_CLEARANCE_MM > under).then_some(f.washer_outer_mm + 2.0 * HEAD_CLEARANCE_MM)
+}
+
+/// How far (mm) from a node bolt's axis the press strip's screws stay: the head's washer
+/// and its clearance (0 without a node joint).
+pub fn node_head_keep_mm(t: &Template) -> f64 {
+    if t.joint.is_none() {
+        return 0.0;
+    }
     nut_and_washer(t.hardware.node_bolt.diameter_mm())
-        .map(|f| f.washer_outer_mm + 2.0 * HEAD_CLEARANCE_MM)
+        .map_or(0.0, |f| 0.5 * f.washer_outer_mm + HEAD_CLEARANCE_MM)
 }
 
 /// A beam end at a node: which family, which way it leaves the node along the family's
@@ -481,7 +495,7 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
         ),
     ];
     // The head sits on its washer on the mullion's outer face, between the glass edges and
-    // under the press strip (which is drilled for it).
+    // under the press strip (drilled for it where the head reaches it).
     if let (true, Some(p)) = (t.lamellas.g.on_outer_face, &t.panels) {
         let f = nut_and_washer(hw.node_bolt.diameter_mm()).ok_or_else(|| {
             FabricationError::from(crate::BoltError::NoNutTable {
@@ -508,13 +522,13 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
             .and_then(|s| t.sections.get(s))
             .map_or(0.0, |s| s.thickness_mm);
         let head = f.washer_thickness_mm + f.head_height_mm;
-        if head > p.thickness_mm + press {
+        let room = p.thickness_mm + 2.0 * t.gasket_mm() + press;
+        if head > room {
             return Err(FabricationError::key(
                 "hardware.node_bolt",
                 format!(
                     "its head and washer ({head:.1} mm) stand higher than the \
-                 glass and the press strip over the mullion ({:.1} mm)",
-                    p.thickness_mm + press
+                 gaskets, the glass and the press strip over the mullion ({room:.1} mm)"
                 ),
             ));
         }
