@@ -378,6 +378,7 @@ fn joint_page(pg: &mut Page, t: &Template, jr: &lamella_fabrication::fabricate::
             ),
         );
     }
+    glazing_section(pg, t);
     let lines = [
         format!(
             "Scale 1:{JOINT_SCALE}. Red: the element's cut parts in its family's plane (ears {} x {} x {} mm, webs {} mm thick).",
@@ -404,6 +405,122 @@ fn joint_page(pg: &mut Page, t: &Template, jr: &lamella_fabrication::fabricate::
     ];
     for (r, line) in lines.iter().enumerate() {
         pg.text([15.0, 60.0 - 6.0 * r as f64], 3.2, Font::Sans, line);
+    }
+}
+
+/// Scale of the glazing section beside the node joint (1 : `GLAZING_SCALE`).
+const GLAZING_SCALE: f64 = 2.0;
+
+/// The glazing over a mullion at a node, in section across the mullion: the mullion, the
+/// node bolt's head and washer on it, the gaskets and glass either side of the gap between
+/// the glass edges, the press strip over them and its screw (drawn beside the node: the
+/// screws stay clear of the heads).
+fn glazing_section(pg: &mut Page, t: &Template) {
+    let (Some(f), Some(p)) = (t.g_outer_faces_mm(), &t.panels) else {
+        return;
+    };
+    let Some(press) = t
+        .lamellas
+        .g
+        .press_strip_section
+        .as_ref()
+        .and_then(|s| t.sections.get(s))
+    else {
+        return;
+    };
+    let mullion_w = t
+        .sections
+        .get(&t.lamellas.g.section)
+        .map_or(0.0, |s| s.width_mm);
+    let (k, origin) = (1.0 / GLAZING_SCALE, [350.0, 66.0]);
+    let at = |x: f64, z: f64| [origin[0] + x * k, origin[1] + (z - f[0]) * k];
+    let rect = |pg: &mut Page, x: [f64; 2], z: [f64; 2]| {
+        pg.polyline(
+            &[
+                at(x[0], z[0]),
+                at(x[1], z[0]),
+                at(x[1], z[1]),
+                at(x[0], z[1]),
+            ],
+            true,
+        );
+    };
+    let g = t.gasket_mm();
+    let (c, glass) = (p.edge_clearance_mm, p.thickness_mm);
+    let reach = 0.5 * mullion_w + 25.0;
+    pg.pen(GREY, 0.2);
+    rect(pg, [-0.5 * mullion_w, 0.5 * mullion_w], [f[0], f[1]]);
+    pg.pen(BLUE, 0.25);
+    for sign in [-1.0f64, 1.0] {
+        let x = [sign * c, sign * reach];
+        let x = [x[0].min(x[1]), x[0].max(x[1])];
+        rect(pg, x, [f[1] + g, f[1] + g + glass]);
+        if g > 0.0 {
+            let gx = [sign * c, sign * (c + 12.0)];
+            let gx = [gx[0].min(gx[1]), gx[0].max(gx[1])];
+            rect(pg, gx, [f[1], f[1] + g]);
+            rect(pg, gx, [f[1] + g + glass, f[1] + 2.0 * g + glass]);
+        }
+    }
+    let top = f[1] + 2.0 * g + glass;
+    pg.pen(GREY, 0.2);
+    rect(
+        pg,
+        [-0.5 * press.width_mm, 0.5 * press.width_mm],
+        [top, top + press.thickness_mm],
+    );
+    let head = lamella_fabrication::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm());
+    pg.pen(BLACK, 0.25);
+    if let Some(h) = head {
+        let r = 0.5 * h.washer_outer_mm;
+        rect(pg, [-r, r], [f[1], f[1] + h.washer_thickness_mm]);
+        let hr = 0.75 * t.hardware.node_bolt.diameter_mm();
+        rect(
+            pg,
+            [-hr, hr],
+            [
+                f[1] + h.washer_thickness_mm,
+                f[1] + h.washer_thickness_mm + h.head_height_mm,
+            ],
+        );
+    }
+    pg.line(at(0.0, f[0] - 5.0), at(0.0, top + press.thickness_mm + 5.0));
+    for (x, z, label) in [
+        (reach + 3.0, f[1] + g + 0.5 * glass - 1.0, "glass"),
+        (0.5 * press.width_mm + 3.0, top + 0.5 * press.thickness_mm - 1.0, "press strip"),
+        (0.5 * mullion_w + 3.0, f[1] + 2.0, "gasket"),
+        (0.5 * mullion_w + 3.0, 0.5 * (f[0] + f[1]), "mullion"),
+    ] {
+        pg.text(at(x, z), 2.0, Font::Sans, label);
+    }
+    let screw = p
+        .glazing
+        .as_ref()
+        .and_then(|g| g.press_strip_screw.as_ref());
+    let mut notes = vec![
+        format!("Glazing over a mullion at a node, in section, 1:{GLAZING_SCALE}:"),
+        format!(
+            "glass {} mm on {} mm gaskets both faces, its edges {} mm off the node axis;",
+            fmt_fixed(glass, 0),
+            fmt_fixed(g, 0),
+            fmt_fixed(c, 0)
+        ),
+        format!(
+            "the node bolt's head on its washer under the {} x {} mm press strip.",
+            fmt_fixed(press.width_mm, 0),
+            fmt_fixed(press.thickness_mm, 0)
+        ),
+    ];
+    if let Some(s) = screw {
+        notes.push(format!(
+            "Press strip screws {}, at most {} mm apart,",
+            s.designation,
+            fmt_fixed(s.spacing_mm, 0)
+        ));
+        notes.push("through the gap between the glass edges, clear of the node bolts.".into());
+    }
+    for (r, line) in notes.iter().enumerate() {
+        pg.text([245.0, 58.0 - 4.0 * r as f64], 2.5, Font::Sans, line);
     }
 }
 
