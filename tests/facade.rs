@@ -226,6 +226,14 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
             "differs from the node bolt",
         ),
         (without_joint, "need a [joint] table"),
+        (
+            base.replace("profile_wall_mm = 4.0", "profile_wall_mm = 25.0"),
+            "lamellas.g.crush_sleeve.profile_wall_mm",
+        ),
+        (
+            base.replace("inner_diameter_mm = 18.0", "inner_diameter_mm = 16.0"),
+            "lamellas.g.crush_sleeve.inner_diameter_mm",
+        ),
     ];
     for (text, fragment) in cases {
         assert_ne!(text, base, "{fragment}: the case changes nothing");
@@ -278,6 +286,32 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         );
     }
     assert!(segments.len() > 100, "{} segments", segments.len());
+    // Every node bolt through a hollow mullion clamps a crush sleeve between its walls, one
+    // per mullion hole (the cut list), 50 mm less two 4 mm walls long.
+    let mullion_holes: u64 = csv(&out, "cutlist.csv")
+        .iter()
+        .filter(|r| r["kind"] == "mullion")
+        .map(|r| {
+            r["quantity"].parse::<u64>().expect("quantity")
+                * r["holes_at_mm"].split_whitespace().count() as u64
+        })
+        .sum();
+    let node_bolts = u64::from(hardware_count(&out, "node bolt"));
+    assert!(node_bolts > 100);
+    assert_eq!(mullion_holes, node_bolts);
+    assert_eq!(
+        u64::from(hardware_count(&out, "mullion crush sleeve")),
+        node_bolts
+    );
+    let sleeve = csv(&out, "hardware.csv")
+        .into_iter()
+        .find(|r| r["item"] == "mullion crush sleeve")
+        .expect("sleeve line");
+    assert!(
+        sleeve["designation"].ends_with(", 42 mm long"),
+        "{}",
+        sleeve["designation"]
+    );
     // Node, joint and spacer bolts.
     assert_eq!(common::shop::bolts_clamp(&out, 2.0), 3);
     let sheets = std::fs::read_dir(out.join("sheets"))

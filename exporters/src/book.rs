@@ -487,7 +487,11 @@ fn glazing_section(pg: &mut Page, t: &Template) {
     pg.line(at(0.0, f[0] - 5.0), at(0.0, top + press.thickness_mm + 5.0));
     for (x, z, label) in [
         (reach + 3.0, f[1] + g + 0.5 * glass - 1.0, "glass"),
-        (0.5 * press.width_mm + 3.0, top + 0.5 * press.thickness_mm - 1.0, "press strip"),
+        (
+            0.5 * press.width_mm + 3.0,
+            top + 0.5 * press.thickness_mm - 1.0,
+            "press strip",
+        ),
         (0.5 * mullion_w + 3.0, f[1] + 2.0, "gasket"),
         (0.5 * mullion_w + 3.0, 0.5 * (f[0] + f[1]), "mullion"),
     ] {

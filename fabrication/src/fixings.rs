@@ -212,6 +212,101 @@ impl Glazing {
     }
 }
 
+/// `[lamellas.g.crush_sleeve]`: the tube a bolt through a hollow G profile passes in.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CrushSleeve {
+    /// The tube's designation (material, diameter, wall).
+    pub designation: String,
+    /// Its outer and inner diameters (mm).
+    pub outer_diameter_mm: f64,
+    pub inner_diameter_mm: f64,
+    /// The hollow profile's wall thickness (mm): the sleeve fills the profile's depth between
+    /// its two walls.
+    pub profile_wall_mm: f64,
+}
+
+impl CrushSleeve {
+    /// The sleeve's length (mm) in a profile `depth_mm` deep, after checking that it fits
+    /// the profile (`width_mm` wide) and passes a bolt of diameter `bolt_mm`.
+    pub fn length_mm(
+        &self,
+        depth_mm: f64,
+        width_mm: f64,
+        bolt_mm: f64,
+    ) -> Result<f64, FabricationError> {
+        let key = |k: &str| format!("lamellas.g.crush_sleeve.{k}");
+        let length = depth_mm - 2.0 * self.profile_wall_mm;
+        if !(self.profile_wall_mm > 0.0 && length > 0.0) {
+            return Err(FabricationError::key(
+                key("profile_wall_mm"),
+                format!(
+                    "{} mm walls leave no room in a {depth_mm} mm profile",
+                    self.profile_wall_mm
+                ),
+            ));
+        }
+        if !(self.outer_diameter_mm <= width_mm - 2.0 * self.profile_wall_mm) {
+            return Err(FabricationError::key(
+                key("outer_diameter_mm"),
+                format!(
+                    "{} mm does not fit between the walls of a {width_mm} mm profile",
+                    self.outer_diameter_mm
+                ),
+            ));
+        }
+        if !(self.inner_diameter_mm >= bolt_mm + 0.5
+            && self.inner_diameter_mm < self.outer_diameter_mm)
+        {
+            return Err(FabricationError::key(
+                key("inner_diameter_mm"),
+                format!(
+                    "{} mm must pass the M{bolt_mm} bolt (at least {} mm) and be less than the \
+                     outer diameter",
+                    self.inner_diameter_mm,
+                    bolt_mm + 0.5
+                ),
+            ));
+        }
+        Ok(length)
+    }
+}
+
+/// The crush sleeves of `parts`: one in a hollow G profile (section `g_sec`) at every bolt
+/// through it (the mullions' holes), when the system has them.
+pub fn crush_sleeves(
+    t: &crate::template::Template,
+    g_sec: &crate::template::Section,
+    parts: &[Part],
+) -> Result<Option<HardwareLine>, FabricationError> {
+    let Some(sleeve) = &t.lamellas.g.crush_sleeve else {
+        return Ok(None);
+    };
+    let length = sleeve.length_mm(
+        g_sec.thickness_mm,
+        g_sec.width_mm,
+        t.hardware.node_bolt.diameter_mm(),
+    )?;
+    let count = parts
+        .iter()
+        .filter(|p| p.kind == PartKind::Mullion)
+        .map(|p| u32::try_from(p.holes.len()).ok()?.checked_mul(p.quantity))
+        .try_fold(0u32, |acc, n| acc.checked_add(n?))
+        .ok_or_else(|| FabricationError::CountOverflow {
+            what: "crush sleeve".into(),
+        })?;
+    let r = (length * 10.0).round() / 10.0;
+    Ok(Some(HardwareLine {
+        item: "mullion crush sleeve".into(),
+        designation: format!("{}, {r} mm long", sleeve.designation),
+        count,
+        spare: spare(count, t.hardware.spare_percent)?,
+        // The length column is a bolt's; the sleeve's is in its designation.
+        length_mm: None,
+        grip_mm: None,
+    }))
+}
+
 /// The feature name of a press strip's screw holes.
 pub const PRESS_SCREW: &str = "press strip screw";
 

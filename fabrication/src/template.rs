@@ -268,6 +268,10 @@ pub struct GLamellas {
     /// node joints) instead of on the web surface between the A levels.
     #[serde(default)]
     pub on_outer_face: bool,
+    /// A tube inside a hollow G profile around each bolt through it, so that the bolt clamps
+    /// the tube and not the profile's walls (facade mullions).
+    #[serde(default)]
+    pub crush_sleeve: Option<crate::fixings::CrushSleeve>,
 }
 
 /// The hinged node joint of segmented double A beams, in millimetres: three steel elements

@@ -543,6 +543,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
         hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
     }
+    hardware.extend(crate::fixings::crush_sleeves(t, g_sec, &parts)?);
     if let Some((p, g)) = t
         .panels
         .as_ref()
