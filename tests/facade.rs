@@ -91,7 +91,8 @@ fn facade_build_counts_match_the_topology() {
     {
         let len: f64 = r["length_mm"].parse().expect("length");
         assert!(len <= 6000.0, "{}: {len} mm", r["id"]);
-        // Each hole's diameter beside its position: Ø18 for the M16 node bolts.
+        // Each hole's diameter beside its position: Ø18 for the M16 node bolts, Ø5.0 for the
+        // press strip screws' M6 threads.
         let diameters: Vec<&str> = r["hole_diameters_mm"].split_whitespace().collect();
         assert_eq!(
             diameters.len(),
@@ -100,11 +101,15 @@ fn facade_build_counts_match_the_topology() {
             r["id"]
         );
         assert!(
-            diameters.iter().all(|d| *d == "18.0"),
+            diameters.iter().all(|d| *d == "18.0" || *d == "5.0"),
             "{}: {diameters:?}",
             r["id"]
         );
-        for x in r["holes_at_mm"].split_whitespace() {
+        for (x, _) in r["holes_at_mm"]
+            .split_whitespace()
+            .zip(&diameters)
+            .filter(|(_, d)| **d == "18.0")
+        {
             let x: f64 = x.parse().expect("hole");
             assert!(
                 x >= 1.2 * 18.0 && x <= len - 1.2 * 18.0,
@@ -288,14 +293,25 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
     assert!(segments.len() > 100, "{} segments", segments.len());
     // Every node bolt through a hollow mullion clamps a crush sleeve between its walls, one
     // per mullion hole (the cut list), 50 mm less two 4 mm walls long.
-    let mullion_holes: u64 = csv(&out, "cutlist.csv")
-        .iter()
-        .filter(|r| r["kind"] == "mullion")
-        .map(|r| {
-            r["quantity"].parse::<u64>().expect("quantity")
-                * r["holes_at_mm"].split_whitespace().count() as u64
-        })
-        .sum();
+    let mullion_holes = |d: &str| -> u64 {
+        csv(&out, "cutlist.csv")
+            .iter()
+            .filter(|r| r["kind"] == "mullion")
+            .map(|r| {
+                r["quantity"].parse::<u64>().expect("quantity")
+                    * r["hole_diameters_mm"]
+                        .split_whitespace()
+                        .filter(|v| *v == d)
+                        .count() as u64
+            })
+            .sum()
+    };
+    // The press strip screws' threads, tapped Ø5.0 for M6 in the mullion.
+    assert_eq!(
+        mullion_holes("5.0"),
+        u64::from(hardware_count(&out, "press strip screw"))
+    );
+    let mullion_holes = mullion_holes("18.0");
     let node_bolts = u64::from(hardware_count(&out, "node bolt"));
     assert!(node_bolts > 100);
     assert_eq!(mullion_holes, node_bolts);
@@ -445,8 +461,9 @@ fn facade_glass_can_be_ordered_and_labelled() {
 
 /// Every press strip is screwed down: its holes (the cut list) are the press strip screws of
 /// hardware.csv one for one, at most 300 mm apart and from the strip's ends, each clear of
-/// the node bolts' heads under it (the mullion's holes at the same place of the bar: a
-/// Ø30 washer and 1 mm, plus the screw's own hole), and the screw is long enough for the
+/// the node bolts' heads under it (the mullion's Ø18 holes at the same place of the bar: a
+/// Ø30 washer and 10 mm for the screw's head and a driver), each over a thread tapped in the
+/// mullion (its Ø5.0 holes at the same places), and the screw is long enough for the
 /// 6 mm strip, the 5 + 12 + 5 mm glazing and 1.5 × 6 mm in the mullion.
 #[test]
 fn facade_press_strips_are_screwed_down() {
@@ -457,10 +474,22 @@ fn facade_press_strips_are_screwed_down() {
             .map(|v| v.parse().expect("number"))
             .collect()
     };
-    let mullion_holes: std::collections::BTreeMap<String, Vec<f64>> = rows
+    // Node bolts: the mullion's Ø18 holes; its Ø5.0 holes are the screws' threads, at the
+    // press strip's holes.
+    let mullion_holes: std::collections::BTreeMap<String, (Vec<f64>, Vec<f64>)> = rows
         .iter()
         .filter(|r| r["kind"] == "mullion")
-        .map(|r| (r["id"].replace("-m", "-p"), floats(&r["holes_at_mm"])))
+        .map(|r| {
+            let (at, d) = (floats(&r["holes_at_mm"]), floats(&r["hole_diameters_mm"]));
+            let of = |want: f64| -> Vec<f64> {
+                at.iter()
+                    .zip(&d)
+                    .filter(|(_, dd)| **dd == want)
+                    .map(|(x, _)| *x)
+                    .collect()
+            };
+            (r["id"].replace("-m", "-p"), (of(18.0), of(5.0)))
+        })
         .collect();
     let (mut holes, mut strips) = (0u64, 0);
     for r in rows.iter().filter(|r| r["kind"] == "press strip") {
@@ -482,10 +511,12 @@ fn facade_press_strips_are_screwed_down() {
                 w[1] - w[0]
             );
         }
-        for n in &mullion_holes[id] {
+        let (nodes, threads) = &mullion_holes[id];
+        assert_eq!(threads, &at, "{id}: threads in the mullion");
+        for n in nodes {
             for x in &at {
                 assert!(
-                    (x - n).abs() >= 15.0 + 1.0 + 3.3 - 1e-6,
+                    (x - n).abs() >= 15.0 + 10.0 - 1e-6,
                     "{id}: screw at {x} over the node bolt at {n}"
                 );
             }

@@ -209,17 +209,24 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
         }
         out.push(stage(
             "Lay the mullions (G) on the seat plates of the joints; at each node replace \
-             the pin by the node bolt, from the mullion's outer face through mullion, ears \
-             and sleeves"
+             the pin by the node bolt, from the mullion's outer face through the crush \
+             sleeve, mullion, ears and sleeves"
                 .into(),
             of("G"),
         ));
         out.push(stage(
-            "Set the glass panels on the mullions, fix them with the press strips and \
-             tighten the node bolts"
+            "Check every node against nodes.csv, then tighten every bolt: the press strips \
+             will cover the node bolts' heads"
                 .into(),
             Vec::new(),
         ));
+        out.push(stage(
+            "Set the glass panels on their gaskets on the mullions and screw the press \
+             strips down over them"
+                .into(),
+            Vec::new(),
+        ));
+        return out;
     } else {
         if !fab.blocks.is_empty() {
             out.push(stage(

@@ -65,6 +65,10 @@ pub struct PressScrew {
     /// diameter, d + 0.6 mm for M6).
     #[serde(default)]
     pub hole_diameter_mm: Option<f64>,
+    /// The tap drill of the thread in the mullion (mm, default the thread's diameter less
+    /// its coarse pitch, 5.0 for M6).
+    #[serde(default)]
+    pub tap_drill_mm: Option<f64>,
 }
 
 /// Distance of a press strip's end screws from its ends (mm).
@@ -77,6 +81,36 @@ impl PressScrew {
     /// The clearance hole in the press strip (mm).
     pub fn hole_mm(&self) -> f64 {
         self.hole_diameter_mm.unwrap_or(self.diameter_mm + 0.6)
+    }
+
+    /// The tap drill (mm) of the thread the screw takes in the mullion.
+    pub fn tap_drill_mm(&self) -> Result<f64, FabricationError> {
+        if let Some(d) = self.tap_drill_mm {
+            return Ok(d);
+        }
+        // ISO 261 coarse pitches.
+        const COARSE: [(f64, f64); 7] = [
+            (3.0, 0.5),
+            (4.0, 0.7),
+            (5.0, 0.8),
+            (6.0, 1.0),
+            (8.0, 1.25),
+            (10.0, 1.5),
+            (12.0, 1.75),
+        ];
+        COARSE
+            .iter()
+            .find(|(d, _)| (d - self.diameter_mm).abs() < 1e-9)
+            .map(|(d, p)| d - p)
+            .ok_or_else(|| {
+                FabricationError::key(
+                    "panels.glazing.press_strip_screw.tap_drill_mm",
+                    format!(
+                        "state the tap drill for a {} mm thread (M3-M12 are known)",
+                        self.diameter_mm
+                    ),
+                )
+            })
     }
 
     /// `Ok` when the screw passes the press strip (`press_mm`) and the glazing under it
@@ -290,7 +324,14 @@ pub fn crush_sleeves(
     let count = parts
         .iter()
         .filter(|p| p.kind == PartKind::Mullion)
-        .map(|p| u32::try_from(p.holes.len()).ok()?.checked_mul(p.quantity))
+        .map(|p| {
+            let n = p
+                .holes
+                .iter()
+                .filter(|h| h.feature != PRESS_SCREW_TAPPED)
+                .count();
+            u32::try_from(n).ok()?.checked_mul(p.quantity)
+        })
         .try_fold(0u32, |acc, n| acc.checked_add(n?))
         .ok_or_else(|| FabricationError::CountOverflow {
             what: "crush sleeve".into(),
@@ -309,6 +350,8 @@ pub fn crush_sleeves(
 
 /// The feature name of a press strip's screw holes.
 pub const PRESS_SCREW: &str = "press strip screw";
+/// The feature name of the tapped holes in a mullion that take the press strip's screws.
+pub const PRESS_SCREW_TAPPED: &str = "press strip screw thread";
 
 /// Cover (mm) a screw leaves at the far slat's outer face.
 pub const SCREW_COVER_MM: f64 = 2.0;

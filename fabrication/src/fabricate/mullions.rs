@@ -67,7 +67,37 @@ pub(super) fn mullion_pieces(
                 feature: f.node.clone(),
             });
         }
-        parts.push(m.clone());
+        let strip_part = m.clone();
+        // The press strip's screws go into threads tapped in the mullion at the same places.
+        let screw = t
+            .panels
+            .as_ref()
+            .and_then(|g| g.glazing.as_ref())
+            .and_then(|g| g.press_strip_screw.as_ref())
+            .filter(|_| t.lamellas.g.press_strip_section.is_some());
+        let nodes_mm: Vec<f64> = m.holes.iter().map(|h| h.x_mm).collect();
+        let screws_mm = match screw {
+            Some(sc) => sc.places(len, &nodes_mm, joint::node_head_keep_mm(t)),
+            None => Vec::new(),
+        };
+        if let Some(sc) = screw {
+            let tap = sc.tap_drill_mm()?;
+            for &x in &screws_mm {
+                m.holes.push(Hole {
+                    id: String::new(),
+                    x_mm: x,
+                    y_mm: 0.5 * slat.width_mm,
+                    diameter_mm: tap,
+                    feature: crate::fixings::PRESS_SCREW_TAPPED.into(),
+                });
+            }
+            m.holes.sort_by(|a, b| a.x_mm.total_cmp(&b.x_mm));
+            for (k, h) in m.holes.iter_mut().enumerate() {
+                h.id = format!("{id}-H{:02}", k + 1);
+            }
+        }
+        parts.push(m);
+        let m = strip_part;
         if let Some(ps) = &t.lamellas.g.press_strip_section {
             let ps = t
                 .sections
@@ -85,7 +115,6 @@ pub(super) fn mullion_pieces(
             // Over a node joint the press strip clears the node bolt's head.
             let head_hole = joint::press_strip_hole_mm(t)
                 .filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
-            let nodes_mm: Vec<f64> = p.holes.iter().map(|h| h.x_mm).collect();
             match head_hole {
                 Some(d) => {
                     for h in &mut p.holes {
@@ -96,14 +125,8 @@ pub(super) fn mullion_pieces(
                 None => p.holes.clear(),
             }
             // Screwed to the mullion between the glass edges, clear of the node bolts' heads.
-            if let Some(screw) = t
-                .panels
-                .as_ref()
-                .and_then(|g| g.glazing.as_ref())
-                .and_then(|g| g.press_strip_screw.as_ref())
-            {
-                let keep = joint::node_head_keep_mm(t) + 0.5 * screw.hole_mm();
-                for x in screw.places(len, &nodes_mm, keep) {
+            if let Some(screw) = screw {
+                for &x in &screws_mm {
                     p.holes.push(Hole {
                         id: String::new(),
                         x_mm: x,

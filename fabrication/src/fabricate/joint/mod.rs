@@ -60,14 +60,18 @@ pub fn press_strip_hole_mm(t: &Template) -> Option<f64> {
     (head + HEAD_CLEARANCE_MM > under).then_some(f.washer_outer_mm + 2.0 * HEAD_CLEARANCE_MM)
 }
 
-/// How far (mm) from a node bolt's axis the press strip's screws stay: the head's washer
-/// and its clearance (0 without a node joint).
+/// Room (mm) from the edge of a node bolt's washer to a press strip screw's axis: the
+/// screw's head and its isolating washer, and a driver beside the bolt head.
+pub const SCREW_CLEAR_OF_WASHER_MM: f64 = 10.0;
+
+/// How far (mm) from a node bolt's axis the press strip's screws stay: the washer's radius
+/// and [`SCREW_CLEAR_OF_WASHER_MM`] (0 without a node joint).
 pub fn node_head_keep_mm(t: &Template) -> f64 {
     if t.joint.is_none() {
         return 0.0;
     }
     nut_and_washer(t.hardware.node_bolt.diameter_mm())
-        .map_or(0.0, |f| 0.5 * f.washer_outer_mm + HEAD_CLEARANCE_MM)
+        .map_or(0.0, |f| 0.5 * f.washer_outer_mm + SCREW_CLEAR_OF_WASHER_MM)
 }
 
 /// A beam end at a node: which family, which way it leaves the node along the family's
