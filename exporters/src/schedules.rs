@@ -226,6 +226,11 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                     .map(|h| f(h.diameter_mm, 1))
                     .collect::<Vec<_>>()
                     .join(" "),
+                p.holes
+                    .iter()
+                    .map(|h| f(h.y_mm - 0.5 * p.width_mm, 1))
+                    .collect::<Vec<_>>()
+                    .join(" "),
             ]
         })
         .collect();
@@ -241,6 +246,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "end_angle_end_deg",
             "holes_at_mm",
             "hole_diameters_mm",
+            "hole_offsets_mm",
         ],
         &cut_rows,
     );

@@ -272,6 +272,13 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     let beams = beams::Beams::new(t, set, hole_d, label_h, &beam_holes);
     let mut side_overhangs: Vec<f64> = Vec::new();
     let mut splice_count = 0u32;
+    // Node bolts on their hinge axes, for the mullion holes (node ID → node and axis).
+    let axes: std::collections::BTreeMap<&str, (lamella_core::Vec3, lamella_core::Vec3)> =
+        joint_report
+            .iter()
+            .flat_map(|jr| &jr.joints)
+            .map(|j| (j.node.as_str(), (j.position, j.axis)))
+            .collect();
     for slat in &set.slats {
         let is_a = slat.role.is_a();
         let is_edge = slat.role.edge;
@@ -290,7 +297,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             (g_sec.material.clone(), G_OVERHANG_MM)
         };
         if !is_a && a.segment_at_nodes {
-            mullions::mullion_pieces(t, slat, g_sec, hole_d, &mut parts)?;
+            let strip = set.strips.iter().find(|s| s.id == slat.strip);
+            mullions::mullion_pieces(t, (slat, strip), g_sec, hole_d, &axes, &mut parts)?;
             continue;
         }
         let g_hole_d = if is_edge {

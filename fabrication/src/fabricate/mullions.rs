@@ -1,20 +1,73 @@
 //! The facade's geodesic mullions and press strips: cut-list pieces from aluminium bars.
 
+use std::collections::BTreeMap;
+
 use crate::parts::{Grain, Hole, Part, PartKind, rectangle};
-use crate::slats::Slat;
+use crate::slats::{Slat, slat_arc_length};
+use lamella_core::Vec3;
+use lamella_core::strips::Strip;
 
 use super::pieces::{slat_part, split_points, usable_length};
 use super::{G_OVERHANG_MM, joint};
 use crate::FabricationError;
 use crate::template::{Section, Template};
 
+/// Where the node bolt at a feature of mullion slat `slat` crosses it: the shift along the
+/// slat (mm, from the feature's place at the web node) and the place across its width (mm
+/// from its centre line). The bolt runs on the node's hinge axis `axis` through `node` (up
+/// to a few degrees off the web normal), and the mullion lies well off the web (on the
+/// joints), so the crossing is up to several millimetres from the web node's place: found
+/// by Newton on the curve parameter until the axis meets the mullion's mid-plane on the
+/// section square to its centre line there.
+fn node_bolt_crossing(
+    strip: &Strip,
+    slat: &Slat,
+    t_node: f64,
+    (node, axis): (Vec3, Vec3),
+) -> Option<(f64, f64)> {
+    let d = slat.offset_mm * 1e-3;
+    let at = |t: f64| -> Option<(Vec3, f64, f64)> {
+        let f = strip.side_frame(t)?;
+        let centre = f.point + f.across * d;
+        let along_axis = axis.dot(&f.across);
+        if along_axis.abs() < 1e-6 {
+            return None;
+        }
+        let q = node + axis * ((centre - node).dot(&f.across) / along_axis);
+        Some((
+            centre,
+            (q - centre).dot(&f.t),
+            (q - centre).dot(&f.width_dir),
+        ))
+    };
+    let mut t = t_node;
+    for _ in 0..30 {
+        let (c0, e, _) = at(t)?;
+        if e.abs() < 1e-10 {
+            break;
+        }
+        // Metres of the mullion's centre line per unit parameter, by a short difference.
+        let h = 1e-6 * (1.0 + t.abs());
+        let (c1, _, _) = at(t + h)?;
+        let speed = (c1 - c0).norm() / h;
+        if !(speed > 0.0) {
+            return None;
+        }
+        t += e / speed;
+    }
+    let (_, e, across) = at(t)?;
+    (e.abs() < 1e-8).then(|| (1e3 * slat_arc_length(strip, d, t_node, t), 1e3 * across))
+}
+
 /// The mullion pieces of G slat `slat` (section `g_sec`, holes of diameter `hole_d` at its
-/// nodes) and the press strips over them, pushed onto `parts`.
+/// nodes, where the node bolts of `axes` (node ID → node and hinge axis) cross it) and the
+/// press strips over them, pushed onto `parts`.
 pub(super) fn mullion_pieces(
     t: &Template,
-    slat: &Slat,
+    (slat, strip): (&Slat, Option<&Strip>),
     g_sec: &Section,
     hole_d: f64,
+    axes: &BTreeMap<&str, (Vec3, Vec3)>,
     parts: &mut Vec<Part>,
 ) -> Result<(), FabricationError> {
     // Facade mullions and press strips: cut list pieces as long as the bar allows,
@@ -59,10 +112,14 @@ pub(super) fn mullion_pieces(
         m.span_s_mm = Some([s0, s1]);
         let inside = slat.features.iter().filter(|f| f.s_mm > s0 && f.s_mm < s1);
         for (h, f) in inside.enumerate() {
+            let (ds, dy) = strip
+                .zip(axes.get(f.node.as_str()))
+                .and_then(|(st, &a)| node_bolt_crossing(st, slat, f.t, a))
+                .unwrap_or((0.0, 0.0));
             m.holes.push(Hole {
                 id: format!("{id}-H{:02}", h + 1),
-                x_mm: f.s_mm - s0,
-                y_mm: 0.5 * slat.width_mm,
+                x_mm: f.s_mm - s0 + ds,
+                y_mm: 0.5 * slat.width_mm + dy,
                 diameter_mm: hole_d,
                 feature: f.node.clone(),
             });

@@ -279,3 +279,56 @@ fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
         worst_gap * 1e3
     );
 }
+
+/// Every mullion hole at a node sits where that node's bolt crosses the mullion: its centre
+/// on the mullion's mid-plane in the assembly (from the hole's place along and across the
+/// bar) lies within 0.05 mm of the hinge axis through the node, at all 200 nodes. (At the
+/// web node's own place they were up to 5 mm off: the mullion lies ~130 mm off the web and
+/// the axis leans up to ~2.3° from the web normal.)
+#[test]
+fn mullion_holes_lie_on_the_node_bolt_axes() {
+    let t = crate::scenario::load_template("steel-glass-facade").expect("template");
+    let web = crate::pipeline::strip_web(&t).expect("web");
+    let set =
+        crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+    let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+    let joints = &fab.joint.as_ref().expect("joint").joints;
+    let (mut judged, mut worst) = (0, 0.0f64);
+    for p in fab.parts.iter().filter(|p| p.kind == PartKind::Mullion) {
+        let strip_id = p.id.rsplit_once("-m").expect("piece").0;
+        let slat = set
+            .slats
+            .iter()
+            .find(|s| s.strip == strip_id)
+            .expect("slat");
+        let strip = set.strips.iter().find(|s| s.id == strip_id).expect("strip");
+        let table = arc_table(strip, slat);
+        for h in p.holes.iter().filter(|h| h.diameter_mm > 10.0) {
+            let j = joints.iter().find(|j| j.node == h.feature).expect("joint");
+            let (c, _) = hole_centre(
+                strip,
+                &table,
+                (h.x_mm - p.datum_x_mm) * 1e-3,
+                (h.y_mm - 0.5 * p.width_mm) * 1e-3,
+                slat.offset_mm * 1e-3,
+            )
+            .expect("frame");
+            let v = c - j.position;
+            let off = (v - j.axis * v.dot(&j.axis)).norm();
+            worst = worst.max(off);
+            assert!(
+                off < 5e-5,
+                "{} {}: {:.3} mm off the axis",
+                p.id,
+                h.feature,
+                off * 1e3
+            );
+            judged += 1;
+        }
+    }
+    assert_eq!(judged, 200, "mullion node holes");
+    eprintln!(
+        "{judged} mullion holes, worst {:.4} mm off their axes",
+        worst * 1e3
+    );
+}
