@@ -175,8 +175,9 @@ pub(super) fn mullion_pieces(
             match head_hole {
                 Some(d) => {
                     for h in &mut p.holes {
+                        // Over the node bolt, as far off the centre line as the mullion's hole.
                         h.diameter_mm = d;
-                        h.y_mm = 0.5 * ps.width_mm;
+                        h.y_mm = 0.5 * ps.width_mm + (h.y_mm - 0.5 * slat.width_mm);
                     }
                 }
                 None => p.holes.clear(),
