@@ -525,6 +525,15 @@ impl Template {
         Some([base, base + g])
     }
 
+    /// The press strip's section over the G lamellas, if the system has one.
+    pub fn press_strip(&self) -> Option<&Section> {
+        self.lamellas
+            .g
+            .press_strip_section
+            .as_ref()
+            .and_then(|s| self.sections.get(s))
+    }
+
     /// The glazing's gasket thickness (mm; 0 without panels or a stated gasket).
     pub fn gasket_mm(&self) -> f64 {
         self.panels

@@ -558,13 +558,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         .and_then(|p| Some((p, p.glazing.as_ref()?)))
     {
         if let Some(screw) = &g.press_strip_screw {
-            let press = t
-                .lamellas
-                .g
-                .press_strip_section
-                .as_ref()
-                .and_then(|s| t.sections.get(s))
-                .map_or(0.0, |s| s.thickness_mm);
+            let press = t.press_strip().map_or(0.0, |s| s.thickness_mm);
             screw.check_length(press, 2.0 * g.gasket_thickness_mm + p.thickness_mm)?;
         }
         hardware.extend(g.lines(&parts, t.hardware.spare_percent)?);

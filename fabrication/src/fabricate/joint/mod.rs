@@ -518,13 +518,7 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
                 ),
             ));
         }
-        let press = t
-            .lamellas
-            .g
-            .press_strip_section
-            .as_ref()
-            .and_then(|s| t.sections.get(s))
-            .map_or(0.0, |s| s.thickness_mm);
+        let press = t.press_strip().map_or(0.0, |s| s.thickness_mm);
         let head = f.washer_thickness_mm + f.head_height_mm;
         let room = p.thickness_mm + 2.0 * t.gasket_mm() + press;
         if head > room {
