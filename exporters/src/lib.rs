@@ -29,6 +29,7 @@ pub mod erection;
 pub use lamella_fabrication::font;
 pub mod glass;
 pub mod gltf;
+mod joint_page;
 pub mod pdf;
 pub mod saddles;
 pub mod schedules;
