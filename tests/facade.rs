@@ -401,8 +401,18 @@ fn facade_glass_can_be_ordered_and_labelled() {
         // No corner of a cut outline under 25°: the panel's sharper ones are clipped, each by
         // a 10 mm edge (two corners where there was one), and the order says how many.
         assert!(sharpest >= 25.0, "{id}: a {sharpest}° corner left to chip");
+        // Corners: where the outline turns by more than 10° (the long sides are developed
+        // mullions, bowed by a few millimetres through many points).
+        let corners = (0..n)
+            .filter(|&k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+                let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+                turn.abs().to_degrees() > 10.0
+            })
+            .count();
         if o["clip_corner"] == "no" {
-            assert_eq!(n, 4, "{id}");
+            assert_eq!(corners, 4, "{id}");
             assert!(
                 (listed - sharpest).abs() <= 0.051,
                 "{id}: {listed} vs {sharpest}"
@@ -414,7 +424,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
                 .and_then(|k| k.parse().ok())
                 .unwrap_or_else(|| panic!("{id}: {}", o["clip_corner"]));
             assert!(listed < 25.0, "{id}: clipped at {listed}°");
-            assert_eq!(n, 4 + cut, "{id}: {cut} corner(s) clipped");
+            assert_eq!(corners, 4 + cut, "{id}: {cut} corner(s) clipped");
             let short = (0..n)
                 .map(|k| {
                     let (a, b) = (outline[k], outline[(k + 1) % n]);

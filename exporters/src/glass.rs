@@ -57,6 +57,7 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
                     (n, _) => format!("clipped {n} x {} mm", fmt_fixed(spec.corner_clip_mm, 0)),
                 },
                 fmt_fixed(p.bend_radius_m, 2),
+                fmt_fixed(p.edge_bow_mm, 1),
             ]
         })
         .collect();
@@ -74,6 +75,7 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
             "min_corner_deg",
             "clip_corner",
             "bend_radius_m",
+            "edge_bow_mm",
         ],
         &rows,
     )

@@ -184,7 +184,11 @@ fn slat_meshes_hold_the_blank_volume() {
 }
 
 /// The facade's glass in 3D is the panel the glazier makes and leaves the nodes free: every
-/// plate encloses its DXF outline's area × the glass thickness within 0.1 %, every point of
+/// plate encloses its DXF outline's area × the glass thickness within 0.3 % (the panels are
+/// twisted as well as bent, and the ruled model between the mullions is not developable: the
+/// flat sheet keeps the mullion sides' lengths and takes the rest in the least-squares sense,
+/// so the bent area falls short of it by ~0.1 % typically and 0.22 % on the acute, clipped
+/// panels), every point of
 /// it (vertices and edge midpoints) stays at least the edge clearance less 1 mm off the node
 /// axes at its corners (the web normal through the lifted node), and plates of panels that
 /// share a web edge stay at least 20 mm apart (twice the 16 mm clearance, less the bend).
@@ -217,12 +221,21 @@ fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
         out
     };
     let (mut judged, mut axes, mut worst_axis) = (0, 0, f64::INFINITY);
+    let (mut worst_volume, mut worst_strain): (f64, f64) = (0.0, 0.0);
     for info in &fab.panels {
         let part = fab.parts.iter().find(|p| p.id == info.id).expect("part");
         let m = plates.get(info.id.as_str()).expect("plate");
         let area = crate::parts::polygon_area(&part.outline) * 1e-6;
         let rel = mesh_volume(m).abs() / (area * part.thickness_mm * 1e-3) - 1.0;
-        assert!(rel.abs() < 1e-3, "{}: volume off by {rel:+.5}", info.id);
+        assert!(rel.abs() < 3e-3, "{}: volume off by {rel:+.5}", info.id);
+        assert!(
+            info.in_plane_strain < 2e-3,
+            "{}: strain {}",
+            info.id,
+            info.in_plane_strain
+        );
+        worst_strain = worst_strain.max(info.in_plane_strain);
+        worst_volume = worst_volume.max(rel.abs());
         judged += 1;
         let pts = points(m);
         for id in &info.corners {
@@ -274,7 +287,9 @@ fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
     }
     assert!(pairs > 100, "{pairs} neighbouring pairs");
     eprintln!(
-        "{judged} plates, {axes} node axes (nearest {:.1} mm), {pairs} neighbours (nearest {:.1} mm)",
+        "{judged} plates (volume within {:.3} %, flat sheets strained up to {worst_strain:.1e}), \
+         {axes} node axes (nearest {:.1} mm), {pairs} neighbours (nearest {:.1} mm)",
+        worst_volume * 100.0,
         worst_axis * 1e3,
         worst_gap * 1e3
     );
@@ -330,5 +345,105 @@ fn mullion_holes_lie_on_the_node_bolt_axes() {
     eprintln!(
         "{judged} mullion holes, worst {:.4} mm off their axes",
         worst * 1e3
+    );
+}
+
+/// The glass lies on its gaskets on the mullions all along them, not only at the nodes (a flat
+/// plate on the node chords floated up to 58 mm over the bowed mullions mid-span and ran into
+/// the press strips): every glass vertex over a mullion (within its half-width across) is
+/// between the gasket thickness and gasket + glass thickness above the mullion's outer face
+/// (1 mm slack: the glass leans up to ~1.5° on the gasket across the mullion's width), with
+/// the outer face taken from the mullion slat's own offset and section.
+#[test]
+fn glass_lies_on_its_gaskets_along_the_mullions() {
+    let t = crate::scenario::load_template("steel-glass-facade").expect("template");
+    let web = crate::pipeline::strip_web(&t).expect("web");
+    let set =
+        crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+    let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+    let groups = assembly(&t, &set, &fab);
+    let mullion = t
+        .sections
+        .get(&t.lamellas.g.section)
+        .expect("mullion section");
+    let panels = t.panels.as_ref().expect("panels");
+    let gasket = t.gasket_mm();
+    // Dense samples of a G strip's frame, 10 mm apart: (point, tangent, outward normal,
+    // the mullion axis's height along it), metres.
+    let samples = |s: &lamella_core::strips::Strip| -> Vec<(Vec3, Vec3, Vec3, f64)> {
+        let slat = set
+            .slats
+            .iter()
+            .find(|l| l.strip == s.id)
+            .expect("mullion slat");
+        let (a, b) = s.curve.spline.domain();
+        let n = ((b - a) / 0.01).ceil() as usize;
+        (0..=n)
+            .map(|q| {
+                let u = a + (b - a) * q as f64 / n as f64;
+                let f = s.side_frame(u.clamp(a + 1e-9, b - 1e-9)).expect("frame");
+                let k = s.curve.node_params.partition_point(|&p| p <= u);
+                let up = s.line.nodes[k.clamp(1, s.line.nodes.len()) - 1].normal;
+                let sign = if f.across.dot(&up) >= 0.0 { 1.0 } else { -1.0 };
+                (f.point, f.t, f.across * sign, slat.offset_mm * 1e-3 * sign)
+            })
+            .collect()
+    };
+    let plates: std::collections::HashMap<&str, &MeshPart> = groups
+        .iter()
+        .flat_map(|g| &g.parts)
+        .filter(|m| m.finish == Finish::Glass)
+        .map(|m| (m.name.as_str(), m))
+        .collect();
+    let (mut over, mut panels_seen, mut low, mut high) = (0usize, 0usize, f64::INFINITY, 0.0f64);
+    for info in &fab.panels {
+        let m = plates[info.id.as_str()];
+        // The panel's two mullions: the G strips through two of its corners.
+        let near: Vec<(Vec3, Vec3, Vec3, f64)> = set
+            .strips
+            .iter()
+            .filter(|s| s.line.role == lamella_core::Role::G)
+            .filter(|s| {
+                let on = |c: &String| s.line.nodes.iter().any(|p| &p.id == c);
+                info.corners.iter().filter(|c| on(c)).count() == 2
+            })
+            .flat_map(samples)
+            .collect();
+        let mut here = 0;
+        for q in &m.positions {
+            let v = Vec3::from(*q);
+            let Some((p, tan, up, axis)) = near.iter().min_by(|x, y| {
+                (x.0 - v)
+                    .norm_squared()
+                    .total_cmp(&(y.0 - v).norm_squared())
+            }) else {
+                continue;
+            };
+            let d = v - p;
+            let height = d.dot(up);
+            let across = (d - tan * d.dot(tan) - up * height).norm();
+            if across * 1e3 > 0.5 * mullion.width_mm || d.dot(tan).abs() > 0.006 {
+                continue;
+            }
+            let gap = (height - axis) * 1e3 - 0.5 * mullion.thickness_mm;
+            low = low.min(gap);
+            high = high.max(gap);
+            assert!(
+                gap > gasket - 1.0 && gap < gasket + panels.thickness_mm + 1.0,
+                "{}: a vertex {gap:.2} mm above the mullion's outer face ({:.1} mm across)",
+                m.name,
+                across * 1e3
+            );
+            here += 1;
+        }
+        over += here;
+        panels_seen += usize::from(here > 0);
+    }
+    assert!(
+        panels_seen >= 140 && over > 10_000,
+        "{panels_seen} panels, {over} vertices"
+    );
+    eprintln!(
+        "{over} glass vertices over the mullions of {panels_seen} panels, {low:.2}–{high:.2} mm above"
     );
 }

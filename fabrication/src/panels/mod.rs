@@ -3,15 +3,19 @@
 //!
 //! Between the G polylines through `P` and `P + (1, 0)` (grid indices), the panel over the
 //! span from `P` to `P + g` (g the G step) has the corners `P`, `P + g`, `P + g + (1, 0)`,
-//! `P + (1, 0)`: two web triangles sharing the edge `P + (1, 0)`–`P + g`. Unfolding both
-//! triangles into one plane about that edge is an isometry of each triangle, so the flat
-//! trapezoid has the true edge lengths of the mullion axes. It is then inset by the template's
-//! edge clearance.
+//! `P + (1, 0)`. It is bent onto the two mullion spans on the glass mid-plane and developed
+//! by unfolding a strip of triangles between them (the `bent` module), so the flat panel has
+//! the mullions' arc lengths; the developed outline (its mullion edges bow by a few
+//! millimetres in the flat) is then inset by the template's edge clearance.
 //!
 //! Cold bending: the panel is bent along its mullions to their curvature κ (turning angle over
 //! edge length of the G polylines at its corners); the bending stress is `E·(t/2)·κ`, against
 //! the template's limit, with t the ply thickness of a laminated panel (its plies bend on
 //! their own) or the panel's.
+
+mod bent;
+#[cfg(test)]
+mod tests;
 
 use crate::parts::{Grain, Part, PartKind, Vertex, polygon_area};
 use lamella_core::{Role, Vec3};
@@ -39,13 +43,21 @@ pub struct PanelInfo {
     pub clipped_corners: usize,
     /// Where the sticker label goes (mm, in the panel's DXF frame): glass is not engraved.
     pub sticker_at_mm: [f64; 2],
-    /// The panel's four corners (in the order of `corners`) on its mid-plane in space
-    /// (metres: the web nodes lifted along the web normal to the glass), and where the
-    /// development puts them in the DXF frame (mm). The flat panel is the two triangles
-    /// (corners 0, 3, 1) and (3, 2, 1) unfolded about their shared edge: the 3D model maps its
-    /// outline back onto them.
-    pub corners_m: [Vec3; 4],
-    pub flat_corners_mm: [[f64; 2]; 4],
+    /// The bent panel on its mid-plane (metres) sampled on a grid of `grid_cols` points across
+    /// (from the mullion through corners 0 and 1 to the one through 3 and 2) by rows along
+    /// the mullions (from the edge at corners 0 and 3), and where the development lays each
+    /// grid point in the DXF frame (mm): the 3D model maps the cut outline back onto it.
+    pub grid_cols: usize,
+    pub grid_m: Vec<Vec3>,
+    pub grid_flat_mm: Vec<[f64; 2]>,
+    /// The largest in-plane strain of the development (relative change of a grid edge's
+    /// length between the bent surface and the flat sheet): the twist the glass takes by
+    /// stretching rather than bending.
+    pub in_plane_strain: f64,
+    /// The largest departure (mm) of a developed mullion edge from the straight line between
+    /// its corners: the cut outline follows the development, so its long edges are this
+    /// slightly curved (a shape cut, not a trapezoid).
+    pub edge_bow_mm: f64,
 }
 
 /// The smallest interior angle (degrees) of a polygon given by its vertices in order.
@@ -63,20 +75,57 @@ fn min_corner_deg(q: &[[f64; 2]]) -> f64 {
 
 /// Cuts every corner of polygon `q` (convex, mm) sharper than `CLIP_BELOW_DEG` back by a
 /// short edge `clip_mm` long, square to the corner's bisector; returns how many it cut. The
-/// cut reaches at most 40 % along either edge of the corner.
+/// cut reaches at most 40 % along either edge of the corner; a near-straight vertex (turning
+/// under `STRAIGHT_DEG`, as along a developed mullion) too near the corner for that is
+/// dropped first, so the cut keeps its length.
 fn clip_corners(q: &mut Vec<[f64; 2]>, clip_mm: f64) -> usize {
+    const STRAIGHT_DEG: f64 = 2.0;
     if !(clip_mm > 0.0) {
         return 0;
+    }
+    let turn_deg = |q: &[[f64; 2]], i: usize| {
+        let n = q.len();
+        let (a, b, c) = (q[(i + n - 1) % n], q[i], q[(i + 1) % n]);
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        (u[0] * v[1] - u[1] * v[0])
+            .atan2(u[0] * v[0] + u[1] * v[1])
+            .abs()
+            .to_degrees()
+    };
+    let corner = |q: &[[f64; 2]], k: usize| {
+        let n = q.len();
+        let (p, a, b) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
+        let (u, v) = ([p[0] - a[0], p[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
+        let (lu, lv) = (u[0].hypot(u[1]), v[0].hypot(v[1]));
+        let cos = ((u[0] * v[0] + u[1] * v[1]) / (lu * lv)).clamp(-1.0, 1.0);
+        (u, v, lu, lv, cos.acos())
+    };
+    // Clear the near-straight vertices that crowd a sharp corner.
+    let mut k = 0;
+    while k < q.len() && q.len() > 3 {
+        let (_, _, lu, lv, angle) = corner(q, k);
+        let sharp = angle.to_degrees() < crate::template::CLIP_BELOW_DEG && lu > 0.0 && lv > 0.0;
+        let d = 0.5 * clip_mm / (0.5 * angle).sin();
+        let n = q.len();
+        let (before, after) = ((k + n - 1) % n, (k + 1) % n);
+        if sharp && d > 0.4 * lu && turn_deg(q, before) < STRAIGHT_DEG {
+            q.remove(before);
+            k = k.saturating_sub(1);
+        } else if sharp && d > 0.4 * lv && turn_deg(q, after) < STRAIGHT_DEG {
+            q.remove(after);
+            if after < k {
+                k -= 1;
+            }
+        } else {
+            k += 1;
+        }
     }
     let n = q.len();
     let mut out = Vec::with_capacity(n + 4);
     let mut clipped = 0;
     for k in 0..n {
-        let (p, a, b) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
-        let (u, v) = ([p[0] - a[0], p[1] - a[1]], [b[0] - a[0], b[1] - a[1]]);
-        let (lu, lv) = (u[0].hypot(u[1]), v[0].hypot(v[1]));
-        let cos = ((u[0] * v[0] + u[1] * v[1]) / (lu * lv)).clamp(-1.0, 1.0);
-        let angle = cos.acos();
+        let a = q[k];
+        let (u, v, lu, lv, angle) = corner(q, k);
         if angle.to_degrees() >= crate::template::CLIP_BELOW_DEG || !(lu > 0.0 && lv > 0.0) {
             out.push(a);
             continue;
@@ -92,41 +141,70 @@ fn clip_corners(q: &mut Vec<[f64; 2]>, clip_mm: f64) -> usize {
     clipped
 }
 
-/// Third vertex of a triangle with base from (0,0) to (d,0), sides `ra`, `rb`, on the side
-/// `sign` (±1) of the base.
-fn apex(d: f64, ra: f64, rb: f64, sign: f64) -> [f64; 2] {
-    let x = (ra * ra - rb * rb + d * d) / (2.0 * d);
-    let y = (ra * ra - x * x).max(0.0).sqrt();
-    [x, sign * y]
-}
-
-/// Insets a convex counter-clockwise polygon by `d` (mm); `None` if it collapses.
+/// Insets a counter-clockwise polygon by `d` (mm): every edge moved `d` inwards, each vertex
+/// on the mitre of its two edges (so near-straight runs of vertices, as along a developed
+/// mullion, stay put across). Next to a sharp corner the inset corner moves `d / tan(θ/2)`
+/// along its edges, past a short edge's far end: such an edge would fold back, so the
+/// straighter of its two vertices is dropped (it lies on a near-straight run) and the inset
+/// taken again. `None` if it collapses.
 fn inset(p: &[[f64; 2]], d: f64) -> Option<Vec<[f64; 2]>> {
-    let n = p.len();
-    let lines: Vec<([f64; 2], [f64; 2])> = (0..n)
-        .map(|k| {
-            let (a, b) = (p[k], p[(k + 1) % n]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l = (dx * dx + dy * dy).sqrt();
-            let (nx, ny) = (-dy / l, dx / l); // inward for CCW
-            ([a[0] + nx * d, a[1] + ny * d], [dx, dy])
-        })
-        .collect();
-    let mut out = Vec::new();
-    for k in 0..n {
-        let (p1, d1) = lines[(k + n - 1) % n];
-        let (p2, d2) = lines[k];
-        let det = d1[0] * d2[1] - d1[1] * d2[0];
-        if det.abs() < 1e-12 {
+    let mut p = p.to_vec();
+    loop {
+        let n = p.len();
+        if n < 3 {
             return None;
         }
-        let t = ((p2[0] - p1[0]) * d2[1] - (p2[1] - p1[1]) * d2[0]) / det;
-        out.push([p1[0] + d1[0] * t, p1[1] + d1[1] * t]);
+        let out = mitre_inset(&p, d)?;
+        // An edge folds back when its inset runs against the original.
+        let folded = (0..n).find(|&k| {
+            let (a, b) = (p[k], p[(k + 1) % n]);
+            let (qa, qb) = (out[k], out[(k + 1) % n]);
+            (b[0] - a[0]) * (qb[0] - qa[0]) + (b[1] - a[1]) * (qb[1] - qa[1]) <= 0.0
+        });
+        let Some(k) = folded else {
+            let area: f64 = (0..n)
+                .map(|k| out[k][0] * out[(k + 1) % n][1] - out[(k + 1) % n][0] * out[k][1])
+                .sum();
+            return (area > 0.0).then_some(out);
+        };
+        let turn = |i: usize| {
+            let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
+            let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+            (u[0] * v[1] - u[1] * v[0])
+                .atan2(u[0] * v[0] + u[1] * v[1])
+                .abs()
+        };
+        let drop = if turn(k) <= turn((k + 1) % n) {
+            k
+        } else {
+            (k + 1) % n
+        };
+        p.remove(drop);
     }
-    let area: f64 = (0..n)
-        .map(|k| out[k][0] * out[(k + 1) % n][1] - out[(k + 1) % n][0] * out[k][1])
-        .sum();
-    (area > 0.0).then_some(out)
+}
+
+/// Every vertex of `p` moved onto the mitre of its edges moved `d` inwards.
+fn mitre_inset(p: &[[f64; 2]], d: f64) -> Option<Vec<[f64; 2]>> {
+    let n = p.len();
+    let inward = |k: usize| -> Option<[f64; 2]> {
+        let (a, b) = (p[k], p[(k + 1) % n]);
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l = dx.hypot(dy);
+        (l > 0.0).then(|| [-dy / l, dx / l])
+    };
+    let normals: Vec<[f64; 2]> = (0..n).map(inward).collect::<Option<_>>()?;
+    (0..n)
+        .map(|k| {
+            let (n1, n2) = (normals[(k + n - 1) % n], normals[k]);
+            let c = 1.0 + n1[0] * n2[0] + n1[1] * n2[1];
+            (c >= 1e-6).then(|| {
+                [
+                    p[k][0] + (n1[0] + n2[0]) * d / c,
+                    p[k][1] + (n1[1] + n2[1]) * d / c,
+                ]
+            })
+        })
+        .collect()
 }
 
 fn turning_curvature(prev: Option<Vec3>, p: Vec3, next: Option<Vec3>) -> f64 {
@@ -180,31 +258,50 @@ pub fn glass_panels(
             continue;
         };
         let id = format!("{}-P{:03}", t.scenario.id_prefix, infos.len() + 1);
-        // Unfold: A = P at the origin, C = P + g along x, B = P + (1, 0) below, D beyond BC.
-        let d_ac = (pc - pa).norm() * 1e3;
-        let b2 = apex(d_ac, (pb - pa).norm() * 1e3, (pb - pc).norm() * 1e3, -1.0);
-        // D from B and C: rotate into the frame of BC.
-        let c2 = [d_ac, 0.0];
-        let (ex, ey) = (c2[0] - b2[0], c2[1] - b2[1]);
-        let l_bc = (ex * ex + ey * ey).sqrt();
-        // A's side of the line BC; D goes to the other side.
-        let side_a = (ex * (0.0 - b2[1]) - ey * (0.0 - b2[0])).signum();
-        let dl = apex(
-            l_bc,
-            (pd - pb).norm() * 1e3,
-            (pd - pc).norm() * 1e3,
-            -side_a,
-        );
-        let (ux, uy) = (ex / l_bc, ey / l_bc);
-        let d2 = [
-            b2[0] + dl[0] * ux - dl[1] * uy,
-            b2[1] + dl[0] * uy + dl[1] * ux,
-        ];
-        // Counter-clockwise: B, D, C, A (D lies on the far side of BC from A).
-        let mut flat_corners = [[0.0, 0.0], c2, d2, b2];
-        let mut poly = vec![b2, d2, c2, [0.0, 0.0]];
-        let area0: f64 = (0..4)
-            .map(|k| poly[k][0] * poly[(k + 1) % 4][1] - poly[(k + 1) % 4][0] * poly[k][1])
+        // The panel bent onto its two mullions (A to C and B to D); the chords between the
+        // lifted nodes where a mullion span is not among the strips.
+        let vertex = |di: i64, dj: i64| web.offset(i, j, di, dj);
+        let spans = vertex(0, 0)
+            .zip(vertex(gi, gj))
+            .and_then(|(a, c)| bent::mullion_span(set, a, c, lift_m))
+            .zip(
+                vertex(1, 0)
+                    .zip(vertex(gi + 1, gj))
+                    .and_then(|(b, d)| bent::mullion_span(set, b, d, lift_m)),
+            );
+        let (e1, e2) = spans.unwrap_or_else(|| {
+            let line = |p: Vec3, q: Vec3| -> Vec<Vec3> {
+                (0..=bent::FACETS_PER_EDGE)
+                    .map(|k| p + (q - p) * (k as f64 / bent::FACETS_PER_EDGE as f64))
+                    .collect()
+            };
+            (line(pa, pc), line(pb, pd))
+        });
+        let Some(mut panel) = bent::bend(&e1, &e2) else {
+            warnings.push(format!("panel {id}: degenerate corners; left out"));
+            continue;
+        };
+        // The outline: the developed mullion edges (A to C, then D back to B), which bow
+        // slightly in the flat, so the glass follows its mullions at the edge clearance.
+        let cols = panel.cols;
+        let side = |j: usize| -> Vec<[f64; 2]> {
+            panel
+                .flat_mm
+                .iter()
+                .skip(j)
+                .step_by(cols)
+                .copied()
+                .collect()
+        };
+        let (s1, s2) = (side(0), side(cols - 1));
+        let edge_bow = bent::bow_mm(&s1).max(bent::bow_mm(&s2));
+        let mut poly = s1;
+        poly.extend(s2.iter().rev());
+        let area0: f64 = (0..poly.len())
+            .map(|k| {
+                let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
+                a[0] * b[1] - b[0] * a[1]
+            })
             .sum();
         if area0 < 0.0 {
             poly.reverse();
@@ -236,7 +333,7 @@ pub fn glass_panels(
             .min_by(|a, b| a.0.total_cmp(&b.0));
         if let Some((_, r, (c, s))) = best {
             q = r;
-            for p in &mut flat_corners {
+            for p in &mut panel.flat_mm {
                 *p = [p[0] * c + p[1] * s, -p[0] * s + p[1] * c];
             }
         }
@@ -244,7 +341,7 @@ pub fn glass_panels(
         let clipped = clip_corners(&mut q, spec.corner_clip_mm);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-        for p in q.iter_mut().chain(flat_corners.iter_mut()) {
+        for p in q.iter_mut().chain(panel.flat_mm.iter_mut()) {
             p[0] -= minx;
             p[1] -= miny;
         }
@@ -296,8 +393,11 @@ pub fn glass_panels(
             bend_ok: ok,
             min_corner_deg: sharpest,
             clipped_corners: clipped,
-            corners_m: [pa, pc, pd, pb],
-            flat_corners_mm: flat_corners,
+            grid_cols: panel.cols,
+            grid_m: panel.grid_m,
+            grid_flat_mm: panel.flat_mm,
+            edge_bow_mm: edge_bow,
+            in_plane_strain: panel.max_strain,
             sticker_at_mm: {
                 let k = q.len() as f64;
                 [
