@@ -342,7 +342,8 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
 /// recomputed from its DXF outline (read with the `dxf` crate) and matches the order list to
 /// 0.1°, with the clip flag exactly where it is under 25°; the sticker sits inside the outline
 /// and names the panel's corner nodes; no glass DXF carries engraving strokes; the glazing's
-/// gasket length and setting blocks are counted from the same outlines.
+/// gaskets (mullion edges), weather seal (the joints across the ends, each once) and setting
+/// blocks agree with the same outlines.
 #[test]
 fn facade_glass_can_be_ordered_and_labelled() {
     use dxf::entities::EntityType;
@@ -353,7 +354,9 @@ fn facade_glass_can_be_ordered_and_labelled() {
     assert!(panels.len() > 100, "{} panels", panels.len());
     assert_eq!(order.len(), panels.len());
     assert_eq!(labels.len(), panels.len());
-    let (mut clipped, mut compared, mut edge_mm) = (0, 0, 0.0);
+    let (mut clipped, mut compared) = (0, 0);
+    let (mut side_mm, mut end_mm, mut ends) = (0.0, 0.0, 0usize);
+    let mut joints = std::collections::BTreeSet::new();
     for ((p, o), l) in panels.iter().zip(&order).zip(&labels) {
         let id = &p["id"];
         assert_eq!((&o["id"], &l["panel"]), (id, id));
@@ -382,12 +385,43 @@ fn facade_glass_can_be_ordered_and_labelled() {
         }
         let n = outline.len();
         assert!(n >= 3, "{id}: outline");
-        edge_mm += (0..n)
-            .map(|k| {
-                let (a, b) = (outline[k], outline[(k + 1) % n]);
-                (b[0] - a[0]).hypot(b[1] - a[1])
+        // The outline's chains between its corners (a turn over 10°): the two longest are
+        // the mullion edges, the rest the ends (with any corner clips).
+        let turns: Vec<usize> = (0..n)
+            .filter(|&k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+                (u[0] * v[1] - u[1] * v[0])
+                    .atan2(u[0] * v[0] + u[1] * v[1])
+                    .abs()
+                    .to_degrees()
+                    > 10.0
             })
-            .sum::<f64>();
+            .collect();
+        let seg = |k: usize| {
+            let (a, b) = (outline[k], outline[(k + 1) % n]);
+            (b[0] - a[0]).hypot(b[1] - a[1])
+        };
+        let mut chains: Vec<f64> = (0..turns.len())
+            .map(|i| {
+                let (from, to) = (turns[i], turns[(i + 1) % turns.len()]);
+                let mut l = 0.0;
+                let mut k = from;
+                while k != to {
+                    l += seg(k);
+                    k = (k + 1) % n;
+                }
+                l
+            })
+            .collect();
+        chains.sort_by(|a, b| b.total_cmp(a));
+        side_mm += chains[0] + chains[1];
+        end_mm += chains[2..].iter().sum::<f64>();
+        let c: Vec<&str> = p["corners"].split(' ').collect();
+        for (x, y) in [(c[0], c[3]), (c[1], c[2])] {
+            joints.insert(if x < y { (x, y) } else { (y, x) });
+        }
+        ends += 2;
         let sharpest = (0..n)
             .map(|k| {
                 let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
@@ -450,8 +484,10 @@ fn facade_glass_can_be_ordered_and_labelled() {
     }
     assert_eq!(compared, panels.len());
     assert!(clipped > 0, "the review found panels down to 18.8°");
-    // Glazing: a gasket on both faces of every edge (whole metres, rounded up) and two setting
-    // blocks a panel, against the outlines just read.
+    // Glazing, two-edge clamped: a gasket on both faces of both mullion edges (counted along
+    // the mullion axes from node to node, so 0–8 % over the glass edges read here, which stop
+    // at the edge clearance), a weather seal along each joint across the panel ends once (an
+    // end's glass edge is the axis length less ~2 × 16 mm), two setting blocks a panel.
     let hardware = csv(&out, "hardware.csv");
     let count = |item: &str| -> u64 {
         hardware
@@ -461,10 +497,23 @@ fn facade_glass_can_be_ordered_and_labelled() {
             .parse()
             .expect("count")
     };
-    let gasket_m = (2.0 * edge_mm * 1e-3).ceil() as u64;
+    let gasket = count("glazing gasket (m)") as f64;
+    let glass_edges_m = 2.0 * side_mm * 1e-3;
     assert!(
-        count("glazing gasket (m)").abs_diff(gasket_m) <= 1,
-        "{gasket_m} m"
+        gasket >= glass_edges_m && gasket <= 1.08 * glass_edges_m + 1.0,
+        "gasket {gasket} m against {glass_edges_m:.0} m of mullion edges"
+    );
+    let per_joint = end_mm / ends as f64 * 1e-3;
+    let seal = count("weather seal (m)") as f64;
+    let joints_m = per_joint * joints.len() as f64;
+    assert!(
+        seal >= joints_m && seal <= 1.12 * joints_m + 1.0,
+        "seal {seal} m against {} joints of {per_joint:.3} m",
+        joints.len()
+    );
+    assert!(
+        joints.len() < ends,
+        "neighbouring panels share their joints"
     );
     assert_eq!(count("setting block"), 2 * panels.len() as u64);
 }

@@ -226,6 +226,18 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 .into(),
             Vec::new(),
         ));
+        if fab
+            .hardware
+            .iter()
+            .any(|h| h.item == crate::fixings::WEATHER_SEAL)
+        {
+            out.push(stage(
+                "Seal the joints across the panel ends, between the mullions, on backer rod \
+                 (hardware.csv: weather seal)"
+                    .into(),
+                Vec::new(),
+            ));
+        }
         return out;
     } else {
         if !fab.blocks.is_empty() {

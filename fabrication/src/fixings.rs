@@ -30,12 +30,21 @@ pub struct Fixings {
     pub glue_g_per_m2: f64,
 }
 
+/// The hardware item of the seal along the joints across the panel ends (metres).
+pub const WEATHER_SEAL: &str = "weather seal (m)";
+
 /// `[panels.glazing]`: what seats the glass between mullion and press strip.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Glazing {
-    /// The gasket's designation; it runs along every edge of a panel on both faces.
+    /// The gasket's designation; it runs along both mullion edges of a panel on both faces
+    /// (the glass is clamped on its two mullions only).
     pub gasket: String,
+    /// The seal of the joints across the panel ends, between the mullions, where nothing
+    /// carries the glass (a wet silicone seal on a backer rod, say); counted in metres of
+    /// joint, each shared joint once. Without it the package says those joints are open.
+    #[serde(default)]
+    pub weather_seal: Option<String>,
     /// The setting block's designation and how many carry each panel.
     pub setting_block: String,
     pub setting_blocks_per_panel: u32,
@@ -166,11 +175,14 @@ impl PressScrew {
 }
 
 impl Glazing {
-    /// The gasket (metres, rounded up to whole metres: both faces of every edge of every
-    /// glass panel among `parts`) and setting block lines; none without glass.
+    /// The gasket (metres, rounded up to whole metres: both faces of both mullion edges of
+    /// every panel), weather seal (metres of the joints across the panel ends, each once) and
+    /// setting block lines; none without glass. Lengths are the developed panels' edges
+    /// between the node axes (`panels`).
     pub fn lines(
         &self,
         parts: &[Part],
+        panels: &[crate::panels::PanelInfo],
         spare_percent: f64,
     ) -> Result<Vec<HardwareLine>, FabricationError> {
         let glass: Vec<&Part> = parts
@@ -180,20 +192,23 @@ impl Glazing {
         if glass.is_empty() {
             return Ok(Vec::new());
         }
-        let edge_mm: f64 = glass
+        let edge_mm: f64 = panels
             .iter()
-            .map(|p| {
-                let o = &p.outline;
-                let n = o.len();
-                let per: f64 = (0..n)
-                    .map(|k| {
-                        let (a, b) = (&o[k], &o[(k + 1) % n]);
-                        (b.x_mm - a.x_mm).hypot(b.y_mm - a.y_mm)
-                    })
-                    .sum();
-                per * f64::from(p.quantity)
-            })
+            .map(|p| p.side_lengths_mm().iter().sum::<f64>())
             .sum();
+        // The joints across the ends: a joint between two panels is one seal.
+        let mut joints: std::collections::BTreeMap<(String, String), f64> = Default::default();
+        for p in panels {
+            for (ends, l) in p.end_edges().into_iter().zip(p.end_lengths_mm()) {
+                let key = if ends.0 <= ends.1 {
+                    ends
+                } else {
+                    (ends.1, ends.0)
+                };
+                joints.insert(key, l);
+            }
+        }
+        let seal_m = (joints.values().sum::<f64>() * 1e-3).ceil();
         let overflow = |what: &str| FabricationError::CountOverflow { what: what.into() };
         let metres = (2.0 * edge_mm * 1e-3).ceil();
         if !(metres < f64::from(u32::MAX)) {
@@ -223,11 +238,24 @@ impl Glazing {
         let mut out = vec![
             line(
                 "glazing gasket (m)",
-                format!("{}, both faces of every panel edge", self.gasket),
+                format!(
+                    "{}, both faces of both mullion edges of every panel",
+                    self.gasket
+                ),
                 metres,
             )?,
             line("setting block", self.setting_block.clone(), blocks)?,
         ];
+        if let Some(seal) = &self.weather_seal {
+            if !(seal_m < f64::from(u32::MAX)) {
+                return Err(overflow("weather seal"));
+            }
+            out.push(line(
+                WEATHER_SEAL,
+                format!("{seal}, the joints across the panel ends between the mullions"),
+                seal_m as u32,
+            )?);
+        }
         if let Some(screw) = &self.press_strip_screw {
             let count = parts
                 .iter()

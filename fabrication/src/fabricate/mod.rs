@@ -561,7 +561,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             let press = t.press_strip().map_or(0.0, |s| s.thickness_mm);
             screw.check_length(press, 2.0 * g.gasket_thickness_mm + p.thickness_mm)?;
         }
-        hardware.extend(g.lines(&parts, t.hardware.spare_percent)?);
+        hardware.extend(g.lines(&parts, &panels, t.hardware.spare_percent)?);
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {

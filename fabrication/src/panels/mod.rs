@@ -60,6 +60,41 @@ pub struct PanelInfo {
     pub edge_bow_mm: f64,
 }
 
+impl PanelInfo {
+    /// Lengths (mm) of the developed grid's polyline `j` (a column) or row `k`.
+    fn grid_line_mm(&self, pts: impl Iterator<Item = [f64; 2]>) -> f64 {
+        let pts: Vec<[f64; 2]> = pts.collect();
+        pts.windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum()
+    }
+
+    /// The developed lengths (mm) of the panel's two mullion edges between the node axes
+    /// (corners 0 → 1 and 3 → 2).
+    pub fn side_lengths_mm(&self) -> [f64; 2] {
+        let c = self.grid_cols.max(1);
+        let col =
+            |j: usize| self.grid_line_mm(self.grid_flat_mm.iter().skip(j).step_by(c).copied());
+        [col(0), col(c - 1)]
+    }
+
+    /// The developed lengths (mm) of the panel's two ends between the node axes (corners
+    /// 0 → 3 and 1 → 2): the joints across, between the mullions.
+    pub fn end_lengths_mm(&self) -> [f64; 2] {
+        let c = self.grid_cols.max(1);
+        let rows = self.grid_flat_mm.len() / c;
+        let row =
+            |k: usize| self.grid_line_mm(self.grid_flat_mm[k * c..(k + 1) * c].iter().copied());
+        [row(0), row(rows.saturating_sub(1))]
+    }
+
+    /// The corner nodes of the two ends, in the order of [`Self::end_lengths_mm`].
+    pub fn end_edges(&self) -> [(String, String); 2] {
+        let c = &self.corners;
+        [(c[0].clone(), c[3].clone()), (c[1].clone(), c[2].clone())]
+    }
+}
+
 /// The smallest interior angle (degrees) of a polygon given by its vertices in order.
 fn min_corner_deg(q: &[[f64; 2]]) -> f64 {
     let n = q.len();
