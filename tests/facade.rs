@@ -415,6 +415,24 @@ fn facade_glass_can_be_ordered_and_labelled() {
             })
             .collect();
         chains.sort_by(|a, b| b.total_cmp(a));
+        // The order list's edges are these, in some order.
+        let mut listed: Vec<f64> = o["edges_mm"]
+            .split('/')
+            .map(|v| v.parse().expect("edge"))
+            .collect();
+        listed.sort_by(|a, b| b.total_cmp(a));
+        assert_eq!(listed.len(), chains.len(), "{id}: edges");
+        for (a, b) in listed.iter().zip(&chains) {
+            assert!(
+                (a - b).abs() <= 0.051,
+                "{id}: edge {a} mm listed, {b} mm in the DXF"
+            );
+        }
+        assert_eq!(
+            o["corners_deg"].split('/').count(),
+            chains.len(),
+            "{id}: corners"
+        );
         side_mm += chains[0] + chains[1];
         end_mm += chains[2..].iter().sum::<f64>();
         let c: Vec<&str> = p["corners"].split(' ').collect();

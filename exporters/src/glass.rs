@@ -11,6 +11,14 @@ use crate::fmt_fixed;
 
 use lamella_fabrication::template::CLIP_BELOW_DEG;
 
+/// Figures to one decimal, joined by `/` (one CSV field).
+fn join(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| fmt_fixed(*x, 1))
+        .collect::<Vec<_>>()
+        .join("/")
+}
+
 /// The build-up in words: `12.0 mm laminated of 2 x 6.0 mm plies` or `12.0 mm monolithic`.
 pub fn build_up(spec: &Panels) -> String {
     match spec.ply_thickness_mm {
@@ -58,6 +66,8 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
                 },
                 fmt_fixed(p.bend_radius_m, 2),
                 fmt_fixed(p.edge_bow_mm, 1),
+                join(&p.edge_lengths_mm),
+                join(&p.corner_angles_deg),
             ]
         })
         .collect();
@@ -76,6 +86,8 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
             "clip_corner",
             "bend_radius_m",
             "edge_bow_mm",
+            "edges_mm",
+            "corners_deg",
         ],
         &rows,
     )

@@ -41,6 +41,12 @@ pub struct PanelInfo {
     pub min_corner_deg: f64,
     /// How many corners the cut outline clips (see `Panels::corner_clip_mm`).
     pub clipped_corners: usize,
+    /// The cut outline's edges (mm) between its corners (where it turns by more than
+    /// `CORNER_TURN_DEG`; a developed mullion edge is one edge through its many points, a
+    /// corner clip one of its own), in outline order from the first corner, and the interior
+    /// angle (degrees) at each corner before them: what the glazier checks a panel against.
+    pub edge_lengths_mm: Vec<f64>,
+    pub corner_angles_deg: Vec<f64>,
     /// Where the sticker label goes (mm, in the panel's DXF frame): glass is not engraved.
     pub sticker_at_mm: [f64; 2],
     /// The bent panel on its mid-plane (metres) sampled on a grid of `grid_cols` points across
@@ -93,6 +99,42 @@ impl PanelInfo {
         let c = &self.corners;
         [(c[0].clone(), c[3].clone()), (c[1].clone(), c[2].clone())]
     }
+}
+
+/// Turning angle (degrees) above which an outline vertex is a corner of the panel.
+pub const CORNER_TURN_DEG: f64 = 10.0;
+
+/// The edges (mm) of outline `q` between its corners and the interior angle at each corner
+/// (degrees), from the first corner in outline order.
+fn edges_and_corners(q: &[[f64; 2]]) -> (Vec<f64>, Vec<f64>) {
+    let n = q.len();
+    let turn = |k: usize| {
+        let (a, b, c) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        (u[0] * v[1] - u[1] * v[0])
+            .atan2(u[0] * v[0] + u[1] * v[1])
+            .abs()
+            .to_degrees()
+    };
+    let corners: Vec<usize> = (0..n).filter(|&k| turn(k) > CORNER_TURN_DEG).collect();
+    let edges = (0..corners.len())
+        .map(|i| {
+            let (from, to) = (corners[i], corners[(i + 1) % corners.len()]);
+            let mut l = 0.0;
+            let mut k = from;
+            loop {
+                let (a, b) = (q[k], q[(k + 1) % n]);
+                l += (b[0] - a[0]).hypot(b[1] - a[1]);
+                k = (k + 1) % n;
+                if k == to {
+                    break;
+                }
+            }
+            l
+        })
+        .collect();
+    let angles = corners.iter().map(|&k| 180.0 - turn(k)).collect();
+    (edges, angles)
 }
 
 /// The smallest interior angle (degrees) of a polygon given by its vertices in order.
@@ -374,6 +416,7 @@ pub fn glass_panels(
         }
         let sharpest = min_corner_deg(&q);
         let clipped = clip_corners(&mut q, spec.corner_clip_mm);
+        let (edges, angles) = edges_and_corners(&q);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
         for p in q.iter_mut().chain(panel.flat_mm.iter_mut()) {
@@ -433,6 +476,8 @@ pub fn glass_panels(
             grid_flat_mm: panel.flat_mm,
             edge_bow_mm: edge_bow,
             in_plane_strain: panel.max_strain,
+            edge_lengths_mm: edges,
+            corner_angles_deg: angles,
             sticker_at_mm: {
                 let k = q.len() as f64;
                 [
