@@ -354,7 +354,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
     assert!(panels.len() > 100, "{} panels", panels.len());
     assert_eq!(order.len(), panels.len());
     assert_eq!(labels.len(), panels.len());
-    let (mut clipped, mut compared) = (0, 0);
+    let (mut clipped, mut compared, mut node_cut_total) = (0, 0, 0);
     let (mut side_mm, mut end_mm, mut ends) = (0.0, 0.0, 0usize);
     let mut joints = std::collections::BTreeSet::new();
     for ((p, o), l) in panels.iter().zip(&order).zip(&labels) {
@@ -385,7 +385,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
         }
         let n = outline.len();
         assert!(n >= 3, "{id}: outline");
-        // The outline's chains between its corners (a turn over 10°): the two longest are
+        // The outline's chains between its corners (a turn over 3°): the two longest are
         // the mullion edges, the rest the ends (with any corner clips).
         let turns: Vec<usize> = (0..n)
             .filter(|&k| {
@@ -395,7 +395,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
                     .atan2(u[0] * v[0] + u[1] * v[1])
                     .abs()
                     .to_degrees()
-                    > 10.0
+                    > 3.0
             })
             .collect();
         let seg = |k: usize| {
@@ -453,16 +453,20 @@ fn facade_glass_can_be_ordered_and_labelled() {
         // No corner of a cut outline under 25°: the panel's sharper ones are clipped, each by
         // a 10 mm edge (two corners where there was one), and the order says how many.
         assert!(sharpest >= 25.0, "{id}: a {sharpest}° corner left to chip");
-        // Corners: where the outline turns by more than 10° (the long sides are developed
+        // Corners: where the outline turns by more than 3° (the long sides are developed
         // mullions, bowed by a few millimetres through many points).
         let corners = (0..n)
             .filter(|&k| {
                 let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
                 let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
                 let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
-                turn.abs().to_degrees() > 10.0
+                turn.abs().to_degrees() > 3.0
             })
             .count();
+        // Corners cut back off the node bolts' washers add a corner each.
+        let node_cuts: usize = o["node_cuts"].parse().expect("node cuts");
+        node_cut_total += node_cuts;
+        let corners = corners - node_cuts;
         if o["clip_corner"] == "no" {
             assert_eq!(corners, 4, "{id}");
             assert!(
@@ -502,6 +506,10 @@ fn facade_glass_can_be_ordered_and_labelled() {
     }
     assert_eq!(compared, panels.len());
     assert!(clipped > 0, "the review found panels down to 18.8°");
+    assert!(
+        node_cut_total > 100,
+        "{node_cut_total} corners cut off the node bolts"
+    );
     // Glazing, two-edge clamped: a gasket on both faces of both mullion edges (counted along
     // the mullion axes from node to node, so 0–8 % over the glass edges read here, which stop
     // at the edge clearance), a weather seal along each joint across the panel ends once (an

@@ -66,6 +66,7 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
                 },
                 fmt_fixed(p.bend_radius_m, 2),
                 fmt_fixed(p.edge_bow_mm, 1),
+                p.node_cuts.to_string(),
                 join(&p.edge_lengths_mm),
                 join(&p.corner_angles_deg),
             ]
@@ -86,6 +87,7 @@ pub fn glass_order_csv(spec: &Panels, panels: &[PanelInfo]) -> Vec<u8> {
             "clip_corner",
             "bend_radius_m",
             "edge_bow_mm",
+            "node_cuts",
             "edges_mm",
             "corners_deg",
         ],

@@ -189,7 +189,7 @@ fn slat_meshes_hold_the_blank_volume() {
 /// flat sheet keeps the mullion sides' lengths and takes the rest in the least-squares sense,
 /// so the bent area falls short of it by ~0.1 % typically and 0.22 % on the acute, clipped
 /// panels), every point of
-/// it (vertices and edge midpoints) stays at least the edge clearance less 1 mm off the node
+/// it (vertices and edge midpoints) stays at least the washer radius + 5 mm less 1 mm off the node
 /// axes at its corners (the web normal through the lifted node), and plates of panels that
 /// share a web edge stay at least 20 mm apart (twice the 16 mm clearance, less the bend).
 #[test]
@@ -199,7 +199,10 @@ fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
     let set =
         crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
     let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
-    let clearance = t.panels.as_ref().expect("panels").edge_clearance_mm * 1e-3;
+    // Off the node axes by the washer's radius and its clearance (corners cut back), less
+    // 1 mm for the axis's lean over the glass's thickness.
+    let keep = crate::fabricate::joint::glass_keep_mm(&t) * 1e-3;
+    assert!(keep > 0.019, "keep {keep}");
     let normals = lamella_core::strips::web_normals(&set.web);
     let lift = t.glass_mid_mm() * 1e-3;
     let groups = assembly(&t, &set, &fab);
@@ -248,7 +251,7 @@ fn glass_plates_are_their_cut_outlines_clear_of_the_nodes() {
                 .fold(f64::INFINITY, f64::min);
             worst_axis = worst_axis.min(d);
             assert!(
-                d > clearance - 1e-3,
+                d > keep - 1e-3,
                 "{}: {:.1} mm from the axis at node {id}",
                 info.id,
                 d * 1e3

@@ -41,6 +41,9 @@ pub struct PanelInfo {
     pub min_corner_deg: f64,
     /// How many corners the cut outline clips (see `Panels::corner_clip_mm`).
     pub clipped_corners: usize,
+    /// How many corners are cut back to keep the glass clear of the node bolts' washers
+    /// (see `fabricate::joint::glass_keep_mm`).
+    pub node_cuts: usize,
     /// The cut outline's edges (mm) between its corners (where it turns by more than
     /// `CORNER_TURN_DEG`; a developed mullion edge is one edge through its many points, a
     /// corner clip one of its own), in outline order from the first corner, and the interior
@@ -101,8 +104,68 @@ impl PanelInfo {
     }
 }
 
+/// Cuts the outline `q` back, square to the corner's bisector, wherever it comes nearer
+/// than `keep` (mm) to a node point: `nodes` holds each corner's node (on the mullion axes)
+/// with a grid point along either edge from it. The cut lies `keep` from the node, or
+/// further where that would leave an edge shorter than `min_edge` (a chip-prone sliver).
+/// Returns how many corners it cut.
+fn keep_off_nodes(
+    q: &mut Vec<[f64; 2]>,
+    nodes: &[([f64; 2], [f64; 2], [f64; 2])],
+    keep: f64,
+    min_edge: f64,
+) -> usize {
+    if !(keep > 0.0) {
+        return 0;
+    }
+    let unit = |a: [f64; 2], b: [f64; 2]| {
+        let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+        let l = dx.hypot(dy);
+        [dx / l, dy / l]
+    };
+    let mut cuts = 0;
+    for &(nd, along1, along2) in nodes {
+        let (u, v) = (unit(nd, along1), unit(nd, along2));
+        let b = unit([0.0, 0.0], [u[0] + v[0], u[1] + v[1]]);
+        if !(b[0].is_finite() && b[1].is_finite()) {
+            continue;
+        }
+        let reach = |p: &[f64; 2]| (p[0] - nd[0]) * b[0] + (p[1] - nd[1]) * b[1];
+        let near = q
+            .iter()
+            .map(|p| (p[0] - nd[0]).hypot(p[1] - nd[1]))
+            .fold(f64::INFINITY, f64::min);
+        if near >= keep {
+            continue;
+        }
+        // The corner's half angle, from its edges; the cut chord at depth D past the corner
+        // vertex is 2·D·tan(θ/2).
+        let half = 0.5 * (u[0] * v[0] + u[1] * v[1]).clamp(-1.0, 1.0).acos();
+        let corner = q.iter().map(reach).fold(f64::INFINITY, f64::min);
+        let at = keep.max(corner + 0.5 * min_edge / half.tan().max(1e-9));
+        let n = q.len();
+        let mut out = Vec::with_capacity(n + 2);
+        for k in 0..n {
+            let (a, c) = (q[k], q[(k + 1) % n]);
+            let (ra, rc) = (reach(&a) - at, reach(&c) - at);
+            if ra >= 0.0 {
+                out.push(a);
+            }
+            if (ra >= 0.0) != (rc >= 0.0) {
+                let w = ra / (ra - rc);
+                out.push([a[0] + (c[0] - a[0]) * w, a[1] + (c[1] - a[1]) * w]);
+            }
+        }
+        if out.len() >= 3 {
+            *q = out;
+            cuts += 1;
+        }
+    }
+    cuts
+}
+
 /// Turning angle (degrees) above which an outline vertex is a corner of the panel.
-pub const CORNER_TURN_DEG: f64 = 10.0;
+pub const CORNER_TURN_DEG: f64 = 3.0;
 
 /// The edges (mm) of outline `q` between its corners and the interior angle at each corner
 /// (degrees), from the first corner in outline order.
@@ -416,6 +479,23 @@ pub fn glass_panels(
         }
         let sharpest = min_corner_deg(&q);
         let clipped = clip_corners(&mut q, spec.corner_clip_mm);
+        // Clear of the node bolts' washers at the corners (obtuse corners come within
+        // clearance / sin(θ/2) of the node axis, 16.9 mm at 142°).
+        let keep = crate::fabricate::joint::glass_keep_mm(t);
+        let cols = panel.cols;
+        let last = panel.flat_mm.len() - 1;
+        let f = &panel.flat_mm;
+        let node_corners = [
+            (f[0], f[cols], f[1]),
+            (f[cols - 1], f[2 * cols - 1], f[cols - 2]),
+            (
+                f[last + 1 - cols],
+                f[last + 1 - 2 * cols],
+                f[last + 2 - cols],
+            ),
+            (f[last], f[last - cols], f[last - 1]),
+        ];
+        let node_cuts = keep_off_nodes(&mut q, &node_corners, keep, spec.corner_clip_mm);
         let (edges, angles) = edges_and_corners(&q);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
         let miny = q.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
@@ -471,6 +551,7 @@ pub fn glass_panels(
             bend_ok: ok,
             min_corner_deg: sharpest,
             clipped_corners: clipped,
+            node_cuts,
             grid_cols: panel.cols,
             grid_m: panel.grid_m,
             grid_flat_mm: panel.flat_mm,

@@ -74,6 +74,21 @@ pub fn node_head_keep_mm(t: &Template) -> f64 {
         .map_or(0.0, |f| 0.5 * f.washer_outer_mm + SCREW_CLEAR_OF_WASHER_MM)
 }
 
+/// Room (mm) from the edge of a node bolt's washer to the glass: cutting and setting
+/// tolerances, so glass never bears on steel.
+pub const GLASS_CLEAR_OF_WASHER_MM: f64 = 5.0;
+
+/// How far (mm) from a node bolt's axis the glass stays where the bolt's head and washer
+/// stand between the panels: the washer's radius and [`GLASS_CLEAR_OF_WASHER_MM`] (0 without
+/// a node joint).
+pub fn glass_keep_mm(t: &Template) -> f64 {
+    if t.joint.is_none() {
+        return 0.0;
+    }
+    nut_and_washer(t.hardware.node_bolt.diameter_mm())
+        .map_or(0.0, |f| 0.5 * f.washer_outer_mm + GLASS_CLEAR_OF_WASHER_MM)
+}
+
 /// A beam end at a node: which family, which way it leaves the node along the family's
 /// tangent there, and the joint holes of its two strips.
 #[derive(Debug, Clone)]
