@@ -1,0 +1,213 @@
+//! The facade's glass as the glazier receives it: `lamella build steel-glass-facade`'s glass
+//! order, labels and panel DXFs read back (with the `dxf` crate) and checked against each
+//! other and against the glazing's hardware lines.
+
+mod common;
+use common::outputs::*;
+
+/// The glass can be ordered and labelled from the package: glass_order.csv and
+/// glass_labels.csv have one row per panel of panels.csv; each panel's sharpest corner is
+/// recomputed from its DXF outline (read with the `dxf` crate) and matches the order list to
+/// 0.1°, with the clip flag exactly where it is under 25°; the sticker sits inside the outline
+/// and names the panel's corner nodes; no glass DXF carries engraving strokes; the glazing's
+/// gaskets (mullion edges), weather seal (the joints across the ends, each once) and setting
+/// blocks agree with the same outlines.
+#[test]
+fn facade_glass_can_be_ordered_and_labelled() {
+    use dxf::entities::EntityType;
+    let out = shared_build("steel-glass-facade");
+    let panels = csv(&out, "panels.csv");
+    let order = csv(&out, "glass_order.csv");
+    let labels = csv(&out, "glass_labels.csv");
+    assert!(panels.len() > 100, "{} panels", panels.len());
+    assert_eq!(order.len(), panels.len());
+    assert_eq!(labels.len(), panels.len());
+    let (mut clipped, mut compared, mut node_cut_total) = (0, 0, 0);
+    let (mut side_mm, mut end_mm, mut ends) = (0.0, 0.0, 0usize);
+    let mut joints = std::collections::BTreeSet::new();
+    for ((p, o), l) in panels.iter().zip(&order).zip(&labels) {
+        let id = &p["id"];
+        assert_eq!((&o["id"], &l["panel"]), (id, id));
+        assert_eq!(
+            o["build_up"], "12.0 mm laminated of 2 x 6.0 mm plies",
+            "{id}"
+        );
+        assert_eq!(o["interlayer"], "PVB 1.52 mm", "{id}");
+        assert!(
+            l["sticker_text"].ends_with(&p["corners"]),
+            "{id}: {}",
+            l["sticker_text"]
+        );
+        let d = dxf::Drawing::load_file(out.join("parts").join(format!("{id}.dxf"))).expect("DXF");
+        let mut outline = Vec::new();
+        for e in d.entities() {
+            match &e.specific {
+                EntityType::LwPolyline(pl) if e.common.layer == "CUT_OUTER" => {
+                    outline = pl.vertices.iter().map(|v| [v.x, v.y]).collect::<Vec<_>>();
+                }
+                EntityType::LwPolyline(_) => {
+                    assert_ne!(e.common.layer, "MARK_TEXT", "{id}: engraved glass");
+                }
+                _ => {}
+            }
+        }
+        let n = outline.len();
+        assert!(n >= 3, "{id}: outline");
+        // The outline's chains between its corners (a turn over 3°): the two longest are
+        // the mullion edges, the rest the ends (with any corner clips).
+        let turns: Vec<usize> = (0..n)
+            .filter(|&k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+                (u[0] * v[1] - u[1] * v[0])
+                    .atan2(u[0] * v[0] + u[1] * v[1])
+                    .abs()
+                    .to_degrees()
+                    > 3.0
+            })
+            .collect();
+        let seg = |k: usize| {
+            let (a, b) = (outline[k], outline[(k + 1) % n]);
+            (b[0] - a[0]).hypot(b[1] - a[1])
+        };
+        let mut chains: Vec<f64> = (0..turns.len())
+            .map(|i| {
+                let (from, to) = (turns[i], turns[(i + 1) % turns.len()]);
+                let mut l = 0.0;
+                let mut k = from;
+                while k != to {
+                    l += seg(k);
+                    k = (k + 1) % n;
+                }
+                l
+            })
+            .collect();
+        chains.sort_by(|a, b| b.total_cmp(a));
+        // The order list's edges are these, in some order.
+        let mut listed: Vec<f64> = o["edges_mm"]
+            .split('/')
+            .map(|v| v.parse().expect("edge"))
+            .collect();
+        listed.sort_by(|a, b| b.total_cmp(a));
+        assert_eq!(listed.len(), chains.len(), "{id}: edges");
+        for (a, b) in listed.iter().zip(&chains) {
+            assert!(
+                (a - b).abs() <= 0.051,
+                "{id}: edge {a} mm listed, {b} mm in the DXF"
+            );
+        }
+        assert_eq!(
+            o["corners_deg"].split('/').count(),
+            chains.len(),
+            "{id}: corners"
+        );
+        side_mm += chains[0] + chains[1];
+        end_mm += chains[2..].iter().sum::<f64>();
+        let c: Vec<&str> = p["corners"].split(' ').collect();
+        for (x, y) in [(c[0], c[3]), (c[1], c[2])] {
+            joints.insert(if x < y { (x, y) } else { (y, x) });
+        }
+        ends += 2;
+        let sharpest = (0..n)
+            .map(|k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([a[0] - b[0], a[1] - b[1]], [c[0] - b[0], c[1] - b[1]]);
+                let dot = u[0] * v[0] + u[1] * v[1];
+                let cross = u[0] * v[1] - u[1] * v[0];
+                cross.abs().atan2(dot).to_degrees()
+            })
+            .fold(180.0, f64::min);
+        let listed: f64 = o["min_corner_deg"].parse().expect("angle");
+        // No corner of a cut outline under 25°: the panel's sharper ones are clipped, each by
+        // a 10 mm edge (two corners where there was one), and the order says how many.
+        assert!(sharpest >= 25.0, "{id}: a {sharpest}° corner left to chip");
+        // Corners: where the outline turns by more than 3° (the long sides are developed
+        // mullions, bowed by a few millimetres through many points).
+        let corners = (0..n)
+            .filter(|&k| {
+                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
+                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+                let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
+                turn.abs().to_degrees() > 3.0
+            })
+            .count();
+        // Corners cut back off the node bolts' washers add a corner each.
+        let node_cuts: usize = o["node_cuts"].parse().expect("node cuts");
+        node_cut_total += node_cuts;
+        let corners = corners - node_cuts;
+        if o["clip_corner"] == "no" {
+            assert_eq!(corners, 4, "{id}");
+            assert!(
+                (listed - sharpest).abs() <= 0.051,
+                "{id}: {listed} vs {sharpest}"
+            );
+        } else {
+            let cut: usize = o["clip_corner"]
+                .strip_prefix("clipped ")
+                .and_then(|r| r.strip_suffix(" x 10 mm"))
+                .and_then(|k| k.parse().ok())
+                .unwrap_or_else(|| panic!("{id}: {}", o["clip_corner"]));
+            assert!(listed < 25.0, "{id}: clipped at {listed}°");
+            assert_eq!(corners, 4 + cut, "{id}: {cut} corner(s) clipped");
+            let short = (0..n)
+                .map(|k| {
+                    let (a, b) = (outline[k], outline[(k + 1) % n]);
+                    (b[0] - a[0]).hypot(b[1] - a[1])
+                })
+                .fold(f64::INFINITY, f64::min);
+            assert!((short - 10.0).abs() < 1e-3, "{id}: clip edge {short} mm");
+            clipped += 1;
+        }
+        // The sticker's point lies inside the (convex) outline: on the same side of every edge.
+        let at: [f64; 2] = ["x_mm", "y_mm"].map(|k| l[k].parse().expect("sticker"));
+        let sides: Vec<f64> = (0..n)
+            .map(|k| {
+                let (a, b) = (outline[k], outline[(k + 1) % n]);
+                (b[0] - a[0]) * (at[1] - a[1]) - (b[1] - a[1]) * (at[0] - a[0])
+            })
+            .collect();
+        assert!(
+            sides.iter().all(|s| *s > 0.0) || sides.iter().all(|s| *s < 0.0),
+            "{id}"
+        );
+        compared += 1;
+    }
+    assert_eq!(compared, panels.len());
+    assert!(clipped > 0, "the review found panels down to 18.8°");
+    assert!(
+        node_cut_total > 100,
+        "{node_cut_total} corners cut off the node bolts"
+    );
+    // Glazing, two-edge clamped: a gasket on both faces of both mullion edges (counted along
+    // the mullion axes from node to node, so 0–8 % over the glass edges read here, which stop
+    // at the edge clearance), a weather seal along each joint across the panel ends once (an
+    // end's glass edge is the axis length less ~2 × 16 mm), two setting blocks a panel.
+    let hardware = csv(&out, "hardware.csv");
+    let count = |item: &str| -> u64 {
+        hardware
+            .iter()
+            .find(|r| r["item"] == item)
+            .unwrap_or_else(|| panic!("hardware.csv has no {item}"))["count"]
+            .parse()
+            .expect("count")
+    };
+    let gasket = count("glazing gasket (m)") as f64;
+    let glass_edges_m = 2.0 * side_mm * 1e-3;
+    assert!(
+        gasket >= glass_edges_m && gasket <= 1.08 * glass_edges_m + 1.0,
+        "gasket {gasket} m against {glass_edges_m:.0} m of mullion edges"
+    );
+    let per_joint = end_mm / ends as f64 * 1e-3;
+    let seal = count("weather seal (m)") as f64;
+    let joints_m = per_joint * joints.len() as f64;
+    assert!(
+        seal >= joints_m && seal <= 1.12 * joints_m + 1.0,
+        "seal {seal} m against {} joints of {per_joint:.3} m",
+        joints.len()
+    );
+    assert!(
+        joints.len() < ends,
+        "neighbouring panels share their joints"
+    );
+    assert_eq!(count("setting block"), 2 * panels.len() as u64);
+}
