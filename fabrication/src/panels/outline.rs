@@ -65,18 +65,22 @@ pub(super) fn keep_off_nodes(
 /// Turning angle (degrees) above which an outline vertex is a corner of the panel.
 pub const CORNER_TURN_DEG: f64 = 3.0;
 
+/// How far (degrees) polygon `q` turns at vertex `i`.
+fn turn_deg(q: &[[f64; 2]], i: usize) -> f64 {
+    let n = q.len();
+    let (a, b, c) = (q[(i + n - 1) % n], q[i], q[(i + 1) % n]);
+    let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+    (u[0] * v[1] - u[1] * v[0])
+        .atan2(u[0] * v[0] + u[1] * v[1])
+        .abs()
+        .to_degrees()
+}
+
 /// The edges (mm) of outline `q` between its corners and the interior angle at each corner
 /// (degrees), from the first corner in outline order.
 pub(super) fn edges_and_corners(q: &[[f64; 2]]) -> (Vec<f64>, Vec<f64>) {
     let n = q.len();
-    let turn = |k: usize| {
-        let (a, b, c) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
-        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-        (u[0] * v[1] - u[1] * v[0])
-            .atan2(u[0] * v[0] + u[1] * v[1])
-            .abs()
-            .to_degrees()
-    };
+    let turn = |k: usize| turn_deg(q, k);
     let corners: Vec<usize> = (0..n).filter(|&k| turn(k) > CORNER_TURN_DEG).collect();
     let edges = (0..corners.len())
         .map(|i| {
@@ -121,15 +125,6 @@ pub(super) fn clip_corners(q: &mut Vec<[f64; 2]>, clip_mm: f64) -> usize {
     if !(clip_mm > 0.0) {
         return 0;
     }
-    let turn_deg = |q: &[[f64; 2]], i: usize| {
-        let n = q.len();
-        let (a, b, c) = (q[(i + n - 1) % n], q[i], q[(i + 1) % n]);
-        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-        (u[0] * v[1] - u[1] * v[0])
-            .atan2(u[0] * v[0] + u[1] * v[1])
-            .abs()
-            .to_degrees()
-    };
     let corner = |q: &[[f64; 2]], k: usize| {
         let n = q.len();
         let (p, a, b) = (q[(k + n - 1) % n], q[k], q[(k + 1) % n]);
@@ -205,14 +200,7 @@ pub(super) fn inset(p: &[[f64; 2]], d: f64) -> Option<Vec<[f64; 2]>> {
                 .sum();
             return (area > 0.0).then_some(out);
         };
-        let turn = |i: usize| {
-            let (a, b, c) = (p[(i + n - 1) % n], p[i], p[(i + 1) % n]);
-            let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-            (u[0] * v[1] - u[1] * v[0])
-                .atan2(u[0] * v[0] + u[1] * v[1])
-                .abs()
-        };
-        let drop = if turn(k) <= turn((k + 1) % n) {
+        let drop = if turn_deg(&p, k) <= turn_deg(&p, (k + 1) % n) {
             k
         } else {
             (k + 1) % n
