@@ -123,14 +123,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
         assert!(sharpest >= 25.0, "{id}: a {sharpest}° corner left to chip");
         // Corners: where the outline turns by more than 3° (the long sides are developed
         // mullions, bowed by a few millimetres through many points).
-        let corners = (0..n)
-            .filter(|&k| {
-                let (a, b, c) = (outline[(k + n - 1) % n], outline[k], outline[(k + 1) % n]);
-                let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-                let turn = (u[0] * v[1] - u[1] * v[0]).atan2(u[0] * v[0] + u[1] * v[1]);
-                turn.abs().to_degrees() > 3.0
-            })
-            .count();
+        let corners = turns.len();
         // Corners cut back off the node bolts' washers add a corner each.
         let node_cuts: usize = o["node_cuts"].parse().expect("node cuts");
         node_cut_total += node_cuts;

@@ -62,17 +62,7 @@ fn ears(poly: &[[f64; 2]]) -> Vec<[usize; 3]> {
 /// Distance from `p` to the polyline `line`.
 fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
     line.windows(2)
-        .map(|w| {
-            let (a, b) = (w[0], w[1]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l2 = dx * dx + dy * dy;
-            let s = if l2 > 0.0 {
-                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (p[0] - a[0] - s * dx).hypot(p[1] - a[1] - s * dy)
-        })
+        .map(|w| crate::validate::point_segment_distance(p, w[0], w[1]))
         .fold(f64::INFINITY, f64::min)
 }
 
@@ -192,10 +182,9 @@ fn chains(ring: &[[f64; 2]], grid: &Grid, cols: usize) -> Option<Chains> {
         v
     };
     let (s1_end, s2_end) = (s1[s1.len() - 1], s2[s2.len() - 1]);
-    let (e12, e21) = (between(s1_end, s2[0]), between(s2_end, s1[0]));
+    let (e12, mut e21) = (between(s1_end, s2[0]), between(s2_end, s1[0]));
     // Each end from side 1 to side 2: with side 1 running away from the first row, the end
     // after it is the far one.
-    let mut e21 = e21;
     e21.reverse();
     Some(if a_fwd {
         (a, b, e21, e12)
@@ -239,14 +228,10 @@ pub fn glass_mesh(info: &PanelInfo, part: &Part, mut m: MeshPart) -> Option<Mesh
         tris,
     };
     let mut ring: Vec<[f64; 2]> = part.outline.iter().map(|v| [v.x_mm, v.y_mm]).collect();
-    let area: f64 = (0..ring.len())
-        .map(|k| cross2([0.0, 0.0], ring[k], ring[(k + 1) % ring.len()]))
-        .sum();
-    if area < 0.0 {
+    if crate::panels::twice_signed_area(&ring) < 0.0 {
         ring.reverse();
     }
     let (s1, s2, near, far) = chains(&ring, &grid, cols)?;
-    // Stations: side 1's own vertices, and side 2 at the same fractions of its length.
     // Stations: the sides' ends and, between, where each inner grid row crosses them. A grid
     // row is a straight line across the bent panel, so the straight line between a station's
     // two side points lies on the panel.
@@ -332,31 +317,31 @@ pub fn glass_mesh(info: &PanelInfo, part: &Part, mut m: MeshPart) -> Option<Mesh
         }
         let interior: Vec<[f64; 2]> = end[1..end.len() - 1].to_vec();
         let bent: Vec<(Vec3, Vec3)> = interior.iter().map(|&p| mapped(p)).collect::<Option<_>>()?;
-        // The cap in the flat: the station line from side 1 to side 2, then the end back.
+        // The cap in the flat: the station line from side 1 to side 2, then the end back;
+        // triangulated once for both faces.
         let (a, b) = flat_r;
+        let mut cap: Vec<[f64; 2]> = (0..=ACROSS)
+            .map(|c| {
+                let w = c as f64 / ACROSS as f64;
+                [a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w]
+            })
+            .collect();
+        cap.extend(interior.iter().rev());
+        let reversed = crate::panels::twice_signed_area(&cap) < 0.0;
+        if reversed {
+            cap.reverse();
+        }
+        let tris = ears(&cap);
         for (fi, s) in [1.0, -1.0].into_iter().enumerate() {
             let mut ids: Vec<u32> = (0..=ACROSS).map(|c| id(fi, r, c)).collect();
             for &(p, n) in bent.iter().rev() {
                 ids.push(push(&mut m, p + n * (h * s), n * s));
             }
-            let mut flat_ids = ids.clone();
-            let mut cap: Vec<[f64; 2]> = (0..=ACROSS)
-                .map(|c| {
-                    let w = c as f64 / ACROSS as f64;
-                    [a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w]
-                })
-                .collect();
-            cap.extend(interior.iter().rev());
-            if (0..cap.len())
-                .map(|k| cross2([0.0, 0.0], cap[k], cap[(k + 1) % cap.len()]))
-                .sum::<f64>()
-                < 0.0
-            {
-                cap.reverse();
-                flat_ids.reverse();
+            if reversed {
+                ids.reverse();
             }
-            for e in ears(&cap) {
-                let tri = e.map(|k| flat_ids[k]);
+            for e in &tris {
+                let tri = e.map(|k| ids[k]);
                 m.indices.extend_from_slice(&tri);
                 m.faces.push(Face::Polygon {
                     outer: tri.to_vec(),

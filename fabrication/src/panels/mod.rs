@@ -25,6 +25,7 @@ use crate::FabricationError;
 use crate::pipeline::StripSet;
 use crate::template::{Panels, Template};
 pub use outline::CORNER_TURN_DEG;
+pub(crate) use outline::twice_signed_area;
 use outline::{clip_corners, edges_and_corners, inset, keep_off_nodes, min_corner_deg};
 
 /// What the panel schedule reports about one panel.
@@ -72,21 +73,20 @@ pub struct PanelInfo {
     pub edge_bow_mm: f64,
 }
 
-impl PanelInfo {
-    /// Lengths (mm) of the developed grid's polyline `j` (a column) or row `k`.
-    fn grid_line_mm(&self, pts: impl Iterator<Item = [f64; 2]>) -> f64 {
-        let pts: Vec<[f64; 2]> = pts.collect();
-        pts.windows(2)
-            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-            .sum()
-    }
+/// Length (mm) of a polyline given by its points.
+fn polyline_mm(pts: impl Iterator<Item = [f64; 2]>) -> f64 {
+    let pts: Vec<[f64; 2]> = pts.collect();
+    pts.windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .sum()
+}
 
+impl PanelInfo {
     /// The developed lengths (mm) of the panel's two mullion edges between the node axes
     /// (corners 0 → 1 and 3 → 2).
     pub fn side_lengths_mm(&self) -> [f64; 2] {
         let c = self.grid_cols.max(1);
-        let col =
-            |j: usize| self.grid_line_mm(self.grid_flat_mm.iter().skip(j).step_by(c).copied());
+        let col = |j: usize| polyline_mm(self.grid_flat_mm.iter().skip(j).step_by(c).copied());
         [col(0), col(c - 1)]
     }
 
@@ -95,8 +95,7 @@ impl PanelInfo {
     pub fn end_lengths_mm(&self) -> [f64; 2] {
         let c = self.grid_cols.max(1);
         let rows = self.grid_flat_mm.len() / c;
-        let row =
-            |k: usize| self.grid_line_mm(self.grid_flat_mm[k * c..(k + 1) * c].iter().copied());
+        let row = |k: usize| polyline_mm(self.grid_flat_mm[k * c..(k + 1) * c].iter().copied());
         [row(0), row(rows.saturating_sub(1))]
     }
 
@@ -152,7 +151,7 @@ pub fn glass_panels(
             web.offset(i, j, di, dj)
                 .and_then(|(a, b)| lifted(a, b).map(|p| ((a, b), p)))
         };
-        let (Some((_, pa)), Some((_, pc)), Some((_, pb)), Some((_, pd))) =
+        let (Some((va, pa)), Some((vc, pc)), Some((vb, pb)), Some((vd, pd))) =
             (at(0, 0), at(gi, gj), at(1, 0), at(gi + 1, gj))
         else {
             continue;
@@ -160,15 +159,8 @@ pub fn glass_panels(
         let id = format!("{}-P{:03}", t.scenario.id_prefix, infos.len() + 1);
         // The panel bent onto its two mullions (A to C and B to D); the chords between the
         // lifted nodes where a mullion span is not among the strips.
-        let vertex = |di: i64, dj: i64| web.offset(i, j, di, dj);
-        let spans = vertex(0, 0)
-            .zip(vertex(gi, gj))
-            .and_then(|(a, c)| bent::mullion_span(set, a, c, lift_m))
-            .zip(
-                vertex(1, 0)
-                    .zip(vertex(gi + 1, gj))
-                    .and_then(|(b, d)| bent::mullion_span(set, b, d, lift_m)),
-            );
+        let spans =
+            bent::mullion_span(set, va, vc, lift_m).zip(bent::mullion_span(set, vb, vd, lift_m));
         let (e1, e2) = spans.unwrap_or_else(|| {
             let line = |p: Vec3, q: Vec3| -> Vec<Vec3> {
                 (0..=bent::FACETS_PER_EDGE)
@@ -197,13 +189,7 @@ pub fn glass_panels(
         let edge_bow = bent::bow_mm(&s1).max(bent::bow_mm(&s2));
         let mut poly = s1;
         poly.extend(s2.iter().rev());
-        let area0: f64 = (0..poly.len())
-            .map(|k| {
-                let (a, b) = (poly[k], poly[(k + 1) % poly.len()]);
-                a[0] * b[1] - b[0] * a[1]
-            })
-            .sum();
-        if area0 < 0.0 {
+        if outline::twice_signed_area(&poly) < 0.0 {
             poly.reverse();
         }
         let Some(mut q) = inset(&poly, spec.edge_clearance_mm) else {

@@ -62,6 +62,14 @@ pub(super) fn keep_off_nodes(
     cuts
 }
 
+/// Twice the signed area (mm²) of polygon `q`: positive when counter-clockwise.
+pub(crate) fn twice_signed_area(q: &[[f64; 2]]) -> f64 {
+    let n = q.len();
+    (0..n)
+        .map(|k| q[k][0] * q[(k + 1) % n][1] - q[(k + 1) % n][0] * q[k][1])
+        .sum()
+}
+
 /// Turning angle (degrees) above which an outline vertex is a corner of the panel.
 pub const CORNER_TURN_DEG: f64 = 3.0;
 
@@ -195,10 +203,7 @@ pub(super) fn inset(p: &[[f64; 2]], d: f64) -> Option<Vec<[f64; 2]>> {
             (b[0] - a[0]) * (qb[0] - qa[0]) + (b[1] - a[1]) * (qb[1] - qa[1]) <= 0.0
         });
         let Some(k) = folded else {
-            let area: f64 = (0..n)
-                .map(|k| out[k][0] * out[(k + 1) % n][1] - out[(k + 1) % n][0] * out[k][1])
-                .sum();
-            return (area > 0.0).then_some(out);
+            return (twice_signed_area(&out) > 0.0).then_some(out);
         };
         let drop = if turn_deg(&p, k) <= turn_deg(&p, (k + 1) % n) {
             k
