@@ -120,19 +120,54 @@ fn facade_build_counts_match_the_topology() {
         }
     }
     assert_eq!(mullion_holes, g_nodes);
-    // Cold bending of the laminated panels: each 6 mm ply bends on its own to the mullions'
-    // radius, σ = E · (t_ply / 2) / R with E = 70 GPa, within the 20 MPa limit.
+    // Cold bending of the laminated panels: each 6 mm ply bends on its own. Bent as a plate
+    // to the mullions' radius it takes E·(t/2)/((1 − ν²)·R) (E = 70 GPa, ν = 0.2); the
+    // panel's twist adds to that, and the discrete radius at the corners may read a little
+    // high: within −3 %…+15 % of it, and within the 20 MPa limit.
+    let nodes: std::collections::HashMap<String, [f64; 3]> = csv(&out, "nodes.csv")
+        .into_iter()
+        .map(|r| {
+            let c = |k: &str| r[k].parse::<f64>().expect("coordinate");
+            (r["id"].clone(), [c("x_mm"), c("y_mm"), c("z_mm")])
+        })
+        .collect();
+    let mut judged = 0;
     for r in csv(&out, "panels.csv") {
         let radius: f64 = r["bend_radius_m"].parse().expect("radius");
         let stress: f64 = r["bend_stress_mpa"].parse().expect("stress");
-        let expected = 70e3 * 0.5 * 6e-3 / radius;
+        let plate = 70e3 * 0.5 * 6e-3 / ((1.0 - 0.04) * radius);
         assert!(
-            (stress - expected).abs() <= 0.01 + expected * 1e-3,
-            "{}: {stress} MPa, expected {expected:.2}",
+            stress >= 0.97 * plate && stress <= 1.15 * plate,
+            "{}: {stress} MPa, bent to R = {radius} m alone {plate:.2}",
             r["id"]
         );
         assert_eq!(r["bend_ok"], "yes", "{}: {stress} MPa", r["id"]);
+        // The warp: the fourth corner's distance from the plane of the other three, on the
+        // web's nodes; the glass lies 148 mm off the web, on a slightly smaller warp.
+        let c: Vec<[f64; 3]> = r["corners"]
+            .split_whitespace()
+            .map(|id| nodes[id])
+            .collect();
+        let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+        let (u, v, w) = (sub(c[3], c[0]), sub(c[1], c[0]), sub(c[2], c[0]));
+        let n = [
+            u[1] * v[2] - u[2] * v[1],
+            u[2] * v[0] - u[0] * v[2],
+            u[0] * v[1] - u[1] * v[0],
+        ];
+        let web_warp = (n[0] * w[0] + n[1] * w[1] + n[2] * w[2]).abs()
+            / (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        let warp: f64 = r["warp_mm"].parse().expect("warp");
+        assert!(
+            warp <= web_warp + 1.0 && warp >= 0.97 * web_warp,
+            "{}: warp {warp} mm, on the web's nodes {web_warp:.1} mm",
+            r["id"]
+        );
+        let seat: f64 = r["seat_angle_deg"].parse().expect("seat angle");
+        assert!(seat > 0.0 && seat < 10.0, "{}: seat {seat}°", r["id"]);
+        judged += 1;
     }
+    assert!(judged >= 140, "{judged} panels judged");
 }
 
 #[test]
@@ -238,6 +273,10 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
         (
             base.replace("inner_diameter_mm = 18.0", "inner_diameter_mm = 16.0"),
             "lamellas.g.crush_sleeve.inner_diameter_mm",
+        ),
+        (
+            base.replace("poissons_ratio = 0.2", "poissons_ratio = 0.5"),
+            "materials.glass.poissons_ratio",
         ),
     ];
     for (text, fragment) in cases {

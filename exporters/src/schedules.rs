@@ -163,8 +163,10 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 f(p.area_m2, 4),
                 f(p.mass_kg, 2),
                 f(p.bend_radius_m, 2),
+                f(p.warp_mm, 1),
                 f(p.bend_stress_mpa, 2),
                 if p.bend_ok { "yes" } else { "no" }.into(),
+                f(p.seat_angle_deg, 2),
             ]
         })
         .collect();
@@ -177,8 +179,10 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "area_m2",
             "mass_kg",
             "bend_radius_m",
+            "warp_mm",
             "bend_stress_mpa",
             "bend_ok",
+            "seat_angle_deg",
         ],
         &panel_rows,
     );

@@ -163,6 +163,10 @@ pub struct Material {
     /// figure for a grained material.
     #[serde(default)]
     pub shear_modulus_gpa: Option<f64>,
+    /// Poisson's ratio, for the plate bending and twist of glass panels; omitted: 0.2, the
+    /// value EN 572-1 gives for soda-lime silicate glass.
+    #[serde(default)]
+    pub poissons_ratio: Option<f64>,
     /// Stress (MPa) a slat may take from being bent onto its strip; above it the build warns,
     /// naming the slat (see `feasibility`). Omitted: the stresses are reported, not judged.
     #[serde(default)]

@@ -4,10 +4,9 @@
 //!
 //! The development lays a grid of the bent panel flat (see `panels`); a flat point goes to
 //! the bent panel through the grid triangle it lies in (barycentric). The outline's two long
-//! sides (along the mullions) are mapped so at stations where the grid's rows cross them; a
-//! row is a straight ruling of the bent panel, so the plate runs straight across from one
-//! side to the other, with each face offset by half the thickness along the surface normal
-//! at a few points across. STEP gets those as ruled faces (a few strips per face of the
+//! sides (along the mullions) are mapped so at stations where the grid's rows cross them, and
+//! a few points across each station through the grid, with each face offset by half the
+//! thickness along the surface normal there. STEP gets those as ruled faces (a few strips per face of the
 //! plate), glTF a triangulation of the same surfaces; where the outline's ends are clipped
 //! (sharp corners), the small caps between the end and the first or last station are planar
 //! triangles in both.
@@ -232,9 +231,7 @@ pub fn glass_mesh(info: &PanelInfo, part: &Part, mut m: MeshPart) -> Option<Mesh
         ring.reverse();
     }
     let (s1, s2, near, far) = chains(&ring, &grid, cols)?;
-    // Stations: the sides' ends and, between, where each inner grid row crosses them. A grid
-    // row is a straight line across the bent panel, so the straight line between a station's
-    // two side points lies on the panel.
+    // Stations: the sides' ends and, between, where each inner grid row crosses them.
     let row = |k: usize| -> Vec<[f64; 2]> { (0..cols).map(|j| f[k * cols + j]).collect() };
     let stations_on = |side: &[[f64; 2]]| -> Option<Vec<[f64; 2]>> {
         let mut out = vec![side[0]];
@@ -256,21 +253,26 @@ pub fn glass_mesh(info: &PanelInfo, part: &Part, mut m: MeshPart) -> Option<Mesh
         m.normals.push([n.x as f32, n.y as f32, n.z as f32]);
         (m.positions.len() - 1) as u32
     };
-    // A point across station r, offset along the normal there (the panel twists: between
-    // the sides the normal turns by several degrees, so the faces are offset point by point
-    // rather than interpolated between the sides' offsets).
-    let across = |r: usize, c: usize| -> (Vec3, Vec3) {
-        let ((p1, n1), (p2, n2)) = (side1[r], side2[r]);
-        match c {
-            // The sides' own points exactly, so the faces meet the edge bands bit for bit.
-            0 => (p1, n1),
-            c if c == ACROSS => (p2, n2),
-            _ => {
-                let w = c as f64 / ACROSS as f64;
-                (p1 + (p2 - p1) * w, (n1 + (n2 - n1) * w).normalize())
-            }
-        }
-    };
+    // A point across station r and its normal: mapped through the grid from the flat line
+    // between the station's two side points (the bent panel is not ruled along the
+    // stations), so the faces are offset point by point along the panel's own normals.
+    let across_pts: Vec<Vec<(Vec3, Vec3)>> = (0..stations)
+        .map(|r| {
+            (0..=ACROSS)
+                .map(|c| match c {
+                    // The sides' own points exactly, so the faces meet the edge bands bit
+                    // for bit.
+                    0 => Some(side1[r]),
+                    c if c == ACROSS => Some(side2[r]),
+                    _ => {
+                        let (a, b, w) = (s1[r], s2[r], c as f64 / ACROSS as f64);
+                        mapped([a[0] + (b[0] - a[0]) * w, a[1] + (b[1] - a[1]) * w])
+                    }
+                })
+                .collect::<Option<Vec<_>>>()
+        })
+        .collect::<Option<_>>()?;
+    let across = |r: usize, c: usize| -> (Vec3, Vec3) { across_pts[r][c] };
     let point = |r: usize, c: usize, s: f64| -> (Vec3, Vec3) {
         let (p, n) = across(r, c);
         (p + n * (h * s), n * s)

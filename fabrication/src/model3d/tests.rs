@@ -399,6 +399,7 @@ fn glass_lies_on_its_gaskets_along_the_mullions() {
         .map(|m| (m.name.as_str(), m))
         .collect();
     let (mut over, mut panels_seen, mut low, mut high) = (0usize, 0usize, f64::INFINITY, 0.0f64);
+    let mut steepest = 0.0f64;
     for info in &fab.panels {
         let m = plates[info.id.as_str()];
         // The panel's two mullions: the G strips through two of its corners.
@@ -412,6 +413,35 @@ fn glass_lies_on_its_gaskets_along_the_mullions() {
             })
             .flat_map(samples)
             .collect();
+        // How steeply the glass meets its mullions' faces: the bent panel's normal along its
+        // two sides (from the grid, independent of the plate's mesh) against the mullion's.
+        let (g, cols) = (&info.grid_m, info.grid_cols);
+        let rows = g.len() / cols;
+        let mut tilt = 0.0f64;
+        for (j, jn) in [(0, 1), (cols - 1, cols - 2)] {
+            for k in 0..rows {
+                let p = g[k * cols + j];
+                let (lo, hi) = (k.saturating_sub(1), (k + 1).min(rows - 1));
+                let n = (g[hi * cols + j] - g[lo * cols + j])
+                    .cross(&(g[k * cols + jn] - p))
+                    .normalize();
+                let up = near
+                    .iter()
+                    .min_by(|x, y| (x.0 - p).norm().total_cmp(&(y.0 - p).norm()))
+                    .expect("a mullion sample")
+                    .2;
+                tilt = tilt.max(n.dot(&up).abs().min(1.0).acos());
+            }
+        }
+        steepest = steepest.max(tilt);
+        // The schedule's figure, from the spans' own frames, is the same slant.
+        assert!(
+            (info.seat_angle_deg - tilt.to_degrees()).abs() < 0.05,
+            "{}: seat angle {:.3}°, measured {:.3}°",
+            info.id,
+            info.seat_angle_deg,
+            tilt.to_degrees()
+        );
         let mut here = 0;
         for q in &m.positions {
             let v = Vec3::from(*q);
@@ -431,12 +461,19 @@ fn glass_lies_on_its_gaskets_along_the_mullions() {
             let gap = (height - axis) * 1e3 - 0.5 * mullion.thickness_mm;
             low = low.min(gap);
             high = high.max(gap);
+            // On the gasket at the mullion's line, and off it across by the panel's tilt
+            // (0.3 mm for the chords of the mesh).
+            let slack = across * 1e3 * tilt.tan() + 0.3;
             assert!(
-                gap > gasket - 1.0 && gap < gasket + panels.thickness_mm + 1.0,
-                "{}: a vertex {gap:.2} mm above the mullion's outer face ({:.1} mm across)",
+                gap > gasket - slack && gap < gasket + panels.thickness_mm + slack,
+                "{}: a vertex {gap:.2} mm above the mullion's outer face ({:.1} mm across, \
+                 the glass {:.2}° off the face)",
                 m.name,
-                across * 1e3
+                across * 1e3,
+                tilt.to_degrees()
             );
+            // Never crushing its gasket to less than half.
+            assert!(gap > 0.5 * gasket, "{}: gasket at {gap:.2} mm", m.name);
             here += 1;
         }
         over += here;
@@ -447,6 +484,8 @@ fn glass_lies_on_its_gaskets_along_the_mullions() {
         "{panels_seen} panels, {over} vertices"
     );
     eprintln!(
-        "{over} glass vertices over the mullions of {panels_seen} panels, {low:.2}–{high:.2} mm above"
+        "{over} glass vertices over the mullions of {panels_seen} panels, {low:.2}–{high:.2} mm \
+         above, the glass up to {:.2}° off the mullions' faces",
+        steepest.to_degrees()
     );
 }

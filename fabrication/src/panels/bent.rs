@@ -2,13 +2,11 @@
 //!
 //! The panel is cold-bent onto the mullions it spans, so its edges there follow the mullions'
 //! curves on the glass mid-plane, not the chords between the nodes (a mullion span bows tens
-//! of millimetres off its chord). The bent panel is modelled as the ruled surface between the
-//! two lifted mullion spans (points at the same fraction of either span joined straight),
-//! sampled on a grid. The panels are twisted as well (a corner up to ~0.2 m out of the plane
-//! of the other three), so no flat sheet fits them without some in-plane strain: the flat
-//! panel is the grid laid flat with every grid edge as near its length on the surface as the
-//! plane allows (weighted least squares, the mullion sides held to their lengths), and that
-//! strain is reported.
+//! of millimetres off its chord). The bent panel is the surface the `shape` module gives
+//! between the two lifted mullion spans, sampled on a grid. No flat sheet fits a twisted
+//! panel without some in-plane strain: the flat panel is the grid laid flat with every grid
+//! edge as near its length on the surface as the plane allows (weighted least squares, the
+//! mullion sides held to their lengths), and that strain is reported.
 //! (Unfolding a strip of triangles instead keeps each facet exact but folds the glass by ~6°
 //! at every facet edge, which overstates its area by ~0.14 %.)
 
@@ -42,8 +40,9 @@ pub(crate) fn apex(d: f64, ra: f64, rb: f64, sign: f64) -> [f64; 2] {
 
 /// Points on the glass mid-plane over G strip `strip` from node `k0` to node `k1` (adjacent),
 /// `FACETS_PER_EDGE + 1` of them at equal steps of the curve parameter: the strip's point
-/// moved `lift_m` off it along the slat plane's normal, on the web normal's side.
-fn lifted_span(strip: &Strip, k0: usize, k1: usize, lift_m: f64) -> Option<Vec<Vec3>> {
+/// moved `lift_m` off it along the slat plane's normal, on the web normal's side; each with
+/// that normal (the mullion's outer face's).
+fn lifted_span(strip: &Strip, k0: usize, k1: usize, lift_m: f64) -> Option<Vec<(Vec3, Vec3)>> {
     let u = &strip.curve.node_params;
     let (t0, t1) = (*u.get(k0)?, *u.get(k1)?);
     let up = strip.line.nodes.get(k0)?.normal;
@@ -53,19 +52,20 @@ fn lifted_span(strip: &Strip, k0: usize, k1: usize, lift_m: f64) -> Option<Vec<V
             let s = (q as f64 / FACETS_PER_EDGE as f64).clamp(1e-9, 1.0 - 1e-9);
             let f = strip.side_frame(t0 + (t1 - t0) * s)?;
             let side = if f.across.dot(&up) >= 0.0 { 1.0 } else { -1.0 };
-            Some(f.point + f.across * (side * lift_m))
+            Some((f.point + f.across * (side * lift_m), f.across * side))
         })
         .collect()
 }
 
 /// The lifted mullion span from grid vertex `a` to its neighbour `b` along a G strip of
-/// `set`, or `None` when no G strip has them as consecutive nodes.
+/// `set` with the mullion face's normals, or `None` when no G strip has them as consecutive
+/// nodes.
 pub(crate) fn mullion_span(
     set: &StripSet,
     a: (usize, usize),
     b: (usize, usize),
     lift_m: f64,
-) -> Option<Vec<Vec3>> {
+) -> Option<Vec<(Vec3, Vec3)>> {
     set.strips
         .iter()
         .filter(|s| s.line.role == lamella_core::Role::G)
@@ -121,11 +121,7 @@ pub(crate) fn bend(e1: &[Vec3], e2: &[Vec3]) -> Option<BentPanel> {
         return None;
     }
     let cols = STEPS_ACROSS + 1;
-    let grid_m: Vec<Vec3> = e1
-        .iter()
-        .zip(e2)
-        .flat_map(|(&p, &q)| (0..cols).map(move |j| p + (q - p) * (j as f64 / (cols - 1) as f64)))
-        .collect();
+    let grid_m = super::shape::grid(e1, e2, cols)?;
     // First guess: the two edges as the strip between them unfolds, straight across.
     let strip = unfold(&zigzag(e1, e2))?;
     let mut flat: Vec<[f64; 2]> = (0..rows)

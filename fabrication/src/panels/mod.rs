@@ -8,13 +8,16 @@
 //! the mullions' arc lengths; the developed outline (its mullion edges bow by a few
 //! millimetres in the flat) is then inset by the template's edge clearance.
 //!
-//! Cold bending: the panel is bent along its mullions to their curvature κ (turning angle over
-//! edge length of the G polylines at its corners); the bending stress is `E·(t/2)·κ`, against
-//! the template's limit, with t the ply thickness of a laminated panel (its plies bend on
-//! their own) or the panel's.
+//! Cold bending (the `coldbend` module): the stress of the bent panel's curvatures, its bend
+//! along the mullions and its twist together, as a plate, against the template's limit, with
+//! t the ply thickness of a laminated panel (its plies bend on their own) or the panel's. The
+//! mullions' radius at the corners (turning angle over edge length of the G polylines) is
+//! reported beside it.
 
 mod bent;
+mod coldbend;
 mod outline;
+mod shape;
 #[cfg(test)]
 mod tests;
 
@@ -37,9 +40,18 @@ pub struct PanelInfo {
     pub height_mm: f64,
     pub area_m2: f64,
     pub mass_kg: f64,
+    /// The mullions' smallest radius (m) at the panel's corners.
     pub bend_radius_m: f64,
+    /// How far (mm) the bent panel's fourth corner lies off the plane of the other three.
+    pub warp_mm: f64,
+    /// The largest principal stress (MPa) at a face of a ply from the bent panel's shape,
+    /// bending and twist together (see `coldbend`), and whether it is within the limit.
     pub bend_stress_mpa: f64,
     pub bend_ok: bool,
+    /// The largest angle (degrees) between the bent panel and its mullions' outer faces
+    /// along its two sides: the glass takes its own shape between the mullions, so its
+    /// gaskets seat it at up to this slant (0 where a side has no mullion strip).
+    pub seat_angle_deg: f64,
     /// The sharpest corner of the panel before its corners are clipped (degrees): corners
     /// under 25° chip when toughened; the glazier needs it to quote.
     pub min_corner_deg: f64,
@@ -132,6 +144,7 @@ pub fn glass_panels(
         FabricationError::key("panels.material", format!("`{}` is unknown", spec.material))
     })?;
     let e_mpa = mat.youngs_modulus_gpa.unwrap_or(70.0) * 1e3;
+    let nu = mat.poissons_ratio.unwrap_or(0.2);
     let mut parts = Vec::new();
     let mut infos = Vec::new();
     // The glass lies on its gasket on the mullions, off the web: its size is that of the
@@ -161,14 +174,23 @@ pub fn glass_panels(
         // lifted nodes where a mullion span is not among the strips.
         let spans =
             bent::mullion_span(set, va, vc, lift_m).zip(bent::mullion_span(set, vb, vd, lift_m));
-        let (e1, e2) = spans.unwrap_or_else(|| {
-            let line = |p: Vec3, q: Vec3| -> Vec<Vec3> {
-                (0..=bent::FACETS_PER_EDGE)
-                    .map(|k| p + (q - p) * (k as f64 / bent::FACETS_PER_EDGE as f64))
-                    .collect()
-            };
-            (line(pa, pc), line(pb, pd))
-        });
+        let faces: Option<[Vec<Vec3>; 2]> = spans
+            .as_ref()
+            .map(|(a, b)| [a, b].map(|e| e.iter().map(|q| q.1).collect()));
+        let (e1, e2) = match spans {
+            Some((a, b)) => (
+                a.into_iter().map(|q| q.0).collect(),
+                b.into_iter().map(|q| q.0).collect(),
+            ),
+            None => {
+                let line = |p: Vec3, q: Vec3| -> Vec<Vec3> {
+                    (0..=bent::FACETS_PER_EDGE)
+                        .map(|k| p + (q - p) * (k as f64 / bent::FACETS_PER_EDGE as f64))
+                        .collect()
+                };
+                (line(pa, pc), line(pb, pd))
+            }
+        };
         let Some(mut panel) = bent::bend(&e1, &e2) else {
             warnings.push(format!("panel {id}: degenerate corners; left out"));
             continue;
@@ -267,13 +289,19 @@ pub fn glass_panels(
             }
         }
         let bending_mm = spec.ply_thickness_mm.unwrap_or(spec.thickness_mm);
-        let stress = e_mpa * 0.5 * bending_mm * 1e-3 * kappa;
+        let Some(cold) = coldbend::cold_bend(&panel.grid_m, cols, e_mpa, nu, bending_mm) else {
+            warnings.push(format!("panel {id}: degenerate bent surface; left out"));
+            continue;
+        };
+        let seat = faces.map_or(0.0, |f| coldbend::seat_angle_deg(&panel.grid_m, cols, &f));
+        let stress = cold.stress_mpa;
         let ok = stress <= spec.max_bending_stress_mpa;
         if !ok {
             warnings.push(format!(
-                "panel {id}: cold bending to radius {:.1} m stresses the glass to {stress:.1} MPa \
-                 (limit {} MPa)",
+                "panel {id}: cold bending (mullion radius {:.1} m, a corner {:.0} mm out of \
+                 plane) stresses the glass to {stress:.1} MPa (limit {} MPa)",
                 1.0 / kappa,
+                cold.warp_mm,
                 spec.max_bending_stress_mpa
             ));
         }
@@ -293,6 +321,8 @@ pub fn glass_panels(
             } else {
                 f64::INFINITY
             },
+            warp_mm: cold.warp_mm,
+            seat_angle_deg: seat,
             bend_stress_mpa: stress,
             bend_ok: ok,
             min_corner_deg: sharpest,

@@ -136,6 +136,14 @@ impl Template {
             if let Some(g) = m.shear_modulus_gpa {
                 positive(&key("shear_modulus_gpa"), g, 1000.0, " GPa")?;
             }
+            if let Some(nu) = m.poissons_ratio
+                && !(0.0..0.5).contains(&nu)
+            {
+                return Err(issue(
+                    &key("poissons_ratio"),
+                    format!("{} must be at least 0 and below 0.5", shown(nu)),
+                ));
+            }
             if let Some(f) = m.strength_mpa {
                 positive(&key("strength_mpa"), f, 10_000.0, " MPa")?;
             }
