@@ -204,3 +204,49 @@ fn facade_glass_can_be_ordered_and_labelled() {
     );
     assert_eq!(count("setting block"), 2 * panels.len() as u64);
 }
+
+/// The book draws every panel once (poppler's `pdftotext`): a "Glass panels" page holds its
+/// title line and its DXF's name, and the page carries every edge length of the order list
+/// (glass_order.csv `edges_mm`, to 0.1 mm), the mullions of its two clamped sides and its
+/// four corner nodes.
+#[test]
+#[ignore = "needs poppler's pdftotext, which scripts/test.sh installs"]
+fn every_glass_panel_is_drawn_in_the_book() {
+    let out = shared_build("steel-glass-facade");
+    let order = csv(&out, "glass_order.csv");
+    let panels = csv(&out, "panels.csv");
+    let pages: Vec<String> = pdf_pages(&out.join("book.pdf"), false)
+        .into_iter()
+        .filter(|p| p.contains("Glass panels"))
+        .collect();
+    assert_eq!(pages.len(), panels.len().div_ceil(4), "glass pages");
+    let (mut drawn, mut lengths) = (0, 0);
+    for (o, p) in order.iter().zip(&panels) {
+        let id = &o["id"];
+        let page = pages
+            .iter()
+            .find(|pg| pg.contains(&format!("outline: parts/{id}.dxf")))
+            .unwrap_or_else(|| panic!("{id} is not drawn"));
+        let title = format!("{id} {} x {} mm", o["width_mm"], o["height_mm"]);
+        assert!(page.contains(&title), "{id}: no title line {title}");
+        for e in o["edges_mm"].split('/') {
+            assert!(page.contains(e), "{id}: edge {e} mm not on its page");
+            lengths += 1;
+        }
+        for node in p["corners"].split_whitespace() {
+            assert!(page.contains(node), "{id}: corner {node} not on its page");
+        }
+        drawn += 1;
+    }
+    assert_eq!(drawn, panels.len());
+    assert!(
+        lengths >= 4 * drawn,
+        "{lengths} edge lengths for {drawn} panels"
+    );
+    // Both clamped sides name their mullion (a G strip's ID).
+    let named = pages
+        .iter()
+        .map(|pg| pg.matches("(on F-G-").count())
+        .sum::<usize>();
+    assert_eq!(named, 2 * drawn, "mullion sides named");
+}

@@ -1,6 +1,6 @@
 //! The PDF book (A3 landscape): a summary, the schedules, one page per sheet drawn to scale
-//! with part labels, the key plan, elevations and erection sequence, and slat drawings with the ordinate of every hole and mark from the slat
-//! start.
+//! with part labels, the key plan, elevations and erection sequence, a drawing of every glass
+//! panel, and slat drawings with the ordinate of every hole and mark from the slat start.
 
 use crate::fmt_fixed;
 use crate::pdf::{A3_LANDSCAPE_MM, DocInfo, Font, Page, document};
@@ -198,7 +198,7 @@ fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) -> Result<(), crate:
 }
 
 /// The smallest standard drawing scale (1:n) at which `len_mm` fits `room_mm`.
-fn standard_scale(len_mm: f64, room_mm: f64) -> f64 {
+pub(crate) fn standard_scale(len_mm: f64, room_mm: f64) -> f64 {
     let need = len_mm / room_mm;
     [1.0, 2.0, 2.5, 5.0, 10.0, 20.0, 25.0, 50.0, 100.0]
         .into_iter()
@@ -315,6 +315,9 @@ pub fn book(
         pages.push(pg);
     }
     crate::erection::erection_pages(&mut pages, &sub, &fab.erection);
+    if let Some(spec) = t.panels.as_ref().filter(|_| !fab.panels.is_empty()) {
+        crate::glass_pages::glass_pages(&mut pages, &sub, spec, &fab.panels, &fab.parts);
+    }
     let slats: Vec<&Part> = fab
         .parts
         .iter()

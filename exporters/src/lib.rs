@@ -28,6 +28,7 @@ pub mod dxf_out;
 pub mod erection;
 pub use lamella_fabrication::font;
 pub mod glass;
+mod glass_pages;
 pub mod gltf;
 mod joint_page;
 pub mod pdf;

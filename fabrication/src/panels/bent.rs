@@ -58,14 +58,14 @@ fn lifted_span(strip: &Strip, k0: usize, k1: usize, lift_m: f64) -> Option<Vec<(
 }
 
 /// The lifted mullion span from grid vertex `a` to its neighbour `b` along a G strip of
-/// `set` with the mullion face's normals, or `None` when no G strip has them as consecutive
-/// nodes.
+/// `set` with the mullion face's normals, and the strip's ID, or `None` when no G strip has
+/// them as consecutive nodes.
 pub(crate) fn mullion_span(
     set: &StripSet,
     a: (usize, usize),
     b: (usize, usize),
     lift_m: f64,
-) -> Option<Vec<(Vec3, Vec3)>> {
+) -> Option<(&str, Vec<(Vec3, Vec3)>)> {
     set.strips
         .iter()
         .filter(|s| s.line.role == lamella_core::Role::G)
@@ -76,7 +76,7 @@ pub(crate) fn mullion_span(
                 .into_iter()
                 .flatten()
                 .find(|&k| nodes.get(k).is_some_and(|p| p.vertex == b))?;
-            lifted_span(s, k0, k1, lift_m)
+            Some((s.id.as_str(), lifted_span(s, k0, k1, lift_m)?))
         })
 }
 

@@ -27,8 +27,8 @@ use lamella_core::{Role, Vec3};
 use crate::FabricationError;
 use crate::pipeline::StripSet;
 use crate::template::{Panels, Template};
-pub use outline::CORNER_TURN_DEG;
 pub(crate) use outline::twice_signed_area;
+pub use outline::{CORNER_TURN_DEG, corner_indices};
 use outline::{clip_corners, edges_and_corners, inset, keep_off_nodes, min_corner_deg};
 
 /// What the panel schedule reports about one panel.
@@ -40,6 +40,9 @@ pub struct PanelInfo {
     pub height_mm: f64,
     pub area_m2: f64,
     pub mass_kg: f64,
+    /// The G strips (mullions) along the panel's two sides: corners 0 → 1 and 3 → 2 (empty
+    /// where a side has no strip).
+    pub mullions: [String; 2],
     /// The mullions' smallest radius (m) at the panel's corners.
     pub bend_radius_m: f64,
     /// How far (mm) the bent panel's fourth corner lies off the plane of the other three.
@@ -176,8 +179,11 @@ pub fn glass_panels(
             bent::mullion_span(set, va, vc, lift_m).zip(bent::mullion_span(set, vb, vd, lift_m));
         let faces: Option<[Vec<Vec3>; 2]> = spans
             .as_ref()
-            .map(|(a, b)| [a, b].map(|e| e.iter().map(|q| q.1).collect()));
-        let (e1, e2) = match spans {
+            .map(|(a, b)| [&a.1, &b.1].map(|e| e.iter().map(|q| q.1).collect()));
+        let mullions = spans.as_ref().map_or_else(Default::default, |(a, b)| {
+            [a.0.to_string(), b.0.to_string()]
+        });
+        let (e1, e2) = match spans.map(|(a, b)| (a.1, b.1)) {
             Some((a, b)) => (
                 a.into_iter().map(|q| q.0).collect(),
                 b.into_iter().map(|q| q.0).collect(),
@@ -195,6 +201,19 @@ pub fn glass_panels(
             warnings.push(format!("panel {id}: degenerate corners; left out"));
             continue;
         };
+        // Every panel is drawn as seen from outside (from the mullions' outer side): where
+        // the development lays it the other way up, it is mirrored.
+        if let Some(f) = &faces {
+            let (g, fl, c) = (&panel.grid_m, &panel.flat_mm, panel.cols);
+            let up = (g[1] - g[0]).cross(&(g[c] - g[0])).dot(&f[0][0]);
+            let flat = (fl[1][0] - fl[0][0]) * (fl[c][1] - fl[0][1])
+                - (fl[1][1] - fl[0][1]) * (fl[c][0] - fl[0][0]);
+            if up * flat < 0.0 {
+                for p in &mut panel.flat_mm {
+                    p[0] = -p[0];
+                }
+            }
+        }
         // The outline: the developed mullion edges (A to C, then D back to B), which bow
         // slightly in the flat, so the glass follows its mullions at the edge clearance.
         let cols = panel.cols;
@@ -321,6 +340,7 @@ pub fn glass_panels(
             } else {
                 f64::INFINITY
             },
+            mullions,
             warp_mm: cold.warp_mm,
             seat_angle_deg: seat,
             bend_stress_mpa: stress,

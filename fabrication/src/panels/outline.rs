@@ -84,12 +84,20 @@ fn turn_deg(q: &[[f64; 2]], i: usize) -> f64 {
         .to_degrees()
 }
 
+/// Which vertices of outline `q` are its corners: where it turns by more than
+/// `CORNER_TURN_DEG` (a developed mullion edge bows through many vertices that are not).
+pub fn corner_indices(q: &[[f64; 2]]) -> Vec<usize> {
+    (0..q.len())
+        .filter(|&k| turn_deg(q, k) > CORNER_TURN_DEG)
+        .collect()
+}
+
 /// The edges (mm) of outline `q` between its corners and the interior angle at each corner
 /// (degrees), from the first corner in outline order.
 pub(super) fn edges_and_corners(q: &[[f64; 2]]) -> (Vec<f64>, Vec<f64>) {
     let n = q.len();
     let turn = |k: usize| turn_deg(q, k);
-    let corners: Vec<usize> = (0..n).filter(|&k| turn(k) > CORNER_TURN_DEG).collect();
+    let corners = corner_indices(q);
     let edges = (0..corners.len())
         .map(|i| {
             let (from, to) = (corners[i], corners[(i + 1) % corners.len()]);
