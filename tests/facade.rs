@@ -376,73 +376,78 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
     assert_eq!(common::shop::sheet_lists_match(&out), sheets);
 }
 
-/// Every press strip is screwed down: its holes (the cut list) are the press strip screws of
-/// hardware.csv one for one, at most 300 mm apart and from the strip's ends, each clear of
-/// the node bolts' heads under it (the mullion's Ø18 holes at the same place of the bar: a
-/// Ø30 washer and 10 mm for the screw's head and a driver), each over a thread tapped in the
-/// mullion (its Ø5.0 holes at the same places), and the screw is long enough for the
-/// 6 mm strip, the 5 + 12 + 5 mm glazing and 1.5 × 6 mm in the mullion.
+/// The press strips are screwed down: every screw hole of a press strip has a thread
+/// tapped in the mullion under it (its Ø5.0 holes at the same place of the line, the two
+/// cut at different butts: see `tests/splices.rs`) and the other way round, one screw each in
+/// hardware.csv; along each line the screws are at most 300 mm apart and from its ends, at
+/// least 50 mm from every piece end of either, clear of the node bolts' heads under them (the
+/// mullion's Ø18 holes: a Ø30 washer and 10 mm for the screw's head and a driver); and the
+/// screw is long enough for the 6 mm strip, the 5 + 12 + 5 mm glazing and 1.5 × 6 mm in the
+/// mullion.
 #[test]
 fn facade_press_strips_are_screwed_down() {
     let out = shared_build("steel-glass-facade");
-    let rows = csv(&out, "cutlist.csv");
-    let floats = |s: &str| -> Vec<f64> {
-        s.split_whitespace()
-            .map(|v| v.parse().expect("number"))
-            .collect()
-    };
-    // Node bolts: the mullion's Ø18 holes; its Ø5.0 holes are the screws' threads, at the
-    // press strip's holes.
-    let mullion_holes: std::collections::BTreeMap<String, (Vec<f64>, Vec<f64>)> = rows
-        .iter()
-        .filter(|r| r["kind"] == "mullion")
-        .map(|r| {
-            let (at, d) = (floats(&r["holes_at_mm"]), floats(&r["hole_diameters_mm"]));
-            let of = |want: f64| -> Vec<f64> {
-                at.iter()
-                    .zip(&d)
-                    .filter(|(_, dd)| **dd == want)
-                    .map(|(x, _)| *x)
-                    .collect()
-            };
-            (r["id"].replace("-m", "-p"), (of(18.0), of(5.0)))
-        })
-        .collect();
-    let (mut holes, mut strips) = (0u64, 0);
-    for r in rows.iter().filter(|r| r["kind"] == "press strip") {
-        let id = &r["id"];
-        let at = floats(&r["holes_at_mm"]);
-        let len: f64 = r["length_mm"].parse().expect("length");
-        assert!(!at.is_empty(), "{id}: no screw");
-        assert!(
-            floats(&r["hole_diameters_mm"]).iter().all(|&d| d == 6.6),
-            "{id}"
+    let t = lamella_fabrication::scenario::load_template("steel-glass-facade").expect("template");
+    let gap = t.lamellas.g.splice.as_ref().map_or(0.0, |s| s.gap_mm);
+    let lines = common::shop::profile_lines(&out, gap);
+    let (mut holes, mut judged) = (0u64, 0);
+    for (line, pieces) in &lines {
+        let on = |kind: &str, d: f64| -> Vec<f64> {
+            pieces
+                .iter()
+                .filter(|p| p.kind == kind)
+                .flat_map(|p| p.holes.iter().filter(|h| h.1 == d).map(|h| h.0))
+                .collect()
+        };
+        let (screws, threads, nodes) = (
+            on("press strip", 6.6),
+            on("mullion", 5.0),
+            on("mullion", 18.0),
         );
-        let mut edges = vec![0.0];
-        edges.extend(&at);
-        edges.push(len);
-        for w in edges.windows(2) {
+        assert!(!screws.is_empty(), "{line}: no screw");
+        assert_eq!(screws.len(), threads.len(), "{line}: screws and threads");
+        for (a, b) in screws.iter().zip(&threads) {
+            // Lengths and positions are printed to 0.1 mm: a few roundings apart.
+            assert!((a - b).abs() < 0.2, "{line}: screw at {a}, thread at {b}");
+        }
+        let end = pieces
+            .iter()
+            .map(|p| p.start_mm + p.length_mm)
+            .fold(0.0, f64::max);
+        let mut along = vec![0.0];
+        along.extend(&screws);
+        along.push(end);
+        for w in along.windows(2) {
             assert!(
                 w[1] - w[0] <= 300.0 + 1e-6,
-                "{id}: {:.1} mm between screws",
-                w[1] - w[0]
+                "{line}: {:.1} mm between screws at {:.1}",
+                w[1] - w[0],
+                w[0]
             );
         }
-        let (nodes, threads) = &mullion_holes[id];
-        assert_eq!(threads, &at, "{id}: threads in the mullion");
-        for n in nodes {
-            for x in &at {
+        for x in &screws {
+            for p in pieces
+                .iter()
+                .filter(|p| *x > p.start_mm && *x < p.start_mm + p.length_mm)
+            {
+                let off = (x - p.start_mm).min(p.start_mm + p.length_mm - x);
                 assert!(
-                    (x - n).abs() >= 15.0 + 10.0 - 1e-6,
-                    "{id}: screw at {x} over the node bolt at {n}"
+                    off >= 50.0 - 0.2,
+                    "{line}: screw {off:.1} mm from a {} end",
+                    p.kind
+                );
+            }
+            for n in &nodes {
+                assert!(
+                    (x - n).abs() >= 15.0 + 10.0 - 0.2,
+                    "{line}: screw at {x} over the node bolt at {n}"
                 );
             }
         }
-        let q: u64 = r["quantity"].parse().expect("quantity");
-        holes += q * at.len() as u64;
-        strips += 1;
+        holes += screws.len() as u64;
+        judged += 1;
     }
-    assert!(strips > 50, "{strips} press strips");
+    assert!(judged > 30, "{judged} mullion lines");
     assert_eq!(holes, u64::from(hardware_count(&out, "press strip screw")));
     let screw = csv(&out, "hardware.csv")
         .into_iter()

@@ -274,6 +274,21 @@ impl Glazing {
     }
 }
 
+/// `[lamellas.g.splice]`: the butt joints of a hollow G profile cut from bars (the facade's
+/// mullions), each joined by a spigot in the profile's chamber.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProfileSplice {
+    /// The spigot's designation (what it is, its length, how it is fixed): one at every butt.
+    pub spigot: String,
+    /// The open joint (mm) between the two pieces' ends, for the profile's movement.
+    pub gap_mm: f64,
+    /// Where a butt falls in its node span: the fraction of the span after the node before
+    /// it (0.5: midway, where a mullion continuous over its nodes bends most; about 0.2:
+    /// near where its bending changes sign).
+    pub at_fraction: f64,
+}
+
 /// `[lamellas.g.crush_sleeve]`: the tube a bolt through a hollow G profile passes in.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -371,6 +386,40 @@ pub fn crush_sleeves(
         count,
         spare: spare(count, t.hardware.spare_percent)?,
         // The length column is a bolt's; the sleeve's is in its designation.
+        length_mm: None,
+        grip_mm: None,
+    }))
+}
+
+/// The spigots of `parts`' G profile butts (`lamellas.g.splice`): one where a mullion piece
+/// starts at a butt rather than at its line's start.
+pub fn profile_splices(
+    t: &crate::template::Template,
+    parts: &[Part],
+) -> Result<Option<HardwareLine>, FabricationError> {
+    let Some(splice) = &t.lamellas.g.splice else {
+        return Ok(None);
+    };
+    let start = -crate::fabricate::G_OVERHANG_MM + 1e-6;
+    let count = parts
+        .iter()
+        .filter(|p| p.kind == PartKind::Mullion)
+        .filter(|p| p.span_s_mm.is_some_and(|s| s[0] > start))
+        .try_fold(0u32, |acc, p| acc.checked_add(p.quantity))
+        .ok_or_else(|| FabricationError::CountOverflow {
+            what: "mullion spigot".into(),
+        })?;
+    if count == 0 {
+        return Ok(None);
+    }
+    Ok(Some(HardwareLine {
+        item: "mullion spigot".into(),
+        designation: format!(
+            "{}, at a butt with a {} mm open joint",
+            splice.spigot, splice.gap_mm
+        ),
+        count,
+        spare: spare(count, t.hardware.spare_percent)?,
         length_mm: None,
         grip_mm: None,
     }))

@@ -276,6 +276,10 @@ pub struct GLamellas {
     /// the tube and not the profile's walls (facade mullions).
     #[serde(default)]
     pub crush_sleeve: Option<crate::fixings::CrushSleeve>,
+    /// How the pieces a G profile is cut into are joined, where it is cut from bars
+    /// (facade mullions); omitted: butted midway between nodes with no connector listed.
+    #[serde(default)]
+    pub splice: Option<crate::fixings::ProfileSplice>,
 }
 
 /// The hinged node joint of segmented double A beams, in millimetres: three steel elements

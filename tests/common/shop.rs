@@ -293,3 +293,48 @@ pub fn sheet_lists_match(out: &Path) -> usize {
     }
     checked
 }
+
+/// One bar piece of a cut profile line (mullion or press strip) from `cutlist.csv`: where it
+/// starts along its line (mm from the line's first piece's start) and its holes there
+/// (position along the line, diameter).
+pub struct LinePiece {
+    pub kind: String,
+    pub start_mm: f64,
+    pub length_mm: f64,
+    pub holes: Vec<(f64, f64)>,
+}
+
+/// The mullion and press strip pieces of every G line of a build (`F-G-001-m01`, `-p01`, …
+/// under `F-G-001`), laid end to end in their order with an open joint of `gap_mm` between
+/// pieces of one kind; both kinds start at the line's start.
+pub fn profile_lines(out: &Path, gap_mm: f64) -> BTreeMap<String, Vec<LinePiece>> {
+    let floats = |s: &str| -> Vec<f64> {
+        s.split_whitespace()
+            .map(|v| v.parse().expect("number"))
+            .collect()
+    };
+    let mut lines: BTreeMap<String, Vec<LinePiece>> = BTreeMap::new();
+    let mut next: BTreeMap<(String, String), f64> = BTreeMap::new();
+    for r in csv(out, "cutlist.csv") {
+        let kind = r["kind"].clone();
+        if kind != "mullion" && kind != "press strip" {
+            continue;
+        }
+        let (line, _) = r["id"].rsplit_once('-').expect("a piece number");
+        let len: f64 = r["length_mm"].parse().expect("length");
+        let start = next.entry((line.to_string(), kind.clone())).or_insert(0.0);
+        let holes = floats(&r["holes_at_mm"])
+            .into_iter()
+            .zip(floats(&r["hole_diameters_mm"]))
+            .map(|(x, d)| (*start + x, d))
+            .collect();
+        lines.entry(line.to_string()).or_default().push(LinePiece {
+            kind,
+            start_mm: *start,
+            length_mm: len,
+            holes,
+        });
+        *start += len + gap_mm;
+    }
+    lines
+}

@@ -552,6 +552,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         hardware.extend(fx.lines(&parts, t.hardware.spare_percent)?);
     }
     hardware.extend(crate::fixings::crush_sleeves(t, g_sec, &parts)?);
+    hardware.extend(crate::fixings::profile_splices(t, &parts)?);
     if let Some((p, g)) = t
         .panels
         .as_ref()

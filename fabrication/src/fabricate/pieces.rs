@@ -245,15 +245,21 @@ pub(super) fn cut_plan(
         } else {
             0.0
         };
-        split_points(slat, overhang, usable, t.stock.splice_length_mm, stagger).ok_or_else(|| {
-            FabricationError::Part {
-                part: slat.id.clone(),
-                message: format!(
-                    "{:.0} mm cannot be split between its features into pieces of at \
+        split_points(
+            slat,
+            overhang,
+            usable,
+            t.stock.splice_length_mm,
+            stagger,
+            0.5,
+        )
+        .ok_or_else(|| FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!(
+                "{:.0} mm cannot be split between its features into pieces of at \
                  most {usable:.0} mm",
-                    total
-                ),
-            }
+                total
+            ),
         })
     } else if total > usable {
         Err(FabricationError::Part {
@@ -314,16 +320,17 @@ pub(super) fn slat_pieces(
 }
 
 /// Splits a slat (datum to datum plus the overhang at its start and end) into pieces no longer than
-/// `usable` mm, cutting midway between two features: the positions along the slat (from the
-/// first feature) where it is cut. Each cut is the last one the board allows; with `stagger`,
-/// at least that far before the unstaggered cut where the features allow it (a twin slat's
-/// butts away from its twin's).
+/// `usable` mm, cutting between two features at the fraction `at` of their gap from the first
+/// (0.5: midway): the positions along the slat (from the first feature) where it is cut.
+/// Each cut is the last one the board allows; with `stagger`, at least that far before the
+/// unstaggered cut where the features allow it (a twin slat's butts away from its twin's).
 pub(super) fn split_points(
     slat: &Slat,
     overhang: [f64; 2],
     usable: f64,
     splice: f64,
     stagger: f64,
+    at: f64,
 ) -> Option<Vec<f64>> {
     let total = slat.length_mm + overhang[0] + overhang[1];
     if total <= usable {
@@ -333,7 +340,7 @@ pub(super) fn split_points(
     // Where the unstaggered cuts fall (the twin's, whose features sit at nearly the same
     // places): each staggered cut stays `stagger` before its counterpart.
     let plain = if stagger > 0.0 {
-        split_points(slat, overhang, usable, splice, 0.0)
+        split_points(slat, overhang, usable, splice, 0.0, at)
     } else {
         None
     };
@@ -347,7 +354,7 @@ pub(super) fn split_points(
         let limit = start + usable - 0.5 * splice;
         let last_within = |limit: f64| {
             s.windows(2)
-                .map(|w| 0.5 * (w[0] + w[1]))
+                .map(|w| w[0] + at * (w[1] - w[0]))
                 .filter(|&m| m > start + 0.5 * splice && m <= limit)
                 .fold(None, |_, m| Some(m))
         };

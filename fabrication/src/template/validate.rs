@@ -435,6 +435,16 @@ impl Template {
         }
         let g = &self.lamellas.g;
         section("lamellas.g.section", &g.section)?;
+        if let Some(sp) = &g.splice {
+            range("lamellas.g.splice.gap_mm", sp.gap_mm, 0.0, 20.0, " mm")?;
+            range(
+                "lamellas.g.splice.at_fraction",
+                sp.at_fraction,
+                0.1,
+                0.9,
+                "",
+            )?;
+        }
         if let Some(s) = &g.press_strip_section {
             section("lamellas.g.press_strip_section", s)?;
         }
