@@ -330,8 +330,9 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         );
     }
     assert!(segments.len() > 100, "{} segments", segments.len());
-    // Every node bolt through a hollow mullion clamps a crush sleeve between its walls, one
-    // per mullion hole (the cut list), 50 mm less two 4 mm walls long.
+    // Every node bolt through a hollow mullion clamps a crush sleeve, one per mullion hole
+    // (the cut list): in through a bore in the outer wall, standing on the inner one, 50 mm
+    // less one 4 mm wall long.
     let mullion_holes = |d: &str| -> u64 {
         csv(&out, "cutlist.csv")
             .iter()
@@ -363,7 +364,7 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         .find(|r| r["item"] == "mullion crush sleeve")
         .expect("sleeve line");
     assert!(
-        sleeve["designation"].ends_with(", 42 mm long"),
+        sleeve["designation"].contains(", 46 mm long, through a Ø25.5 mm bore"),
         "{}",
         sleeve["designation"]
     );
@@ -390,7 +391,7 @@ fn facade_press_strips_are_screwed_down() {
     let t = lamella_fabrication::scenario::load_template("steel-glass-facade").expect("template");
     let gap = t.lamellas.g.splice.as_ref().map_or(0.0, |s| s.gap_mm);
     let lines = common::shop::profile_lines(&out, gap);
-    let (mut holes, mut judged) = (0u64, 0);
+    let (mut holes, mut judged, mut worst_map) = (0u64, 0, 0.0f64);
     for (line, pieces) in &lines {
         let on = |kind: &str, d: f64| -> Vec<f64> {
             pieces
@@ -406,14 +407,31 @@ fn facade_press_strips_are_screwed_down() {
         );
         assert!(!screws.is_empty(), "{line}: no screw");
         assert_eq!(screws.len(), threads.len(), "{line}: screws and threads");
+        // The strip is cut to its own line, 50 mm off the mullion's centre line, so its
+        // lengths differ from the mullion's by the bend (a few tenths of a per cent): from
+        // the two lines' ends (the same places of the strip), a thread's place maps onto the
+        // strip's line to within the bend's change along the line.
+        let end_of = |kind: &str| {
+            pieces
+                .iter()
+                .filter(|p| p.kind == kind)
+                .map(|p| p.start_mm + p.length_mm)
+                .fold(0.0, f64::max)
+        };
+        let (end_m, end) = (end_of("mullion"), end_of("press strip"));
+        let ratio = end / end_m;
+        assert!(
+            (ratio - 1.0).abs() < 0.01,
+            "{line}: lines {end_m} and {end} mm"
+        );
         for (a, b) in screws.iter().zip(&threads) {
-            // Lengths and positions are printed to 0.1 mm: a few roundings apart.
-            assert!((a - b).abs() < 0.2, "{line}: screw at {a}, thread at {b}");
+            let off = a - b * ratio;
+            worst_map = worst_map.max(off.abs());
+            assert!(
+                off.abs() < 1.5,
+                "{line}: screw at {a}, thread at {b} (x {ratio:.5})"
+            );
         }
-        let end = pieces
-            .iter()
-            .map(|p| p.start_mm + p.length_mm)
-            .fold(0.0, f64::max);
         let mut along = vec![0.0];
         along.extend(&screws);
         along.push(end);
@@ -425,18 +443,22 @@ fn facade_press_strips_are_screwed_down() {
                 w[0]
             );
         }
-        for x in &screws {
-            for p in pieces
-                .iter()
-                .filter(|p| *x > p.start_mm && *x < p.start_mm + p.length_mm)
-            {
-                let off = (x - p.start_mm).min(p.start_mm + p.length_mm - x);
-                assert!(
-                    off >= 50.0 - 0.2,
-                    "{line}: screw {off:.1} mm from a {} end",
-                    p.kind
-                );
+        // Each on its own line: the screw holes on the strip's, the threads on the mullion's.
+        for (xs, kind) in [(&screws, "press strip"), (&threads, "mullion")] {
+            for x in xs {
+                for p in pieces
+                    .iter()
+                    .filter(|p| p.kind == kind && *x > p.start_mm && *x < p.start_mm + p.length_mm)
+                {
+                    let off = (x - p.start_mm).min(p.start_mm + p.length_mm - x);
+                    assert!(
+                        off >= 50.0 - 0.2,
+                        "{line}: a hole {off:.1} mm from a {kind} end"
+                    );
+                }
             }
+        }
+        for x in &threads {
             for n in &nodes {
                 assert!(
                     (x - n).abs() >= 15.0 + 10.0 - 0.2,
@@ -448,6 +470,7 @@ fn facade_press_strips_are_screwed_down() {
         judged += 1;
     }
     assert!(judged > 30, "{judged} mullion lines");
+    eprintln!("{holes} screws over their threads, within {worst_map:.2} mm of the lines' map");
     assert_eq!(holes, u64::from(hardware_count(&out, "press strip screw")));
     let screw = csv(&out, "hardware.csv")
         .into_iter()

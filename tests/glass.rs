@@ -29,7 +29,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
         let id = &p["id"];
         assert_eq!((&o["id"], &l["panel"]), (id, id));
         assert_eq!(
-            o["build_up"], "12.0 mm laminated of 2 x 6.0 mm plies",
+            o["build_up"], "13.52 mm laminated of 2 x 6.0 mm plies with 1.52 mm interlayer",
             "{id}"
         );
         assert_eq!(o["interlayer"], "PVB 1.52 mm", "{id}");

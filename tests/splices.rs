@@ -34,10 +34,12 @@ fn twin_slats_are_spliced_at_staggered_stations() {
 /// The facade's mullions and press strips come from 6 m bars. Each line of both ends where
 /// it started (same length, the open joints between pieces included); a mullion butts a
 /// fifth of a node span past a node (between 0.18 and 0.22 of the span between the node
-/// bolts' holes either side), a press strip midway, and no press strip butt is within 300 mm
-/// of a mullion butt; every mullion butt has its spigot in hardware.csv.
+/// bolts' holes either side), its press strip at the same place (within 0.5 mm), so the
+/// whole stack can move at the open joint; no press strip screw's thread in the mullion
+/// lies within the spigot, half its length and 10 mm from the butt; every butt
+/// has its spigot and rivets in hardware.csv.
 #[test]
-fn facade_mullions_butt_away_from_mid_span_and_from_the_press_strips() {
+fn facade_mullions_butt_near_a_node_and_screws_keep_out_of_the_spigots() {
     let out = shared_build("steel-glass-facade");
     let t = lamella_fabrication::scenario::load_template("steel-glass-facade").expect("template");
     let splice = t
@@ -47,6 +49,7 @@ fn facade_mullions_butt_away_from_mid_span_and_from_the_press_strips() {
         .as_ref()
         .expect("the facade's mullion splice");
     let lines = common::shop::profile_lines(&out, splice.gap_mm);
+    let keep = 0.5 * splice.spigot_length_mm + 10.0;
     let (mut butts, mut judged, mut nearest) = (0u32, 0, f64::INFINITY);
     for (line, pieces) in &lines {
         let of = |kind: &str| -> Vec<&common::shop::LinePiece> {
@@ -55,8 +58,11 @@ fn facade_mullions_butt_away_from_mid_span_and_from_the_press_strips() {
         let (m, p) = (of("mullion"), of("press strip"));
         let end =
             |v: &[&common::shop::LinePiece]| v.last().map_or(0.0, |x| x.start_mm + x.length_mm);
+        // The strip is cut to its own line, 50 mm off the mullion's: a few tenths of a per
+        // cent shorter or longer, the same places of the line at both ends.
+        let ratio = end(&p) / end(&m);
         assert!(
-            (end(&m) - end(&p)).abs() < 0.2,
+            (ratio - 1.0).abs() < 0.01,
             "{line}: {} vs {}",
             end(&m),
             end(&p)
@@ -85,23 +91,37 @@ fn facade_mullions_butt_away_from_mid_span_and_from_the_press_strips() {
             (b - before) / (after - before)
         };
         let (mb, pb) = (butt_at(&m), butt_at(&p));
-        for &b in &mb {
+        assert_eq!(
+            mb.len(),
+            pb.len(),
+            "{line}: butts of mullion and press strip"
+        );
+        // Each kind's holes on its own line: threads in the mullion, screw holes in the strip.
+        let holes = |v: &[&common::shop::LinePiece], d: f64| -> Vec<f64> {
+            v.iter()
+                .flat_map(|x| x.holes.iter().filter(|h| h.1 == d).map(|h| h.0))
+                .collect()
+        };
+        let (threads, screws) = (holes(&m, 5.0), holes(&p, 6.6));
+        for (&b, &q) in mb.iter().zip(&pb) {
             let f = fraction(b);
             assert!(
                 (0.18..=0.22).contains(&f),
                 "{line}: mullion butt at {f:.3} of its span"
             );
-            for &q in &pb {
-                nearest = nearest.min((b - q).abs());
-            }
-            butts += 1;
-        }
-        for &q in &pb {
-            let f = fraction(q);
             assert!(
-                (0.48..=0.52).contains(&f),
-                "{line}: press strip butt at {f:.3} of its span"
+                (b * ratio - q).abs() < 1.5,
+                "{line}: press strip butt at {q}, mullion's at {b} (x {ratio:.5})"
             );
+            for x in &threads {
+                nearest = nearest.min((x - b).abs());
+            }
+            // The strip's own holes only need its end distance (tests/facade.rs).
+            assert!(
+                screws.iter().all(|x| (x - q).abs() > 50.0),
+                "{line}: screw at a butt"
+            );
+            butts += 1;
         }
         judged += 1;
     }
@@ -109,12 +129,12 @@ fn facade_mullions_butt_away_from_mid_span_and_from_the_press_strips() {
         judged > 30 && butts > 20,
         "{judged} lines, {butts} mullion butts"
     );
+    // Positions are printed to 0.1 mm and summed along the line: a few roundings.
     assert!(
-        nearest >= 300.0,
-        "a press strip butt {nearest:.0} mm from a mullion butt"
+        nearest >= keep - 0.3,
+        "a thread {nearest:.1} mm from a butt, in its spigot"
     );
     assert_eq!(hardware_count(&out, "mullion spigot"), butts);
-    eprintln!(
-        "{butts} mullion butts on {judged} lines, press strip butts at least {nearest:.0} mm away"
-    );
+    assert_eq!(hardware_count(&out, "spigot rivet"), butts * splice.rivets);
+    eprintln!("{butts} mullion butts on {judged} lines, screws at least {nearest:.1} mm from them");
 }

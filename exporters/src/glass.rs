@@ -19,17 +19,30 @@ fn join(v: &[f64]) -> String {
         .join("/")
 }
 
-/// The build-up in words: `12.0 mm laminated of 2 x 6.0 mm plies` or `12.0 mm monolithic`.
+/// The build-up in words: `13.52 mm laminated of 2 x 6.0 mm plies with 1.52 mm interlayer`
+/// (or without the interlayer's thickness when the system does not give it), or
+/// `12.0 mm monolithic`.
 pub fn build_up(spec: &Panels) -> String {
     match spec.ply_thickness_mm {
         Some(ply) if ply < spec.thickness_mm => {
-            let n = (spec.thickness_mm / ply).round().max(2.0);
-            format!(
-                "{} mm laminated of {} x {} mm plies",
-                fmt_fixed(spec.thickness_mm, 1),
-                n,
-                fmt_fixed(ply, 1)
-            )
+            let il = spec.interlayer_mm.unwrap_or(0.0);
+            let n = ((spec.thickness_mm + il) / (ply + il)).round().max(2.0);
+            match spec.interlayer_mm {
+                Some(il) => format!(
+                    "{} mm laminated of {} x {} mm plies with {} mm interlayer{}",
+                    fmt_fixed(spec.thickness_mm, 2),
+                    n,
+                    fmt_fixed(ply, 1),
+                    fmt_fixed(il, 2),
+                    if n > 2.0 { "s" } else { "" }
+                ),
+                None => format!(
+                    "{} mm laminated of {} x {} mm plies",
+                    fmt_fixed(spec.thickness_mm, 1),
+                    n,
+                    fmt_fixed(ply, 1)
+                ),
+            }
         }
         _ => format!("{} mm monolithic", fmt_fixed(spec.thickness_mm, 1)),
     }

@@ -21,12 +21,22 @@ fn density(t: &Template, material: &str) -> f64 {
 /// `masses.csv`: the pieces and mass of the cut parts per material (density × outline area ×
 /// thickness, quantities included) and their total. Bolts, nuts, washers, screws and glue
 /// are not weighed.
+/// A part's mass (kg): outline area × thickness × density, only the walls of a hollow
+/// G profile (a mullion whose section has `wall_mm`).
+fn mass(t: &Template, p: &Part) -> f64 {
+    let solid = p.mass_kg(density(t, &p.material));
+    match t.sections.get(&t.lamellas.g.section) {
+        Some(s) if p.kind == PartKind::Mullion => solid * s.solid_fraction(),
+        _ => solid,
+    }
+}
+
 fn masses_csv(t: &Template, fab: &Fabrication) -> String {
     let mut by: std::collections::BTreeMap<&str, (u64, f64)> = std::collections::BTreeMap::new();
     for p in &fab.parts {
         let e = by.entry(p.material.as_str()).or_default();
         e.0 += u64::from(p.quantity);
-        e.1 += p.mass_kg(density(t, &p.material)) * f64::from(p.quantity);
+        e.1 += mass(t, p) * f64::from(p.quantity);
     }
     let (pieces, kg) = by.values().fold((0, 0.0), |a, v| (a.0 + v.0, a.1 + v.1));
     let mut rows: Vec<Vec<String>> = by
@@ -79,7 +89,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 p.holes.len().to_string(),
                 f(p.end_cuts_deg[0], 2),
                 f(p.end_cuts_deg[1], 2),
-                f(p.mass_kg(density(t, &p.material)), 3),
+                f(mass(t, p), 3),
                 on_sheets.get(&k).cloned().unwrap_or_default(),
             ]
         })
@@ -215,7 +225,20 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                         f(t.hardware.hole_diameter_mm, 1)
                     )
                 } else {
-                    format!("{} x {}", f(p.width_mm, 1), f(p.thickness_mm, 1))
+                    let hollow = t
+                        .sections
+                        .get(&t.lamellas.g.section)
+                        .and_then(|s| s.wall_mm)
+                        .filter(|_| p.kind == PartKind::Mullion);
+                    match hollow {
+                        Some(w) => format!(
+                            "{} x {} hollow, {} walls",
+                            f(p.width_mm, 1),
+                            f(p.thickness_mm, 1),
+                            f(w, 1)
+                        ),
+                        None => format!("{} x {}", f(p.width_mm, 1), f(p.thickness_mm, 1)),
+                    }
                 },
                 f(p.length_mm, 1),
                 f(p.end_cuts_deg[0], 2),

@@ -279,14 +279,30 @@ impl Glazing {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ProfileSplice {
-    /// The spigot's designation (what it is, its length, how it is fixed): one at every butt.
+    /// The spigot's designation (what it is, how it is fixed): one at every butt.
     pub spigot: String,
-    /// The open joint (mm) between the two pieces' ends, for the profile's movement.
+    /// Its length (mm), half in either piece: the press strip screws into the profile's
+    /// wall stay out of it (half its length and 10 mm from the butt), so they neither hit
+    /// it nor pin the piece meant to slide on it.
+    pub spigot_length_mm: f64,
+    /// The rivets fixing the spigot in one piece (drilled on assembly), and how many.
+    pub rivet: String,
+    pub rivets: u32,
+    /// The open joint (mm) between the two pieces' ends, for the profile's movement; the
+    /// press strips over the profile butt at the same places with the same joint, so the
+    /// whole stack can move there.
     pub gap_mm: f64,
     /// Where a butt falls in its node span: the fraction of the span after the node before
     /// it (0.5: midway, where a mullion continuous over its nodes bends most; about 0.2:
     /// near where its bending changes sign).
     pub at_fraction: f64,
+}
+
+impl ProfileSplice {
+    /// How far (mm) a press strip screw keeps from a butt's middle: out of the spigot.
+    pub fn screw_keep_mm(&self) -> f64 {
+        0.5 * self.spigot_length_mm + 10.0
+    }
 }
 
 /// `[lamellas.g.crush_sleeve]`: the tube a bolt through a hollow G profile passes in.
@@ -298,10 +314,15 @@ pub struct CrushSleeve {
     /// Its outer and inner diameters (mm).
     pub outer_diameter_mm: f64,
     pub inner_diameter_mm: f64,
-    /// The hollow profile's wall thickness (mm): the sleeve fills the profile's depth between
-    /// its two walls.
+    /// The hollow profile's wall thickness (mm). The sleeve goes in through a bore in the
+    /// outer wall (its outer diameter + `SLEEVE_BORE_PLAY_MM`) and stands on the inner wall,
+    /// flush with the outer face, so the washer bears on it: it is the profile's depth less
+    /// one wall long.
     pub profile_wall_mm: f64,
 }
+
+/// Diametral play (mm) of a crush sleeve in the bore of the profile's outer wall.
+pub const SLEEVE_BORE_PLAY_MM: f64 = 0.5;
 
 impl CrushSleeve {
     /// The sleeve's length (mm) in a profile `depth_mm` deep, after checking that it fits
@@ -313,8 +334,8 @@ impl CrushSleeve {
         bolt_mm: f64,
     ) -> Result<f64, FabricationError> {
         let key = |k: &str| format!("lamellas.g.crush_sleeve.{k}");
-        let length = depth_mm - 2.0 * self.profile_wall_mm;
-        if !(self.profile_wall_mm > 0.0 && length > 0.0) {
+        let length = depth_mm - self.profile_wall_mm;
+        if !(self.profile_wall_mm > 0.0 && depth_mm - 2.0 * self.profile_wall_mm > 0.0) {
             return Err(FabricationError::key(
                 key("profile_wall_mm"),
                 format!(
@@ -380,9 +401,14 @@ pub fn crush_sleeves(
             what: "crush sleeve".into(),
         })?;
     let r = (length * 10.0).round() / 10.0;
+    let bore = sleeve.outer_diameter_mm + SLEEVE_BORE_PLAY_MM;
     Ok(Some(HardwareLine {
         item: "mullion crush sleeve".into(),
-        designation: format!("{}, {r} mm long", sleeve.designation),
+        designation: format!(
+            "{}, {r} mm long, through a Ø{bore} mm bore in the mullion's outer wall onto its \
+             inner wall",
+            sleeve.designation
+        ),
         count,
         spare: spare(count, t.hardware.spare_percent)?,
         // The length column is a bolt's; the sleeve's is in its designation.
@@ -392,13 +418,13 @@ pub fn crush_sleeves(
 }
 
 /// The spigots of `parts`' G profile butts (`lamellas.g.splice`): one where a mullion piece
-/// starts at a butt rather than at its line's start.
+/// starts at a butt rather than at its line's start, and their rivets.
 pub fn profile_splices(
     t: &crate::template::Template,
     parts: &[Part],
-) -> Result<Option<HardwareLine>, FabricationError> {
+) -> Result<Vec<HardwareLine>, FabricationError> {
     let Some(splice) = &t.lamellas.g.splice else {
-        return Ok(None);
+        return Ok(Vec::new());
     };
     let start = -crate::fabricate::G_OVERHANG_MM + 1e-6;
     let count = parts
@@ -410,19 +436,38 @@ pub fn profile_splices(
             what: "mullion spigot".into(),
         })?;
     if count == 0 {
-        return Ok(None);
+        return Ok(Vec::new());
     }
-    Ok(Some(HardwareLine {
-        item: "mullion spigot".into(),
-        designation: format!(
-            "{}, at a butt with a {} mm open joint",
-            splice.spigot, splice.gap_mm
-        ),
-        count,
-        spare: spare(count, t.hardware.spare_percent)?,
-        length_mm: None,
-        grip_mm: None,
-    }))
+    let rivets =
+        count
+            .checked_mul(splice.rivets)
+            .ok_or_else(|| FabricationError::CountOverflow {
+                what: "spigot rivet".into(),
+            })?;
+    Ok(vec![
+        HardwareLine {
+            item: "mullion spigot".into(),
+            designation: format!(
+                "{}, {} mm long, at a butt with a {} mm open joint",
+                splice.spigot, splice.spigot_length_mm, splice.gap_mm
+            ),
+            count,
+            spare: spare(count, t.hardware.spare_percent)?,
+            length_mm: None,
+            grip_mm: None,
+        },
+        HardwareLine {
+            item: "spigot rivet".into(),
+            designation: format!(
+                "{}, {} per spigot in its fixed piece, drilled on assembly",
+                splice.rivet, splice.rivets
+            ),
+            count: rivets,
+            spare: spare(rivets, t.hardware.spare_percent)?,
+            length_mm: None,
+            grip_mm: None,
+        },
+    ])
 }
 
 /// The feature name of a press strip's screw holes.

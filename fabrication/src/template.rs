@@ -180,6 +180,24 @@ pub struct Section {
     pub material: String,
     pub width_mm: f64,
     pub thickness_mm: f64,
+    /// The wall (mm) of a hollow rectangular profile (the facade's mullions); omitted: solid.
+    #[serde(default)]
+    pub wall_mm: Option<f64>,
+}
+
+impl Section {
+    /// The share of the section's bounding rectangle that is material: 1 for a solid one,
+    /// the walls' share for a hollow profile.
+    pub fn solid_fraction(&self) -> f64 {
+        match self.wall_mm {
+            Some(a) if self.width_mm * self.thickness_mm > 0.0 => {
+                let inner =
+                    (self.width_mm - 2.0 * a).max(0.0) * (self.thickness_mm - 2.0 * a).max(0.0);
+                1.0 - inner / (self.width_mm * self.thickness_mm)
+            }
+            _ => 1.0,
+        }
+    }
 }
 
 /// How the lamellas of each role are built.
@@ -474,6 +492,11 @@ pub struct Panels {
     pub heat_treatment: String,
     #[serde(default)]
     pub interlayer: Option<String>,
+    /// The interlayer's thickness (mm) of a laminated panel: with it, `thickness_mm` must be
+    /// the plies and the interlayers between them (2 × 6 mm + 1.52 mm = 13.52 mm), so the
+    /// glazing stack, the press strips' height and the screws are sized on the real glass.
+    #[serde(default)]
+    pub interlayer_mm: Option<f64>,
     #[serde(default = "arrissed")]
     pub edge_work: String,
     /// Corners sharper than [`CLIP_BELOW_DEG`] are cut off by a short edge this long (mm,

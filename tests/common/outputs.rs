@@ -247,6 +247,12 @@ pub fn check_step(out: &Path) -> serde_json::Value {
         // Joint holes judged on their bolts, and clash pairs actually judged.
         assert!(r["joint_holes_on_bolts"].as_u64().unwrap_or(0) > 0, "{r}");
         assert!(r["clash_pairs_checked"].as_u64().unwrap_or(0) > 0, "{r}");
+        // At every node joint, not a sample: one per node bolt.
+        assert_eq!(
+            r["clash_nodes"].as_u64(),
+            Some(u64::from(hardware_count(out, "node bolt"))),
+            "{r}"
+        );
     }
     // Every plate and tube a bolt passes (joint plates, packers, sleeves) is bored in 3D as
     // its flat part or cut-list entry is, each bore on a bolt.

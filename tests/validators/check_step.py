@@ -19,6 +19,7 @@ import numpy as np
 from OCP.BRepAdaptor import BRepAdaptor_Surface
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Common
 from OCP.BRepBndLib import BRepBndLib
+from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox
 from OCP.Bnd import Bnd_Box
 from OCP.BRepCheck import BRepCheck_Analyzer
 from OCP.GeomAbs import GeomAbs_Cylinder
@@ -27,6 +28,7 @@ from OCP.TopExp import TopExp_Explorer
 from OCP.TopoDS import TopoDS
 from OCP.BRepGProp import BRepGProp
 from OCP.GProp import GProp_GProps
+from OCP.gp import gp_Pnt
 from OCP.IFSelect import IFSelect_RetDone
 from OCP.Quantity import Quantity_Color
 from OCP.STEPCAFControl import STEPCAFControl_Reader
@@ -362,11 +364,13 @@ if joint_bolts:
            "joint_holes_on_bolts": sum(on_bolt.values()),
            "spacer_holes_off_bolts": sum(off_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
            "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
-# Clashes at the named joints: no two of the joint's plates, packers and sleeves, the
-# mullions resting on it and the beam strips ending there may share volume (touching faces share none); the bolts pass
-# through bores and the beams are drawn unsprung, so neither takes part. A mullion bears on
-# its seat plate, which lies square to the hinge axis while the mullion follows the web
-# normal (up to ~1 degree apart): that one contact is reported, not refused.
+# Clashes at every node joint: no two of the joint's plates, packers and sleeves, the
+# mullions resting on it and the beam strips ending there may share volume (touching faces
+# share none); the bolts pass through bores and the beams are drawn unsprung, so neither
+# takes part. A mullion bears on its seat plate, which lies square to the hinge axis while
+# the mullion follows the web normal (up to ~1 degree apart): that one contact is bounded,
+# not refused. The long swept parts (mullions, beam strips) are first cut down to the
+# node's reach, so each node's booleans stay local and the whole facade takes minutes.
 
 
 def box(shape):
@@ -376,31 +380,38 @@ def box(shape):
 
 
 nj = manifest.get("node_joint") or {}
-clash_nodes = [n for n in (nj.get("smallest_line_angle_node"),
-                           (nj.get("worst_side_shift") or " at ").split(" at ")[-1]) if n]
+clash_nodes = sorted(node_bolts) if nj else []
 checked_pairs, worst_clash, worst_seat = 0, 0.0, 0.0
-SEAT_BEARING_MAX_MM3 = 20.0
+# The seat's sliver, as a mean wedge depth 2V/A over the 40 x 40 mm seat, at most 0.5 mm:
+# what the ~1 degree between seat and mullion gives over the seat's half-diagonal.
+SEAT_BEARING_MAX_MM3 = 0.5 * 40.0 * 40.0 / 2.0
+LONG_KINDS = ("mullion", "beam strip")
 for node in clash_nodes:
-    bolt = node_bolts.get(node)
-    if bolt is None:
-        sys.exit(f"no node bolt solid for {node}")
-    bb = box(bolt)
+    bb = box(node_bolts[node])
     # Grow the bolt's box to the joint's reach so every element of this node is taken.
     bb.Enlarge(250.0)
-    near = [(nm, sh) for nm, sh in joint_solids if not box(sh).IsOut(bb)]
+    x0, y0, z0, x1, y1, z1 = bb.Get()
+    cage = BRepPrimAPI_MakeBox(gp_Pnt(x0, y0, z0), gp_Pnt(x1, y1, z1)).Shape()
+    near = []
+    for nm, sh in joint_solids:
+        if box(sh).IsOut(bb):
+            continue
+        if kinds.get(nm) in LONG_KINDS:
+            sh = BRepAlgoAPI_Common(sh, cage).Shape()
+        near.append((nm, sh))
     for a in range(len(near)):
         for b in range(a + 1, len(near)):
+            pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}
+            # A beam is drawn in its own shape, not sprung into the joint: only its clearance
+            # to the mullions over it (and to the other beams) counts.
+            if "beam strip" in pair and pair & {"joint plate", "packer", "sleeve"}:
+                continue
             if box(near[a][1]).IsOut(box(near[b][1])):
                 continue
             common = BRepAlgoAPI_Common(near[a][1], near[b][1])
             props = GProp_GProps()
             BRepGProp.VolumeProperties_s(common.Shape(), props)
             v = props.Mass()
-            pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}
-            # A beam is drawn in its own shape, not sprung into the joint: only its clearance
-            # to the mullions over it (and to the other beams) counts.
-            if "beam strip" in pair and pair & {"joint plate", "packer", "sleeve"}:
-                continue
             checked_pairs += 1
             if "mullion" in pair and "-JNT-SEAT" in near[a][0] + near[b][0]:
                 # The mullion bears on its seat across the ~1 degree between the seat (square
@@ -413,7 +424,7 @@ for node in clash_nodes:
             if v > 1.0:
                 sys.exit(f"at {node}: {near[a][0]} and {near[b][0]} share {v:.1f} mm3")
 if clash_nodes:
-    fit.update({"clash_nodes": clash_nodes, "clash_pairs_checked": checked_pairs,
+    fit.update({"clash_nodes": len(clash_nodes), "clash_pairs_checked": checked_pairs,
                 "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat})
 report = {"solids": solids, "written_solids": len(judged), "placed_at": placed_at[0],
           "part_pieces": counts["parts"],

@@ -72,16 +72,49 @@ fn spans(slat: &Slat, cuts: &[f64], gap: f64) -> Vec<[f64; 2]> {
     ends.chunks(2).map(|w| [w[0], w[1]]).collect()
 }
 
+/// Stations of the along-line table from a mullion's centre line to its press strip's.
+const PRESS_TABLE_STEPS: usize = 200;
+
+/// Distances along the press strip's own line (mm from the slat datum) of the places at
+/// `s` along the mullion's centre line (the same strip parameter): the press strip lies
+/// `press_d_mm` across the strip from the curve (the mullion `slat.offset_mm`), nearer the
+/// centre of the mullion's bend or farther, so its length between two stations differs from
+/// the mullion's by up to a few tenths of a per cent. A table at equal parameter steps,
+/// interpolated; past the slat's ends at the end steps' ratio.
+fn press_line(strip: &Strip, slat: &Slat, press_d_mm: f64) -> impl Fn(f64) -> f64 {
+    let (dm, dp) = (slat.offset_mm * 1e-3, press_d_mm * 1e-3);
+    let n = PRESS_TABLE_STEPS;
+    let mut table = vec![(0.0, 0.0)];
+    let (mut sm, mut sp) = (0.0, 0.0);
+    for k in 1..=n {
+        let a = slat.t_start + (slat.t_end - slat.t_start) * (k - 1) as f64 / n as f64;
+        let b = slat.t_start + (slat.t_end - slat.t_start) * k as f64 / n as f64;
+        sm += slat_arc_length(strip, dm, a, b) * 1e3;
+        sp += slat_arc_length(strip, dp, a, b) * 1e3;
+        table.push((sm, sp));
+    }
+    move |s: f64| {
+        let k = table
+            .partition_point(|&(m, _)| m < s)
+            .clamp(1, table.len() - 1);
+        let ((m0, p0), (m1, p1)) = (table[k - 1], table[k]);
+        if m1 > m0 {
+            p0 + (s - m0) * (p1 - p0) / (m1 - m0)
+        } else {
+            p0 + (s - m0)
+        }
+    }
+}
+
 /// The mullion pieces of G slat `slat` (section `g_sec`, holes of diameter `hole_d` at its
 /// nodes, where the node bolts of `axes` (node ID → node and hinge axis) cross it) and the
 /// press strips over them, pushed onto `parts`.
 ///
-/// Both are cut from bars as long as the bar allows. With `lamellas.g.splice` the mullion's
-/// butts fall at its fraction of a node span (near where the mullion's bending changes sign)
-/// with the open joint between the ends, and the press strips' butts midway, away from
-/// them; without it both butt midway. The press strip screws are planned along the whole
-/// line, clear of the node bolts' heads and of every butt of either, and each piece takes
-/// those on it (the mullion tapped, the strip drilled).
+/// Both are cut from bars as long as the bar allows, butted at the same places: with
+/// `lamellas.g.splice` at its fraction of a node span (near where the mullion's bending
+/// changes sign) with its open joint, else midway. The press strip screws are planned along
+/// the whole line, clear of the node bolts' heads and out of the spigots, and each piece
+/// takes those on it (the mullion tapped, the strip drilled).
 pub(super) fn mullion_pieces(
     t: &Template,
     (slat, strip): (&Slat, Option<&Strip>),
@@ -111,8 +144,11 @@ pub(super) fn mullion_pieces(
         })
     };
     let cuts = split(at)?;
-    // Press strips come in the mullion's bar length.
-    let press_cuts = split(0.5)?;
+    // Press strips come in the mullion's bar length. With a splice they butt where the
+    // mullion does, with the same open joint, so the stack can move there; without one,
+    // both butt midway.
+    let press_cuts = cuts.clone();
+    let butt_keep = splice.map_or(0.0, |s| s.screw_keep_mm());
     // Every node the line passes: where its bolt crosses the mullion (mm along the slat and
     // across from the centre line).
     let nodes: Vec<(f64, f64, &str)> = slat
@@ -135,12 +171,18 @@ pub(super) fn mullion_pieces(
         .filter(|_| t.lamellas.g.press_strip_section.is_some());
     let screws_s: Vec<f64> = match screw {
         Some(sc) => {
-            let mut butts: Vec<f64> = cuts.iter().chain(&press_cuts).copied().collect();
-            butts.sort_by(f64::total_cmp);
-            butts.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
             let keep = joint::node_head_keep_mm(t);
-            spans(slat, &butts, gap)
+            // Screws are placed PRESS_SCREW_END_MM inside a stretch's ends: a stretch ending
+            // at a butt is cut back so they also keep `butt_keep` from its middle.
+            let back = (butt_keep - 0.5 * gap - crate::fixings::PRESS_SCREW_END_MM).max(0.0);
+            let line_end = slat.length_mm + G_OVERHANG_MM;
+            spans(slat, &cuts, gap)
                 .into_iter()
+                .map(|[a, b]| {
+                    let a = if a > -G_OVERHANG_MM { a + back } else { a };
+                    let b = if b < line_end { b - back } else { b };
+                    [a, b]
+                })
                 .flat_map(|[a, b]| {
                     let here: Vec<f64> = nodes.iter().map(|n| n.0 - a).collect();
                     sc.places(b - a, &here, keep)
@@ -214,20 +256,46 @@ pub(super) fn mullion_pieces(
     // Over a node joint the press strip clears the node bolt's head.
     let head_hole =
         joint::press_strip_hole_mm(t).filter(|_| t.joint.is_some() && t.lamellas.g.on_outer_face);
+    // The strip's own line, on the glass over the mullion (the slat plane's normal of a lying
+    // strip is against the web normal when the mullions lie on the outer face): its pieces
+    // are cut to that line's lengths and drilled at its distances, the places where the
+    // screws and bolts, square to the mullion, pass it.
+    let outward = if t.lamellas.g.on_outer_face {
+        -1.0
+    } else {
+        1.0
+    };
+    let press_d = slat.offset_mm + outward * t.press_strip_above_mullion_mm(ps.thickness_mm);
+    let along: Box<dyn Fn(f64) -> f64> = match strip {
+        Some(st) => Box::new(press_line(st, slat, press_d)),
+        None => Box::new(|s| s),
+    };
     for (k, span) in spans(slat, &press_cuts, gap).into_iter().enumerate() {
         let mut p = piece(format!("{}-p{:02}", slat.strip, k + 1), span);
+        // Its ends: the butt's middle (or the line's end) on the strip's line, the open
+        // joint kept there.
+        let end = |x: f64, toward: f64| -> f64 {
+            let butt = x - toward * 0.5 * gap;
+            match cuts.iter().any(|&c| (c - butt).abs() < 1e-9) {
+                true => along(butt) + toward * 0.5 * gap,
+                false => along(x),
+            }
+        };
+        let [p0, p1] = [end(span[0], 1.0), end(span[1], -1.0)];
         p.kind = PartKind::PressStrip;
         p.material = ps.material.clone();
         p.thickness_mm = ps.thickness_mm;
         p.width_mm = ps.width_mm;
-        p.outline = rectangle(span[1] - span[0], ps.width_mm);
+        p.length_mm = p1 - p0;
+        p.outline = rectangle(p1 - p0, ps.width_mm);
+        p.datum_x_mm = -p0;
         p.holes.clear();
         if let Some(d) = head_hole {
             // Over the node bolt, as far off the centre line as the mullion's hole.
             for &(x, dy, node) in nodes.iter().filter(|n| on(n.0, span)) {
                 p.holes.push(Hole {
                     id: String::new(),
-                    x_mm: x - span[0],
+                    x_mm: along(x) - p0,
                     y_mm: 0.5 * ps.width_mm + dy,
                     diameter_mm: d,
                     feature: node.to_string(),
@@ -239,7 +307,7 @@ pub(super) fn mullion_pieces(
             for &x in screws_s.iter().filter(|&&x| on(x, span)) {
                 p.holes.push(Hole {
                     id: String::new(),
-                    x_mm: x - span[0],
+                    x_mm: along(x) - p0,
                     y_mm: 0.5 * ps.width_mm,
                     diameter_mm: sc.hole_mm(),
                     feature: crate::fixings::PRESS_SCREW.into(),
@@ -250,4 +318,70 @@ pub(super) fn mullion_pieces(
         parts.push(p);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::parts::PartKind;
+
+    /// Every press strip screw hole of the facade, taken back from the strip's own line to
+    /// the mullion's by bisection on the two lines' arc lengths (`carry_over_mm`, not the
+    /// table the pieces were cut by), lands on a thread tapped in the mullion within
+    /// 0.02 mm.
+    #[test]
+    fn press_strip_holes_are_over_the_mullions_threads() {
+        let t = crate::scenario::load_template("steel-glass-facade").expect("template");
+        let web = crate::pipeline::strip_web(&t).expect("web");
+        let set =
+            crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+        let fab = crate::fabricate::fabricate(&t, &set).expect("parts");
+        let ps = t.sections["press_strip"].thickness_mm;
+        let (mut judged, mut worst) = (0, 0.0f64);
+        for slat in set
+            .slats
+            .iter()
+            .filter(|s| s.role.role == lamella_core::Role::G)
+        {
+            let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
+                continue;
+            };
+            let mut press = slat.clone();
+            press.offset_mm -= t.press_strip_above_mullion_mm(ps);
+            let of = |kind: PartKind| {
+                fab.parts
+                    .iter()
+                    .filter(move |p| p.kind == kind && p.source == slat.id)
+            };
+            let threads: Vec<f64> = of(PartKind::Mullion)
+                .flat_map(|p| {
+                    p.holes
+                        .iter()
+                        .filter(|h| h.feature == crate::fixings::PRESS_SCREW_TAPPED)
+                        .map(move |h| h.x_mm - p.datum_x_mm)
+                })
+                .collect();
+            for p in of(PartKind::PressStrip) {
+                for h in p
+                    .holes
+                    .iter()
+                    .filter(|h| h.feature == crate::fixings::PRESS_SCREW)
+                {
+                    let s = crate::slats::carry_over_mm(strip, &press, slat, h.x_mm - p.datum_x_mm);
+                    let near = threads
+                        .iter()
+                        .map(|x| (x - s).abs())
+                        .fold(f64::INFINITY, f64::min);
+                    worst = worst.max(near);
+                    assert!(
+                        near < 0.02,
+                        "{}: a screw hole {near:.3} mm off its thread",
+                        p.id
+                    );
+                    judged += 1;
+                }
+            }
+        }
+        assert!(judged > 1000, "{judged} screw holes");
+        eprintln!("{judged} press strip screw holes within {worst:.4} mm of their threads");
+    }
 }

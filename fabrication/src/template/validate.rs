@@ -226,6 +226,21 @@ impl Template {
                         format!("{ply} is thicker than the panel ({} mm)", p.thickness_mm),
                     ));
                 }
+                if let Some(il) = p.interlayer_mm {
+                    range("panels.interlayer_mm", il, 0.0, 10.0, " mm")?;
+                    let plies = ((p.thickness_mm + il) / (ply + il)).round().max(1.0);
+                    let whole = plies * ply + (plies - 1.0) * il;
+                    if (whole - p.thickness_mm).abs() > 0.05 {
+                        return Err(issue(
+                            "panels.thickness_mm",
+                            format!(
+                                "{} mm is not whole plies of {ply} mm with {il} mm interlayers \
+                                 between them ({plies} plies make {whole} mm)",
+                                p.thickness_mm
+                            ),
+                        ));
+                    }
+                }
             }
             range(
                 "panels.edge_clearance_mm",
@@ -435,8 +450,44 @@ impl Template {
         }
         let g = &self.lamellas.g;
         section("lamellas.g.section", &g.section)?;
+        if let Some(wall) = self.sections.get(&g.section).and_then(|s| s.wall_mm) {
+            let sec = &self.sections[&g.section];
+            let half = 0.5 * sec.width_mm.min(sec.thickness_mm);
+            if !(wall > 0.0 && wall < half) {
+                return Err(issue(
+                    &format!("sections.{}.wall_mm", g.section),
+                    format!("{wall} must be positive and less than half the section ({half} mm)"),
+                ));
+            }
+            if let Some(cs) = g
+                .crush_sleeve
+                .as_ref()
+                .filter(|cs| cs.profile_wall_mm != wall)
+            {
+                return Err(issue(
+                    "lamellas.g.crush_sleeve.profile_wall_mm",
+                    format!(
+                        "{} mm differs from the profile's wall (sections.{}.wall_mm = {wall})",
+                        cs.profile_wall_mm, g.section
+                    ),
+                ));
+            }
+        }
         if let Some(sp) = &g.splice {
             range("lamellas.g.splice.gap_mm", sp.gap_mm, 0.0, 20.0, " mm")?;
+            positive(
+                "lamellas.g.splice.spigot_length_mm",
+                sp.spigot_length_mm,
+                1000.0,
+                " mm",
+            )?;
+            range(
+                "lamellas.g.splice.rivets",
+                f64::from(sp.rivets),
+                1.0,
+                8.0,
+                "",
+            )?;
             range(
                 "lamellas.g.splice.at_fraction",
                 sp.at_fraction,
