@@ -207,11 +207,19 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 of(f),
             ));
         }
+        let has = |item: &str| fab.hardware.iter().any(|h| h.item == item);
+        let spigots = if has("mullion spigot") {
+            "each line from its lowest piece up, the next piece slid onto the spigot riveted \
+             in the one below with its open joint kept (hardware.csv: mullion spigot); "
+        } else {
+            ""
+        };
         out.push(stage(
-            "Lay the mullions (G) on the seat plates of the joints; at each node replace \
-             the pin by the node bolt, from the mullion's outer face through the crush \
-             sleeve, mullion, ears and sleeves"
-                .into(),
+            format!(
+                "Lay the mullions (G) on the seat plates of the joints, {spigots}at each node \
+                 replace the pin by the node bolt, from the mullion's outer face through the \
+                 crush sleeve, mullion, ears and sleeves"
+            ),
             of("G"),
         ));
         out.push(stage(
@@ -221,8 +229,11 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
             Vec::new(),
         ));
         out.push(stage(
-            "Set the glass panels on their gaskets on the mullions and screw the press \
-             strips down over them"
+            "Set each glass panel on its gaskets on the mullions and its setting blocks at \
+             its lower end, outer face out as drawn (the book's glass pages); bend it onto \
+             its mullions by screwing its press strips down from its lower end up, both \
+             sides in turn, until the gaskets are at their pressed thickness (panels.csv \
+             gives each panel's warp and seat angle)"
                 .into(),
             Vec::new(),
         ));
