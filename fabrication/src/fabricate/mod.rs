@@ -502,7 +502,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     }
     let mut panels = Vec::new();
     if let Some(pspec) = &t.panels {
-        let (ps, infos) = glass_panels(t, pspec, set, &mut warnings)?;
+        let (ps, infos) = glass_panels(t, pspec, set, &axes, &mut warnings)?;
         parts.extend(ps);
         panels = infos;
     }

@@ -135,6 +135,7 @@ pub fn glass_panels(
     t: &Template,
     spec: &Panels,
     set: &StripSet,
+    axes: &std::collections::BTreeMap<&str, (Vec3, Vec3)>,
     warnings: &mut Vec<String>,
 ) -> Result<(Vec<Part>, Vec<PanelInfo>), FabricationError> {
     let web = &set.web;
@@ -272,16 +273,39 @@ pub fn glass_panels(
         let cols = panel.cols;
         let last = panel.flat_mm.len() - 1;
         let f = &panel.flat_mm;
+        // The node bolts stand on their hinge axes, which lean up to a few degrees off the
+        // web normal the grid's corners are lifted along: at the glass that is millimetres.
+        // Each axis's nearest point to its corner, taken into the flat through the grid's
+        // two edges from the corner.
+        let g = &panel.grid_m;
+        let on_axis = |node: (usize, usize), k: usize, ka: usize, kb: usize| -> [f64; 2] {
+            let Some(&(p, axis)) = axes.get(lamella_core::node_id(node.0, node.1).as_str()) else {
+                return f[k];
+            };
+            let Some(a) = axis.try_normalize(1e-12) else {
+                return f[k];
+            };
+            let d = (p + a * (g[k] - p).dot(&a) - g[k]) * 1e3;
+            let (ea, eb) = (g[ka] - g[k], g[kb] - g[k]);
+            let (aa, ab, bb) = (ea.dot(&ea), ea.dot(&eb), eb.dot(&eb));
+            let det = aa * bb - ab * ab;
+            if !(det > 0.0) {
+                return f[k];
+            }
+            let (da, db) = (d.dot(&ea) * 1e-3, d.dot(&eb) * 1e-3);
+            let (x, y) = ((da * bb - db * ab) / det, (db * aa - da * ab) / det);
+            [
+                f[k][0] + x * (f[ka][0] - f[k][0]) + y * (f[kb][0] - f[k][0]),
+                f[k][1] + x * (f[ka][1] - f[k][1]) + y * (f[kb][1] - f[k][1]),
+            ]
+        };
         let node_corners = [
-            (f[0], f[cols], f[1]),
-            (f[cols - 1], f[2 * cols - 1], f[cols - 2]),
-            (
-                f[last + 1 - cols],
-                f[last + 1 - 2 * cols],
-                f[last + 2 - cols],
-            ),
-            (f[last], f[last - cols], f[last - 1]),
-        ];
+            (va, 0, cols, 1),
+            (vb, cols - 1, 2 * cols - 1, cols - 2),
+            (vc, last + 1 - cols, last + 1 - 2 * cols, last + 2 - cols),
+            (vd, last, last - cols, last - 1),
+        ]
+        .map(|(v, k, ka, kb)| (on_axis(v, k, ka, kb), f[ka], f[kb]));
         let node_cuts = keep_off_nodes(&mut q, &node_corners, keep, spec.corner_clip_mm);
         let (edges, angles) = edges_and_corners(&q);
         let minx = q.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
