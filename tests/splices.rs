@@ -138,3 +138,36 @@ fn facade_mullions_butt_near_a_node_and_screws_keep_out_of_the_spigots() {
     assert_eq!(hardware_count(&out, "spigot rivet"), butts * splice.rivets);
     eprintln!("{butts} mullion butts on {judged} lines, screws at least {nearest:.1} mm from them");
 }
+
+/// Every mullion and press strip piece states how it is bent to its place: a radius and the
+/// rise of its line off the chord between its ends, and the two agree with a circular arc
+/// over the piece's length (rise ≈ L²/(8R), R the smallest radius, so 8·R·rise/L² just
+/// under 1); the facade's mullions bend to 14–17 m.
+#[test]
+fn facade_bar_pieces_state_their_bend() {
+    let out = shared_build("steel-glass-facade");
+    let mut judged = 0;
+    for r in csv(&out, "cutlist.csv")
+        .iter()
+        .filter(|r| r["kind"] == "mullion" || r["kind"] == "press strip")
+    {
+        let num = |k: &str| -> f64 { r[k].parse().unwrap_or_else(|_| panic!("{}: {k}", r["id"])) };
+        let (l, radius, rise) = (
+            num("length_mm") * 1e-3,
+            num("bend_radius_m"),
+            num("rise_mm") * 1e-3,
+        );
+        assert!((10.0..30.0).contains(&radius), "{}: R {radius} m", r["id"]);
+        let arc = 8.0 * radius * rise / (l * l);
+        assert!(
+            (0.85..1.02).contains(&arc),
+            "{}: 8 R h / L2 = {arc:.3}",
+            r["id"]
+        );
+        if r["kind"] == "mullion" {
+            assert!(r["section_mm"].ends_with("hollow"), "{}", r["section_mm"]);
+        }
+        judged += 1;
+    }
+    assert!(judged > 150, "{judged} bar pieces");
+}

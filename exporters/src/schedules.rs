@@ -232,7 +232,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                         .filter(|_| p.kind == PartKind::Mullion);
                     match hollow {
                         Some(w) => format!(
-                            "{} x {} hollow, {} walls",
+                            "{} x {} x {} hollow",
                             f(p.width_mm, 1),
                             f(p.thickness_mm, 1),
                             f(w, 1)
@@ -258,6 +258,12 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                     .map(|h| f(h.y_mm - 0.5 * p.width_mm, 1))
                     .collect::<Vec<_>>()
                     .join(" "),
+                fab.bends
+                    .get(&p.id)
+                    .map_or_else(String::new, |b| f(b.radius_m, 2)),
+                fab.bends
+                    .get(&p.id)
+                    .map_or_else(String::new, |b| f(b.rise_mm, 1)),
             ]
         })
         .collect();
@@ -274,6 +280,8 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "holes_at_mm",
             "hole_diameters_mm",
             "hole_offsets_mm",
+            "bend_radius_m",
+            "rise_mm",
         ],
         &cut_rows,
     );

@@ -26,6 +26,7 @@ mod beams;
 pub mod blocks;
 pub mod joint;
 mod mullions;
+pub use mullions::BarBend;
 mod pieces;
 pub mod single;
 use pieces::{block_part, cut_plan, end_overhang, label, slat_pieces, splice_part};
@@ -62,6 +63,8 @@ pub struct Fabrication {
     pub notes: Vec<String>,
     /// Nodes, lamella lines and assembly stages for the erection drawings.
     pub erection: crate::erection::Erection,
+    /// How each curved bar piece (mullions, press strips) is bent to its place, by part ID.
+    pub bends: std::collections::BTreeMap<String, BarBend>,
 }
 
 /// What [`joint`] made of the template's node joint.
@@ -142,6 +145,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
     };
     let mut parts = Vec::new();
+    let mut bends = std::collections::BTreeMap::new();
     let mut warnings = Vec::new();
     // Connections first: A–A nodes, and mid-grid points where an A lamella and a G lamella
     // both pass (a hole or a block anywhere else would join nothing).
@@ -298,7 +302,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         };
         if !is_a && a.segment_at_nodes {
             let strip = set.strips.iter().find(|s| s.id == slat.strip);
-            mullions::mullion_pieces(t, (slat, strip), g_sec, hole_d, &axes, &mut parts)?;
+            let (p, b) = (&mut parts, &mut bends);
+            mullions::mullion_pieces(t, (slat, strip), g_sec, hole_d, &axes, p, b)?;
             continue;
         }
         let g_hole_d = if is_edge {
@@ -579,5 +584,6 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         blocks,
         notes,
         erection: Default::default(),
+        bends,
     })
 }

@@ -72,6 +72,68 @@ fn spans(slat: &Slat, cuts: &[f64], gap: f64) -> Vec<[f64; 2]> {
     ends.chunks(2).map(|w| [w[0], w[1]]).collect()
 }
 
+/// How a bar piece cut straight must be bent to its place: the smallest radius (m) of its
+/// centre line (three-point circles over a fifth of the piece) and how far (mm) the line
+/// rises off the chord between the piece's ends.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BarBend {
+    pub radius_m: f64,
+    pub rise_mm: f64,
+}
+
+/// Samples along a bend's piece, and the span of a three-point circle in samples.
+const BEND_SAMPLES: usize = 41;
+const BEND_WINDOW: usize = 8;
+
+/// The bend of the piece over `[s0, s1]` (mm along mullion slat `slat`) of the line `d_mm`
+/// across the strip from its curve (the mullion's centre line, or its press strip's).
+fn bar_bend(strip: &Strip, slat: &Slat, d_mm: f64, [s0, s1]: [f64; 2]) -> Option<BarBend> {
+    // The piece's ends on the slat (its overhang past an end node is left out), as curve
+    // parameters by bisection on the slat's arc length.
+    let t_at = |s: f64| -> f64 {
+        let s = s.clamp(0.0, slat.length_mm);
+        let (mut lo, mut hi) = (slat.t_start, slat.t_end);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if slat_arc_length(strip, slat.offset_mm * 1e-3, slat.t_start, mid) * 1e3 < s {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    let (t0, t1) = (t_at(s0), t_at(s1));
+    let pts: Vec<Vec3> = (0..BEND_SAMPLES)
+        .map(|k| {
+            let t = t0 + (t1 - t0) * k as f64 / (BEND_SAMPLES - 1) as f64;
+            let f = strip.side_frame(t)?;
+            Some(f.point + f.across * (d_mm * 1e-3))
+        })
+        .collect::<Option<_>>()?;
+    let (a, b) = (pts[0], pts[BEND_SAMPLES - 1]);
+    let chord = (b - a).try_normalize(1e-12)?;
+    let rise = pts
+        .iter()
+        .map(|p| ((p - a) - chord * (p - a).dot(&chord)).norm())
+        .fold(0.0, f64::max);
+    let radius = (0..BEND_SAMPLES - 2 * BEND_WINDOW)
+        .map(|i| {
+            let (p, q, r) = (pts[i], pts[i + BEND_WINDOW], pts[i + 2 * BEND_WINDOW]);
+            let twice_area = (q - p).cross(&(r - p)).norm();
+            if twice_area > 0.0 {
+                (q - p).norm() * (r - q).norm() * (r - p).norm() / (2.0 * twice_area)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .fold(f64::INFINITY, f64::min);
+    Some(BarBend {
+        radius_m: radius,
+        rise_mm: rise * 1e3,
+    })
+}
+
 /// Stations of the along-line table from a mullion's centre line to its press strip's.
 const PRESS_TABLE_STEPS: usize = 200;
 
@@ -122,6 +184,7 @@ pub(super) fn mullion_pieces(
     hole_d: f64,
     axes: &BTreeMap<&str, (Vec3, Vec3)>,
     parts: &mut Vec<Part>,
+    bends: &mut BTreeMap<String, BarBend>,
 ) -> Result<(), FabricationError> {
     let usable = usable_length(t, &g_sec.material, g_sec.thickness_mm).ok_or_else(|| {
         FabricationError::Part {
@@ -242,6 +305,9 @@ pub(super) fn mullion_pieces(
             }
         }
         number(&mut m);
+        if let Some(b) = strip.and_then(|st| bar_bend(st, slat, slat.offset_mm, span)) {
+            bends.insert(m.id.clone(), b);
+        }
         parts.push(m);
     }
     let Some(ps) = &t.lamellas.g.press_strip_section else {
@@ -315,6 +381,9 @@ pub(super) fn mullion_pieces(
             }
         }
         number(&mut p);
+        if let Some(b) = strip.and_then(|st| bar_bend(st, slat, press_d, span)) {
+            bends.insert(p.id.clone(), b);
+        }
         parts.push(p);
     }
     Ok(())

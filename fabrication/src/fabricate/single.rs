@@ -413,5 +413,6 @@ pub(super) fn fabricate(
         blocks: Vec::new(),
         notes: Vec::new(),
         erection: Default::default(),
+        bends: Default::default(),
     })
 }
