@@ -9,6 +9,7 @@ use crate::pdf::{Font, Page};
 use lamella_fabrication::panels::{PanelInfo, corner_indices};
 use lamella_fabrication::parts::Part;
 use lamella_fabrication::template::Panels;
+use lamella_fabrication::validate::point_segment_distance;
 
 /// Drawings per page, and the room (mm) of each drawing on the A3 page.
 const PER_PAGE: usize = 4;
@@ -19,17 +20,7 @@ const DRAW_H: f64 = 46.0;
 /// Distance (mm) from `p` to the polyline `line`.
 fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
     line.windows(2)
-        .map(|w| {
-            let (a, b) = (w[0], w[1]);
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let l2 = dx * dx + dy * dy;
-            let t = if l2 > 0.0 {
-                (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / l2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
-        })
+        .map(|w| point_segment_distance(p, w[0], w[1]))
         .fold(f64::INFINITY, f64::min)
 }
 
