@@ -147,11 +147,18 @@ pub fn slat_arc_length(strip: &Strip, d: f64, a: f64, b: f64) -> f64 {
 /// lies at `s_mm` along slat `from`: the same strip parameter, found by bisection on `from`'s
 /// arc length (to 1e-6 mm). Both slats must be unrolled from `strip`.
 pub fn carry_over_mm(strip: &Strip, from: &Slat, to: &Slat, s_mm: f64) -> f64 {
-    let d0 = from.offset_mm * 1e-3;
-    let (mut lo, mut hi) = (from.t_start, from.t_end);
+    let t = param_at_mm(strip, from, s_mm);
+    slat_arc_length(strip, to.offset_mm * 1e-3, to.t_start, t) * 1e3
+}
+
+/// The strip parameter at `s_mm` along slat `slat` (mm from its start; clamped to the
+/// slat), by bisection on its arc length (to 1e-6 mm).
+pub fn param_at_mm(strip: &Strip, slat: &Slat, s_mm: f64) -> f64 {
+    let d0 = slat.offset_mm * 1e-3;
+    let (mut lo, mut hi) = (slat.t_start, slat.t_end);
     for _ in 0..80 {
         let mid = 0.5 * (lo + hi);
-        if slat_arc_length(strip, d0, from.t_start, mid) * 1e3 < s_mm {
+        if slat_arc_length(strip, d0, slat.t_start, mid) * 1e3 < s_mm {
             lo = mid;
         } else {
             hi = mid;
@@ -160,8 +167,7 @@ pub fn carry_over_mm(strip: &Strip, from: &Slat, to: &Slat, s_mm: f64) -> f64 {
             break;
         }
     }
-    let t = 0.5 * (lo + hi);
-    slat_arc_length(strip, to.offset_mm * 1e-3, to.t_start, t) * 1e3
+    0.5 * (lo + hi)
 }
 
 /// Offset of the slat's reference line across the strip (metres): 0 on a developable strip

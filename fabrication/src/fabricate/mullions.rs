@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 
 use crate::parts::{Grain, Hole, Part, PartKind, rectangle};
-use crate::slats::{Slat, slat_arc_length};
+use crate::slats::{Slat, param_at_mm, slat_arc_length};
 use lamella_core::Vec3;
 use lamella_core::strips::Strip;
 
@@ -88,22 +88,8 @@ const BEND_WINDOW: usize = 8;
 /// The bend of the piece over `[s0, s1]` (mm along mullion slat `slat`) of the line `d_mm`
 /// across the strip from its curve (the mullion's centre line, or its press strip's).
 fn bar_bend(strip: &Strip, slat: &Slat, d_mm: f64, [s0, s1]: [f64; 2]) -> Option<BarBend> {
-    // The piece's ends on the slat (its overhang past an end node is left out), as curve
-    // parameters by bisection on the slat's arc length.
-    let t_at = |s: f64| -> f64 {
-        let s = s.clamp(0.0, slat.length_mm);
-        let (mut lo, mut hi) = (slat.t_start, slat.t_end);
-        for _ in 0..60 {
-            let mid = 0.5 * (lo + hi);
-            if slat_arc_length(strip, slat.offset_mm * 1e-3, slat.t_start, mid) * 1e3 < s {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-        0.5 * (lo + hi)
-    };
-    let (t0, t1) = (t_at(s0), t_at(s1));
+    // The piece's ends on the slat (its overhang past an end node is left out).
+    let (t0, t1) = (param_at_mm(strip, slat, s0), param_at_mm(strip, slat, s1));
     let pts: Vec<Vec3> = (0..BEND_SAMPLES)
         .map(|k| {
             let t = t0 + (t1 - t0) * k as f64 / (BEND_SAMPLES - 1) as f64;
