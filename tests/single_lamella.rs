@@ -1,6 +1,7 @@
 //! The single-lamella construction system (issue 15): standing A slats interlocked by half-lap
-//! slots, lying G slats on welded saddles. An AGG web (the cylinder generator's) and an AAG
-//! web (the roof's) become packages whose fasteners follow from their lamellas alone.
+//! slots, lying G slats on welded saddles. An AGG web (the cylinder generator's), an AAG web
+//! (the roof's) and an AGAG web (a saddle optimized by `lamella optimize`) become packages
+//! whose fasteners follow from their lamellas alone.
 
 mod common;
 
@@ -27,6 +28,78 @@ fn agg_web(dir: &Path) -> PathBuf {
     let p = dir.join("agg.json");
     std::fs::write(&p, to_json(&web)).expect("write");
     p
+}
+
+/// Vertices per side of the AGAG test web.
+const AGAG_N: usize = 15;
+
+/// An AGAG web, made as a user would make one: the rulings of the saddle z = 0.05·x·y (1/m)
+/// on a 15 × 15 grid of 0.5 m steps are an exact A-net whose diagonals are nearly geodesic;
+/// `lamella optimize` makes both diagonal families geodesic. Returns the web.json path.
+fn agag_web(dir: &Path) -> PathBuf {
+    let c = (AGAG_N as f64 - 1.0) / 2.0;
+    let mut obj = String::from("# saddle z = 0.05 x y, metres\n");
+    for j in 0..AGAG_N {
+        for i in 0..AGAG_N {
+            let (x, y) = (0.5 * (i as f64 - c), 0.5 * (j as f64 - c));
+            obj.push_str(&format!("v {x} {y} {}\n", 0.05 * x * y));
+        }
+    }
+    for j in 0..AGAG_N - 1 {
+        for i in 0..AGAG_N - 1 {
+            let a = j * AGAG_N + i + 1;
+            obj.push_str(&format!(
+                "f {a} {} {} {}\n",
+                a + 1,
+                a + AGAG_N + 1,
+                a + AGAG_N
+            ));
+        }
+    }
+    let src = dir.join("saddle.obj");
+    std::fs::write(&src, obj).expect("write obj");
+    let web = dir.join("agag.json");
+    let o = lamella(&[
+        "optimize",
+        src.to_str().expect("utf8"),
+        "--families",
+        "u=A,v=A,diag=G,anti=G",
+        "--iterations",
+        "150",
+        "--max-move",
+        "0.2",
+        "-o",
+        web.to_str().expect("utf8"),
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    web
+}
+
+/// The worst AGAG defect of `web`, relative to its mean edge, measured here and not by the
+/// optimizer: planarity of each u/v star against the normal (a − c) × (b − d) of its
+/// diagonals, and the volume that normal spans with each diagonal polyline's two edges.
+/// Returns the stars measured and the worst defect.
+fn agag_defect(web: &lamella_core::Web) -> (usize, f64) {
+    use lamella_core::Family;
+    let l = web.mean_edge_length();
+    let (mut stars, mut worst) = (0, 0.0f64);
+    for (i, j, v) in web.vertices() {
+        let n = |f: Family| (web.neighbour(i, j, f, 1), web.neighbour(i, j, f, -1));
+        let ((Some(a), Some(c)), (Some(b), Some(d))) = (n(Family::U), n(Family::V)) else {
+            continue;
+        };
+        let normal = (a - c).cross(&(b - d)).normalize();
+        for p in [a, b, c, d] {
+            worst = worst.max((normal.dot(&(p - v)) / l).abs());
+        }
+        for f in [Family::Diag, Family::Anti] {
+            if let (Some(p), Some(q)) = n(f) {
+                worst = worst.max((normal.dot(&(p - v).cross(&(q - v))) / (l * l)).abs());
+            }
+        }
+        stars += 1;
+    }
+    (stars, worst)
 }
 
 fn build(web: &Path, out: &Path, only: Option<&str>) {
@@ -125,6 +198,79 @@ fn an_aag_web_interlocks_its_asymptotic_slats_in_half_laps() {
         }
     }
     assert!(a.saddles > 0 && !by_node.is_empty());
+}
+
+#[test]
+fn an_agag_web_stacks_its_two_geodesic_families_on_every_saddle() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = agag_web(dir.path());
+    let w = lamella_core::webjson::from_json(&std::fs::read_to_string(&web).expect("read"))
+        .expect("web");
+    let (stars, defect) = agag_defect(&w);
+    assert_eq!(stars, (AGAG_N - 2) * (AGAG_N - 2));
+    assert!(defect < 1e-7, "AGAG defect {defect:e} of the mean edge");
+    let out = dir.path().join("o");
+    build(&web, &out, Some("json,csv"));
+    let a = audit(&out);
+    // From the grid: every vertex is on one u and one v line (both A slats, 15 nodes each),
+    // and on the diagonal i − j = k and the anti-diagonal i + j = k; a diagonal of fewer
+    // than three nodes makes no slat. Every vertex therefore carries a saddle, and its G
+    // slats are the diagonals through it of three nodes or more.
+    let n = AGAG_N as i64;
+    let diag_len = |k: i64| n - k.abs();
+    let mut g_at_nodes = 0u64;
+    for i in 0..n {
+        for j in 0..n {
+            g_at_nodes +=
+                u64::from(diag_len(i - j) >= 3) + u64::from(diag_len(i + j - (n - 1)) >= 3);
+        }
+    }
+    assert_eq!(a.saddles, AGAG_N * AGAG_N, "saddles");
+    assert_eq!(a.g_g_bolts, 0, "no node without an A slat");
+    let slats = json(&out, "slats.json");
+    let slats = slats["slats"].as_array().expect("slats");
+    let g_slats: Vec<_> = slats
+        .iter()
+        .filter(|s| {
+            !s["id"]
+                .as_str()
+                .expect("id")
+                .split('-')
+                .nth(1)
+                .expect("family")
+                .starts_with('A')
+        })
+        .collect();
+    assert_eq!(slats.len() - g_slats.len(), 2 * AGAG_N, "A slats");
+    assert_eq!(g_slats.len() as i64, 2 * (2 * n - 1 - 4), "G slats");
+    let g_features: usize = g_slats
+        .iter()
+        .map(|s| s["features"].as_array().expect("features").len())
+        .sum();
+    assert_eq!(g_features as u64, g_at_nodes, "G slats through the nodes");
+    // The two A families cross near square on this saddle: a slot pair at every node, the
+    // boundary's included, none too flat.
+    let sched = json(&out, "schedules/schedules.json");
+    assert_eq!(
+        sched["saddles"]["too_flat"].as_array().map(Vec::len),
+        Some(0)
+    );
+    let slots = sched["saddles"]["slots"].as_array().expect("slots").len();
+    assert_eq!(slots, 2 * AGAG_N * AGAG_N, "two slots per A–A crossing");
+}
+
+#[test]
+#[ignore = "needs the validators (ezdxf, OCCT, the Khronos validator) that scripts/test.sh installs"]
+fn the_agag_package_passes_the_readers() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = agag_web(dir.path());
+    let out = dir.path().join("o");
+    build(&web, &out, None);
+    audit(&out);
+    check_cut_files(&out, 10.0);
+    check_documents(&out);
+    check_gltf(&out, "W");
+    check_step(&out);
 }
 
 #[test]
