@@ -91,8 +91,9 @@ fn facade_build_counts_match_the_topology() {
     {
         let len: f64 = r["length_mm"].parse().expect("length");
         assert!(len <= 6000.0, "{}: {len} mm", r["id"]);
-        // Each hole's diameter beside its position: Ø18 for the M16 node bolts, Ø5.0 for the
-        // press strip screws' M6 threads.
+        // Each hole's diameter beside its position: Ø20 for the M16 node bolts (oversize:
+        // they lean across the square-drilled profile), Ø5.0 for the press strip screws' M6
+        // threads.
         let diameters: Vec<&str> = r["hole_diameters_mm"].split_whitespace().collect();
         assert_eq!(
             diameters.len(),
@@ -101,14 +102,14 @@ fn facade_build_counts_match_the_topology() {
             r["id"]
         );
         assert!(
-            diameters.iter().all(|d| *d == "18.0" || *d == "5.0"),
+            diameters.iter().all(|d| *d == "20.0" || *d == "5.0"),
             "{}: {diameters:?}",
             r["id"]
         );
         for (x, _) in r["holes_at_mm"]
             .split_whitespace()
             .zip(&diameters)
-            .filter(|(_, d)| **d == "18.0")
+            .filter(|(_, d)| **d == "20.0")
         {
             let x: f64 = x.parse().expect("hole");
             assert!(
@@ -227,6 +228,17 @@ fn facade_step_reads_in_opencascade_and_its_joints_fit() {
     let joint_pieces = quantity("parts.csv", &["joint plate", "packer"])
         + quantity("cutlist.csv", &["sleeve", "spacer"]);
     assert_eq!(r["placed_at"].as_u64(), Some(joint_pieces), "{r}");
+    // The mullions are tubes, each wall drilled at every node bolt (the bolt's hole in one,
+    // the crush sleeve's bore in the other) with a sleeve in it; each piece's volume is its
+    // walls' less those holes (check_step.py, within 0.1 %).
+    let bolts = u64::from(hardware_count(&out, "node bolt"));
+    assert_eq!(
+        r["hollow_mullions_checked"].as_u64(),
+        Some(quantity("cutlist.csv", &["mullion"])),
+        "{r}"
+    );
+    assert_eq!(r["mullion_bores"].as_u64(), Some(2 * bolts), "{r}");
+    assert_eq!(r["crush_sleeves"].as_u64(), Some(bolts), "{r}");
     let size = std::fs::metadata(out.join("model/assembly.step"))
         .expect("step")
         .len();
@@ -271,8 +283,21 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
             "lamellas.g.crush_sleeve.profile_wall_mm",
         ),
         (
-            base.replace("inner_diameter_mm = 18.0", "inner_diameter_mm = 16.0"),
+            base.replace("inner_diameter_mm = 20.0", "inner_diameter_mm = 16.0"),
             "lamellas.g.crush_sleeve.inner_diameter_mm",
+        ),
+        // The bolts lean up to ~2.1° across the 50 mm mullions, drilled square: a Ø18 hole
+        // or sleeve bore leaves the M16 shank less than 0.25 mm at the walls.
+        (
+            base.replace(
+                "node_hole_diameter_mm = 20.0",
+                "node_hole_diameter_mm = 18.0",
+            ),
+            "Ø18 mm bore (lamellas.g.node_hole_diameter_mm)",
+        ),
+        (
+            base.replace("inner_diameter_mm = 20.0", "inner_diameter_mm = 18.0"),
+            "Ø18 mm bore (lamellas.g.crush_sleeve.inner_diameter_mm)",
         ),
         (
             base.replace("poissons_ratio = 0.2", "poissons_ratio = 0.5"),
@@ -351,7 +376,7 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         mullion_holes("5.0"),
         u64::from(hardware_count(&out, "press strip screw"))
     );
-    let mullion_holes = mullion_holes("18.0");
+    let mullion_holes = mullion_holes("20.0");
     let node_bolts = u64::from(hardware_count(&out, "node bolt"));
     assert!(node_bolts > 100);
     assert_eq!(mullion_holes, node_bolts);
@@ -382,7 +407,7 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
 /// cut at different butts: see `tests/splices.rs`) and the other way round, one screw each in
 /// hardware.csv; along each line the screws are at most 300 mm apart and from its ends, at
 /// least 50 mm from every piece end of either, clear of the node bolts' heads under them (the
-/// mullion's Ø18 holes: a Ø30 washer and 10 mm for the screw's head and a driver); and the
+/// mullion's Ø20 holes: a Ø30 washer and 10 mm for the screw's head and a driver); and the
 /// screw is long enough for the 6 mm strip, the 5 + 12 + 5 mm glazing and 1.5 × 6 mm in the
 /// mullion.
 #[test]
@@ -403,9 +428,13 @@ fn facade_press_strips_are_screwed_down() {
         let (screws, threads, nodes) = (
             on("press strip", 6.6),
             on("mullion", 5.0),
-            on("mullion", 18.0),
+            on("mullion", 20.0),
         );
         assert!(!screws.is_empty(), "{line}: no screw");
+        assert!(
+            !nodes.is_empty(),
+            "{line}: no node hole to keep the screws from"
+        );
         assert_eq!(screws.len(), threads.len(), "{line}: screws and threads");
         // The strip is cut to its own line, 50 mm off the mullion's centre line, so its
         // lengths differ from the mullion's by the bend (a few tenths of a per cent): from

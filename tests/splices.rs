@@ -69,8 +69,9 @@ fn facade_mullions_butt_near_a_node_and_screws_keep_out_of_the_spigots() {
         );
         let nodes: Vec<f64> = m
             .iter()
-            .flat_map(|x| x.holes.iter().filter(|h| h.1 == 18.0).map(|h| h.0))
+            .flat_map(|x| x.holes.iter().filter(|h| h.1 == 20.0).map(|h| h.0))
             .collect();
+        assert!(nodes.len() >= 2, "{line}: {} node holes", nodes.len());
         let butt_at = |v: &[&common::shop::LinePiece]| -> Vec<f64> {
             v.iter()
                 .skip(1)

@@ -297,6 +297,12 @@ pub struct GLamellas {
     /// the tube and not the profile's walls (facade mullions).
     #[serde(default)]
     pub crush_sleeve: Option<crate::fixings::CrushSleeve>,
+    /// Diameter (mm) of the node bolts' holes in a G profile whose pieces are drilled square
+    /// to it (facade mullions), where the bolt leans against the profile's normal: default
+    /// `hardware.hole_diameter_mm`. Fabrication refuses a node whose leaning shank would not
+    /// clear the hole (and the crush sleeve's bore) across the profile's depth.
+    #[serde(default)]
+    pub node_hole_diameter_mm: Option<f64>,
     /// How the pieces a G profile is cut into are joined, where it is cut from bars
     /// (facade mullions); omitted: butted midway between nodes with no connector listed.
     #[serde(default)]

@@ -151,6 +151,8 @@ for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv"))):
 # Solids of the node joints and the mullions, and the node bolts (by node), for the clash
 # check at the joints the manifest names.
 joint_solids, node_bolts = [], {}
+# Hollow mullions and the crush sleeves in them (by node).
+mullions, crush_sleeves = [], {}
 kinds = {i: r["kind"] for i, r in parts.items()}
 for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv"))):
     kinds[r["id"]] = r["kind"]
@@ -179,7 +181,12 @@ for nm, shape, lab in placements():
         joint_solids.append((nm, shape))
     if kinds.get(nm) in DRILLED_KINDS:
         drilled.append((nm, list(cylinders(shape))))
-    if nm and "-B-" in nm and "-SP" in nm.split("-B-")[1]:
+    if kinds.get(nm) == "mullion":
+        mullions.append((nm, shape))
+    if nm and "-B-" in nm and nm.endswith("-CS"):
+        # A crush sleeve in a hollow mullion, named for the node bolt it carries.
+        crush_sleeves[nm.split("-B-")[1][:-3]] = (nm, shape)
+    elif nm and "-B-" in nm and "-SP" in nm.split("-B-")[1]:
         spacer_bolts.extend(cylinders(shape))
     elif nm and "-B-" in nm and "-J" not in nm.split("-B-")[1]:
         node_bolts[nm.split("-B-")[1]] = shape
@@ -364,10 +371,85 @@ if joint_bolts:
            "joint_holes_on_bolts": sum(on_bolt.values()),
            "spacer_holes_off_bolts": sum(off_bolt.values()), "worst_hole_axis_cross_mm": worst_d,
            "worst_hole_lean_deg": worst_a, "worst_hole_rim_off_mm": worst_rim}
+# Hollow mullions (cut-list section "W x T x w hollow"): each solid's volume against its walls'
+# area times its length, less what its node holes drill out of the walls (the bolt's hole
+# through the inner wall, the crush sleeve's bore through the outer one; the press strip
+# screws' tapped Ø5 holes are not modelled, as the screws are not), within the limit; and
+# its bores: two per node hole, the wider on its crush sleeve's axis (0.01 mm, parallel), the
+# other passing its node bolt with the shank clear of the bore's wall at both faces.
+SCREW_THREAD = "press strip screw thread"
+cut = {r["id"]: r for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv")))}
+sleeve_bore_mm = None
+for r in csv.DictReader(open(os.path.join(sched, "hardware.csv"))):
+    if r["item"] == "mullion crush sleeve":
+        sleeve_bore_mm = float(r["designation"].split("Ø")[1].split()[0])
+mullions_checked, mullion_bores, worst_mullion, worst_shank = 0, 0, 0.0, 0.0
+node_axes = {n: list(cylinders(sh)) for n, sh in node_bolts.items()}
+sleeve_axes = [c for _, sh in crush_sleeves.values() for c in cylinders(sh)]
+for nm, shape in mullions:
+    sec = cut[nm]["section_mm"]
+    if "hollow" not in sec:
+        continue
+    w_, t_, wall = (float(x) for x in sec.replace("hollow", "").split("x"))
+    node_holes = [h for h in flat_holes.get(nm, []) if h["feature"] != SCREW_THREAD]
+    r_in = [0.5 * h["diameter_mm"] for h in node_holes]
+    r_out = [0.5 * (sleeve_bore_mm or h["diameter_mm"]) for h in node_holes]
+    area = w_ * t_ - (w_ - 2 * wall) * (t_ - 2 * wall)
+    nominal = area * float(cut[nm]["length_mm"]) - wall * math.pi * sum(
+        a * a + b * b for a, b in zip(r_in, r_out))
+    props = GProp_GProps()
+    BRepGProp.VolumeProperties_s(shape, props, 1e-9)
+    rel = abs(props.Mass() - nominal) / nominal
+    worst_mullion = max(worst_mullion, rel)
+    if rel > limit:
+        sys.exit(f"{nm}: volume {props.Mass():.0f} mm3, hollow nominal {nominal:.0f} mm3 "
+                 f"({100 * rel:.3f} %)")
+    bores = list(cylinders(shape))
+    want = sorted(round(r, 3) for r in r_in + r_out)
+    if sorted(round(b[2], 3) for b in bores) != want:
+        sys.exit(f"{nm}: bores of radii {sorted(round(b[2], 3) for b in bores)}, its node "
+                 f"holes want {want}")
+    for c, d, r in bores:
+        c, d = np.array(c), np.array(d)
+        if sleeve_bore_mm and abs(r - 0.5 * sleeve_bore_mm) < 1e-3:
+            ok = any(np.linalg.norm(np.cross(np.array(sc) - c, d)) < 0.01
+                     and np.linalg.norm(np.cross(np.array(sd), d)) < 1e-6
+                     for sc, sd, _ in sleeve_axes)
+            if not ok:
+                sys.exit(f"{nm}: an outer-wall bore at {c.round(2)} with no crush sleeve in it")
+        else:
+            # The node bolt nearest this bore: its shank must stay within the bore where it
+            # crosses both faces of the wall (the cylinder's origin is its rim at the start of
+            # its axis, the other face a wall further along).
+            best = None
+            for n, cyl in node_axes.items():
+                for bc, bd, br in cyl:
+                    bc, bd = np.array(bc), np.array(bd)
+                    if abs(float(np.dot(bd, d))) < 0.9:
+                        continue
+                    off = 0.0
+                    for e in (0.0, wall):
+                        q = c + d * e
+                        tq = float(np.dot(q - bc, d)) / float(np.dot(bd, d))
+                        off = max(off, float(np.linalg.norm(bc + bd * tq - q)))
+                    if best is None or off < best[0]:
+                        best = (off, br)
+            if best is None or best[0] > r - best[1]:
+                sys.exit(f"{nm}: a bore at {c.round(2)} that no node bolt passes clear "
+                         f"({best})")
+            worst_shank = max(worst_shank, best[0])
+        mullion_bores += 1
+    mullions_checked += 1
+if mullions:
+    fit.update({"hollow_mullions_checked": mullions_checked, "mullion_bores": mullion_bores,
+                "worst_mullion_volume_rel": worst_mullion,
+                "worst_bolt_off_mullion_bore_mm": worst_shank,
+                "crush_sleeves": len(crush_sleeves)})
 # Clashes at every node joint: no two of the joint's plates, packers and sleeves, the
 # mullions resting on it and the beam strips ending there may share volume (touching faces
-# share none); the bolts pass through bores and the beams are drawn unsprung, so neither
-# takes part. A mullion bears on its seat plate, which lies square to the hinge axis while
+# share none), nor, where the mullions are hollow and bored, the node bolt and its crush
+# sleeve with any of them; the joint bolts pass bores checked above and the beams are drawn
+# unsprung, so those do not take part. A mullion bears on its seat plate, which lies square to the hinge axis while
 # the mullion follows the web normal (up to ~1 degree apart): that one contact is bounded,
 # not refused. The long swept parts (mullions, beam strips) are first cut down to the
 # node's reach, so each node's booleans stay local and the whole facade takes minutes.
@@ -399,6 +481,12 @@ for node in clash_nodes:
         if kinds.get(nm) in LONG_KINDS:
             sh = BRepAlgoAPI_Common(sh, cage).Shape()
         near.append((nm, sh))
+    # The node bolt and the crush sleeve on it pass bores in a hollow mullion: they share
+    # no volume with it (nor with each other) either.
+    if mullions:
+        near.append((f"node bolt at {node}", node_bolts[node]))
+        if node in crush_sleeves:
+            near.append(crush_sleeves[node])
     for a in range(len(near)):
         for b in range(a + 1, len(near)):
             pair = {kinds.get(near[a][0]), kinds.get(near[b][0])}

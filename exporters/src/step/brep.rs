@@ -6,7 +6,7 @@ use std::collections::HashMap;
 
 use lamella_core::Vec3;
 
-use super::{Out, fmt_fixed, knot_lists, name, num, on_grid, unit_num};
+use super::{Out, fmt_fixed, knot_lists, name, num, on_grid, trimmed, unit_num};
 use lamella_fabrication::assembly::{Circle, Face, MeshPart};
 
 /// A face as a welded vertex loop and its drilled holes (circle indices), with the outward
@@ -19,13 +19,14 @@ type Band = (Vec<usize>, Vec<usize>, Vec3);
 /// The B-rep of one solid under construction: welded points and the edges already written,
 /// each keyed by its vertex chain (a line between two vertices, a polyline along a band).
 struct Brep<'a> {
-    verts: &'a [Vec3],
     points: Vec<usize>,
     vps: Vec<Option<usize>>,
     edges: HashMap<Vec<usize>, usize>,
     circles: &'a [Circle],
     /// The closed edge of every circle once written.
     rims: HashMap<usize, usize>,
+    /// The placement of every circle once written (a bore's cylinder shares its first rim's).
+    circle_axes: HashMap<usize, usize>,
 }
 
 impl Brep<'_> {
@@ -46,28 +47,19 @@ impl Brep<'_> {
             Some(&ec) => ec,
             None => {
                 let (first, last) = (key[0], key[key.len() - 1]);
-                let curve = if key.len() == 2 {
-                    let d = self.verts[last] - self.verts[first];
-                    let l = d.norm();
-                    let dir = o.add(&format!(
-                        "DIRECTION('',({},{},{}))",
-                        unit_num(d[0] / l),
-                        unit_num(d[1] / l),
-                        unit_num(d[2] / l)
-                    ));
-                    let vec = o.add(&format!("VECTOR('',#{dir},{})", num(l)));
-                    o.add(&format!("LINE('',#{},#{vec})", self.points[first]))
-                } else {
-                    let cps: Vec<String> = key
-                        .iter()
-                        .map(|&v| format!("#{}", self.points[v]))
-                        .collect();
-                    let (mults, values) = uniform_knots(key.len());
-                    o.add(&format!(
-                        "B_SPLINE_CURVE_WITH_KNOTS('',1,({}),.POLYLINE_FORM.,.F.,.F.,({mults}),({values}),.UNSPECIFIED.)",
-                        cps.join(",")
-                    ))
-                };
+                // A straight edge is a degree-1 B-spline on its two vertex points, as a
+                // polyline edge of a band is on its chain: it takes no direction of its own
+                // (a LINE needs a point, a vector and a direction), and it passes through the
+                // written points exactly.
+                let cps: Vec<String> = key
+                    .iter()
+                    .map(|&v| format!("#{}", self.points[v]))
+                    .collect();
+                let (mults, values) = uniform_knots(key.len());
+                let curve = o.add(&format!(
+                    "B_SPLINE_CURVE_WITH_KNOTS('',1,({}),.POLYLINE_FORM.,.F.,.F.,({mults}),({values}),.UNSPECIFIED.)",
+                    cps.join(",")
+                ));
                 let (v0, v1) = (self.vertex(o, first), self.vertex(o, last));
                 let ec = o.add(&format!("EDGE_CURVE('',#{v0},#{v1},#{curve},.T.)"));
                 self.edges.insert(key, ec);
@@ -97,11 +89,23 @@ impl Brep<'_> {
         // The rim's vertex on its circle to 1e-9 mm: the circle is not on the vertex grid.
         let p = o.add(&fine_point(start));
         let v = o.add(&format!("VERTEX_POINT('',#{p})"));
-        let ax = placement(o, centre, ci.axis, ci.ref_dir);
+        let ax = self.circle_axis(o, c);
         let circle = o.add(&format!("CIRCLE('',#{ax},{})", num(r)));
         let e = o.add(&format!("EDGE_CURVE('',#{v},#{v},#{circle},.T.)"));
         self.rims.insert(c, e);
         e
+    }
+
+    /// The placement of circle `c` (millimetres out), written the first time.
+    fn circle_axis(&mut self, o: &mut Out, c: usize) -> usize {
+        if let Some(&a) = self.circle_axes.get(&c) {
+            return a;
+        }
+        let ci = self.circles[c];
+        let centre = [ci.centre[0] * 1e3, ci.centre[1] * 1e3, ci.centre[2] * 1e3];
+        let a = placement(o, centre, ci.axis, ci.ref_dir);
+        self.circle_axes.insert(c, a);
+        a
     }
 
     /// A bound made of circle `c` alone, run anticlockwise about its axis or not.
@@ -118,8 +122,7 @@ impl Brep<'_> {
     /// away from it (a shank: the start rim runs anticlockwise).
     fn cylinder_face(&mut self, o: &mut Out, a: usize, b: usize, outward: bool) -> usize {
         let ca = self.circles[a];
-        let centre = [ca.centre[0] * 1e3, ca.centre[1] * 1e3, ca.centre[2] * 1e3];
-        let ax = placement(o, centre, ca.axis, ca.ref_dir);
+        let ax = self.circle_axis(o, a);
         let cyl = o.add(&format!(
             "CYLINDRICAL_SURFACE('',#{ax},{})",
             num(ca.radius_m * 1e3)
@@ -176,29 +179,16 @@ impl Brep<'_> {
             let anticlockwise = Vec3::from(self.circles[c].axis).dot(&n) < 0.0;
             bounds.push(self.rim_bound(o, c, anticlockwise));
         }
-        let u = self.verts[outer[1]] - self.verts[outer[0]];
         let nd = o.add(&format!(
             "DIRECTION('',({},{},{}))",
             unit_num(n[0] / nl),
             unit_num(n[1] / nl),
             unit_num(n[2] / nl)
         ));
-        // The reference direction must be perpendicular to the normal.
-        let un = u.dot(&n) / nl;
-        let r = [
-            u[0] - un * n[0] / nl,
-            u[1] - un * n[1] / nl,
-            u[2] - un * n[2] / nl,
-        ];
-        let rl = Vec3::from(r).norm().max(1e-300);
-        let rd = o.add(&format!(
-            "DIRECTION('',({},{},{}))",
-            unit_num(r[0] / rl),
-            unit_num(r[1] / rl),
-            unit_num(r[2] / rl)
-        ));
+        // The reference direction is optional (ISO 10303-42): a plane's parametrization
+        // does not matter where its edges carry their own curves.
         let ax = o.add(&format!(
-            "AXIS2_PLACEMENT_3D('',#{},#{nd},#{rd})",
+            "AXIS2_PLACEMENT_3D('',#{},#{nd},$)",
             self.points[outer[0]]
         ));
         let pl = o.add(&format!("PLANE('',#{ax})"));
@@ -235,10 +225,7 @@ impl Brep<'_> {
 
 /// A `CARTESIAN_POINT` to 1e-9 mm, for centres and rims of circles (millimetres in).
 fn fine_point(p: [f64; 3]) -> String {
-    let f = |v: f64| {
-        let s = fmt_fixed(v, 9);
-        if s.contains('.') { s } else { format!("{s}.") }
-    };
+    let f = |v: f64| trimmed(fmt_fixed(v, 9));
     format!("CARTESIAN_POINT('',({},{},{}))", f(p[0]), f(p[1]), f(p[2]))
 }
 
@@ -345,12 +332,12 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         n
     };
     let mut b = Brep {
-        verts: &verts,
         points,
         vps,
         edges: HashMap::new(),
         circles: &mesh.circles,
         rims: HashMap::new(),
+        circle_axes: HashMap::new(),
     };
     let mut faces = Vec::new();
     for (a, c, outward, kind) in round {

@@ -39,17 +39,22 @@ impl Out {
 }
 
 fn num(v: f64) -> String {
-    // STEP reals need a decimal point.
-    let s = fmt_fixed(v, 6);
-    if s.contains('.') { s } else { format!("{s}.") }
+    trimmed(fmt_fixed(v, 6))
 }
 
-/// A unit-vector component: with 15 decimals, so a line drawn from one written point along a
-/// written direction meets the next written point far within the reader's confusion
-/// tolerance (1e-7 mm in OCCT).
+/// A unit-vector component: with 15 decimals, so a plane or an axis written through one
+/// point holds the others far within the reader's confusion tolerance (1e-7 mm in OCCT).
 fn unit_num(v: f64) -> String {
-    let s = fmt_fixed(v, 15);
-    if s.contains('.') { s } else { format!("{s}.") }
+    trimmed(fmt_fixed(v, 15))
+}
+
+/// A STEP real from a fixed-point string: trailing zeros dropped, the decimal point kept
+/// (`2.000000` → `2.`, `0.500000` → `0.5`). The value is the same; the file is smaller.
+pub(super) fn trimmed(s: String) -> String {
+    if !s.contains('.') {
+        return format!("{s}.");
+    }
+    s.trim_end_matches('0').to_string()
 }
 
 /// A coordinate (millimetres) on the 1e-6 mm grid `num` writes, so geometry derived from it

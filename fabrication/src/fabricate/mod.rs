@@ -303,7 +303,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         if !is_a && a.segment_at_nodes {
             let strip = set.strips.iter().find(|s| s.id == slat.strip);
             let (p, b) = (&mut parts, &mut bends);
-            mullions::mullion_pieces(t, (slat, strip), g_sec, hole_d, &axes, p, b)?;
+            let d = t.lamellas.g.node_hole_diameter_mm.unwrap_or(hole_d);
+            mullions::mullion_pieces(t, (slat, strip), g_sec, d, &axes, p, b)?;
             continue;
         }
         let g_hole_d = if is_edge {

@@ -14,7 +14,8 @@ use crate::template::{Section, Template};
 
 /// Where the node bolt at a feature of mullion slat `slat` crosses it: the shift along the
 /// slat (mm, from the feature's place at the web node) and the place across its width (mm
-/// from its centre line). The bolt runs on the node's hinge axis `axis` through `node` (up
+/// from its centre line), and how far the bolt leans there against the profile's normal
+/// (radians). The bolt runs on the node's hinge axis `axis` through `node` (up
 /// to a few degrees off the web normal), and the mullion lies well off the web (on the
 /// joints), so the crossing is up to several millimetres from the web node's place: found
 /// by Newton on the curve parameter until the axis meets the mullion's mid-plane on the
@@ -24,7 +25,7 @@ fn node_bolt_crossing(
     slat: &Slat,
     t_node: f64,
     (node, axis): (Vec3, Vec3),
-) -> Option<(f64, f64)> {
+) -> Option<(f64, f64, f64)> {
     let d = slat.offset_mm * 1e-3;
     let at = |t: f64| -> Option<(Vec3, f64, f64)> {
         let f = strip.side_frame(t)?;
@@ -56,7 +57,32 @@ fn node_bolt_crossing(
         t += e / speed;
     }
     let (_, e, across) = at(t)?;
-    (e.abs() < 1e-8).then(|| (1e3 * slat_arc_length(strip, d, t_node, t), 1e3 * across))
+    let lean = strip
+        .side_frame(t)?
+        .across
+        .dot(&axis)
+        .abs()
+        .clamp(0.0, 1.0)
+        .acos();
+    (e.abs() < 1e-8).then(|| {
+        (
+            1e3 * slat_arc_length(strip, d, t_node, t),
+            1e3 * across,
+            lean,
+        )
+    })
+}
+
+/// Least radial room (mm) a leaning bolt's shank keeps to a square-drilled hole or sleeve
+/// bore round it: a quarter of a millimetre, so that the bolt goes in without forcing.
+const LEAN_PLAY_MM: f64 = 0.25;
+
+/// How far (mm) from the axis of a square-drilled hole the shank of a bolt of diameter
+/// `bolt_mm` reaches where it leaves a profile of depth `depth_mm`, leaning `lean` (radians)
+/// against the profile's normal and crossing its mid-plane on the hole's axis: its section
+/// there is an ellipse of half-width r / cos(lean), and its axis is depth/2 · tan(lean) off.
+pub(super) fn leaning_shank_reach_mm(bolt_mm: f64, depth_mm: f64, lean: f64) -> f64 {
+    0.5 * bolt_mm / lean.cos() + 0.5 * depth_mm * lean.tan()
 }
 
 /// Where a line of pieces cut at `cuts` (butt centres, mm along the slat) with an open
@@ -154,6 +180,43 @@ fn press_line(strip: &Strip, slat: &Slat, press_d_mm: f64) -> impl Fn(f64) -> f6
     }
 }
 
+/// Refuses node `node` of G slat `slat` when its bolt, leaning `lean` (radians) against
+/// the profile's normal, would not pass the profile's square-drilled hole of `hole_d` or
+/// the crush sleeve's bore with [`LEAN_PLAY_MM`] to spare.
+fn check_lean(
+    t: &Template,
+    slat: &Slat,
+    node: &str,
+    g_sec: &Section,
+    hole_d: f64,
+    lean: f64,
+) -> Result<(), FabricationError> {
+    let bolt = t.hardware.node_bolt.diameter_mm();
+    let reach = leaning_shank_reach_mm(bolt, g_sec.thickness_mm, lean);
+    let sleeve = t.lamellas.g.crush_sleeve.as_ref();
+    let (bore, what) = match sleeve {
+        Some(s) if s.inner_diameter_mm < hole_d => (
+            s.inner_diameter_mm,
+            "lamellas.g.crush_sleeve.inner_diameter_mm",
+        ),
+        _ => (hole_d, "lamellas.g.node_hole_diameter_mm"),
+    };
+    if reach + LEAN_PLAY_MM > 0.5 * bore {
+        return Err(FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!(
+                "the M{bolt} node bolt at {node} leans {:.2}° across the {} mm profile and \
+                 reaches {reach:.2} mm from its hole's axis: a Ø{bore} mm bore ({what}) \
+                 leaves it less than {LEAN_PLAY_MM} mm; Ø{:.1} mm or more is needed",
+                lean.to_degrees(),
+                g_sec.thickness_mm,
+                2.0 * (reach + LEAN_PLAY_MM)
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// The mullion pieces of G slat `slat` (section `g_sec`, holes of diameter `hole_d` at its
 /// nodes, where the node bolts of `axes` (node ID → node and hinge axis) cross it) and the
 /// press strips over them, pushed onto `parts`.
@@ -204,13 +267,14 @@ pub(super) fn mullion_pieces(
         .features
         .iter()
         .map(|f| {
-            let (ds, dy) = strip
+            let (ds, dy, lean) = strip
                 .zip(axes.get(f.node.as_str()))
                 .and_then(|(st, &a)| node_bolt_crossing(st, slat, f.t, a))
-                .unwrap_or((0.0, 0.0));
-            (f.s_mm + ds, dy, f.node.as_str())
+                .unwrap_or((0.0, 0.0, 0.0));
+            check_lean(t, slat, &f.node, g_sec, hole_d, lean)?;
+            Ok((f.s_mm + ds, dy, f.node.as_str()))
         })
-        .collect();
+        .collect::<Result<_, FabricationError>>()?;
     // The press strip's screws go into threads tapped in the mullion at the same places.
     let screw = t
         .panels

@@ -23,6 +23,7 @@ use crate::template::Template;
 
 mod glass;
 mod joint;
+mod mullion;
 mod single;
 use crate::assembly::solids::{cuboid, perpendicular, prism, shank_faces};
 
@@ -134,14 +135,20 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             } else {
                 0.0
             };
-        // Holes through the slat, at their place along it (part x from the datum) and across.
-        let holes: Vec<Hole3> = if p.nested {
+        // Holes through the slat, at their place along it (part x from the datum) and across;
+        // a hollow mullion is drilled wall by wall at its node bolts.
+        let hollow = mullion::hollow(t, p, [l0, l1]);
+        let holes: Vec<Hole3> = if let Some(profile) = &hollow {
+            profile.holes.clone()
+        } else if p.nested {
             p.holes
                 .iter()
-                .map(|h| Hole3 {
-                    s_m: (h.x_mm - p.datum_x_mm) * 1e-3,
-                    lambda_m: l0 + (l1 - l0) * h.y_mm / p.width_mm,
-                    radius_m: 0.5 * h.diameter_mm * 1e-3,
+                .map(|h| {
+                    Hole3::through(
+                        (h.x_mm - p.datum_x_mm) * 1e-3,
+                        l0 + (l1 - l0) * h.y_mm / p.width_mm,
+                        0.5 * h.diameter_mm * 1e-3,
+                    )
                 })
                 .collect()
         } else {
@@ -160,9 +167,21 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                     p.end_cuts_deg[1].to_radians().tan(),
                 ],
                 holes: &holes,
+                wall_m: hollow.as_ref().map(|h| h.wall_m),
             },
             &mut m,
         );
+        if let Some(hollow) = &hollow {
+            hw.extend(mullion::crush_sleeves(
+                t,
+                p,
+                hollow,
+                strip,
+                table,
+                slat,
+                p.thickness_mm * 1e-3,
+            ));
+        }
         if is_a {
             a_parts.push(m)
         } else {
@@ -449,3 +468,5 @@ fn groups_of(
 
 #[cfg(test)]
 mod tests;
+#[cfg(test)]
+mod tests_hollow;

@@ -196,10 +196,12 @@ fn a_slat(p: &Part, r: &SingleReport, slats: &mut Slats, a_parts: &mut Vec<MeshP
     let holes: Vec<Hole3> = p
         .holes
         .iter()
-        .map(|h| Hole3 {
-            s_m: (h.x_mm - p.datum_x_mm) * 1e-3,
-            lambda_m: l0 + (l1 - l0) * h.y_mm / p.width_mm,
-            radius_m: 0.5 * h.diameter_mm * 1e-3,
+        .map(|h| {
+            Hole3::through(
+                (h.x_mm - p.datum_x_mm) * 1e-3,
+                l0 + (l1 - l0) * h.y_mm / p.width_mm,
+                0.5 * h.diameter_mm * 1e-3,
+            )
         })
         .collect();
     // Slots of this piece, and which half they cut (y = width is λ = l1).
@@ -263,6 +265,7 @@ fn a_slat(p: &Part, r: &SingleReport, slats: &mut Slats, a_parts: &mut Vec<MeshP
                         if last { tan[1] } else { 0.0 },
                     ],
                     holes: &mine,
+                    wall_m: None,
                 },
                 &mut m,
             );

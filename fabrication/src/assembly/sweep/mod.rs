@@ -10,8 +10,11 @@
 //! plane and fold the solid; such sections are dropped. The mesh (for glTF) keeps the holed
 //! faces whole; the polygon faces (for STEP) carry the holes.
 
-use super::{Circle, Face, MeshPart};
+mod faces;
+
+use super::MeshPart;
 use crate::slats::{Slat, slat_arc_length};
+use faces::faces;
 use lamella_core::Vec3;
 use lamella_core::strips::{Strip, StripModel};
 
@@ -37,12 +40,28 @@ const PIECE_GAP_M: f64 = 5e-4;
 /// rendering and their triangles stay reasonably shaped.
 const MAX_FACET_M: f64 = 0.5;
 
-/// A hole through the slat: at slat distance `s_m`, `lambda_m` across the strip, radius.
+/// A hole through the slat: at slat distance `s_m`, `lambda_m` across the strip, of radius
+/// `radius_m` through the face at e = −thickness/2 and `radius_plus_m` through the one at
+/// e = +thickness/2 (metres). The two differ only in a hollow section, where each wall is
+/// drilled on its own (a bore for a crush sleeve in one wall, the bolt's hole in the other).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Hole3 {
     pub s_m: f64,
     pub lambda_m: f64,
     pub radius_m: f64,
+    pub radius_plus_m: f64,
+}
+
+impl Hole3 {
+    /// A hole of one radius through the whole section.
+    pub fn through(s_m: f64, lambda_m: f64, radius_m: f64) -> Self {
+        Hole3 {
+            s_m,
+            lambda_m,
+            radius_m,
+            radius_plus_m: radius_m,
+        }
+    }
 }
 
 /// Arc length table of a slat: `(t, s_m)` pairs from `t_start`.
@@ -309,6 +328,9 @@ pub struct Stretch<'a> {
     pub end_cut_tan: [f64; 2],
     /// Holes through the faces at `e = ±thickness/2`.
     pub holes: &'a [Hole3],
+    /// The wall (metres) of a hollow box section (a tube open at its ends, drilled wall by
+    /// wall), or `None` for a solid one.
+    pub wall_m: Option<f64>,
 }
 
 impl Stretch<'static> {
@@ -321,6 +343,7 @@ impl Stretch<'static> {
             thickness_m,
             end_cut_tan: [0.0; 2],
             holes: &[],
+            wall_m: None,
         }
     }
 
@@ -364,7 +387,7 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
     let mut piece_holes: Vec<Vec<usize>> = Vec::new();
     for k in order {
         let hh = holes[k];
-        let a = hh.radius_m + 0.003;
+        let a = hh.radius_m.max(hh.radius_plus_m) + 0.003;
         let (lo, hi) = (hh.s_m - a, hh.s_m + a);
         match pieces.last_mut() {
             Some(last) if lo < last.1 => {
@@ -425,106 +448,16 @@ pub fn sweep(strip: &Strip, table: &[(f64, f64)], st: &Stretch, mesh: &mut MeshP
     if sections.len() < 2 {
         return;
     }
-    // Every hole's two rims (at e = −h, then +h, on the axis across the slat) and its wall,
-    // by piece: the piece is straight along its start section's tangent.
-    let mut rims = vec![0usize; holes.len()];
-    for (k, sec) in sections.iter().enumerate() {
-        let (Some(pi), Some(next)) = (sec.hole_start, sections.get(k + 1)) else {
-            continue;
-        };
-        for &hi in &piece_holes[pi] {
-            let hh = holes[hi];
-            let along = if piece_holes[pi].len() == 1 {
-                (next.centre - sec.centre) * 0.5
-            } else {
-                sec.t * (hh.s_m - pieces[pi].0)
-            };
-            let mid = sec.centre + along + sec.dir * hh.lambda_m + sec.across * d;
-            rims[hi] = mesh.circles.len();
-            for e in [-h, h] {
-                let c = mid + sec.across * e;
-                mesh.circles.push(Circle {
-                    centre: [c.x, c.y, c.z],
-                    axis: [sec.across.x, sec.across.y, sec.across.z],
-                    ref_dir: [sec.t.x, sec.t.y, sec.t.z],
-                    radius_m: hh.radius_m,
-                });
-            }
-            mesh.faces.push(Face::Bore {
-                rims: [rims[hi], rims[hi] + 1],
-            });
-        }
-    }
-    // Four long faces, each with its own vertices (sharp edges), normals from the section.
-    for side in 0..4 {
-        let base = mesh.positions.len() as u32;
-        for sec in &sections {
-            let (p, q) = (sec.corners[side], sec.corners[(side + 1) % 4]);
-            let centre = (sec.corners[0] + sec.corners[1] + sec.corners[2] + sec.corners[3]) * 0.25;
-            let out = (p + q) * 0.5 - centre;
-            let edge = q - p;
-            let nrm = (out - edge * (out.dot(&edge) / edge.norm_squared().max(1e-30))).normalize();
-            push(mesh, p, nrm);
-            push(mesh, q, nrm);
-        }
-        // The B-rep faces: a ruled band between holes, the straight pieces as planar faces.
-        let band = |k0: usize, k1: usize| Face::Band {
-            left: (k0..=k1).map(|k| base + 2 * k as u32).collect(),
-            right: (k0..=k1).map(|k| base + 2 * k as u32 + 1).collect(),
-        };
-        let mut run_start = 0usize;
-        for (k, sec) in sections[..sections.len() - 1].iter().enumerate() {
-            let k32 = k as u32;
-            let (a, b, c, e) = (
-                base + 2 * k32,
-                base + 2 * k32 + 1,
-                base + 2 * k32 + 3,
-                base + 2 * k32 + 2,
-            );
-            // Opposite faces take parallel diagonals, so where a facet is warped the two faces
-            // stray the same way and the volume stays; alternating along the slat keeps the
-            // facets from leaning one way.
-            let quad = if (k + side / 2) % 2 == 0 {
-                [a, b, c, e]
-            } else {
-                [b, c, e, a]
-            };
-            push_quad(mesh, quad);
-            let Some(pi) = sec.hole_start else {
-                continue;
-            };
-            if k > run_start {
-                mesh.faces.push(band(run_start, k));
-            }
-            run_start = k + 1;
-            if side == 1 || side == 3 {
-                mesh.faces.push(Face::Polygon {
-                    outer: vec![a, b, c, e],
-                    holes: Vec::new(),
-                });
-                continue;
-            }
-            mesh.faces.push(Face::Polygon {
-                outer: vec![a, b, c, e],
-                holes: piece_holes[pi]
-                    .iter()
-                    .map(|&hi| if side == 0 { rims[hi] } else { rims[hi] + 1 })
-                    .collect(),
-            });
-        }
-        if sections.len() - 1 > run_start {
-            mesh.faces.push(band(run_start, sections.len() - 1));
-        }
-    }
-    for (end, sign) in [(0usize, -1.0), (sections.len() - 1, 1.0)] {
-        let sec = &sections[end];
-        let nrm = sec.t * sign;
-        let q: Vec<u32> = sec.corners.iter().map(|v| push(mesh, *v, nrm)).collect();
-        push_quad(mesh, [q[0], q[1], q[2], q[3]]);
-        mesh.faces.push(Face::Polygon {
-            outer: q,
-            holes: Vec::new(),
-        });
-    }
+    faces(
+        mesh,
+        &sections,
+        &piece_holes,
+        &pieces,
+        holes,
+        lam,
+        d,
+        h,
+        st.wall_m,
+    );
     orient_outward(mesh);
 }
