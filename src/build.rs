@@ -161,7 +161,14 @@ pub fn build_template(
             lamella_exporters::stripjson::slats_json(&set).into_bytes(),
         );
     }
-    let schedules = lamella_exporters::schedules::schedules(&t, &fab, &sheets);
+    let mut schedules = lamella_exporters::schedules::schedules(&t, &fab, &sheets);
+    // The stress of bending and twisting each slat onto its strip: a schedule like the others,
+    // so the book prints it too.
+    let stresses = lamella_fabrication::feasibility::slat_stresses(&t, &set);
+    schedules.push((
+        "schedules/slat_stresses.csv".into(),
+        lamella_exporters::schedules::stress_csv(&stresses),
+    ));
     for (n, b) in &schedules {
         let is_json = n.ends_with(".json");
         if (is_json && want("json")) || (!is_json && want("csv")) {
@@ -211,13 +218,6 @@ pub fn build_template(
     }
     let (utilization, lower_bound_ratio) =
         lamella_fabrication::nest::utilization_and_bound(&fab.parts, &sheets);
-    let stresses = lamella_fabrication::feasibility::slat_stresses(&t, &set);
-    if want("csv") {
-        files.insert(
-            "schedules/slat_stresses.csv".into(),
-            lamella_exporters::schedules::stress_csv(&stresses),
-        );
-    }
     let found = lamella_fabrication::report::findings(
         &set,
         &fab.warnings,

@@ -2,6 +2,8 @@
 //! forms (helices on a cylinder) and against the figures measured independently on the shipped
 //! packages.
 
+mod common;
+
 use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
 use lamella_fabrication::feasibility::slat_stresses;
 use lamella_fabrication::pipeline::{StripWeb, strip_web, strips_and_slats};
@@ -131,4 +133,37 @@ fn the_scenarios_take_the_stresses_measured_independently() {
     assert_eq!(s.len(), beams, "every beam strip is judged, no mullion");
     let bending = s.iter().map(|x| x.bending_mpa).fold(0.0, f64::max);
     assert!((175.0..=191.0).contains(&bending), "facade {bending} MPa");
+}
+
+/// The book prints the stress schedule like the others: every slat's row of
+/// `slat_stresses.csv`, its von Mises figure beside its ID, on the schedule's pages.
+#[test]
+#[ignore = "needs pdftotext (poppler-utils), which scripts/test.sh installs"]
+fn the_book_prints_every_slats_stresses() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let out = dir.path().join("o");
+    common::outputs::build_with("bamboo-roof", &out, &["--only", "csv,pdf"]);
+    let rows = common::outputs::csv(&out, "slat_stresses.csv");
+    let pages = common::outputs::pdf_pages(&out.join("book.pdf"), true);
+    let text: String = pages
+        .iter()
+        .filter(|p| p.contains("Schedule schedules/slat_stresses.csv"))
+        .cloned()
+        .collect();
+    let lines: Vec<&str> = text.lines().collect();
+    let mut found = 0;
+    for r in &rows {
+        let line = lines
+            .iter()
+            .find(|l| l.split_whitespace().next() == Some(r["slat"].as_str()))
+            .unwrap_or_else(|| panic!("{} not in the book's stress schedule", r["slat"]));
+        assert!(
+            line.split_whitespace().any(|w| w == r["von_mises_mpa"]),
+            "{}: {} MPa not on its line `{line}`",
+            r["slat"],
+            r["von_mises_mpa"]
+        );
+        found += 1;
+    }
+    assert_eq!(found, 63, "roof slats in the book");
 }
