@@ -303,6 +303,14 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
             base.replace("poissons_ratio = 0.2", "poissons_ratio = 0.5"),
             "materials.glass.poissons_ratio",
         ),
+        (
+            base.replace("setting_blocks_per_panel = 3", "setting_blocks_per_panel = 2"),
+            "on carriers a panel stands on 3 blocks",
+        ),
+        (
+            base.replace("max_block_pressure_mpa = 2.0", "max_block_pressure_mpa = 0.0"),
+            "panels.glazing.carriers.max_block_pressure_mpa",
+        ),
     ];
     for (text, fragment) in cases {
         assert_ne!(text, base, "{fragment}: the case changes nothing");

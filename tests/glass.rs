@@ -174,7 +174,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
     // Glazing, two-edge clamped: a gasket on both faces of both mullion edges (counted along
     // the mullion axes from node to node, so 0–8 % over the glass edges read here, which stop
     // at the edge clearance), a weather seal along each joint across the panel ends once (an
-    // end's glass edge is the axis length less ~2 × 16 mm), two setting blocks a panel.
+    // end's glass edge is the axis length less ~2 × 16 mm), three setting blocks a panel (on carriers: tests/glass_seats.rs).
     let hardware = csv(&out, "hardware.csv");
     let count = |item: &str| -> u64 {
         hardware
@@ -202,7 +202,7 @@ fn facade_glass_can_be_ordered_and_labelled() {
         joints.len() < ends,
         "neighbouring panels share their joints"
     );
-    assert_eq!(count("setting block"), 2 * panels.len() as u64);
+    assert_eq!(count("setting block"), 3 * panels.len() as u64);
 }
 
 /// The book draws every panel once (poppler's `pdftotext`): a "Glass panels" page holds its

@@ -4,6 +4,9 @@
 //! sticker's place, and what the glazier orders it by.
 
 use crate::book::{BLACK, BLUE, GREY, RED, header, standard_scale};
+
+/// The setting blocks' colour.
+const GREEN: [f64; 3] = [0.0, 0.55, 0.0];
 use crate::fmt_fixed;
 use crate::pdf::{Font, Page};
 use lamella_fabrication::panels::{PanelInfo, corner_indices};
@@ -48,7 +51,7 @@ pub(crate) fn glass_pages(
             "Glass panels",
             &format!(
                 "{sub}: each cut outline as seen from outside, mm; blue: clamped on the mullion \
-                 named, red: end joint (sealed), grey: corner cut"
+                 named, red: end joint (sealed), grey: corner cut, green: setting block"
             ),
         );
         for (k, info) in chunk.iter().enumerate() {
@@ -204,6 +207,36 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
             );
         }
     }
+    // The setting blocks, outside the glass edges they bear on, each with its load.
+    let block_mm = spec
+        .glazing
+        .as_ref()
+        .and_then(|g| g.carriers.as_ref())
+        .map_or(0.0, |c| c.block_length_mm);
+    if let Some(st) = &info.seating {
+        pg.pen(GREEN, 0.3);
+        for (k, seat) in st.seats.iter().enumerate() {
+            let (p, n) = (seat.at_mm, seat.push);
+            let along = [n[1] * 0.5 * block_mm, -n[0] * 0.5 * block_mm];
+            // Drawn 1 mm wide on paper, outside the edge.
+            let a = tr([p[0] - along[0], p[1] - along[1]]);
+            let b = tr([p[0] + along[0], p[1] + along[1]]);
+            let corner = |x: [f64; 2]| [x[0] - n[0], x[1] - n[1]];
+            pg.polyline(&[a, b, corner(b), corner(a)], true);
+            // Its name just outside the edge (the loads are in the notes).
+            let m = [
+                0.5 * (a[0] + b[0]) - n[0] * 2.5,
+                0.5 * (a[1] + b[1]) - n[1] * 2.5,
+            ];
+            pg.text(
+                [m[0] - 1.2, m[1] - 0.6],
+                1.6,
+                Font::Sans,
+                &format!("B{}", k + 1),
+            );
+        }
+        pg.pen(BLACK, 0.1);
+    }
     // The sticker, on the outer face.
     let s = tr(info.sticker_at_mm);
     pg.pen(BLACK, 0.15);
@@ -241,6 +274,18 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
             "seats on its mullions at up to {} deg; sides bow {} mm",
             fmt_fixed(info.seat_angle_deg, 1),
             fmt_fixed(info.edge_bow_mm, 1)
+        ),
+        info.seating.as_ref().map_or_else(
+            || "no setting blocks".to_string(),
+            |st| {
+                let load = |k: usize| fmt_fixed(st.seats[k].load_n, 0);
+                format!(
+                    "blocks (green): B1 {}, B2 {} N (end), B3 {} N (mullion)",
+                    load(0),
+                    load(1),
+                    load(2)
+                )
+            },
         ),
         format!("outline: parts/{}.dxf", info.id),
     ];

@@ -178,6 +178,9 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 if p.bend_ok { "yes" } else { "no" }.into(),
                 f(p.seat_angle_deg, 2),
             ]
+            .into_iter()
+            .chain(seating_cells(p.seating.as_ref()))
+            .collect()
         })
         .collect();
     let panels_csv = table(
@@ -193,6 +196,12 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "bend_stress_mpa",
             "bend_ok",
             "seat_angle_deg",
+            "lowest_corner",
+            "block_nodes",
+            "block_from_corner_mm",
+            "block_loads_n",
+            "block_pressure_mpa",
+            "carrier_overhang_mm",
         ],
         &panel_rows,
     );
@@ -595,4 +604,29 @@ pub fn stress_csv(stresses: &[lamella_fabrication::feasibility::SlatStress]) -> 
         })
         .collect();
     table(&header, &rows).into_bytes()
+}
+
+/// The setting-block columns of a panel's row: its lowest corner, and per block (under the
+/// lower end at the lowest corner, at the other corner, against the mullion edge) the node
+/// its carrier is beside, its middle's distance from the glass corner along the edge, its
+/// load; the largest bearing pressure, and how far the end carriers reach beyond the
+/// mullions' faces. Empty without carriers.
+fn seating_cells(st: Option<&lamella_fabrication::panels::seats::Seating>) -> Vec<String> {
+    let Some(st) = st else {
+        return vec![String::new(); 6];
+    };
+    let join = |g: &dyn Fn(&lamella_fabrication::panels::seats::Seat) -> String| {
+        st.seats.iter().map(g).collect::<Vec<_>>().join(" ")
+    };
+    vec![
+        st.lowest.clone(),
+        join(&|x| x.node.clone()),
+        join(&|x| fmt_fixed(x.from_corner_mm, 1)),
+        join(&|x| fmt_fixed(x.load_n, 0)),
+        fmt_fixed(
+            st.seats.iter().map(|x| x.pressure_mpa).fold(0.0, f64::max),
+            2,
+        ),
+        fmt_fixed(st.carrier_overhang_mm, 1),
+    ]
 }

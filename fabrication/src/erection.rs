@@ -228,9 +228,20 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 .into(),
             Vec::new(),
         ));
+        if fab.hardware.iter().any(|h| h.item == "glass carrier") {
+            out.push(stage(
+                "Screw three glass carriers to the mullions for each panel beside its lower \
+                 nodes and bond a setting block to each: two under its lower end, one in the \
+                 gap between the glass edges against its mullion edge above its lowest corner, \
+                 each its distance from the glass corner along that edge (panels.csv \
+                 block_nodes, block_from_corner_mm)"
+                    .into(),
+                Vec::new(),
+            ));
+        }
         out.push(stage(
             "Set each glass panel on its gaskets on the mullions and its setting blocks at \
-             its lower end, outer face out as drawn (the book's glass pages); bend it onto \
+             its lower end and lowest corner, outer face out as drawn (the book's glass pages); bend it onto \
              its mullions by screwing its press strips down from its lower end up, both \
              sides in turn, until the gaskets are at their pressed thickness (panels.csv \
              gives each panel's warp and seat angle)"

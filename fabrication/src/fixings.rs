@@ -56,6 +56,9 @@ pub struct Glazing {
     /// the glass edges into the mullion's screw port.
     #[serde(default)]
     pub press_strip_screw: Option<PressScrew>,
+    /// The glass carriers on the mullions the setting blocks stand on.
+    #[serde(default)]
+    pub carriers: Option<crate::panels::seats::CarrierSpec>,
 }
 
 /// `[panels.glazing.press_strip_screw]`: a press strip's screws.

@@ -508,7 +508,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     }
     let mut panels = Vec::new();
     if let Some(pspec) = &t.panels {
-        let (ps, infos) = glass_panels(t, pspec, set, &axes, &mut warnings)?;
+        let (ps, mut infos) = glass_panels(t, pspec, set, &axes, &mut warnings)?;
+        crate::panels::seats::seat_panels(t, pspec, &parts, &mut infos, &mut warnings);
         parts.extend(ps);
         panels = infos;
     }
@@ -569,6 +570,13 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             screw.check_length(press, 2.0 * g.gasket_thickness_mm + p.thickness_mm)?;
         }
         hardware.extend(g.lines(&parts, &panels, t.hardware.spare_percent)?);
+        if let Some(cs) = &g.carriers {
+            hardware.extend(crate::panels::seats::hardware_lines(
+                cs,
+                &panels,
+                t.hardware.spare_percent,
+            )?);
+        }
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     Ok(Fabrication {

@@ -17,6 +17,7 @@
 mod bent;
 mod coldbend;
 mod outline;
+pub mod seats;
 mod shape;
 #[cfg(test)]
 mod tests;
@@ -86,6 +87,9 @@ pub struct PanelInfo {
     /// its corners: the cut outline follows the development, so its long edges are this
     /// slightly curved (a shape cut, not a trapezoid).
     pub edge_bow_mm: f64,
+    /// How the panel stands on its setting blocks (see `seats`), where the glazing has
+    /// carriers and the blocks can carry it.
+    pub seating: Option<seats::Seating>,
 }
 
 /// Length (mm) of a polyline given by its points.
@@ -352,7 +356,7 @@ pub fn glass_panels(
             web.offset(i, j, di, dj)
                 .map_or_else(String::new, |(a, b)| lamella_core::node_id(a, b))
         });
-        infos.push(PanelInfo {
+        let info = PanelInfo {
             id: id.clone(),
             corners,
             width_mm: w,
@@ -386,7 +390,9 @@ pub fn glass_panels(
                     q.iter().map(|p| p[1]).sum::<f64>() / k,
                 ]
             },
-        });
+            seating: None,
+        };
+        infos.push(info);
         let part = Part {
             id: id.clone(),
             kind: PartKind::GlassPanel,

@@ -99,6 +99,9 @@ pub(super) fn panel_words(p: &Panels) -> Result<(), TemplateIssue> {
                 format!("{} must lie within 1–8", g.setting_blocks_per_panel),
             ));
         }
+        if let Some(c) = &g.carriers {
+            carriers(c, g.setting_blocks_per_panel)?;
+        }
     }
     let words = [
         ("panels.heat_treatment", Some(&p.heat_treatment)),
@@ -212,6 +215,53 @@ pub(super) fn specification(t: &Template) -> Result<(), TemplateIssue> {
                 format!("is missing: {why}, and the shop needs it stated"),
             ));
         }
+    }
+    Ok(())
+}
+
+/// `[panels.glazing.carriers]`: named parts, sizes in range, and three blocks a panel (the
+/// carriers' statics seat each panel on exactly three).
+fn carriers(
+    c: &crate::panels::seats::CarrierSpec,
+    blocks_per_panel: u32,
+) -> Result<(), TemplateIssue> {
+    let key = |k: &str| format!("panels.glazing.carriers.{k}");
+    for (k, v) in [("carrier", &c.carrier), ("screw", &c.screw)] {
+        if v.trim().is_empty() || v.len() > 160 {
+            return Err(issue(
+                &key(k),
+                "must name the product in 1 to 160 characters".into(),
+            ));
+        }
+    }
+    if !(1..=6).contains(&c.screws_per_carrier) {
+        return Err(issue(
+            &key("screws_per_carrier"),
+            format!("{} must lie within 1–6", c.screws_per_carrier),
+        ));
+    }
+    for (k, v, lo, hi) in [
+        ("block_length_mm", c.block_length_mm, 10.0, 200.0),
+        ("block_from_corner_mm", c.block_from_corner_mm, 0.0, 500.0),
+        (
+            "max_block_pressure_mpa",
+            c.max_block_pressure_mpa,
+            0.1,
+            20.0,
+        ),
+    ] {
+        if !(lo..=hi).contains(&v) {
+            return Err(issue(&key(k), format!("{v} must lie within {lo}–{hi}")));
+        }
+    }
+    if blocks_per_panel != crate::panels::seats::BLOCKS_PER_PANEL {
+        return Err(issue(
+            "panels.glazing.setting_blocks_per_panel",
+            format!(
+                "{blocks_per_panel}: on carriers a panel stands on {} blocks",
+                crate::panels::seats::BLOCKS_PER_PANEL
+            ),
+        ));
     }
     Ok(())
 }
