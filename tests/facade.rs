@@ -304,11 +304,17 @@ fn bad_facade_joint_values_are_refused_and_nothing_is_written() {
             "materials.glass.poissons_ratio",
         ),
         (
-            base.replace("setting_blocks_per_panel = 3", "setting_blocks_per_panel = 2"),
+            base.replace(
+                "setting_blocks_per_panel = 3",
+                "setting_blocks_per_panel = 2",
+            ),
             "on carriers a panel stands on 3 blocks",
         ),
         (
-            base.replace("max_block_pressure_mpa = 2.0", "max_block_pressure_mpa = 0.0"),
+            base.replace(
+                "max_block_pressure_mpa = 2.0",
+                "max_block_pressure_mpa = 0.0",
+            ),
             "panels.glazing.carriers.max_block_pressure_mpa",
         ),
     ];
