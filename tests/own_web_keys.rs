@@ -1,7 +1,8 @@
 //! Issue 15: keys of a user's project that change what is built, each seen in the package:
 //! a placement (`origin_m`), a boundary plane that ends strips and carries an edge lamella
 //! (and the warning for the one that is not given), and a slat stress over the material's
-//! strength named as a warning that `--deny-warnings` turns into exit 1.
+//! strength named as a warning that `--deny-warnings` turns into exit 1; a polished web says
+//! how far it moved.
 
 mod common;
 
@@ -134,4 +135,54 @@ fn a_slat_over_its_strength_is_named_and_denied() {
     }
     let denied = build(&file, &dir.path().join("d"), &["--deny-warnings"]);
     assert_eq!(code(&denied), 1, "{}", stderr(&denied));
+}
+
+/// `[web] polish = true` takes a web above the residual gate (the roof web with one node 5 mm
+/// off) to the gate and says by how much it moved the nodes, on the book's summary page.
+#[test]
+#[ignore = "needs pdftotext (poppler-utils), which scripts/test.sh installs"]
+fn a_polished_web_reports_how_far_it_moved() {
+    let dir = tempfile::tempdir().expect("tmp");
+    let web = uncropped_roof(dir.path());
+    let mut json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(&web).expect("read")).expect("json");
+    let exact = lamella_core::webjson::from_json(&json.to_string()).expect("web");
+    let mut pos: Vec<lamella_core::Vec3> = exact.vertices().map(|v| v.2).collect();
+    pos[40].z += 0.005;
+    let rough = exact.with_vertex_positions(&pos).expect("moved");
+    json = serde_json::from_str(&lamella_core::webjson::to_json(&rough)).expect("json");
+    std::fs::write(&web, json.to_string()).expect("write");
+    let refused = build(
+        &project(dir.path(), "a.toml", ""),
+        &dir.path().join("a"),
+        &[],
+    );
+    assert_eq!(code(&refused), 2, "{}", stderr(&refused));
+    let out = dir.path().join("b");
+    let o = lamella(&[
+        "build",
+        project(dir.path(), "b.toml", "polish = true")
+            .to_str()
+            .expect("utf8"),
+        "-o",
+        out.to_str().expect("utf8"),
+        "--only",
+        "pdf",
+        "--quiet",
+    ]);
+    assert_eq!(code(&o), 0, "{}", stderr(&o));
+    let pages = common::outputs::pdf_pages(&out.join("book.pdf"), false);
+    let flat = pages[0].split_whitespace().collect::<Vec<_>>().join(" ");
+    let at = flat
+        .find("polished from residual")
+        .unwrap_or_else(|| panic!("no polish note: {flat}"));
+    let note = &flat[at..(at + 160).min(flat.len())];
+    // The largest move is about the 5 mm the node was pulled off, spread over its neighbours.
+    let moved: f64 = note
+        .split("largest move ")
+        .nth(1)
+        .and_then(|r| r.split(" mm").next())
+        .and_then(|v| v.parse().ok())
+        .unwrap_or_else(|| panic!("no largest move in `{note}`"));
+    assert!((0.5..=6.0).contains(&moved), "{note}");
 }
