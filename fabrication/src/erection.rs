@@ -233,8 +233,8 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 "Screw three glass carriers to the mullions for each panel beside its lower \
                  nodes and bond a setting block to each: two under its lower end, one in the \
                  gap between the glass edges against its mullion edge above its lowest corner, \
-                 each its distance from the glass corner along that edge (panels.csv \
-                 block_nodes, block_from_corner_mm)"
+                 each its distance along that edge from the glass's sharp corner, before its \
+                 clip (panels.csv block_nodes, block_from_corner_mm)"
                     .into(),
                 Vec::new(),
             ));
