@@ -181,6 +181,30 @@ fn glazing_section(pg: &mut Page, t: &Template) {
     let reach = 0.5 * mullion_w + 25.0;
     pg.pen(GREY, 0.2);
     rect(pg, [-0.5 * mullion_w, 0.5 * mullion_w], [f[0], f[1]]);
+    // A hollow profile's chamber, and the crush sleeve standing in it on the inner wall, up
+    // through the outer wall's bore to the outer face under the washer.
+    let wall = t
+        .sections
+        .get(&t.lamellas.g.section)
+        .and_then(|s| s.wall_mm);
+    if let Some(w) = wall {
+        let inner = 0.5 * mullion_w - w;
+        rect(pg, [-inner, inner], [f[0] + w, f[1] - w]);
+        if let Some(sl) = &t.lamellas.g.crush_sleeve {
+            let (ro, ri) = (0.5 * sl.outer_diameter_mm, 0.5 * sl.inner_diameter_mm);
+            pg.pen(BLACK, 0.15);
+            for x in [[-ro, -ri], [ri, ro]] {
+                rect(pg, x, [f[0] + w, f[1]]);
+            }
+            pg.text(
+                at(-0.5 * mullion_w - 24.0, 0.5 * (f[0] + f[1]) - 1.0),
+                2.0,
+                Font::Sans,
+                "crush sleeve",
+            );
+            pg.pen(GREY, 0.2);
+        }
+    }
     pg.pen(BLUE, 0.25);
     for sign in [-1.0f64, 1.0] {
         let x = [sign * c, sign * reach];

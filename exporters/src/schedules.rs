@@ -370,7 +370,19 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             )),
         }
     }
+    // The G profile's wall, where it is hollow (the facade's mullions are tubes, not bars).
+    let g_wall = t.sections.get(&t.lamellas.g.section).and_then(|s| {
+        s.wall_mm
+            .map(|w| (s.material.as_str(), s.width_mm, s.thickness_mm, w))
+    });
     for (m, w, th, mut lens, tube) in bar_groups {
+        let stock = match g_wall {
+            _ if tube => "tube".to_string(),
+            Some((gm, gw, gt, wall)) if gm == m && gw == w && gt == th => {
+                format!("hollow profile, {} mm wall", f(wall, 1))
+            }
+            _ => "bar".to_string(),
+        };
         let bar = t
             .stock
             .boards
@@ -386,7 +398,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         };
         mat_rows.push(vec![
             m,
-            if tube { "tube" } else { "bar" }.into(),
+            stock,
             f(th, 1),
             f(w, 0),
             f(bar, 0),
