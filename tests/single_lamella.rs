@@ -75,33 +75,6 @@ fn agag_web(dir: &Path) -> PathBuf {
     web
 }
 
-/// The worst AGAG defect of `web`, relative to its mean edge, measured here and not by the
-/// optimizer: planarity of each u/v star against the normal (a − c) × (b − d) of its
-/// diagonals, and the volume that normal spans with each diagonal polyline's two edges.
-/// Returns the stars measured and the worst defect.
-fn agag_defect(web: &lamella_core::Web) -> (usize, f64) {
-    use lamella_core::Family;
-    let l = web.mean_edge_length();
-    let (mut stars, mut worst) = (0, 0.0f64);
-    for (i, j, v) in web.vertices() {
-        let n = |f: Family| (web.neighbour(i, j, f, 1), web.neighbour(i, j, f, -1));
-        let ((Some(a), Some(c)), (Some(b), Some(d))) = (n(Family::U), n(Family::V)) else {
-            continue;
-        };
-        let normal = (a - c).cross(&(b - d)).normalize();
-        for p in [a, b, c, d] {
-            worst = worst.max((normal.dot(&(p - v)) / l).abs());
-        }
-        for f in [Family::Diag, Family::Anti] {
-            if let (Some(p), Some(q)) = n(f) {
-                worst = worst.max((normal.dot(&(p - v).cross(&(q - v))) / (l * l)).abs());
-            }
-        }
-        stars += 1;
-    }
-    (stars, worst)
-}
-
 fn build(web: &Path, out: &Path, only: Option<&str>) {
     let mut args = vec![
         "build",
@@ -206,7 +179,7 @@ fn an_agag_web_stacks_its_two_geodesic_families_on_every_saddle() {
     let web = agag_web(dir.path());
     let w = lamella_core::webjson::from_json(&std::fs::read_to_string(&web).expect("read"))
         .expect("web");
-    let (stars, defect) = agag_defect(&w);
+    let (stars, defect) = common::agag_defects(&w);
     assert_eq!(stars, (AGAG_N - 2) * (AGAG_N - 2));
     assert!(defect < 1e-7, "AGAG defect {defect:e} of the mean edge");
     let out = dir.path().join("o");

@@ -126,3 +126,30 @@ pub fn glass_labels_csv(panels: &[PanelInfo]) -> Vec<u8> {
         .collect();
     table(&["panel", "sticker_text", "face", "x_mm", "y_mm"], &rows).into_bytes()
 }
+
+/// The setting-block columns of a panel's row: its lowest corner, and per block (under the
+/// lower end at the lowest corner, at the other corner, against the mullion edge) the node
+/// its carrier is beside, its middle's distance from the glass corner along the edge, its
+/// load; the largest bearing pressure, and how far the end carriers reach beyond the
+/// mullions' faces. Empty without carriers.
+pub(crate) fn seating_cells(
+    st: Option<&lamella_fabrication::panels::seats::Seating>,
+) -> Vec<String> {
+    let Some(st) = st else {
+        return vec![String::new(); 6];
+    };
+    let join = |g: &dyn Fn(&lamella_fabrication::panels::seats::Seat) -> String| {
+        st.seats.iter().map(g).collect::<Vec<_>>().join(" ")
+    };
+    vec![
+        st.lowest.clone(),
+        join(&|x| x.node.clone()),
+        join(&|x| fmt_fixed(x.from_corner_mm, 1)),
+        join(&|x| fmt_fixed(x.load_n, 0)),
+        fmt_fixed(
+            st.seats.iter().map(|x| x.pressure_mpa).fold(0.0, f64::max),
+            2,
+        ),
+        fmt_fixed(st.carrier_overhang_mm, 1),
+    ]
+}

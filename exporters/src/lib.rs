@@ -35,6 +35,7 @@ pub mod pdf;
 pub mod saddles;
 pub mod schedules;
 pub mod step;
+mod stresses;
 pub mod stripjson;
 pub mod summary;
 pub mod svg;

@@ -3,6 +3,7 @@
 
 use crate::csv::table;
 use crate::fmt_fixed;
+pub use crate::stresses::stress_csv;
 use lamella_fabrication::nest::Sheet;
 use lamella_fabrication::parts::{Part, PartKind};
 use serde_json::{Value, json};
@@ -179,7 +180,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 f(p.seat_angle_deg, 2),
             ]
             .into_iter()
-            .chain(seating_cells(p.seating.as_ref()))
+            .chain(crate::glass::seating_cells(p.seating.as_ref()))
             .collect()
         })
         .collect();
@@ -570,75 +571,5 @@ fn parts_csv_header() -> [&'static str; 15] {
         "end_cut_end_deg",
         "mass_kg",
         "sheets",
-    ]
-}
-
-/// `schedules/slat_stresses.csv`: what bending each slat onto its strip takes (see
-/// `lamella_fabrication::feasibility`), one row per slat; stresses in MPa, curvatures and
-/// twist in 1/m and rad/m, places in mm from the slat's start.
-pub fn stress_csv(stresses: &[lamella_fabrication::feasibility::SlatStress]) -> Vec<u8> {
-    let header = [
-        "slat",
-        "material",
-        "weak_curvature_1_per_m",
-        "weak_at_mm",
-        "bending_mpa",
-        "twist_rad_per_m",
-        "twist_at_mm",
-        "shear_mpa",
-        "edge_mpa",
-        "von_mises_mpa",
-        "in_plane_curvature_1_per_m",
-        "in_plane_mpa",
-        "strength_mpa",
-        "utilisation",
-    ];
-    let opt = |v: Option<f64>, d: usize| v.map_or(String::new(), |v| f(v, d));
-    let rows: Vec<Vec<String>> = stresses
-        .iter()
-        .map(|s| {
-            vec![
-                s.slat.clone(),
-                s.material.clone(),
-                f(s.weak_curvature_per_m, 4),
-                f(s.weak_at_mm, 0),
-                f(s.bending_mpa, 1),
-                f(s.twist_per_m, 4),
-                f(s.twist_at_mm, 0),
-                opt(s.shear_mpa, 1),
-                f(s.edge_mpa, 1),
-                f(s.von_mises_mpa, 1),
-                f(s.in_plane_curvature_per_m, 4),
-                f(s.in_plane_mpa, 1),
-                opt(s.strength_mpa, 0),
-                opt(s.utilisation(), 3),
-            ]
-        })
-        .collect();
-    table(&header, &rows).into_bytes()
-}
-
-/// The setting-block columns of a panel's row: its lowest corner, and per block (under the
-/// lower end at the lowest corner, at the other corner, against the mullion edge) the node
-/// its carrier is beside, its middle's distance from the glass corner along the edge, its
-/// load; the largest bearing pressure, and how far the end carriers reach beyond the
-/// mullions' faces. Empty without carriers.
-fn seating_cells(st: Option<&lamella_fabrication::panels::seats::Seating>) -> Vec<String> {
-    let Some(st) = st else {
-        return vec![String::new(); 6];
-    };
-    let join = |g: &dyn Fn(&lamella_fabrication::panels::seats::Seat) -> String| {
-        st.seats.iter().map(g).collect::<Vec<_>>().join(" ")
-    };
-    vec![
-        st.lowest.clone(),
-        join(&|x| x.node.clone()),
-        join(&|x| fmt_fixed(x.from_corner_mm, 1)),
-        join(&|x| fmt_fixed(x.load_n, 0)),
-        fmt_fixed(
-            st.seats.iter().map(|x| x.pressure_mpa).fold(0.0, f64::max),
-            2,
-        ),
-        fmt_fixed(st.carrier_overhang_mm, 1),
     ]
 }

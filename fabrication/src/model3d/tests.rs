@@ -5,7 +5,7 @@ use crate::assembly::Face;
 
 /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
 /// positions far from the origin are not lost).
-fn mesh_volume(m: &MeshPart) -> f64 {
+pub(super) fn mesh_volume(m: &MeshPart) -> f64 {
     let o = Vec3::from(m.positions[0]);
     let p = |i: u32| Vec3::from(m.positions[i as usize]) - o;
     m.indices

@@ -1,17 +1,8 @@
 //! The hollow mullions in 3D against their section and their node holes, measured on the
 //! model's own triangles and circles.
 
+use super::tests::mesh_volume;
 use super::*;
-
-/// Signed volume (m³) of a closed triangle mesh about its first vertex.
-fn mesh_volume(m: &MeshPart) -> f64 {
-    let o = Vec3::from(m.positions[0]);
-    let p = |i: u32| Vec3::from(m.positions[i as usize]) - o;
-    m.indices
-        .chunks(3)
-        .map(|t| p(t[0]).dot(&p(t[1]).cross(&p(t[2]))) / 6.0)
-        .sum()
-}
 
 /// Every mullion piece of the facade is a tube: its triangles (the glTF mesh, undrilled)
 /// enclose the walls' area times the piece's length (60 × 50 × 4: 816 mm²), within 5e-4
