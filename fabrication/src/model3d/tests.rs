@@ -3,6 +3,23 @@
 use super::*;
 use crate::assembly::Face;
 
+/// The G slat and strip a mullion piece (`<strip>-mNN`) is cut from, and the slat's arc
+/// length table.
+pub(super) fn mullion_line<'a>(
+    set: &'a crate::pipeline::StripSet,
+    p: &Part,
+) -> (&'a Slat, &'a Strip, Vec<(f64, f64)>) {
+    let strip_id = p.id.rsplit_once("-m").expect("piece").0;
+    let slat = set
+        .slats
+        .iter()
+        .find(|s| s.strip == strip_id)
+        .expect("slat");
+    let strip = set.strips.iter().find(|s| s.id == strip_id).expect("strip");
+    let table = arc_table(strip, slat);
+    (slat, strip, table)
+}
+
 /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
 /// positions far from the origin are not lost).
 pub(super) fn mesh_volume(m: &MeshPart) -> f64 {
@@ -317,14 +334,7 @@ fn mullion_holes_lie_on_the_node_bolt_axes() {
     let joints = &fab.joint.as_ref().expect("joint").joints;
     let (mut judged, mut worst) = (0, 0.0f64);
     for p in fab.parts.iter().filter(|p| p.kind == PartKind::Mullion) {
-        let strip_id = p.id.rsplit_once("-m").expect("piece").0;
-        let slat = set
-            .slats
-            .iter()
-            .find(|s| s.strip == strip_id)
-            .expect("slat");
-        let strip = set.strips.iter().find(|s| s.id == strip_id).expect("strip");
-        let table = arc_table(strip, slat);
+        let (slat, strip, table) = mullion_line(&set, p);
         for h in p.holes.iter().filter(|h| h.diameter_mm > 10.0) {
             let j = joints.iter().find(|j| j.node == h.feature).expect("joint");
             let (c, _) = hole_centre(

@@ -1,7 +1,7 @@
 //! The hollow mullions in 3D against their section and their node holes, measured on the
 //! model's own triangles and circles.
 
-use super::tests::mesh_volume;
+use super::tests::{mesh_volume, mullion_line};
 use super::*;
 
 /// Every mullion piece of the facade is a tube: its triangles (the glTF mesh, undrilled)
@@ -42,14 +42,7 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
         let rel = (mesh_volume(m) - nominal).abs() / nominal;
         worst_vol = worst_vol.max(rel);
         assert!(rel < 5e-4, "{}: volume off by {rel:e}", p.id);
-        let strip_id = p.id.rsplit_once("-m").expect("piece").0;
-        let slat = set
-            .slats
-            .iter()
-            .find(|s| s.strip == strip_id)
-            .expect("slat");
-        let strip = set.strips.iter().find(|s| s.id == strip_id).expect("strip");
-        let table = arc_table(strip, slat);
+        let (slat, strip, table) = mullion_line(&set, p);
         for h in p
             .holes
             .iter()

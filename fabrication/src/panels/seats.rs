@@ -219,11 +219,11 @@ pub fn seating(
     let corner_at = |x: [f64; 2], n1: [f64; 2], n2: [f64; 2]| -> Option<[f64; 2]> {
         // u · n1 = u · n2 = clearance.
         let d = cross(n1, n2);
+        let c = clearance_mm;
         (d.abs() > 1e-9).then(|| {
-            let (c1, c2) = (clearance_mm, clearance_mm);
             [
-                x[0] + (c1 * n2[1] - c2 * n1[1]) / d,
-                x[1] + (c2 * n1[0] - c1 * n2[0]) / d,
+                x[0] + c * (n2[1] - n1[1]) / d,
+                x[1] + c * (n1[0] - n2[0]) / d,
             ]
         })
     };
@@ -231,9 +231,9 @@ pub fn seating(
     let co = corner_at(fo, n_end, n_other).ok_or("lower end along its mullion")?;
     let sin_l = cross(e, s).abs();
     let sin_o = cross(e, so).abs();
-    // The side block moves up its edge, millimetre by millimetre, until its carrier is clear
-    // of the press strip screws in the gap.
-    let (t1, t2) = (spec.block_from_corner_mm, spec.block_from_corner_mm);
+    // The end blocks keep their place; the side block moves up its edge, millimetre by
+    // millimetre, until its carrier is clear of the press strip screws in the gap.
+    let t_end = spec.block_from_corner_mm;
     let screws = side(&mullion(low), &info.corners[low], &info.corners[up(low)]);
     let corner_along = (cl[0] - fl[0]) * s[0] + (cl[1] - fl[1]) * s[1];
     let half = 0.5 * spec.block_length_mm + SCREW_KEEP_MM;
@@ -250,11 +250,11 @@ pub fn seating(
         .iter()
         .fold(0.0f64, |m, &v| m.max(v));
     let at = [
-        [cl[0] + e[0] * t1, cl[1] + e[1] * t1],
-        [co[0] - e[0] * t2, co[1] - e[1] * t2],
+        [cl[0] + e[0] * t_end, cl[1] + e[1] * t_end],
+        [co[0] - e[0] * t_end, co[1] - e[1] * t_end],
         [cl[0] + s[0] * t3, cl[1] + s[1] * t3],
     ];
-    let from = [t1, t2, t3];
+    let from = [t_end, t_end, t3];
     let push = [n_end, n_end, n_side];
     // Σ R_i·n_i + W = 0 and Σ (p_i − L) × R_i·n_i + (C − L) × W = 0.
     let col = |i: usize| [push[i][0], push[i][1], cross(sub(at[i], fl), push[i])];
