@@ -403,12 +403,37 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         .find(|r| r["item"] == "mullion crush sleeve")
         .expect("sleeve line");
     assert!(
-        sleeve["designation"].contains(", 46 mm long, through a Ø25.5 mm bore"),
+        sleeve["designation"].contains(", 47 mm long, through a Ø25.5 mm bore")
+            && sleeve["designation"].contains("1 mm proud of the outer face"),
         "{}",
         sleeve["designation"]
     );
     // Node, joint and spacer bolts.
     assert_eq!(common::shop::bolts_clamp(&out, 2.0), 3);
+    // Their shear planes, from the system's stack (mm, washer 3): the node bolt through the
+    // crush sleeve's 1 mm stand-proud and the mullion (50), the seat (5), the ears (20) and the node sleeves (70) between them, with
+    // a plane at the mullion's and the seat's inner faces and at every ear face on a sleeve;
+    // a joint bolt through strip (5), packer (5), web (30), packer, strip, a plane at every
+    // face between; a spacer bolt through strip, spacer (40), strip.
+    use common::shop::Stack;
+    let stacks = [
+        Stack {
+            item: "node bolt",
+            layers_mm: &[3.0, 51.0, 5.0, 20.0, 70.0, 20.0, 70.0, 20.0],
+            plane_after: &[1, 2, 3, 4, 5, 6],
+        },
+        Stack {
+            item: "joint bolt",
+            layers_mm: &[3.0, 5.0, 5.0, 30.0, 5.0, 5.0],
+            plane_after: &[1, 2, 3, 4],
+        },
+        Stack {
+            item: "spacer bolt",
+            layers_mm: &[3.0, 5.0, 40.0, 5.0],
+            plane_after: &[1, 2],
+        },
+    ];
+    assert_eq!(common::shop::shear_planes_stated(&out, &stacks), 3);
     let sheets = std::fs::read_dir(out.join("sheets"))
         .expect("sheets")
         .count()

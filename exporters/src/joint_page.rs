@@ -194,7 +194,7 @@ fn glazing_section(pg: &mut Page, t: &Template) {
             let (ro, ri) = (0.5 * sl.outer_diameter_mm, 0.5 * sl.inner_diameter_mm);
             pg.pen(BLACK, 0.15);
             for x in [[-ro, -ri], [ri, ro]] {
-                rect(pg, x, [f[0] + w, f[1]]);
+                rect(pg, x, [f[0] + w, f[1] + sl.proud_mm]);
             }
             pg.text(
                 at(-0.5 * mullion_w - 24.0, 0.5 * (f[0] + f[1]) - 1.0),
@@ -227,15 +227,17 @@ fn glazing_section(pg: &mut Page, t: &Template) {
     let head = lamella_fabrication::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm());
     pg.pen(BLACK, 0.25);
     if let Some(h) = head {
+        // The washer on the crush sleeve's stand-proud.
+        let base = f[1] + t.sleeve_proud_mm();
         let r = 0.5 * h.washer_outer_mm;
-        rect(pg, [-r, r], [f[1], f[1] + h.washer_thickness_mm]);
+        rect(pg, [-r, r], [base, base + h.washer_thickness_mm]);
         let hr = 0.75 * t.hardware.node_bolt.diameter_mm();
         rect(
             pg,
             [-hr, hr],
             [
-                f[1] + h.washer_thickness_mm,
-                f[1] + h.washer_thickness_mm + h.head_height_mm,
+                base + h.washer_thickness_mm,
+                base + h.washer_thickness_mm + h.head_height_mm,
             ],
         );
     }
@@ -265,11 +267,18 @@ fn glazing_section(pg: &mut Page, t: &Template) {
             fmt_fixed(c, 0)
         ),
         format!(
-            "the node bolt's head on its washer under the {} x {} mm press strip.",
+            "the node bolt's head on its washer under the {} x {} mm press strip;",
             fmt_fixed(press.width_mm, 0),
             fmt_fixed(press.thickness_mm, 0)
         ),
     ];
+    match &t.lamellas.g.crush_sleeve {
+        Some(sl) => notes.push(format!(
+            "the washer bears on the crush sleeve alone, {} mm proud of the mullion's face.",
+            fmt_fixed(sl.proud_mm, 1)
+        )),
+        None => notes.push("the washer bears on the mullion's outer face.".into()),
+    }
     if let Some(s) = screw {
         notes.push(format!(
             "Press strip screws {}, at most {} mm apart,",

@@ -108,6 +108,9 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                 (h.count + h.spare).to_string(),
                 h.length_mm.map_or(String::new(), |l| f(l, 1)),
                 h.grip_mm.map_or(String::new(), |g| f(g, 1)),
+                h.shear.map_or(String::new(), |s| f(s.shank_mm, 1)),
+                h.shear.map_or(String::new(), |s| s.planes.to_string()),
+                h.shear.map_or(String::new(), |s| s.on_thread.to_string()),
             ]
         })
         .collect();
@@ -119,6 +122,9 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         "total",
         "length_mm",
         "grip_mm",
+        "unthreaded_shank_mm",
+        "shear_planes",
+        "shear_planes_on_thread",
     ];
     let hw_csv = table(&hw_header, &hw_rows);
     let small: Vec<&Part> = parts

@@ -15,6 +15,21 @@ pub struct HardwareLine {
     /// excluded (mm); `None` for nuts and washers.
     pub length_mm: Option<f64>,
     pub grip_mm: Option<f64>,
+    /// Where a bolt's shear planes fall on it, for the bolts of a steel joint whose planes
+    /// are known; `None` for the rest.
+    pub shear: Option<ShearPlanes>,
+}
+
+/// A bolt's shear planes against its thread: EN 1993-1-8 (Table 3.4) takes a bolt's shear
+/// resistance on its tensile stress area `A_s` where a shear plane crosses the thread
+/// (the run-out included), on its shank area elsewhere.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShearPlanes {
+    /// The unthreaded shank under the head (mm, see [`unthreaded_shank_mm`]).
+    pub shank_mm: f64,
+    /// How many shear planes the bolt has, and how many of them cross its thread.
+    pub planes: usize,
+    pub on_thread: usize,
 }
 
 /// One kind of bolt of a schedule: its schedule item, the bolt, how many, and its grip (mm,
@@ -25,6 +40,9 @@ pub struct BoltUse<'a> {
     pub bolt: &'a Bolt,
     pub count: u32,
     pub grip_mm: f64,
+    /// Distances (mm) from the bearing face under the head (its washer included) to the faces
+    /// where two clamped parts would slide on each other; empty where they are not known.
+    pub shear_planes_mm: &'a [f64],
 }
 
 /// `percent` of `count`, rounded up, in exact integer arithmetic on hundredths of a percent
@@ -62,6 +80,7 @@ pub fn hardware_lines(
             spare: spare(b.count, sp)?,
             length_mm: Some(b.bolt.length_mm),
             grip_mm: Some(b.grip_mm),
+            shear: shear_planes(b.bolt, b.shear_planes_mm),
         });
         total = total.checked_add(b.count).ok_or_else(|| overflow("bolt"))?;
     }
@@ -79,9 +98,38 @@ pub fn hardware_lines(
             spare: spare(n, sp)?,
             length_mm: None,
             grip_mm: None,
+            shear: None,
         });
     }
     Ok(out)
+}
+
+/// [`ShearPlanes`] of `bolt` with shear planes at `planes_mm` from its head's bearing face;
+/// `None` without planes or for an unknown standard or thread.
+pub fn shear_planes(bolt: &Bolt, planes_mm: &[f64]) -> Option<ShearPlanes> {
+    if planes_mm.is_empty() {
+        return None;
+    }
+    let shank = unthreaded_shank_mm(bolt)?;
+    Some(ShearPlanes {
+        shank_mm: shank,
+        planes: planes_mm.len(),
+        on_thread: planes_mm.iter().filter(|&&x| x > shank).count(),
+    })
+}
+
+/// The unthreaded length of the shank under the head (mm): ISO 4014's `l_s min = l_g max −
+/// 5P` (see [`plain_shank_mm`]; the thread's run-out takes the five pitches), 0 for the fully
+/// threaded kinds. `None` for an unknown standard or thread.
+pub fn unthreaded_shank_mm(bolt: &Bolt) -> Option<f64> {
+    let pitch = nut_and_washer(bolt.diameter_mm())?.pitch_mm;
+    let lg = plain_shank_mm(bolt)?;
+    let partly = bolt.standard.starts_with("ISO 4014") || bolt.standard.starts_with("DIN 931");
+    Some(if partly {
+        (lg - 5.0 * pitch).max(0.0)
+    } else {
+        0.0
+    })
 }
 
 /// Dimensions of the metric nut and washer on a bolt (mm): ISO 4014 head height, ISO 4032 nut

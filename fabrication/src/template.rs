@@ -511,6 +511,16 @@ impl Template {
         Some([base, base + g])
     }
 
+    /// How far (mm) the node bolt's washer sits above the G profile's outer face: the crush
+    /// sleeve's stand-proud, 0 without one.
+    pub fn sleeve_proud_mm(&self) -> f64 {
+        self.lamellas
+            .g
+            .crush_sleeve
+            .as_ref()
+            .map_or(0.0, |s| s.proud_mm)
+    }
+
     /// The press strip's section over the G lamellas, if the system has one.
     pub fn press_strip(&self) -> Option<&Section> {
         self.lamellas

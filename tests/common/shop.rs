@@ -338,3 +338,68 @@ pub fn profile_lines(out: &Path, gap_mm: f64) -> BTreeMap<String, Vec<LinePiece>
     }
     lines
 }
+
+/// One bolt's stack from its head: the thicknesses (mm) of what it passes, washer first, and
+/// after which of them a shear plane falls.
+pub struct Stack<'a> {
+    pub item: &'a str,
+    pub layers_mm: &'a [f64],
+    pub plane_after: &'a [usize],
+}
+
+/// For each stack, the `hardware.csv` line of its bolt states the unthreaded shank (ISO 4014:
+/// l − b − 5P, the run-out taking five pitches), the number of shear planes and how many
+/// fall on the thread, as the stack and the standard give them. Returns the lines judged.
+pub fn shear_planes_stated(out: &Path, stacks: &[Stack]) -> usize {
+    let rows = csv(out, "hardware.csv");
+    let mut judged = 0;
+    for s in stacks {
+        let r = rows
+            .iter()
+            .find(|r| r["item"] == s.item)
+            .unwrap_or_else(|| panic!("no {} in hardware.csv", s.item));
+        let des = &r["designation"];
+        assert!(des.contains("ISO 4014"), "{des}");
+        let l: f64 = r["length_mm"].parse().expect("length");
+        let thread = des
+            .split(" - ")
+            .nth(1)
+            .and_then(|x| x.split(" x ").next())
+            .expect("thread");
+        let d: f64 = thread[1..].parse().expect("diameter");
+        let (_, _, p) = nut_washer_pitch(thread);
+        let b = if l <= 125.0 {
+            2.0 * d + 6.0
+        } else if l <= 200.0 {
+            2.0 * d + 12.0
+        } else {
+            2.0 * d + 25.0
+        };
+        let shank = l - b - 5.0 * p;
+        let at: Vec<f64> = s
+            .plane_after
+            .iter()
+            .map(|&k| s.layers_mm[..=k].iter().sum())
+            .collect();
+        let on_thread = at.iter().filter(|&&x| x > shank).count();
+        let num = |k: &str| {
+            r[k].parse::<f64>()
+                .unwrap_or_else(|_| panic!("{k}: {}", r[k]))
+        };
+        assert!(
+            (num("unthreaded_shank_mm") - shank).abs() < 0.05,
+            "{}: shank {} against {shank}",
+            s.item,
+            r["unthreaded_shank_mm"]
+        );
+        assert_eq!(num("shear_planes") as usize, at.len(), "{}", s.item);
+        assert_eq!(
+            num("shear_planes_on_thread") as usize,
+            on_thread,
+            "{}: planes at {at:?} mm, shank {shank} mm",
+            s.item
+        );
+        judged += 1;
+    }
+    judged
+}

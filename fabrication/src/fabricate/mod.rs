@@ -17,13 +17,14 @@ use crate::parts::{Grain, Hole, Mark, Part, PartKind};
 use lamella_core::strips::FeatureKind;
 
 use crate::FabricationError;
-use crate::hardware::{BoltUse, HardwareLine, hardware_lines};
+use crate::hardware::HardwareLine;
 use crate::panels::{PanelInfo, glass_panels};
 use crate::pipeline::StripSet;
 use crate::template::Template;
 
 mod beams;
 pub mod blocks;
+mod bolts;
 pub mod joint;
 mod mullions;
 pub use mullions::BarBend;
@@ -73,6 +74,9 @@ pub struct JointReport {
     pub layout: joint::JointLayout,
     /// What the node bolt and a joint bolt clamp (mm, washers excluded).
     pub grips_mm: [f64; 2],
+    /// Where the node bolt's and a joint bolt's shear planes fall (mm from the head's
+    /// bearing face, see [`joint::shear_planes_mm`]).
+    pub shear_planes_mm: [Vec<f64>; 2],
     pub fit: joint::JointFit,
     pub joints: Vec<joint::NodeJoint>,
 }
@@ -194,6 +198,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             }
             let lay = joint::layout(t, js, &joints)?;
             let grips_mm = joint::check_node_bolt(t, &lay)?;
+            let shear_planes_mm = joint::shear_planes_mm(t, &lay);
             let placed = joint::place_beam_holes(t, set, &joints, &lay);
             let fit = placed.fit.clone();
             if fit.max_misfit_mm > 1e-3 {
@@ -207,6 +212,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
                 Some(JointReport {
                     layout: lay,
                     grips_mm,
+                    shear_planes_mm,
                     fit,
                     joints,
                 }),
@@ -513,37 +519,19 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         parts.extend(ps);
         panels = infos;
     }
-    let mut uses = vec![BoltUse {
-        item: "node bolt",
-        bolt: &t.hardware.node_bolt,
-        count: node_count,
-        grip_mm: grips[0],
-    }];
-    if let Some(b) = &t.hardware.mid_bolt {
-        uses.push(BoltUse {
-            item: "mid-grid bolt",
-            bolt: b,
-            count: mid_count,
-            grip_mm: grips[1],
-        });
-    }
-    if let Some(j) = &t.joint {
-        uses.push(BoltUse {
-            item: "joint bolt",
-            bolt: &j.bolt,
-            count: joint_bolts,
-            grip_mm: grips[2],
-        });
-    }
-    if let Some(b) = &t.hardware.spacer_bolt {
-        uses.push(BoltUse {
-            item: "spacer bolt",
-            bolt: b,
-            count: spacer_count,
-            grip_mm: spacer_grip,
-        });
-    }
-    let mut hardware = hardware_lines(&t.hardware, &uses)?;
+    let counts = bolts::Counts {
+        node: node_count,
+        mid: mid_count,
+        joint: joint_bolts,
+        spacer: spacer_count,
+    };
+    let grips = bolts::Grips {
+        node: grips[0],
+        mid: grips[1],
+        joint: grips[2],
+        spacer: spacer_grip,
+    };
+    let mut hardware = bolts::bolt_lines(t, joint_report.as_ref(), &counts, &grips)?;
     if let Some(fx) = &t.hardware.fixings {
         if a.double {
             fx.check_screw(a_sec.thickness_mm, a.twin_gap_mm)?;

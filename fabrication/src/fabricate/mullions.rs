@@ -192,7 +192,9 @@ fn check_lean(
     lean: f64,
 ) -> Result<(), FabricationError> {
     let bolt = t.hardware.node_bolt.diameter_mm();
-    let reach = leaning_shank_reach_mm(bolt, g_sec.thickness_mm, lean);
+    // A crush sleeve standing proud reaches that far past the face on the head's side.
+    let depth = g_sec.thickness_mm + 2.0 * t.sleeve_proud_mm();
+    let reach = leaning_shank_reach_mm(bolt, depth, lean);
     let sleeve = t.lamellas.g.crush_sleeve.as_ref();
     let (bore, what) = match sleeve {
         Some(s) if s.inner_diameter_mm < hole_d => (

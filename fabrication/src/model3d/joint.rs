@@ -170,7 +170,7 @@ pub(super) fn node_bolt_centre(t: &Template, jr: &JointReport, j: &NodeJoint) ->
         .map_or(jr.layout.beam_depth_mm * 0.5, |f| f[1]);
     let washer = crate::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm())
         .map_or(0.0, |f| f.washer_thickness_mm);
-    let head_face = top + washer;
+    let head_face = top + t.sleeve_proud_mm() + washer;
     let c = j.position + j.axis * ((head_face - 0.5 * t.hardware.node_bolt.length_mm) * mm);
     (c, j.axis)
 }

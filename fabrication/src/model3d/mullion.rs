@@ -1,7 +1,7 @@
 //! The hollow G profile (the facade's mullions) in 3D: a tube of the section's wall, each
 //! wall drilled on its own at the node bolts (the bolt's hole through the inner wall, the
 //! crush sleeve's bore through the outer one, where the glass and press strip are), and the
-//! crush sleeve standing in it on the inner wall, flush with the outer face.
+//! crush sleeve standing in it on the inner wall, proud of the outer face under the washer.
 //!
 //! The press strip screws' tapped holes are not modelled, nor are the screws: the model
 //! carries the bolts and the holes they pass.
@@ -79,8 +79,8 @@ fn node_holes(p: &Part) -> impl Iterator<Item = &crate::parts::Hole> {
 }
 
 /// The crush sleeves of mullion piece `p` (swept as `hollow` says, on `slat` of `strip`):
-/// one in each node hole, on the hole's axis, from the inner wall's inside to the outer
-/// face. Named `<prefix>-B-<node>-CS` like the bolt they carry.
+/// one in each node hole, on the hole's axis, from the inner wall's inside to its stand-proud
+/// past the outer face. Named `<prefix>-B-<node>-CS` like the bolt they carry.
 pub(super) fn crush_sleeves(
     t: &Template,
     p: &Part,
@@ -99,8 +99,9 @@ pub(super) fn crush_sleeves(
         .zip(&hollow.holes)
         .filter_map(|(hole, h3)| {
             let (mid, f) = hole_centre(strip, table, h3.s_m, h3.lambda_m, slat.offset_mm * 1e-3)?;
-            // From e = −outer·(h − w) to e = outer·h: centred at outer·w/2.
-            let c = mid + f.across * (outer * 0.5 * w);
+            // From e = −outer·(h − w) to e = outer·(h + proud).
+            let proud = sleeve.proud_mm * 1e-3;
+            let c = mid + f.across * (outer * 0.5 * (w + proud));
             let mut m = mesh(
                 &format!("{}-B-{}-CS", t.scenario.id_prefix, hole.feature),
                 Finish::Hardware,
@@ -111,7 +112,7 @@ pub(super) fn crush_sleeves(
                 f.across,
                 0.5 * sleeve.outer_diameter_mm * 1e-3,
                 0.5 * sleeve.inner_diameter_mm * 1e-3,
-                2.0 * h - w,
+                2.0 * h - w + sleeve.proud_mm * 1e-3,
                 &mut m,
             );
             Some(m)

@@ -33,6 +33,9 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
     // The bolt's hole (Ø20) in the inner wall, the sleeve's bore (Ø25.5) in the outer.
     let r_hole = 0.5 * t.lamellas.g.node_hole_diameter_mm.expect("mullion hole");
     let sleeve = t.lamellas.g.crush_sleeve.as_ref().expect("crush sleeve");
+    // The system's stand-proud, as the system file states it.
+    let sleeve_proud_mm = 1.0;
+    assert_eq!(sleeve.proud_mm, sleeve_proud_mm);
     let r_bore = 0.5 * (sleeve.outer_diameter_mm + crate::fixings::SLEEVE_BORE_PLAY_MM);
     assert_eq!((r_hole, r_bore), (10.0, 12.75));
     let (mut pieces, mut holes, mut worst_vol) = (0, 0, 0.0f64);
@@ -80,8 +83,8 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
                     h.feature
                 );
             }
-            // Its crush sleeve: the tube's circles span the inner wall's inside to the
-            // outer face on the same axis.
+            // Its crush sleeve: the tube's circles span the inner wall's inside to its
+            // stand-proud past the outer face, on the same axis.
             let sleeve = meshes[format!("F-B-{}-CS", h.feature).as_str()];
             let mut span: Vec<f64> = sleeve
                 .circles
@@ -89,10 +92,11 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
                 .map(|ci| (Vec3::from(ci.centre) - c).dot(&f.across) * 1e3)
                 .collect();
             span.sort_by(f64::total_cmp);
+            let proud = sleeve_proud_mm;
             let (lo, hi) = if outer > 0.0 {
-                (wall - 0.5 * d, 0.5 * d)
+                (wall - 0.5 * d, 0.5 * d + proud)
             } else {
-                (-0.5 * d, 0.5 * d - wall)
+                (-0.5 * d - proud, 0.5 * d - wall)
             };
             assert!(
                 (span[0] - lo).abs() < 1e-6 && (span[span.len() - 1] - hi).abs() < 1e-6,

@@ -321,6 +321,7 @@ pub fn hardware_lines(
             spare: crate::hardware::spare(count, spare_percent)?,
             length_mm: None,
             grip_mm: None,
+            shear: None,
         })
     };
     Ok(vec![

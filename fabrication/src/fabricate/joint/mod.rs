@@ -51,12 +51,12 @@ pub const SEAT_SIDE_MM: f64 = 40.0;
 pub const HEAD_CLEARANCE_MM: f64 = 1.0;
 
 /// Diameter (mm) of the press strip's hole over a node bolt's head and washer, where they
-/// reach it: the head stands on the mullion's outer face, the press strip over the gaskets
-/// and the glass.
+/// reach it: the head stands on the mullion's outer face (on the crush sleeve's stand-proud),
+/// the press strip over the gaskets and the glass.
 pub fn press_strip_hole_mm(t: &Template) -> Option<f64> {
     let f = nut_and_washer(t.hardware.node_bolt.diameter_mm())?;
     let under = 2.0 * t.gasket_mm() + t.panels.as_ref().map_or(0.0, |p| p.thickness_mm);
-    let head = f.washer_thickness_mm + f.head_height_mm;
+    let head = t.sleeve_proud_mm() + f.washer_thickness_mm + f.head_height_mm;
     (head + HEAD_CLEARANCE_MM > under).then_some(f.washer_outer_mm + 2.0 * HEAD_CLEARANCE_MM)
 }
 
@@ -486,6 +486,46 @@ pub fn parts(
     (out, 2 * (ends0 + ends1))
 }
 
+/// Where the node bolt's and a joint bolt's shear planes fall, in mm from the bearing face
+/// under the head (its washer included), nearest the head first.
+///
+/// The node bolt: the mullion's inner face and the seat's face on the top ear when the
+/// mullion rests on the joint, and every ear face that meets a node sleeve (the hinge turns
+/// there); the bottom ear's lower face bears on the nut's washer. A joint bolt: both faces
+/// of each packer, between the beam strip and the web.
+pub fn shear_planes_mm(t: &Template, lay: &JointLayout) -> [Vec<f64>; 2] {
+    let washer = |b: &crate::template::Bolt| {
+        nut_and_washer(b.diameter_mm()).map_or(0.0, |f| f.washer_thickness_mm)
+    };
+    let hw = &t.hardware;
+    let ears = &lay.ear_z_mm;
+    let (top, mut heights) = match t.g_outer_faces_mm() {
+        Some(f) => (
+            f[1] + t.sleeve_proud_mm(),
+            vec![f[0], 0.5 * lay.beam_depth_mm],
+        ),
+        None => (0.5 * lay.beam_depth_mm, Vec::new()),
+    };
+    heights.extend([ears[0][0], ears[1][1], ears[1][0], ears[2][1]]);
+    let bearing = top + washer(&hw.node_bolt);
+    let mut node: Vec<f64> = heights.iter().map(|z| bearing - z).collect();
+    node.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let joint_bolt = t.joint.as_ref().map_or(&hw.node_bolt, |j| &j.bolt);
+    let strip = t
+        .sections
+        .get(&t.lamellas.a.section)
+        .map_or(0.0, |s| s.thickness_mm);
+    let first = washer(joint_bolt) + strip;
+    let mut joint = vec![
+        first,
+        first + lay.packer_mm,
+        first + lay.packer_mm + lay.web_thickness_mm,
+        first + 2.0 * lay.packer_mm + lay.web_thickness_mm,
+    ];
+    joint.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    [node, joint]
+}
+
 /// Checks the node bolt's length against what it clamps: the three ears and sleeves (the
 /// beam depth), and the mullion when the G lamellas rest on the joints; a clear error names
 /// the key to change. Returns the grips (mm, washers excluded) of the node bolt and of a
@@ -493,9 +533,9 @@ pub fn parts(
 pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], FabricationError> {
     let hw = &t.hardware;
     // The seat plate and the mullion over the top ear, when the mullions rest on the joints.
-    let mullion = t
-        .g_outer_faces_mm()
-        .map_or(0.0, |f| f[1] - 0.5 * lay.beam_depth_mm);
+    let mullion = t.g_outer_faces_mm().map_or(0.0, |f| {
+        f[1] - 0.5 * lay.beam_depth_mm + t.sleeve_proud_mm()
+    });
     let joint_bolt = t.joint.as_ref().map_or(&hw.node_bolt, |j| &j.bolt);
     let checks = [
         (
@@ -534,13 +574,13 @@ pub fn check_node_bolt(t: &Template, lay: &JointLayout) -> Result<[f64; 2], Fabr
             ));
         }
         let press = t.press_strip().map_or(0.0, |s| s.thickness_mm);
-        let head = f.washer_thickness_mm + f.head_height_mm;
+        let head = t.sleeve_proud_mm() + f.washer_thickness_mm + f.head_height_mm;
         let room = p.thickness_mm + 2.0 * t.gasket_mm() + press;
         if head > room {
             return Err(FabricationError::key(
                 "hardware.node_bolt",
                 format!(
-                    "its head and washer ({head:.1} mm) stand higher than the \
+                    "its head and washer ({head:.1} mm, on the crush sleeve) stand higher than the \
                  gaskets, the glass and the press strip over the mullion ({room:.1} mm)"
                 ),
             ));

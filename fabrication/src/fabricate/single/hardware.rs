@@ -82,6 +82,7 @@ pub(super) fn lines(
                 spare: spare(n, hw.spare_percent)?,
                 length_mm,
                 grip_mm,
+                shear: None,
             });
         }
     }
