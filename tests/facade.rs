@@ -390,7 +390,34 @@ fn facade_holes_have_fasteners_and_every_bolt_clamps() {
         mullion_holes("5.0"),
         u64::from(hardware_count(&out, "press strip screw"))
     );
+    // Each hole's work in the cut list, one per hole: a node hole Ø20 in the inner wall and
+    // bored for the 25 mm sleeve (0.5 mm play) in the outer wall, a screw hole tapped M6.
+    let (mut bored, mut tapped) = (0u64, 0u64);
+    for r in csv(&out, "cutlist.csv")
+        .iter()
+        .filter(|r| r["kind"] == "mullion")
+    {
+        let d: Vec<&str> = r["hole_diameters_mm"].split_whitespace().collect();
+        let work: Vec<&str> = r["hole_work"].split("; ").collect();
+        assert_eq!(d.len(), work.len(), "{}", r["id"]);
+        let q = r["quantity"].parse::<u64>().expect("quantity");
+        for (d, w) in d.iter().zip(&work) {
+            match *d {
+                "20.0" => {
+                    assert_eq!(*w, "Ø20 inner wall, Ø25.5 outer wall (crush sleeve)");
+                    bored += q;
+                }
+                "5.0" => {
+                    assert_eq!(*w, "Ø5 outer wall only, tapped M6");
+                    tapped += q;
+                }
+                other => panic!("{}: a Ø{other} hole in a mullion", r["id"]),
+            }
+        }
+    }
+    assert_eq!(tapped, u64::from(hardware_count(&out, "press strip screw")));
     let mullion_holes = mullion_holes("20.0");
+    assert_eq!(bored, mullion_holes);
     let node_bolts = u64::from(hardware_count(&out, "node bolt"));
     assert!(node_bolts > 100);
     assert_eq!(mullion_holes, node_bolts);

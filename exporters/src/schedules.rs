@@ -274,6 +274,11 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
                     .map(|h| f(h.y_mm - 0.5 * p.width_mm, 1))
                     .collect::<Vec<_>>()
                     .join(" "),
+                p.holes
+                    .iter()
+                    .map(|h| lamella_fabrication::fixings::hole_work(t, p, h))
+                    .collect::<Vec<_>>()
+                    .join("; "),
                 fab.bends
                     .get(&p.id)
                     .map_or_else(String::new, |b| f(b.radius_m, 2)),
@@ -296,6 +301,7 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
             "holes_at_mm",
             "hole_diameters_mm",
             "hole_offsets_mm",
+            "hole_work",
             "bend_radius_m",
             "rise_mm",
         ],

@@ -224,3 +224,40 @@ pub fn profile_splices(
         },
     ])
 }
+
+/// What the shop does at hole `h` of part `p`, in words for the cut list: a hollow G
+/// profile's node hole is drilled in its inner wall and bored wider in its outer wall for
+/// the crush sleeve, its press strip screw holes are drilled in the outer wall only and
+/// tapped; every other hole goes through the part.
+pub fn hole_work(t: &crate::template::Template, p: &Part, h: &crate::parts::Hole) -> String {
+    let fmt = |v: f64| {
+        let r = (v * 10.0).round() / 10.0;
+        format!("{r}")
+    };
+    let hollow = p.kind == PartKind::Mullion
+        && t.sections
+            .get(&t.lamellas.g.section)
+            .is_some_and(|s| s.wall_mm.is_some());
+    if !hollow {
+        return format!("Ø{} through", fmt(h.diameter_mm));
+    }
+    if h.feature == PRESS_SCREW_TAPPED {
+        let thread = t
+            .panels
+            .as_ref()
+            .and_then(|g| g.glazing.as_ref())
+            .and_then(|g| g.press_strip_screw.as_ref())
+            .map_or(String::new(), |s| {
+                format!(", tapped M{}", fmt(s.diameter_mm))
+            });
+        return format!("Ø{} outer wall only{thread}", fmt(h.diameter_mm));
+    }
+    match &t.lamellas.g.crush_sleeve {
+        Some(s) => format!(
+            "Ø{} inner wall, Ø{} outer wall (crush sleeve)",
+            fmt(h.diameter_mm),
+            fmt(s.outer_diameter_mm + SLEEVE_BORE_PLAY_MM)
+        ),
+        None => format!("Ø{} both walls", fmt(h.diameter_mm)),
+    }
+}
