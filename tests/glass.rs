@@ -250,3 +250,58 @@ fn every_glass_panel_is_drawn_in_the_book() {
         .sum::<usize>();
     assert_eq!(named, 2 * drawn, "mullion sides named");
 }
+
+/// No two words on the book's glass drawings overlap, as poppler lays them out
+/// (`pdftotext -bbox`, in points): F-P057/058 had a clipped corner's angles, a node's name,
+/// a setting block's name and an edge length over each other (46 pairs on 36 pages).
+#[test]
+#[ignore = "needs poppler's pdftotext, which scripts/test.sh installs"]
+fn glass_drawing_labels_do_not_overlap() {
+    let out = shared_build("steel-glass-facade");
+    let o = std::process::Command::new("pdftotext")
+        .arg("-bbox")
+        .arg(out.join("book.pdf"))
+        .arg("-")
+        .output()
+        .expect("pdftotext runs");
+    assert!(o.status.success(), "pdftotext failed");
+    let html = String::from_utf8_lossy(&o.stdout);
+    let (mut pages, mut words, mut pairs) = (0, 0, 0u64);
+    for page in html.split("<page ").skip(1) {
+        let boxes: Vec<([f64; 4], String)> = page
+            .split("<word ")
+            .skip(1)
+            .filter_map(|w| {
+                let num = |k: &str| -> Option<f64> {
+                    let v = w.split(&format!("{k}=\"")).nth(1)?.split('"').next()?;
+                    v.parse().ok()
+                };
+                let text = w.split('>').nth(1)?.split('<').next()?.to_string();
+                Some((
+                    [num("xMin")?, num("yMin")?, num("xMax")?, num("yMax")?],
+                    text,
+                ))
+            })
+            .collect();
+        if boxes.len() < 2 || boxes[0].1 != "Glass" || boxes[1].1 != "panels" {
+            continue;
+        }
+        pages += 1;
+        words += boxes.len();
+        for (i, (a, ta)) in boxes.iter().enumerate() {
+            for (b, tb) in &boxes[i + 1..] {
+                let ox = a[2].min(b[2]) - a[0].max(b[0]);
+                let oy = a[3].min(b[3]) - a[1].max(b[1]);
+                assert!(
+                    ox <= 0.3 || oy <= 0.3,
+                    "glass page {pages}: \"{ta}\" and \"{tb}\" overlap by {ox:.1} x {oy:.1} pt"
+                );
+                pairs += 1;
+            }
+        }
+    }
+    let panels = csv(&out, "panels.csv").len();
+    assert_eq!(pages, panels.div_ceil(4), "glass pages judged");
+    assert!(words > 40 * panels, "{words} words on the glass pages");
+    assert!(pairs > 10_000, "{pairs} word pairs judged");
+}

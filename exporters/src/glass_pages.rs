@@ -8,6 +8,7 @@ use crate::book::{BLACK, BLUE, GREY, RED, header, standard_scale};
 /// The setting blocks' colour.
 const GREEN: [f64; 3] = [0.0, 0.55, 0.0];
 use crate::fmt_fixed;
+use crate::labels::Labels;
 use crate::pdf::{Font, Page};
 use lamella_fabrication::panels::{PanelInfo, corner_indices};
 use lamella_fabrication::parts::Part;
@@ -74,6 +75,10 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
     let scale = standard_scale(w, DRAW_W).max(standard_scale(h, DRAW_H));
     let (ox, oy) = (28.0, top - 9.0 - DRAW_H + 0.5 * (DRAW_H - h / scale));
     let tr = |p: [f64; 2]| [ox + p[0] / scale, oy + p[1] / scale];
+    // The drawing's labels keep clear of each other and of the sticker's box.
+    let mut labels = Labels::default();
+    let st = tr(info.sticker_at_mm);
+    labels.reserve([st[0] - 4.0, st[1] - 1.5, st[0] + 4.0, st[1] + 1.5]);
     pg.pen(BLACK, 0.2);
     pg.text(
         [15.0, top - 4.0],
@@ -162,7 +167,8 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
         let outward = if kind == Edge::Cut { -dx } else { dx };
         let x0 = if outward >= 0.0 { 0.0 } else { -wide };
         pg.pen(BLACK, 0.1);
-        pg.text(
+        labels.place(
+            pg,
             [at[0] + off * dx / d + x0, at[1] + off * dy / d - 0.8],
             2.0,
             Font::Mono,
@@ -177,7 +183,8 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
         let inward = 6.0 * scale;
         let at = tr([p[0] + inward * dx / d, p[1] + inward * dy / d]);
         let angle = interior_deg(&q, k);
-        pg.text(
+        labels.place(
+            pg,
             [at[0] - 3.0, at[1] - 0.8],
             1.8,
             Font::Mono,
@@ -199,7 +206,8 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
             let (dx, dy) = (p[0] - c[0], p[1] - c[1]);
             let d = dx.hypot(dy).max(1e-9);
             let right = if dx >= 0.0 { 1.5 } else { -9.5 };
-            pg.text(
+            labels.place(
+                pg,
                 [a[0] + right, a[1] + 2.5 * dy / d - 0.6],
                 1.8,
                 Font::Sans,
@@ -228,7 +236,8 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
                 0.5 * (a[0] + b[0]) - n[0] * 2.5,
                 0.5 * (a[1] + b[1]) - n[1] * 2.5,
             ];
-            pg.text(
+            labels.place(
+                pg,
                 [m[0] - 1.2, m[1] - 0.6],
                 1.6,
                 Font::Sans,

@@ -31,6 +31,7 @@ pub mod glass;
 mod glass_pages;
 pub mod gltf;
 mod joint_page;
+mod labels;
 pub mod pdf;
 pub mod saddles;
 pub mod schedules;
