@@ -129,9 +129,15 @@ fn the_scenarios_take_the_stresses_measured_independently() {
     )
     .expect("strips");
     let s = slat_stresses(&facade, &set);
-    let beams = set.slats.iter().filter(|x| x.role.is_a()).count();
-    assert_eq!(s.len(), beams, "every beam strip is judged, no mullion");
-    let bending = s.iter().map(|x| x.bending_mpa).fold(0.0, f64::max);
+    assert_eq!(
+        s.len(),
+        set.slats.len(),
+        "every beam strip and mullion is judged"
+    );
+    let (beams, mullions): (Vec<_>, Vec<_>) = s.iter().partition(|x| x.material == "steel");
+    assert_eq!(mullions.len(), 37, "mullions");
+    assert!(mullions.iter().all(|x| x.bar) && beams.iter().all(|x| !x.bar));
+    let bending = beams.iter().map(|x| x.bending_mpa).fold(0.0, f64::max);
     assert!((175.0..=191.0).contains(&bending), "facade {bending} MPa");
 }
 
@@ -166,4 +172,47 @@ fn the_book_prints_every_slats_stresses() {
         found += 1;
     }
     assert_eq!(found, 63, "roof slats in the book");
+}
+
+/// The mullions are judged as the shop-bent bars the cut list describes: the largest
+/// curvature of each one's pieces there (circumradius of points 3D along the bar's own
+/// line) is its slat's weak-axis curvature in `slat_stresses.csv` to within 3 %; the
+/// von Mises figure is of what is sprung on site (in-plane bending and twist), under the
+/// forming's own figure and under the alloy's proof strength.
+#[test]
+fn facade_mullions_are_judged_as_shop_bent_bars() {
+    let out = common::outputs::shared_build("steel-glass-facade");
+    let stresses: std::collections::BTreeMap<String, std::collections::BTreeMap<String, String>> =
+        common::outputs::csv(&out, "slat_stresses.csv")
+            .into_iter()
+            .map(|r| (r["slat"].clone(), r))
+            .collect();
+    let mut bent: std::collections::BTreeMap<String, f64> = Default::default();
+    for r in common::outputs::csv(&out, "cutlist.csv") {
+        if r["kind"] != "mullion" || r["bend_radius_m"].is_empty() {
+            continue;
+        }
+        // `F-G-003-m01` is cut from slat `F-G-003-C`.
+        let (strip, _) = r["id"].rsplit_once("-m").expect("piece id");
+        let k = 1.0 / r["bend_radius_m"].parse::<f64>().expect("radius");
+        let e = bent.entry(format!("{strip}-C")).or_default();
+        *e = e.max(k);
+    }
+    let num = |r: &std::collections::BTreeMap<String, String>, k: &str| -> f64 {
+        r[k].parse().unwrap_or_else(|_| panic!("{k}: {}", r[k]))
+    };
+    for (slat, k) in &bent {
+        let r = stresses
+            .get(slat)
+            .unwrap_or_else(|| panic!("{slat} not judged"));
+        assert_eq!(r["material"], "aluminium");
+        let kw = num(r, "weak_curvature_1_per_m");
+        assert!(
+            (k / kw - 1.0).abs() < 0.03,
+            "{slat}: cut list 1/R {k}, κ_w {kw}"
+        );
+        assert!(num(r, "von_mises_mpa") < num(r, "bending_mpa"), "{slat}");
+        assert!(num(r, "utilisation") < 1.0, "{slat}");
+    }
+    assert_eq!(bent.len(), 37, "mullions compared");
 }

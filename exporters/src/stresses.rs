@@ -22,6 +22,7 @@ pub fn stress_csv(stresses: &[lamella_fabrication::feasibility::SlatStress]) -> 
         "in_plane_mpa",
         "strength_mpa",
         "utilisation",
+        "judged_as",
     ];
     let opt = |v: Option<f64>, d: usize| v.map_or(String::new(), |v| f(v, d));
     let rows: Vec<Vec<String>> = stresses
@@ -42,6 +43,11 @@ pub fn stress_csv(stresses: &[lamella_fabrication::feasibility::SlatStress]) -> 
                 f(s.in_plane_mpa, 1),
                 opt(s.strength_mpa, 0),
                 opt(s.utilisation(), 3),
+                if s.bar {
+                    "shop-bent bar".into()
+                } else {
+                    "sprung strip".into()
+                },
             ]
         })
         .collect();

@@ -14,12 +14,20 @@
 //! * in-plane (strong-axis) curvature `κ_s = t′ · w`, which a flat slat cannot follow: its
 //!   stress `E · b/2 · κ_s` says how far the strip curve is from one a real slat takes.
 //!
+//! A compact bar (narrower than [`COMPACT_RATIO`] × its depth: the facade's 60 × 50 mm
+//! mullions) is bent in the shop about its weak axis to the radius the cut list gives, so
+//! its weak-axis figure is the forming, not a stress it keeps; what is sprung on site is its
+//! in-plane bending (which a bar, unlike a flat slat, does follow) and its twist, and its
+//! von Mises stress is of those. A hollow one twists as a closed tube, with the shear
+//! `G · θ′ · 2A_m / p` (A_m the area and p the perimeter inside the wall's mid-line) and no
+//! edge stress.
+//!
 //! Units: metres and 1/m along the curve, MPa for stresses, mm in the schedule.
 
 use lamella_core::Vec3;
 use lamella_core::strips::Strip;
 
-use crate::pipeline::StripSet;
+use crate::pipeline::{COMPACT_RATIO, StripSet};
 use crate::slats::Slat;
 use crate::template::{MaterialKind, Template};
 
@@ -49,6 +57,19 @@ pub struct SlatStress {
     pub in_plane_mpa: f64,
     /// The material's strength (MPa), when the system gives one.
     pub strength_mpa: Option<f64>,
+    /// A compact bar, shop-bent about its weak axis: `bending_mpa` is what that forming
+    /// would take sprung, and `combined_mpa` and `von_mises_mpa` are of the in-plane bending
+    /// and twist sprung on site (a bar follows its curve in its plane).
+    pub bar: bool,
+}
+
+/// How a slat's section carries bending and twist.
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    /// A flat strip: bends about its weak axis only.
+    Strip,
+    /// A compact bar, solid or with walls this thick (mm).
+    Bar { wall_mm: Option<f64> },
 }
 
 impl SlatStress {
@@ -106,7 +127,13 @@ fn frame(strip: &Strip, t: f64) -> Option<(Vec3, Vec3, Vec3, f64)> {
 }
 
 /// The figures of `slat` (on `strip`), with `e_mpa` and `g_mpa` the material's moduli.
-fn measure(strip: &Strip, slat: &Slat, e_mpa: f64, g_mpa: Option<f64>) -> Option<SlatStress> {
+fn measure(
+    strip: &Strip,
+    slat: &Slat,
+    shape: Shape,
+    e_mpa: f64,
+    g_mpa: Option<f64>,
+) -> Option<SlatStress> {
     let (t0, t1) = (slat.t_start, slat.t_end);
     // The node spans this slat covers (one for a facade segment, all for a roof slat).
     let spans = strip
@@ -133,6 +160,16 @@ fn measure(strip: &Strip, slat: &Slat, e_mpa: f64, g_mpa: Option<f64>) -> Option
         in_plane_curvature_per_m: 0.0,
         in_plane_mpa: 0.0,
         strength_mpa: None,
+        bar: matches!(shape, Shape::Bar { .. }),
+    };
+    // The twist's shear per rad/m (MPa·m per MPa of G): the wall's thickness for a thin
+    // strip or a solid bar (conservative), 2A_m/p for a closed tube.
+    let shear_arm_m = match shape {
+        Shape::Bar { wall_mm: Some(w) } => {
+            let (bm, hm) = (b - w * 1e-3, h - w * 1e-3);
+            2.0 * bm * hm / (2.0 * (bm + hm))
+        }
+        _ => h,
     };
     let (mut s_m, mut last) = (0.0, None::<(f64, Vec3)>);
     for k in 0..=n {
@@ -168,9 +205,14 @@ fn measure(strip: &Strip, slat: &Slat, e_mpa: f64, g_mpa: Option<f64>) -> Option
         }
         out.in_plane_curvature_per_m = out.in_plane_curvature_per_m.max(ks);
         let bending = e_mpa * 0.5 * h * kw;
-        let edge = e_mpa * tw * tw * b * b / 12.0;
-        let shear = g_mpa.map(|g| g * h * tw);
-        let combined = bending + edge;
+        let shear = g_mpa.map(|g| g * shear_arm_m * tw);
+        let (edge, combined) = match shape {
+            Shape::Strip => {
+                let edge = e_mpa * tw * tw * b * b / 12.0;
+                (edge, bending + edge)
+            }
+            Shape::Bar { .. } => (0.0, e_mpa * 0.5 * b * ks),
+        };
         let vm = (combined * combined + 3.0 * shear.unwrap_or(0.0).powi(2)).sqrt();
         out.bending_mpa = out.bending_mpa.max(bending);
         out.edge_mpa = out.edge_mpa.max(edge);
@@ -185,23 +227,28 @@ fn measure(strip: &Strip, slat: &Slat, e_mpa: f64, g_mpa: Option<f64>) -> Option
     out.weak_curvature_per_m.is_finite().then_some(out)
 }
 
-/// The figures of every slat bent onto its strip (the facade's mullions are straight pieces
-/// cut between nodes, and are left out), in slat order. Slats of a material without a Young's
-/// modulus are left out too: there is nothing to compute them with.
+/// The figures of every slat bent onto its strip, in slat order (the facade's mullions as
+/// the bars their pieces are bent from). Slats of a material without a Young's modulus are
+/// left out: there is nothing to compute them with.
 pub fn slat_stresses(t: &Template, set: &StripSet) -> Vec<SlatStress> {
     let mut out = Vec::new();
     for slat in &set.slats {
         let is_a = slat.role.is_a();
-        if !is_a && t.lamellas.a.segment_at_nodes {
-            continue;
-        }
         let section = if is_a {
             &t.lamellas.a.section
         } else {
             &t.lamellas.g.section
         };
-        let Some(mat_name) = t.sections.get(section).map(|s| s.material.clone()) else {
+        let Some(sec) = t.sections.get(section) else {
             continue;
+        };
+        let mat_name = sec.material.clone();
+        let shape = if slat.width_mm < COMPACT_RATIO * slat.thickness_mm {
+            Shape::Bar {
+                wall_mm: sec.wall_mm,
+            }
+        } else {
+            Shape::Strip
         };
         let Some(m) = t.materials.get(&mat_name) else {
             continue;
@@ -217,7 +264,7 @@ pub fn slat_stresses(t: &Template, set: &StripSet) -> Vec<SlatStress> {
         let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
             continue;
         };
-        if let Some(mut s) = measure(strip, slat, e_gpa * 1e3, g_gpa.map(|g| g * 1e3)) {
+        if let Some(mut s) = measure(strip, slat, shape, e_gpa * 1e3, g_gpa.map(|g| g * 1e3)) {
             s.material = mat_name.clone();
             s.strength_mpa = m.strength_mpa;
             out.push(s);
@@ -248,7 +295,7 @@ pub fn stress_warnings(stresses: &[SlatStress], set: &StripSet) -> Vec<String> {
                 .iter()
                 .any(|w| w.kind == lamella_core::strips::WarningKind::InPlane)
         });
-        if s.in_plane_mpa > limit && !bow_warned {
+        if s.in_plane_mpa > limit && !bow_warned && !s.bar {
             let bow_mm = strip.map_or(0.0, |st| st.fidelity.in_plane_bow_m * 1e3);
             out.push(format!(
                 "slat {}: its strip curve bends {:.3} 1/m in the slat's own plane, {:.0} MPa \
