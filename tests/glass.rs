@@ -305,3 +305,34 @@ fn glass_drawing_labels_do_not_overlap() {
     assert!(words > 40 * panels, "{words} words on the glass pages");
     assert!(pairs > 10_000, "{pairs} word pairs judged");
 }
+
+/// The glass is bent down onto its gaskets before its press strips go on: a press strip
+/// screw closes millimetres, a flat panel's far corner stands off by its warp. The erection
+/// sequence clamps it down first, names the largest warp of panels.csv for the rods'
+/// length, and fits each press strip only once the panels under it lie on their gaskets.
+#[test]
+fn glazing_is_clamped_down_before_the_press_strips() {
+    let out = shared_build("steel-glass-facade");
+    let warp = csv(&out, "panels.csv")
+        .iter()
+        .map(|r| r["warp_mm"].parse::<f64>().expect("warp"))
+        .fold(0.0, f64::max);
+    assert!(warp > 100.0, "{warp} mm");
+    let stages = csv(&out, "erection.csv");
+    let text = |k: usize| stages[k].values().cloned().collect::<Vec<_>>().join(" ");
+    let bend = (0..stages.len())
+        .find(|&k| text(k).contains("temporary clamp bars"))
+        .expect("a clamping stage");
+    assert!(
+        text(bend).contains(&format!("up to {warp:.0} mm")),
+        "{}",
+        text(bend)
+    );
+    let press = (0..stages.len())
+        .find(|&k| text(k).contains("fit the strip and screw it down"))
+        .expect("a press strip stage");
+    assert!(
+        press > bend,
+        "press strips at stage {press}, clamping at {bend}"
+    );
+}

@@ -239,12 +239,27 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 Vec::new(),
             ));
         }
+        // A flat sheet on its gaskets stands off the mullions by up to its warp at the far
+        // corner: far more than a press strip screw closes, so it is bent down first.
+        let warp = fab.panels.iter().map(|p| p.warp_mm).fold(0.0, f64::max);
         out.push(stage(
-            "Set each glass panel on its gaskets on the mullions and its setting blocks at \
-             its lower end and lowest corner, outer face out as drawn (the book's glass pages); bend it onto \
-             its mullions by screwing its press strips down from its lower end up, both \
-             sides in turn, until the gaskets are at their pressed thickness (panels.csv \
-             gives each panel's warp and seat angle)"
+            format!(
+                "Set each glass panel on its setting blocks at its lower end and lowest \
+                 corner, outer face out as drawn (the book's glass pages), on the mullions' \
+                 gaskets; bend it down onto the gaskets of both mullions with temporary \
+                 clamp bars on threaded rods in the press strip screw threads (padded, every \
+                 second thread), closing them from its lower end up, both sides in turn, a \
+                 few millimetres at a time, until the glass lies on the gaskets along both \
+                 edges: its far corner comes down by its warp (panels.csv warp_mm, up to \
+                 {warp:.0} mm), so the rods are at least that plus 40 mm long"
+            ),
+            Vec::new(),
+        ));
+        out.push(stage(
+            "Once every panel under a press strip lies on its gaskets (a strip runs over about \
+             two panels), fit the strip and screw it down, from its lower end up, until the \
+             gaskets are at their pressed thickness; take the clamp bars off the panels it \
+             covers"
                 .into(),
             Vec::new(),
         ));
