@@ -336,3 +336,90 @@ fn glazing_is_clamped_down_before_the_press_strips() {
         "press strips at stage {press}, clamping at {bend}"
     );
 }
+
+/// Whether `p` lies inside the closed polygon `poly` (even-odd rule).
+fn inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let mut c = false;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+        {
+            c = !c;
+        }
+    }
+    c
+}
+
+/// Each panel's DXF names its edges for the glazier on INFO (glass takes no engraving): two
+/// "clamped on mullion F-G-…" notes naming two different mullions, and an "end joint, sealed"
+/// note for each long end, every note wholly inside the cut outline (its start and its end,
+/// from its height and angle), none on a cutting layer.
+#[test]
+fn glass_dxfs_name_their_edges() {
+    use dxf::entities::EntityType;
+    let out = shared_build("steel-glass-facade");
+    let panels = csv(&out, "panels.csv");
+    let mut notes = 0;
+    for p in &panels {
+        let path = out.join("parts").join(format!("{}.dxf", p["id"]));
+        let d = dxf::Drawing::load_file(&path).expect("DXF reads");
+        let mut outline = Vec::new();
+        let mut texts = Vec::new();
+        for e in d.entities() {
+            match &e.specific {
+                EntityType::LwPolyline(pl) if e.common.layer == "CUT_OUTER" => {
+                    outline = pl.vertices.iter().map(|v| [v.x, v.y]).collect();
+                }
+                EntityType::Text(t)
+                    if t.value.contains("clamped") || t.value.contains("end joint") =>
+                {
+                    assert_eq!(e.common.layer, "INFO", "{}: {}", p["id"], t.value);
+                    texts.push(t.clone());
+                }
+                _ => {}
+            }
+        }
+        assert!(outline.len() >= 4, "{}: no outline", p["id"]);
+        let mullions: std::collections::BTreeSet<String> = texts
+            .iter()
+            .filter_map(|t| t.value.strip_prefix("clamped on mullion "))
+            .map(str::to_string)
+            .collect();
+        assert_eq!(mullions.len(), 2, "{}: {mullions:?}", p["id"]);
+        assert!(
+            mullions.iter().all(|m| m.starts_with("F-G-")),
+            "{mullions:?}"
+        );
+        let ends = texts
+            .iter()
+            .filter(|t| t.value == "end joint, sealed")
+            .count();
+        assert!((1..=2).contains(&ends), "{}: {ends} end notes", p["id"]);
+        for t in &texts {
+            let a = t.rotation.to_radians();
+            let w = 0.6 * t.text_height * t.value.chars().count() as f64;
+            let (x, y) = (t.location.x, t.location.y);
+            let up = [-a.sin() * t.text_height, a.cos() * t.text_height];
+            for q in [
+                [x, y],
+                [x + w * a.cos(), y + w * a.sin()],
+                [x + up[0], y + up[1]],
+                [x + w * a.cos() + up[0], y + w * a.sin() + up[1]],
+            ] {
+                assert!(
+                    inside(&outline, q),
+                    "{}: `{}` leaves the glass at {q:?}",
+                    p["id"],
+                    t.value
+                );
+            }
+            notes += 1;
+        }
+    }
+    assert!(
+        notes >= 3 * panels.len(),
+        "{notes} notes on {} panels",
+        panels.len()
+    );
+}

@@ -239,7 +239,7 @@ fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
         .iter()
         .filter_map(|m| match m {
             Mark::Line { a, .. } => Some(a[0]),
-            Mark::Text { .. } => None,
+            Mark::Text { .. } | Mark::Note { .. } => None,
         })
         .collect();
     pg.pen(BLUE, 0.1);

@@ -238,6 +238,18 @@ impl Writer {
                         self.polyline("MARK_TEXT", &pts, false);
                     }
                 }
+                Mark::Note {
+                    at,
+                    height_mm,
+                    angle_deg,
+                    text,
+                } => {
+                    let (x, y) = place(at[0], at[1]);
+                    // A part placed mirrored (a sheet's flipped part) reads its note mirrored
+                    // in angle, not in its letters.
+                    let a = if flip { -angle_deg } else { *angle_deg };
+                    self.info_at(text, x, y, *height_mm, a);
+                }
             }
         }
         let pts: Vec<(f64, f64, f64)> = part
@@ -253,9 +265,15 @@ impl Writer {
     }
 
     fn info(&mut self, text: &str, x: f64, y: f64, h: f64) {
+        self.info_at(text, x, y, h, 0.0);
+    }
+
+    /// An `INFO` text at `(x, y)`, `h` high, running at `angle_deg` from the x axis.
+    fn info_at(&mut self, text: &str, x: f64, y: f64, h: f64, angle_deg: f64) {
         let t = Text {
             location: Point::new(x, y, 0.0),
             text_height: h,
+            rotation: angle_deg,
             value: text.to_string(),
             ..Default::default()
         };

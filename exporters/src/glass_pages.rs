@@ -10,32 +10,16 @@ const GREEN: [f64; 3] = [0.0, 0.55, 0.0];
 use crate::fmt_fixed;
 use crate::labels::Labels;
 use crate::pdf::{Font, Page};
+use lamella_fabrication::panels::edges::{EdgeRole, panel_edges};
 use lamella_fabrication::panels::{PanelInfo, corner_indices};
 use lamella_fabrication::parts::Part;
 use lamella_fabrication::template::Panels;
-use lamella_fabrication::validate::point_segment_distance;
 
 /// Drawings per page, and the room (mm) of each drawing on the A3 page.
 const PER_PAGE: usize = 4;
 const CELL_H: f64 = 62.0;
 const DRAW_W: f64 = 270.0;
 const DRAW_H: f64 = 46.0;
-
-/// Distance (mm) from `p` to the polyline `line`.
-fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
-    line.windows(2)
-        .map(|w| point_segment_distance(p, w[0], w[1]))
-        .fold(f64::INFINITY, f64::min)
-}
-
-/// What an outline edge between two corners is: along a mullion (clamped), across an end
-/// (a sealed joint), or a short cut at a corner.
-#[derive(Clone, Copy, PartialEq)]
-enum Edge {
-    Mullion(usize),
-    End,
-    Cut,
-}
 
 /// The glass drawing pages of `panels` (their parts from `parts`, by ID).
 pub(crate) fn glass_pages(
@@ -94,51 +78,24 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
             fmt_fixed(scale, 0)
         ),
     );
-    // The grid's sides (the mullions' lines, developed) and ends tell the edges apart.
+    // The developed grid: its corners are the panel's corner nodes.
     let cols = info.grid_cols.max(1);
     let f = &info.grid_flat_mm;
-    let rows = f.len() / cols;
-    let col = |j: usize| -> Vec<[f64; 2]> { (0..rows).map(|k| f[k * cols + j]).collect() };
-    let row = |k: usize| -> Vec<[f64; 2]> { (0..cols).map(|j| f[k * cols + j]).collect() };
-    let lines = [col(0), col(cols - 1), row(0), row(rows.saturating_sub(1))];
-    let corners = corner_indices(&q);
     let c = centroid(&q);
     // Corners at the ends of a corner cut: their angles go with the cut's label.
     let mut at_cut = vec![false; n];
-    for (i, &from) in corners.iter().enumerate() {
-        let to = corners[(i + 1) % corners.len()];
-        let mut run = vec![q[from]];
-        let mut k = from;
-        while k != to {
-            k = (k + 1) % n;
-            run.push(q[k]);
-        }
-        let len: f64 = run
-            .windows(2)
-            .map(|s| (s[1][0] - s[0][0]).hypot(s[1][1] - s[0][1]))
-            .sum();
-        let mid = run[run.len() / 2];
-        let mid = if run.len() == 2 {
-            [0.5 * (run[0][0] + run[1][0]), 0.5 * (run[0][1] + run[1][1])]
-        } else {
-            mid
-        };
-        let near = |l: &[[f64; 2]]| to_polyline(mid, l);
-        let kind = if len < 60.0 {
-            Edge::Cut
-        } else if near(&lines[0]).min(near(&lines[1])) < near(&lines[2]).min(near(&lines[3])) {
-            Edge::Mullion(usize::from(near(&lines[1]) < near(&lines[0])))
-        } else {
-            Edge::End
-        };
-        if kind == Edge::Cut {
+    let corners = corner_indices(&q);
+    for e in panel_edges(&q, info) {
+        let (from, to, run, len, mid) = (e.from, e.to, e.run, e.length_mm, e.mid);
+        let kind = e.role;
+        if kind == EdgeRole::Cut {
             at_cut[from] = true;
             at_cut[to] = true;
         }
         let (rgb, width) = match kind {
-            Edge::Mullion(_) => (BLUE, 0.5),
-            Edge::End => (RED, 0.35),
-            Edge::Cut => (GREY, 0.35),
+            EdgeRole::Mullion(_) => (BLUE, 0.5),
+            EdgeRole::End => (RED, 0.35),
+            EdgeRole::Cut => (GREY, 0.35),
         };
         pg.pen(rgb, width);
         let pts: Vec<[f64; 2]> = run.iter().map(|&p| tr(p)).collect();
@@ -148,12 +105,12 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
         let (dx, dy) = (mid[0] - c[0], mid[1] - c[1]);
         let d = dx.hypot(dy).max(1e-9);
         let at = tr(mid);
-        let off = if kind == Edge::Cut { -9.0 } else { 3.5 };
+        let off = if kind == EdgeRole::Cut { -9.0 } else { 3.5 };
         let label = match kind {
-            Edge::Mullion(s) if !info.mullions[s].is_empty() => {
+            EdgeRole::Mullion(s) if !info.mullions[s].is_empty() => {
                 format!("{} (on {})", fmt_fixed(len, 1), info.mullions[s])
             }
-            Edge::Cut => format!(
+            EdgeRole::Cut => format!(
                 "cut {}: {}/{}d",
                 fmt_fixed(len, 1),
                 fmt_fixed(interior_deg(&q, from), 1),
@@ -164,7 +121,7 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
         // Monospaced at 2 mm: 1.2 mm a character; the text starts away from the edge on
         // its outer side (or ends there, on the left).
         let wide = 1.2 * label.len() as f64;
-        let outward = if kind == Edge::Cut { -dx } else { dx };
+        let outward = if kind == EdgeRole::Cut { -dx } else { dx };
         let x0 = if outward >= 0.0 { 0.0 } else { -wide };
         pg.pen(BLACK, 0.1);
         labels.place(

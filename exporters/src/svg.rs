@@ -84,6 +84,8 @@ pub fn sheet_svg(
                     height_mm,
                     text,
                 } => text_polylines(text, at[0], at[1], *height_mm),
+                // Notes are for the shop's reading, not the machine: not in the cut view.
+                Mark::Note { .. } => Vec::new(),
             };
             for st in strokes {
                 let pts: Vec<String> = st

@@ -85,6 +85,15 @@ pub enum Mark {
         height_mm: f64,
         text: String,
     },
+    /// A note for the shop, neither cut nor engraved (the `INFO` layer): what a glass
+    /// panel's edge is, since glass takes no marks. `at` is its text's start (mm), the text
+    /// running at `angle_deg` from the x axis.
+    Note {
+        at: [f64; 2],
+        height_mm: f64,
+        angle_deg: f64,
+        text: String,
+    },
 }
 
 /// Which way a part may be turned when nested.

@@ -70,7 +70,7 @@ pub(super) fn label(part: &mut Part, height: f64) {
             })
             && part.marks.iter().all(|m| match m {
                 Mark::Line { a, b } => !segment_meets_box(*a, *b, [x0, y0, x1, y1]),
-                Mark::Text { .. } => true,
+                Mark::Text { .. } | Mark::Note { .. } => true,
             })
     };
     for c in [LABEL_CLEARANCE_MM, SMALL_PART_CLEARANCE_MM] {

@@ -16,6 +16,7 @@
 
 mod bent;
 mod coldbend;
+pub mod edges;
 mod outline;
 pub mod seats;
 mod shape;
@@ -392,6 +393,8 @@ pub fn glass_panels(
             },
             seating: None,
         };
+        let q: Vec<[f64; 2]> = outline.iter().map(|v| [v.x_mm, v.y_mm]).collect();
+        let marks = edge_notes(&info, &q);
         infos.push(info);
         let part = Part {
             id: id.clone(),
@@ -402,7 +405,7 @@ pub fn glass_panels(
             thickness_mm: spec.thickness_mm,
             outline,
             holes: Vec::new(),
-            marks: Vec::new(),
+            marks,
             grain: Grain::Free,
             quantity: 1,
             source: lamella_core::node_id(i, j),
@@ -421,4 +424,60 @@ pub fn glass_panels(
         parts.push(part);
     }
     Ok((parts, infos))
+}
+
+/// Height (mm) of the notes naming a glass panel's edges in its DXF, how far inside the edge
+/// their baseline runs, and the shortest edge (mm) that gets one.
+const EDGE_NOTE_MM: f64 = 25.0;
+const EDGE_NOTE_INSET_MM: f64 = 15.0;
+const EDGE_NOTE_MIN_EDGE_MM: f64 = 400.0;
+
+/// Notes on a panel's DXF (`INFO`, not cut) naming each long edge, along it just inside: the
+/// mullion that clamps it or an end joint. Corner cuts and short edges are left to the
+/// drawing; a note longer than its edge is left out.
+fn edge_notes(info: &PanelInfo, q: &[[f64; 2]]) -> Vec<crate::parts::Mark> {
+    edges::panel_edges(q, info)
+        .into_iter()
+        .filter(|e| e.length_mm >= EDGE_NOTE_MIN_EDGE_MM)
+        .filter_map(|e| {
+            let text = match e.role {
+                edges::EdgeRole::Mullion(s) => match info.mullions.get(s) {
+                    Some(m) if !m.is_empty() => format!("clamped on mullion {m}"),
+                    _ => "clamped on its mullion".to_string(),
+                },
+                edges::EdgeRole::End => "end joint, sealed".to_string(),
+                edges::EdgeRole::Cut => return None,
+            };
+            let (a, b) = (e.run[0], e.run[e.run.len() - 1]);
+            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+            let l = dx.hypot(dy);
+            let wide = 0.6 * EDGE_NOTE_MM * text.chars().count() as f64;
+            if !(l > wide) {
+                return None;
+            }
+            // The outline runs counter-clockwise: the inside is to the left of the edge.
+            let (t, left) = ([dx / l, dy / l], [-dy / l, dx / l]);
+            // Upright: read left to right, the inside then above or below the baseline.
+            let (t, up) = if t[0] < -1e-9 || (t[0].abs() <= 1e-9 && t[1] < 0.0) {
+                ([-t[0], -t[1]], -1.0)
+            } else {
+                (t, 1.0)
+            };
+            // The baseline EDGE_NOTE_INSET_MM inside; letters grow away from the edge.
+            let off = if up > 0.0 {
+                EDGE_NOTE_INSET_MM
+            } else {
+                EDGE_NOTE_INSET_MM + EDGE_NOTE_MM
+            };
+            Some(crate::parts::Mark::Note {
+                at: [
+                    e.mid[0] + left[0] * off - 0.5 * wide * t[0],
+                    e.mid[1] + left[1] * off - 0.5 * wide * t[1],
+                ],
+                height_mm: EDGE_NOTE_MM,
+                angle_deg: t[1].atan2(t[0]).to_degrees(),
+                text,
+            })
+        })
+        .collect()
 }
