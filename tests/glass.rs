@@ -306,12 +306,12 @@ fn glass_drawing_labels_do_not_overlap() {
     assert!(pairs > 10_000, "{pairs} word pairs judged");
 }
 
-/// The glass is bent down onto its gaskets before its press strips go on: a press strip
-/// screw closes millimetres, a flat panel's far corner stands off by its warp. The erection
-/// sequence clamps it down first, names the largest warp of panels.csv for the rods'
-/// length, and fits each press strip only once the panels under it lie on their gaskets.
+/// The glass comes bent: a press strip screw closes millimetres, a flat panel's far corner
+/// would stand off by its warp (panels.csv, over 150 mm). The erection sequence sets each
+/// panel delivered bent, names the largest warp, bends nothing on site, and screws the press
+/// strips down after the panels are set.
 #[test]
-fn glazing_is_clamped_down_before_the_press_strips() {
+fn glazing_comes_bent_and_the_press_strips_only_close_the_gaskets() {
     let out = shared_build("steel-glass-facade");
     let warp = csv(&out, "panels.csv")
         .iter()
@@ -320,20 +320,27 @@ fn glazing_is_clamped_down_before_the_press_strips() {
     assert!(warp > 100.0, "{warp} mm");
     let stages = csv(&out, "erection.csv");
     let text = |k: usize| stages[k].values().cloned().collect::<Vec<_>>().join(" ");
-    let bend = (0..stages.len())
-        .find(|&k| text(k).contains("temporary clamp bars"))
-        .expect("a clamping stage");
+    let set = (0..stages.len())
+        .find(|&k| text(k).contains("delivered bent to its shape"))
+        .expect("a glazing stage");
     assert!(
-        text(bend).contains(&format!("up to {warp:.0} mm")),
+        text(set).contains(&format!("up to {warp:.0} mm")),
         "{}",
-        text(bend)
+        text(set)
     );
+    for k in 0..stages.len() {
+        let t = text(k);
+        assert!(
+            !t.contains("bend it") && !t.contains("clamp bar"),
+            "stage {k}: {t}"
+        );
+    }
     let press = (0..stages.len())
-        .find(|&k| text(k).contains("fit the strip and screw it down"))
+        .find(|&k| text(k).contains("Fit the press strips"))
         .expect("a press strip stage");
     assert!(
-        press > bend,
-        "press strips at stage {press}, clamping at {bend}"
+        press > set,
+        "press strips at stage {press}, glass set at {set}"
     );
 }
 

@@ -261,7 +261,7 @@ fn glazing_section(pg: &mut Page, t: &Template) {
     let mut notes = vec![
         format!("Glazing over a mullion at a node, in section, 1:{GLAZING_SCALE}:"),
         format!(
-            "glass {} mm on {} mm gaskets both faces, its edges {} mm off the node axis;",
+            "glass {} mm on {} mm gaskets both faces, its edges {} mm off the mullion's axis;",
             fmt_fixed(glass, 0),
             fmt_fixed(g, 0),
             fmt_fixed(c, 0)
@@ -272,6 +272,18 @@ fn glazing_section(pg: &mut Page, t: &Template) {
             fmt_fixed(press.thickness_mm, 0)
         ),
     ];
+    if let Some(nw) =
+        lamella_fabrication::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm())
+    {
+        notes.push(format!(
+            "at the node its corners are cut back to {} mm off the bolt (glass_order.csv node_cuts);",
+            fmt_fixed(
+                0.5 * nw.washer_outer_mm
+                    + lamella_fabrication::fabricate::joint::GLASS_CLEAR_OF_WASHER_MM,
+                0
+            )
+        ));
+    }
     match &t.lamellas.g.crush_sleeve {
         Some(sl) => notes.push(format!(
             "the washer bears on the crush sleeve alone, {} mm proud of the mullion's face.",

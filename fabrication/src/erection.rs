@@ -239,27 +239,23 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
                 Vec::new(),
             ));
         }
-        // A flat sheet on its gaskets stands off the mullions by up to its warp at the far
-        // corner: far more than a press strip screw closes, so it is bent down first.
+        // Too warped to be forced onto the mullions on site (a press strip screw closes
+        // millimetres, the warp is a panel's width's worth): each panel comes bent.
         let warp = fab.panels.iter().map(|p| p.warp_mm).fold(0.0, f64::max);
         out.push(stage(
             format!(
-                "Set each glass panel on its setting blocks at its lower end and lowest \
-                 corner, outer face out as drawn (the book's glass pages), on the mullions' \
-                 gaskets; bend it down onto the gaskets of both mullions with temporary \
-                 clamp bars on threaded rods in the press strip screw threads (padded, every \
-                 second thread), closing them from its lower end up, both sides in turn, a \
-                 few millimetres at a time, until the glass lies on the gaskets along both \
-                 edges: its far corner comes down by its warp (panels.csv warp_mm, up to \
-                 {warp:.0} mm), so the rods are at least that plus 40 mm long"
+                "Set each glass panel, delivered bent to its shape (laminated on a form, its \
+                 plies bent before bonding: warps up to {warp:.0} mm, panels.csv), on its \
+                 setting blocks at its lower end and lowest corner, outer face out as drawn \
+                 (the book's glass pages), onto the mullions' gaskets: it must lie on them \
+                 along both edges unforced, within the gaskets' compression; one that stands \
+                 off further goes back to the glazier"
             ),
             Vec::new(),
         ));
         out.push(stage(
-            "Once every panel under a press strip lies on its gaskets (a strip runs over about \
-             two panels), fit the strip and screw it down, from its lower end up, until the \
-             gaskets are at their pressed thickness; take the clamp bars off the panels it \
-             covers"
+            "Fit the press strips and screw them down from their lower ends up, both sides \
+             in turn, until the gaskets are at their pressed thickness"
                 .into(),
             Vec::new(),
         ));

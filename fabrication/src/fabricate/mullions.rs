@@ -180,9 +180,14 @@ fn press_line(strip: &Strip, slat: &Slat, press_d_mm: f64) -> impl Fn(f64) -> f6
     }
 }
 
+/// The steepest slope of a bearing face against the square to a bolt on which a plain washer
+/// may sit (EN 1090-2, 1/20): steeper needs a taper washer.
+pub const PLAIN_WASHER_SLOPE: f64 = 1.0 / 20.0;
+
 /// Refuses node `node` of G slat `slat` when its bolt, leaning `lean` (radians) against
 /// the profile's normal, would not pass the profile's square-drilled hole of `hole_d` or
-/// the crush sleeve's bore with [`LEAN_PLAY_MM`] to spare.
+/// the crush sleeve's bore with [`LEAN_PLAY_MM`] to spare, or would lean more than a plain
+/// washer on the square-cut sleeve allows ([`PLAIN_WASHER_SLOPE`]).
 fn check_lean(
     t: &Template,
     slat: &Slat,
@@ -192,6 +197,19 @@ fn check_lean(
     lean: f64,
 ) -> Result<(), FabricationError> {
     let bolt = t.hardware.node_bolt.diameter_mm();
+    if lean.tan() > PLAIN_WASHER_SLOPE {
+        return Err(FabricationError::Part {
+            part: slat.id.clone(),
+            message: format!(
+                "the M{bolt} node bolt at {node} leans {:.2}° on the {} mm profile's square-cut \
+                 face: more than the 1/20 ({:.2}°) a plain washer may sit at (EN 1090-2); \
+                 taper washers are needed",
+                lean.to_degrees(),
+                g_sec.thickness_mm,
+                PLAIN_WASHER_SLOPE.atan().to_degrees()
+            ),
+        });
+    }
     // A crush sleeve standing proud reaches that far past the face on the head's side.
     let depth = g_sec.thickness_mm + 2.0 * t.sleeve_proud_mm();
     let reach = leaning_shank_reach_mm(bolt, depth, lean);
@@ -444,6 +462,28 @@ pub(super) fn mullion_pieces(
 #[cfg(test)]
 mod tests {
     use crate::parts::PartKind;
+
+    /// A node bolt leaning past 1/20 on the square-cut sleeve is refused, naming the node
+    /// and asking for taper washers; at the facade's own leans (up to ~2.2°) it passes.
+    #[test]
+    fn a_bolt_leaning_past_a_plain_washer_is_refused() {
+        let t = crate::scenario::load_template("steel-glass-facade").expect("template");
+        let web = crate::pipeline::strip_web(&t).expect("web");
+        let set =
+            crate::pipeline::strips_and_slats(&web, Some(&t), &Default::default()).expect("strips");
+        let slat = set
+            .slats
+            .iter()
+            .find(|s| s.role.role == lamella_core::Role::G)
+            .expect("a mullion");
+        let g = &t.sections[&t.lamellas.g.section];
+        let at = |deg: f64| super::check_lean(&t, slat, "N001-002", g, 20.0, deg.to_radians());
+        assert!(at(2.2).is_ok());
+        let limit = (1.0f64 / 20.0).atan().to_degrees();
+        assert!(at(limit - 0.01).is_ok());
+        let e = at(limit + 0.01).expect_err("refused").to_string();
+        assert!(e.contains("N001-002") && e.contains("taper washers"), "{e}");
+    }
 
     /// Every press strip screw hole of the facade, taken back from the strip's own line to
     /// the mullion's by bisection on the two lines' arc lengths (`carry_over_mm`, not the
