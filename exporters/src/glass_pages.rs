@@ -82,6 +82,48 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
     let cols = info.grid_cols.max(1);
     let f = &info.grid_flat_mm;
     let c = centroid(&q);
+    // The marks the labels keep clear of: the corner nodes' circles and the setting blocks
+    // (each drawn 1 mm wide on paper, outside the edge it bears on).
+    let last = f.len().saturating_sub(1);
+    for p in [
+        f.first(),
+        f.get(cols - 1),
+        f.get(last + 1 - cols),
+        f.get(last),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        let a = tr(*p);
+        labels.reserve([a[0] - 0.6, a[1] - 0.6, a[0] + 0.6, a[1] + 0.6]);
+    }
+    let block_mm = spec
+        .glazing
+        .as_ref()
+        .and_then(|g| g.carriers.as_ref())
+        .map_or(0.0, |c| c.block_length_mm);
+    let block_marks: Vec<[[f64; 2]; 4]> = info.seating.as_ref().map_or(Vec::new(), |st| {
+        st.seats
+            .iter()
+            .map(|seat| {
+                let (p, n) = (seat.at_mm, seat.push);
+                let along = [n[1] * 0.5 * block_mm, -n[0] * 0.5 * block_mm];
+                let a = tr([p[0] - along[0], p[1] - along[1]]);
+                let b = tr([p[0] + along[0], p[1] + along[1]]);
+                [a, b, [b[0] - n[0], b[1] - n[1]], [a[0] - n[0], a[1] - n[1]]]
+            })
+            .collect()
+    });
+    for m in &block_marks {
+        let xs = m.map(|p| p[0]);
+        let ys = m.map(|p| p[1]);
+        labels.reserve([
+            xs.iter().copied().fold(f64::INFINITY, f64::min),
+            ys.iter().copied().fold(f64::INFINITY, f64::min),
+            xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            ys.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        ]);
+    }
     // Corners at the ends of a corner cut: their angles go with the cut's label.
     let mut at_cut = vec![false; n];
     let corners = corner_indices(&q);
@@ -150,7 +192,6 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
     }
     // The corner nodes (the grid's corners: where the node axes stand, outside the glass).
     pg.pen(GREY, 0.1);
-    let last = f.len().saturating_sub(1);
     for (node, at) in [
         (&info.corners[0], f.first()),
         (&info.corners[3], f.get(cols - 1)),
@@ -173,21 +214,12 @@ fn drawing(pg: &mut Page, spec: &Panels, info: &PanelInfo, part: &Part, top: f64
         }
     }
     // The setting blocks, outside the glass edges they bear on, each with its load.
-    let block_mm = spec
-        .glazing
-        .as_ref()
-        .and_then(|g| g.carriers.as_ref())
-        .map_or(0.0, |c| c.block_length_mm);
     if let Some(st) = &info.seating {
         pg.pen(GREEN, 0.3);
         for (k, seat) in st.seats.iter().enumerate() {
-            let (p, n) = (seat.at_mm, seat.push);
-            let along = [n[1] * 0.5 * block_mm, -n[0] * 0.5 * block_mm];
-            // Drawn 1 mm wide on paper, outside the edge.
-            let a = tr([p[0] - along[0], p[1] - along[1]]);
-            let b = tr([p[0] + along[0], p[1] + along[1]]);
-            let corner = |x: [f64; 2]| [x[0] - n[0], x[1] - n[1]];
-            pg.polyline(&[a, b, corner(b), corner(a)], true);
+            let [a, b, _, _] = block_marks[k];
+            let n = seat.push;
+            pg.polyline(&block_marks[k], true);
             // Its name just outside the edge (the loads are in the notes).
             let m = [
                 0.5 * (a[0] + b[0]) - n[0] * 2.5,
