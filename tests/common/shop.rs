@@ -23,6 +23,18 @@ fn nut_washer_pitch(thread: &str) -> (f64, f64, f64) {
     }
 }
 
+/// ISO 4014's thread length b (mm) of an M`d` × `l` bolt: 2d + 6 up to 125 mm, 2d + 12 up to
+/// 200 mm, 2d + 25 beyond.
+fn iso4014_thread_mm(d: f64, l: f64) -> f64 {
+    if l <= 125.0 {
+        2.0 * d + 6.0
+    } else if l <= 200.0 {
+        2.0 * d + 12.0
+    } else {
+        2.0 * d + 25.0
+    }
+}
+
 /// How many bolt lines of `hardware.csv` were judged. Every bolt (a line with a length) must
 /// be long enough for grip, two washers, the nut and a pitch past it, and an ISO 4014 bolt's
 /// plain shank (l − b, b = 2d + 6 / 2d + 12 / 2d + 25 for l ≤ 125 / ≤ 200 / above) must end
@@ -57,13 +69,7 @@ pub fn bolts_clamp(out: &Path, washers: f64) -> usize {
             clamp + m + p
         );
         if des.contains("ISO 4014") {
-            let b = if l <= 125.0 {
-                2.0 * d + 6.0
-            } else if l <= 200.0 {
-                2.0 * d + 12.0
-            } else {
-                2.0 * d + 25.0
-            };
+            let b = iso4014_thread_mm(d, l);
             assert!(
                 l - b <= clamp + 1e-9,
                 "{}: {des} has a {} mm plain shank, it clamps {clamp} mm",
@@ -368,13 +374,7 @@ pub fn shear_planes_stated(out: &Path, stacks: &[Stack]) -> usize {
             .expect("thread");
         let d: f64 = thread[1..].parse().expect("diameter");
         let (_, _, p) = nut_washer_pitch(thread);
-        let b = if l <= 125.0 {
-            2.0 * d + 6.0
-        } else if l <= 200.0 {
-            2.0 * d + 12.0
-        } else {
-            2.0 * d + 25.0
-        };
+        let b = iso4014_thread_mm(d, l);
         let shank = l - b - 5.0 * p;
         let at: Vec<f64> = s
             .plane_after
