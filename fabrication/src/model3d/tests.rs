@@ -20,6 +20,25 @@ pub(super) fn mullion_line<'a>(
     (slat, strip, table)
 }
 
+/// Where hole `h` of mullion piece `p` (on `slat` of `strip`, `table` its arc lengths) sits
+/// on the mullion's mid-plane in 3D, with the strip's frame there.
+pub(super) fn mullion_hole(
+    strip: &Strip,
+    table: &[(f64, f64)],
+    slat: &Slat,
+    p: &Part,
+    h: &crate::parts::Hole,
+) -> (Vec3, lamella_core::strips::SideFrame) {
+    hole_centre(
+        strip,
+        table,
+        (h.x_mm - p.datum_x_mm) * 1e-3,
+        (h.y_mm - 0.5 * p.width_mm) * 1e-3,
+        slat.offset_mm * 1e-3,
+    )
+    .expect("frame")
+}
+
 /// Signed volume (m³) of a closed triangle mesh, about its first vertex (so the digits of
 /// positions far from the origin are not lost).
 pub(super) fn mesh_volume(m: &MeshPart) -> f64 {
@@ -337,14 +356,7 @@ fn mullion_holes_lie_on_the_node_bolt_axes() {
         let (slat, strip, table) = mullion_line(&set, p);
         for h in p.holes.iter().filter(|h| h.diameter_mm > 10.0) {
             let j = joints.iter().find(|j| j.node == h.feature).expect("joint");
-            let (c, _) = hole_centre(
-                strip,
-                &table,
-                (h.x_mm - p.datum_x_mm) * 1e-3,
-                (h.y_mm - 0.5 * p.width_mm) * 1e-3,
-                slat.offset_mm * 1e-3,
-            )
-            .expect("frame");
+            let (c, _) = mullion_hole(strip, &table, slat, p, h);
             let v = c - j.position;
             let off = (v - j.axis * v.dot(&j.axis)).norm();
             worst = worst.max(off);

@@ -1,7 +1,7 @@
 //! The hollow mullions in 3D against their section and their node holes, measured on the
 //! model's own triangles and circles.
 
-use super::tests::{mesh_volume, mullion_line};
+use super::tests::{mesh_volume, mullion_hole, mullion_line};
 use super::*;
 
 /// Every mullion piece of the facade is a tube: its triangles (the glTF mesh, undrilled)
@@ -51,14 +51,7 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
             .iter()
             .filter(|h| h.feature != crate::fixings::PRESS_SCREW_TAPPED)
         {
-            let (c, f) = hole_centre(
-                strip,
-                &table,
-                (h.x_mm - p.datum_x_mm) * 1e-3,
-                (h.y_mm - 0.5 * p.width_mm) * 1e-3,
-                slat.offset_mm * 1e-3,
-            )
-            .expect("frame");
+            let (c, f) = mullion_hole(strip, &table, slat, p, h);
             // The circles on this hole's axis, by their place across the profile (mm).
             let mut at: Vec<(f64, f64)> = m
                 .circles
