@@ -14,6 +14,7 @@
 use crate::assembly::sweep::{orient_outward, push_quad};
 use crate::assembly::{Face, Finish, MeshPart};
 use crate::panels::PanelInfo;
+use crate::panels::edges::to_polyline;
 use crate::parts::Part;
 use lamella_core::Vec3;
 
@@ -56,13 +57,6 @@ fn ears(poly: &[[f64; 2]]) -> Vec<[usize; 3]> {
         out.push([idx[0], idx[1], idx[2]]);
     }
     out
-}
-
-/// Distance from `p` to the polyline `line`.
-fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
-    line.windows(2)
-        .map(|w| crate::validate::point_segment_distance(p, w[0], w[1]))
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// The flat grid of a panel and its bent image, with smooth normals at the grid points.

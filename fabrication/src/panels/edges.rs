@@ -33,8 +33,8 @@ pub struct PanelEdge {
     pub role: EdgeRole,
 }
 
-/// Distance (mm) from `p` to the polyline `line`.
-fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
+/// Distance from `p` to the polyline `line` (in `p`'s units).
+pub(crate) fn to_polyline(p: [f64; 2], line: &[[f64; 2]]) -> f64 {
     line.windows(2)
         .map(|w| point_segment_distance(p, w[0], w[1]))
         .fold(f64::INFINITY, f64::min)

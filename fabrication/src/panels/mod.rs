@@ -393,7 +393,6 @@ pub fn glass_panels(
             },
             seating: None,
         };
-        let q: Vec<[f64; 2]> = outline.iter().map(|v| [v.x_mm, v.y_mm]).collect();
         let marks = edge_notes(&info, &q);
         infos.push(info);
         let part = Part {
