@@ -429,10 +429,12 @@ fn type_aag_on_the_a_net_keeps_the_a_net_and_converges() {
     eprintln!("A-net as AAG: {why}");
 }
 
-/// Issue 17, section 2, the G-net cylinder as AGG. Every assignment is tried; none converges
-/// yet (the diagonals of the published G-net are far from asymptotic and every projection
-/// folds), and the refusal names the families tried and why — it no longer fails silently
-/// on one arbitrary pick.
+/// Issue 17, section 2, the G-net cylinder as AGG. Every assignment is tried; none reaches an
+/// AGG web near the input (the diagonals of the published G-net are far from asymptotic): with
+/// the bisector-normal rows two trials no longer fold but wander 8.8 and 13.6 mean edges at
+/// 1.9e-3 and 6.9e-3, the others fold. The run is refused, naming every assignment tried and
+/// how it fared, and writes nothing; it neither fails silently on one arbitrary pick nor hands
+/// back a web that wandered away.
 #[test]
 #[ignore = "needs the real webs of ../shared/webs (LAMELLA_WEBS_DIR)"]
 fn type_agg_on_the_g_net_cylinder_says_what_it_tried() {
@@ -453,17 +455,13 @@ fn type_agg_on_the_g_net_cylinder_says_what_it_tried() {
         String::from_utf8_lossy(&o.stderr)
     );
     eprintln!("G-net as AGG: {text}");
-    assert!(text.contains("u=G v=G"), "{text}");
-    match o.status.code() {
-        Some(0) => {
-            let web = read(&out);
-            assert!(exact_residual(&web) <= 1e-10);
-            assert_eq!(web.families().get(Family::U), Some(Role::G));
-        }
-        code => {
-            assert_eq!(code, Some(2), "{text}");
-            assert!(text.contains("families picked"), "{text}");
-            assert!(!out.exists(), "a refused run writes nothing");
-        }
-    }
+    assert_eq!(o.status.code(), Some(2), "{text}");
+    assert!(
+        text.contains("no AGG family assignment reaches an exact web near the input"),
+        "{text}"
+    );
+    // All twelve AGG assignments were tried and are named with their outcome.
+    assert_eq!(text.matches("(trial ").count(), 12, "{text}");
+    assert!(text.contains("u=G v=G diag=A (trial"), "{text}");
+    assert!(!out.exists(), "a refused run writes nothing");
 }

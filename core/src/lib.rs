@@ -36,6 +36,7 @@ pub mod bspline;
 pub mod crop;
 pub mod cylinder;
 pub mod detect;
+pub mod developable;
 pub mod edit;
 pub mod error;
 pub mod families;

@@ -222,14 +222,21 @@ pub fn star_normal(e: &[Vec3; 4]) -> Vec3 {
     orient(n, &grid_normal(e))
 }
 
-/// Normal of a G-net star: the sum of the two edge bisectors (eq. 10), each turned to the side
-/// of the grid normal; the grid normal itself where both polylines are straight.
+/// Normal of a G-net star: the normal `(ĝ₁ − ĝ₃) × (ĝ₂ − ĝ₄)` of its two unit tangents,
+/// turned to the side of the grid normal. Where opposite angles are equal (eq. 9) it is the
+/// common bisector of both polylines (eq. 10), since each bisector is orthogonal to its own
+/// tangent and the half-turn about it swaps the other pair. Unlike the sum of the bisectors it
+/// stays defined where both polylines run straight: at an inflection of a developable the
+/// bisectors shrink to rounding noise (measured 1e-9) and their sum points anywhere. Where the
+/// two tangents are parallel, the sum of the bisectors.
 pub fn bisector_normal(e: &[Vec3; 4]) -> Vec3 {
     let g = e.map(|x| x / x.norm());
     let ng = grid_normal(e);
-    let b1 = orient(g[0] + g[2], &ng);
-    let b2 = orient(g[1] + g[3], &ng);
-    let n = b1 + b2;
+    let nt = orient((g[0] - g[2]).cross(&(g[1] - g[3])), &ng);
+    if nt.norm() > 1e-9 {
+        return nt.normalize();
+    }
+    let n = orient(g[0] + g[2], &ng) + orient(g[1] + g[3], &ng);
     if n.norm() > 1e-9 {
         n.normalize()
     } else {

@@ -64,11 +64,11 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
         }],
         ..Edits::default()
     };
-    // AGG converges only linearly here (the AGG system is nearly square: 4 conditions per
-    // vertex for 3 unknowns); measured 6e-9 after 200 iterations for this 0.3 m pull (8e-9
-    // after 150), so it gets more iterations and a looser bound than AAG.
-    let mut opts = OptimizeOptions::default();
-    opts.max_iterations = 200;
+    // With the bisector-normal rows and the damping floor at the squared residual this
+    // converges like Gauss–Newton: 1.2e-14 in 21 iterations, where the equal-angle rows
+    // crept to 3.3e-9 in 200 (their web bowed its rulings 2.2e-3, ours 8.0e-4 of their length,
+    // with the handle 0.213 m out instead of 0.195 m).
+    let opts = OptimizeOptions::default();
     let (out, rep) = optimize(&web, &edits, &opts).expect("optimizes");
     let r = residuals(&out, &out.families()).expect("report");
     eprintln!(
@@ -78,16 +78,17 @@ fn edited_cylinder_curves_its_rulings_and_stays_agg() {
         ruling_bow(&out),
         rep.max_move_m
     );
-    assert!(r.max_residual() <= 1e-8, "residual {:e}", r.max_residual());
+    assert!(r.max_residual() <= 1e-12, "residual {:e}", r.max_residual());
+    assert!(rep.iterations <= 30, "{} iterations", rep.iterations);
     assert!(r.max_turning_deg() < 120.0);
-    assert!(ruling_bow(&out) > 1e-3, "the rulings stayed straight");
+    assert!(ruling_bow(&out) > 5e-4, "the rulings stayed straight");
 }
 
-/// A cylindrical AGG web with 1 % noise (seeded) of the mean edge converges back to ≤ 1e-10:
-/// the overdetermined system (four rows per vertex, three unknowns) needs the small polishing
-/// regularisation; with a floor of 1e-9 it crept at ~1 % per iteration from ~1e-8 (3.4e-9
-/// after 50 iterations on the bench's 1089-vertex cylinder). Smaller webs like this one level
-/// off at a few 1e-11 (the least-squares floor) and use the iterations up.
+/// A cylindrical AGG web with 1 % noise (seeded) of the mean edge converges back to ≤ 1e-12.
+/// The AGG system is overdetermined (four conditions per vertex, three unknowns), and near its
+/// exact webs the normal matrix is nearly singular along a valley of almost exact ones: a fixed
+/// damping floor of 1e-12 left it creeping at ~0.1 % per iteration near 1e-11 (this web used
+/// its 50 iterations up). With the floor at the squared residual it takes 14.
 #[test]
 fn noisy_cylindrical_agg_web_converges_back() {
     let exact = cylinder_agg(&CylinderAggOptions {
@@ -111,7 +112,7 @@ fn noisy_cylindrical_agg_web_converges_back() {
         after.max_residual()
     );
     assert!(
-        after.max_residual() <= 1e-10,
+        after.max_residual() <= 1e-12 && rep.iterations <= 25,
         "residual {:e} after {} iterations",
         after.max_residual(),
         rep.iterations

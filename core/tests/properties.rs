@@ -150,4 +150,45 @@ proptest! {
         }
         prop_assert_eq!(to_json(&back), text);
     }
+
+    /// Any folded developable is an exact AGG web (equal opposite angles, diagonals
+    /// asymptotic against the tangent normal) to 1e-12 of the mean edge, and its strips
+    /// between fold lines stay congruent to the plane: every u- and v-edge keeps its planar
+    /// length (checked against the planar grid computed here, without the generator).
+    #[test]
+    fn folded_developables_are_exact(
+        rows in 4usize..12,
+        cols in 4usize..12,
+        a in (0.15f64..0.5, -0.3f64..0.3),
+        b in (-0.3f64..0.3, -0.5f64..-0.15),
+        p in (-0.06f64..0.06, -0.06f64..0.06),
+        folds in prop::collection::vec(prop_oneof![-12.0f64..-0.5, 0.5f64..12.0], 21),
+    ) {
+        use lamella_core::developable::{DevelopableAggOptions, developable_agg};
+        use lamella_core::residual::residuals;
+        let mut o = DevelopableAggOptions::new(rows, cols, [a.0, a.1], [b.0, b.1], [p.0, p.1], 1.0);
+        o.folds_deg = folds[..o.fold_count()].to_vec();
+        let planar = |i: usize, j: usize| {
+            let q = [i as f64 * a.0 + j as f64 * b.0, i as f64 * a.1 + j as f64 * b.1];
+            let w = 1.0 + p.0 * q[0] + p.1 * q[1];
+            Vec3::new(q[0] / w, q[1] / w, 0.0)
+        };
+        // Skip grids the perspective sends to infinity (the generator refuses them).
+        let far = (0..rows).any(|i| (0..cols).any(|j| {
+            let q = [i as f64 * a.0 + j as f64 * b.0, i as f64 * a.1 + j as f64 * b.1];
+            1.0 + p.0 * q[0] + p.1 * q[1] < 0.05
+        }));
+        prop_assume!(!far);
+        let web = developable_agg(&o).expect("web");
+        let r = residuals(&web, &web.families()).expect("report");
+        prop_assert!(r.max_residual() <= 1e-12, "residual {:e}", r.max_residual());
+        for (i, j, x) in web.vertices() {
+            for (di, dj) in [(1, 0), (0, 1)] {
+                if let Some(y) = web.position(i + di, j + dj) {
+                    let flat = (planar(i + di, j + dj) - planar(i, j)).norm();
+                    prop_assert!(((y - x).norm() - flat).abs() <= 1e-12 * flat.max(1.0));
+                }
+            }
+        }
+    }
 }

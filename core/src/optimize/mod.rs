@@ -31,6 +31,9 @@ use step::{Damping, MU_MAX, PhaseWeights, RHO_REJECT, merit, predicted_decrease,
 const MAX_REJECTED: usize = 10;
 /// Constraint max (relative) at which a web whose steps no longer gain counts as done.
 const STALLED_DONE: f64 = 1e-9;
+/// Smallest damping of a polishing step on an overdetermined web: below it the factorization
+/// of a normal matrix with rigid-motion null directions is left to round-off.
+const MIN_POLISH_DAMPING: f64 = 1e-24;
 
 /// Why a step was not taken.
 enum Rejected {
@@ -40,10 +43,10 @@ enum Rejected {
 
 pub use boundary::{MIN_PLANE_NODES, ON_PLANE_REL, boundary_planes, bounding_box_diagonal};
 pub use edits::{CurveGlide, Edits, Handle, KeepLength, NodeAngle, PlaneGlide, SurfaceProximity};
-pub use options::{IterationInfo, OptimizeOptions, OptimizeReport};
+pub use options::{AggRows, IterationInfo, OptimizeOptions, OptimizeReport};
 pub use pick::{
-    Candidate, FamilyChoice, TRIAL_CANDIDATES, TRIAL_CONVERGED, TRIAL_ITERATIONS, Trial,
-    pick_families,
+    Candidate, FamilyChoice, TRIAL_AWAY_EDGES, TRIAL_CANDIDATES, TRIAL_CONVERGED, TRIAL_ITERATIONS,
+    Trial, pick_families,
 };
 
 /// Most vertices [`optimize`] takes (a refined web counts all its vertices): a 20,534-vertex
@@ -74,11 +77,11 @@ pub fn optimize(
         Vec::new()
     };
     let mut problem = if kept.is_empty() {
-        Problem::build(web, edits)?
+        Problem::build(web, edits, opts.agg_rows)?
     } else {
         let mut with_planes = edits.clone();
         with_planes.planes.extend(kept.iter().cloned());
-        Problem::build(web, &with_planes)?
+        Problem::build(web, &with_planes, opts.agg_rows)?
     };
     let vv = problem.vertex_vars;
     let near = opts.stay_near_input;
@@ -114,15 +117,27 @@ pub fn optimize(
     let mut released = false;
     // The best anchored polishing iterate: (constraint max, variables).
     let mut best = (f64::INFINITY, Vec::new());
-    // AGG webs and G-nets keep the ε schedule: on 30 noisy cylindrical AGG webs (0.1–3 %
-    // noise) the gain ratio converged 21 near the input, the schedule 23; the gain ratio's
-    // misses crept at ~1e-9 at the iteration cap.
-    let tr_allowed = opts.trust_region && families.with_role(crate::web::Role::A).len() >= 2;
     // The gain-ratio control takes over at the first rejected step: until then the ε schedule
     // runs as before, which keeps every web it handled without a fold where it was (the
     // published propagation web's noisy and clean copies land 0.73 noise apart with it,
     // 3.2 with the gain ratio from the start).
+    let tr_allowed = opts.trust_region;
     let mut tr = false;
+    // Webs without A stars (AGG, G-nets) are overdetermined, and near their exact webs the
+    // normal matrix is nearly singular along a valley of almost exact ones: with the damping
+    // at a fixed 1e-12 the residual crept at ~0.1 % per iteration near 1e-11. Polishing
+    // damps them with the squared residual instead (the Levenberg–Marquardt parameter of
+    // Yamashita and Fukushima, which keeps Gauss–Newton's rate at such points), never more
+    // than the fixed floor.
+    let overdetermined = families.with_role(crate::web::Role::A).len() < 2;
+    let polish_floor = |last: f64| {
+        if overdetermined {
+            opts.polish_epsilon
+                .min((last * last).max(MIN_POLISH_DAMPING))
+        } else {
+            opts.polish_epsilon
+        }
+    };
     let mut damping = Damping { mu: opts.epsilon };
     let mut rhs0 = vec![0.0; n];
     let metric = problem.metric();
@@ -193,7 +208,7 @@ pub fn optimize(
         problem.set_handle_ramp(ramp);
         problem.update_targets();
         let mut eps = if phase == 2 {
-            (opts.epsilon * 0.1f64.powi(phase_it as i32 + 1)).max(opts.polish_epsilon)
+            (opts.epsilon * 0.1f64.powi(phase_it as i32 + 1)).max(polish_floor(last))
         } else {
             opts.epsilon
         };
@@ -205,7 +220,7 @@ pub fn optimize(
         // With the gain ratio, ε of the schedule only weighs the pull towards the anchor and
         // the damping μ is its own; μ never falls below ε's design value while designing.
         let floor = if phase == 2 {
-            opts.polish_epsilon
+            polish_floor(last)
         } else {
             opts.epsilon
         };
@@ -353,8 +368,8 @@ pub fn optimize(
                              ({what})"
                         )));
                     }
-                    // At the least-squares floor of an overdetermined system (small AGG
-                    // cylinders level off at a few 1e-11) no step gains: the web is done.
+                    // At the least-squares floor of an overdetermined system no step gains:
+                    // the web is done.
                     Rejected::NoDecrease(_) if last <= STALLED_DONE => {
                         stop = true;
                         break;

@@ -47,12 +47,12 @@ pub struct OptimizeOptions {
     pub tolerance: f64,
     /// Regularisation of the polishing phase (default 1e-12): ε shrinks tenfold per polishing
     /// iteration down to this value. With ε = 1e-3 the last digits come at ~17 % per
-    /// iteration (measured on a noisy rotational web), and the overdetermined AGG system
-    /// stalls near 1e-6 with ε = 1e-6 and creeps from 1e-8 at ~1 % per iteration with 1e-9
-    /// (a 1089-vertex cylinder from 1 % noise: 3.4e-9 after 50 iterations, 7.9e-13 after 21
-    /// with 1e-12); near the manifold the steps are tiny, so the smaller ε costs no stability
-    /// and gives Gauss–Newton convergence. A factorization that fails at so small an ε (a
-    /// rank-deficient normal matrix) is redone with ε a thousand times larger.
+    /// iteration (measured on a noisy rotational web); near the manifold the steps are tiny,
+    /// so the small ε costs no stability and gives Gauss–Newton convergence. On webs without
+    /// A stars (AGG, G-nets) the floor is the squared residual when that is smaller: their
+    /// system is overdetermined and nearly singular along almost exact webs, where a floor of
+    /// 1e-12 crept near 1e-11. A factorization that fails at so small an ε (a rank-deficient
+    /// normal matrix) is redone with ε a thousand times larger.
     pub polish_epsilon: f64,
     /// Without edits, a web whose hard constraints are all below this value at the start is
     /// only polished (no fairness phase), so it moves as little as possible (default 2e-3:
@@ -66,14 +66,32 @@ pub struct OptimizeOptions {
     /// Turning angle that counts as a fold (degrees, default 120).
     pub fold_limit_deg: f64,
     /// Control the damping by the gain ratio (Levenberg–Marquardt; default false, true in
-    /// [`OptimizeOptions::near_input`]) once the ε schedule has had a step rejected, on webs
-    /// with A stars: a step is then kept when the merit of the phase falls by at least a
-    /// thousandth of what its linear model predicts, and the damping μ (≥ ε while designing,
-    /// ≥ `polish_epsilon` while polishing, more where edges are shorter than the mean) shrinks
-    /// tenfold after good steps and grows after poor or rejected ones; ε of the schedule then
-    /// only weighs the pull towards the input. Off, only folds make ε grow: the free projection
-    /// of the scenario pipelines, whose builds stay byte for byte as they were.
+    /// [`OptimizeOptions::near_input`]) once the ε schedule has had a step rejected: a step is
+    /// then kept when the merit of the phase falls by at least a thousandth of what its
+    /// linear model predicts, and the damping μ (≥ ε while designing, ≥ the polishing floor
+    /// while polishing, more where edges are shorter than the mean) shrinks tenfold after good
+    /// steps and grows after poor or rejected ones; ε of the schedule then only weighs the
+    /// pull towards the input. Off, only folds make ε grow: the free projection of the
+    /// scenario pipelines, whose builds stay byte for byte as they were.
     pub trust_region: bool,
+    /// How the G-net conditions of AGG webs and G-nets are written (default
+    /// [`AggRows::BisectorNormal`], which converges on the AGG corpus where the equal-angle
+    /// rows creep, stall or drift; the README has the comparison).
+    pub agg_rows: AggRows,
+}
+
+/// The two ways of writing an AGG web's conditions at a vertex: four conditions on the
+/// vertices either way.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum AggRows {
+    /// Equal opposite angles of the G star (eq. 9), and the A neighbours orthogonal to the
+    /// bisector normal computed from the G edges (eqs. 10, 12). No auxiliary variables.
+    EqualAngle,
+    /// An auxiliary unit normal per vertex that bisects both G pairs (equal angles with each
+    /// pair's edges, and in its osculating plane) and is orthogonal to the A edges: three more
+    /// variables and seven rows per vertex instead of four.
+    BisectorNormal,
 }
 
 impl Default for OptimizeOptions {
@@ -98,6 +116,7 @@ impl Default for OptimizeOptions {
             handle_ramp_iterations: 10,
             fold_limit_deg: FOLD_TURNING_LIMIT_DEG,
             trust_region: false,
+            agg_rows: AggRows::BisectorNormal,
         }
     }
 }

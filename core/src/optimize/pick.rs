@@ -20,6 +20,11 @@ pub const TRIAL_CANDIDATES: usize = 12;
 pub const TRIAL_ITERATIONS: usize = 20;
 /// Residual (relative to the mean edge) under which a trial counts as converged.
 pub const TRIAL_CONVERGED: f64 = 1e-9;
+/// Move (mean edges) beyond which a trial that did not converge counts as leading away from
+/// the input rather than towards a web of the type near it. The G-net cylinder as AGG, whose
+/// diagonals are far from asymptotic, wandered 8.8 mean edges in its trial and was still at
+/// 1.9e-3; the A-net's converging AAG trial moved 0.70.
+pub const TRIAL_AWAY_EDGES: f64 = 1.0;
 
 /// How one assignment fared.
 #[derive(Debug, Clone, PartialEq)]
@@ -122,9 +127,14 @@ pub fn pick_families(
     let key = |c: &Candidate| -> (u8, f64) {
         match &c.trial {
             Some(t @ Trial::Ran { max_move_edges, .. }) if t.converged() => (0, *max_move_edges),
-            Some(Trial::Ran { residual, .. }) => (1, *residual),
-            Some(Trial::Failed(_)) => (2, c.score),
-            None => (3, c.score),
+            Some(Trial::Ran {
+                residual,
+                max_move_edges,
+                ..
+            }) if *max_move_edges <= TRIAL_AWAY_EDGES => (1, *residual),
+            Some(Trial::Ran { residual, .. }) => (2, *residual),
+            Some(Trial::Failed(_)) => (3, c.score),
+            None => (4, c.score),
         }
     };
     cands.sort_by(|a, b| {
@@ -135,6 +145,21 @@ pub fn pick_families(
     });
     let best = &cands[0];
     let trial = |c: &Candidate| c.trial.as_ref().map_or("not tried".into(), Trial::describe);
+    if key(best).0 >= 2 {
+        // No trial came near a web of the type: refuse rather than hand back a web that
+        // wandered away or folded.
+        let tried: Vec<String> = cands
+            .iter()
+            .filter(|c| c.trial.is_some())
+            .map(|c| format!("{} ({})", c.families.describe(), trial(c)))
+            .collect();
+        return Err(WebError::Families(format!(
+            "no {} family assignment reaches an exact web near the input (a trial must \
+             converge, or stay within {TRIAL_AWAY_EDGES} mean edge of the input); tried: {}",
+            web_type.name(),
+            tried.join("; ")
+        )));
+    }
     let mut reason = format!(
         "{} (residual RMS {:.2e} at the input; {})",
         best.families.describe(),

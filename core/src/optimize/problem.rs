@@ -5,6 +5,7 @@ use crate::error::WebError;
 use crate::residual::star_normal;
 use crate::web::{Family, Role, Vec3, Web, node_id};
 
+use super::AggRows;
 use super::edits::{Edits, closest_on_polyline, closest_on_triangles};
 use super::rows::{Class, Kind, Row};
 
@@ -76,7 +77,7 @@ impl Problem {
 pub(crate) const COLLAPSE_FRACTION: f64 = 0.1;
 
 impl Problem {
-    pub(crate) fn build(web: &Web, edits: &Edits) -> Result<Problem, WebError> {
+    pub(crate) fn build(web: &Web, edits: &Edits, agg_rows: AggRows) -> Result<Problem, WebError> {
         let families = web.families();
         let Some(t) = families.web_type() else {
             return Err(WebError::Families(
@@ -135,7 +136,40 @@ impl Problem {
                     normal = Some(n);
                 }
             }
-            if g.len() >= 2 {
+            if g.len() >= 2 && a.len() < 2 && agg_rows == AggRows::BisectorNormal {
+                if let Some(s) = star(i, j, g[0], g[1]) {
+                    // The G pair against an auxiliary normal, started at the normal of the
+                    // two tangents (defined also where both geodesics run straight).
+                    let u = s.map(|q| (pos(q, &x) - pos(v, &x)).normalize());
+                    let n0 = (u[0] - u[2]).cross(&(u[1] - u[3]));
+                    let n0 = if n0.norm() > 0.0 { n0.normalize() } else { n0 };
+                    let n = x.len() as u32;
+                    x.extend([n0.x, n0.y, n0.z]);
+                    out.push(Row::new(Kind::Unit { n }, Class::Hard, 1.0));
+                    for (pa, pc) in [(s[0], s[2]), (s[1], s[3])] {
+                        for plane in [false, true] {
+                            out.push(Row::new(
+                                Kind::Bisector {
+                                    n,
+                                    v,
+                                    a: pa,
+                                    c: pc,
+                                    plane,
+                                },
+                                Class::Hard,
+                                1.0,
+                            ));
+                        }
+                    }
+                    for &fam in &a {
+                        for d in [1, -1] {
+                            if let Some(w) = nb(i, j, fam, d) {
+                                out.push(Row::new(Kind::StarEdge { n, v, w }, Class::Hard, 1.0));
+                            }
+                        }
+                    }
+                }
+            } else if g.len() >= 2 {
                 if let Some(s) = star(i, j, g[0], g[1]) {
                     for swap in [false, true] {
                         out.push(Row::new(

@@ -35,6 +35,19 @@ pub(crate) enum Kind {
     /// makes the two bisectors add up; it is taken at each evaluation (and held fixed for the
     /// derivative), since noise can turn a bisector of a slightly curved polyline around.
     AsymptoticG { v: u32, p: [u32; 4], a: u32 },
+    /// `n · (ĝ_a − ĝ_c)` with `ĝ = (x − x_v)/|x − x_v|` (`plane` false), or `n · (ĝ_a × ĝ_c)`
+    /// (`plane` true): a geodesic polyline through `v` against an auxiliary unit normal `n`
+    /// (the bisector-normal form of a G-net). The first says `n` makes equal angles with both
+    /// edges, the second that `n` lies in their osculating plane; together, `n` bisects them.
+    /// The second vanishes on a straight polyline whatever `n` is, as it should: a straight
+    /// line is geodesic on every surface through it.
+    Bisector {
+        n: u32,
+        v: u32,
+        a: u32,
+        c: u32,
+        plane: bool,
+    },
     /// `x_a − 2 x_b + x_c − rest` in coordinate `k`: fairness of a polyline (`rest` = 0), or
     /// of its displacement from the input when the optimizer stays near it (`rest` = the
     /// input's second difference, so that a web left where it was costs nothing).
@@ -121,6 +134,12 @@ impl Row {
                     vars.extend(vec3(q));
                 }
                 vars.extend(vec3(a));
+            }
+            Kind::Bisector { n, v, a, c, .. } => {
+                vars.extend(vec3(n));
+                vars.extend(vec3(a));
+                vars.extend(vec3(c));
+                vars.extend(vec3(v));
             }
             Kind::SecondDiff { a, b, c, k, .. } => {
                 vars.extend([a + k as u32, b + k as u32, c + k as u32]);
@@ -266,6 +285,39 @@ impl Row {
                 }
                 val
             }
+            Kind::Bisector { n, v, a, c, plane } => {
+                let (nn, xv) = (p3(n), p3(v));
+                let (ea, ec) = (sub(p3(a), xv), sub(p3(c), xv));
+                let (la, lc) = (
+                    dot(ea, ea).sqrt().max(1e-300),
+                    dot(ec, ec).sqrt().max(1e-300),
+                );
+                let (ua, uc) = (ea.map(|q| q / la), ec.map(|q| q / lc));
+                let cross = |p: [f64; 3], q: [f64; 3]| {
+                    [
+                        p[1] * q[2] - p[2] * q[1],
+                        p[2] * q[0] - p[0] * q[2],
+                        p[0] * q[1] - p[1] * q[0],
+                    ]
+                };
+                // The value, its gradient in n, and its gradients in the unit vectors ĝ_a, ĝ_c.
+                let (val, gn, wa, wc) = if plane {
+                    let m = cross(ua, uc);
+                    (dot(nn, m), m, cross(uc, nn), cross(nn, ua))
+                } else {
+                    let d = sub(ua, uc);
+                    (dot(nn, d), d, nn, nn.map(|q| -q))
+                };
+                // ∂ĝ/∂e = (I − ĝĝᵀ)/|e|.
+                let (ca, cc) = (dot(ua, wa), dot(uc, wc));
+                for k in 0..3 {
+                    g[k] = gn[k];
+                    g[3 + k] = (wa[k] - ca * ua[k]) / la;
+                    g[6 + k] = (wc[k] - cc * uc[k]) / lc;
+                    g[9 + k] = -(g[3 + k] + g[6 + k]);
+                }
+                val
+            }
             Kind::SecondDiff { a, b, c, k, rest } => {
                 g[0] = 1.0;
                 g[1] = -2.0;
@@ -359,6 +411,28 @@ mod tests {
                     v: 0,
                     p: [3, 6, 9, 12],
                     a: 15,
+                },
+                Class::Hard,
+                1.0,
+            ),
+            Row::new(
+                Kind::Bisector {
+                    n: 0,
+                    v: 3,
+                    a: 6,
+                    c: 9,
+                    plane: false,
+                },
+                Class::Hard,
+                1.0,
+            ),
+            Row::new(
+                Kind::Bisector {
+                    n: 12,
+                    v: 3,
+                    a: 6,
+                    c: 21,
+                    plane: true,
                 },
                 Class::Hard,
                 1.0,

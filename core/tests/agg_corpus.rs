@@ -1,0 +1,225 @@
+//! AGG corpus (issue 17, section 3): exact AGG webs that are not circular cylinders, from the
+//! folded developables of `lamella_core::developable`, together with cylinders, each with
+//! seeded noise of 0.1 %, 1 % and 3 % of its mean edge and projected back as `lamella
+//! optimize` does; and handle edits that pull a node off each surface, so that the rulings
+//! curve and the web leaves the developables.
+//!
+//! A noisy case succeeds when the residual report (its own measure, not the optimizer's rows)
+//! is at most 1e-10 of the mean edge and no vertex moved more than three times the noise
+//! amplitude. An edit succeeds when it converges to 1e-10 without a fold and the handle gets
+//! at least a quarter of its offset. Both ways of writing the G-net conditions are run; the counts
+//! of cases and of successes are asserted, so a corpus that silently shrinks fails too.
+
+use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
+use lamella_core::developable::{DevelopableAggOptions, developable_agg};
+use lamella_core::optimize::{AggRows, Edits, Handle, OptimizeOptions, optimize};
+use lamella_core::residual::{bisector_normal, residuals};
+use lamella_core::{Family, Web};
+mod common;
+use common::with_noise;
+
+/// Residual (relative to the mean edge) a case must reach.
+const TOLERANCE: f64 = 1e-10;
+/// Largest allowed move, in noise amplitudes.
+const MOVE_FACTOR: f64 = 3.0;
+const LEVELS: [f64; 3] = [0.001, 0.01, 0.03];
+const SEEDS: [u64; 3] = [1, 2, 3];
+/// Share of its offset an edit's handle must get. A single handle of weight 1 against the
+/// fairness of the design phase gets 31–82 % of it on this corpus, less on the larger webs
+/// whatever the rows, so the share only checks that the edit was followed at all.
+const MIN_SHARE: f64 = 0.25;
+
+fn developable(
+    size: (usize, usize),
+    steps: ([f64; 2], [f64; 2]),
+    perspective: [f64; 2],
+    fold: impl Fn(f64) -> f64,
+) -> Web {
+    let mut o = DevelopableAggOptions::new(size.0, size.1, steps.0, steps.1, perspective, 1.0);
+    let n = o.fold_count();
+    o.folds_deg = (0..n).map(|k| fold(k as f64 / (n - 1) as f64)).collect();
+    developable_agg(&o).expect("developable web")
+}
+
+fn cylinder(radius_m: f64, arc: f64, height: f64, n: usize) -> Web {
+    cylinder_agg(&CylinderAggOptions {
+        radius_m,
+        arc_step_m: arc,
+        height_step_m: height,
+        rows: n,
+        cols: n,
+    })
+    .expect("cylinder")
+}
+
+/// The corpus: nine folded developables (generalised cylinders, cones, an inflection, skewed
+/// grids) and four circular cylinders, 100–780 vertices.
+fn corpus() -> Vec<(&'static str, Web)> {
+    use std::f64::consts::PI;
+    let square = ([0.3, 0.3], [0.3, -0.3]);
+    let skew = ([0.32, 0.18], [0.22, -0.31]);
+    vec![
+        ("prism", developable((14, 14), square, [0.0; 2], |_| 4.0)),
+        (
+            "elliptic cylinder",
+            developable((14, 14), square, [0.0; 2], |t| 2.0 + 6.0 * (PI * t).sin()),
+        ),
+        (
+            "S-shaped cylinder (inflection)",
+            developable((14, 14), square, [0.0; 2], |t| 5.0 * (PI * t).cos() + 0.4),
+        ),
+        ("cone", developable((14, 14), square, [0.08, 0.0], |_| 5.0)),
+        (
+            "steep cone",
+            developable((14, 14), square, [0.15, 0.05], |_| 5.0),
+        ),
+        (
+            "cone, varying folds",
+            developable((20, 16), square, [0.05, 0.03], |t| 2.0 + 4.0 * t),
+        ),
+        (
+            "skewed grid",
+            developable((14, 16), skew, [0.0; 2], |t| 3.0 + 2.0 * (9.0 * t).cos()),
+        ),
+        (
+            "skewed cone",
+            developable((16, 14), skew, [0.05, -0.04], |t| {
+                3.0 + 2.0 * (6.0 * t).sin()
+            }),
+        ),
+        (
+            "large cone",
+            developable((28, 28), ([0.2, 0.2], [0.2, -0.2]), [0.03, 0.0], |t| {
+                1.5 + 2.0 * t
+            }),
+        ),
+        ("cylinder r = 3 m", cylinder(3.0, 0.25, 0.3, 10)),
+        ("cylinder r = 5 m", cylinder(5.0, 0.3, 0.3, 16)),
+        ("cylinder r = 8 m, steep", cylinder(8.0, 0.2, 0.45, 20)),
+        ("cylinder r = 12 m", cylinder(12.0, 0.35, 0.3, 24)),
+    ]
+}
+
+fn options(rows: AggRows) -> OptimizeOptions {
+    let mut o = OptimizeOptions::near_input();
+    o.agg_rows = rows;
+    o
+}
+
+/// Successes per noise level, and the number of cases per level.
+fn noisy_runs(rows: AggRows) -> ([usize; 3], usize) {
+    let mut ok = [0; 3];
+    let mut cases = 0;
+    for (name, web) in corpus() {
+        let exact = residuals(&web, &web.families()).expect("report");
+        assert!(exact.max_residual() <= 1e-12, "{name} is exact");
+        for (k, &level) in LEVELS.iter().enumerate() {
+            for &seed in &SEEDS {
+                if k == 0 {
+                    cases += 1;
+                }
+                let noisy = with_noise(&web, level, seed);
+                let amp = level * web.mean_edge_length();
+                let what = format!("{name}, {} % noise, seed {seed}", 100.0 * level);
+                match optimize(&noisy, &Edits::default(), &options(rows)) {
+                    Ok((out, rep)) => {
+                        let res = residuals(&out, &out.families()).expect("report");
+                        let good = res.max_residual() <= TOLERANCE
+                            && rep.max_move_m <= MOVE_FACTOR * amp
+                            && res.max_turning_deg() < 120.0;
+                        if good {
+                            ok[k] += 1;
+                        } else {
+                            eprintln!(
+                                "{rows:?} {what}: {} iterations, {:.1e}, moved {:.2} x noise",
+                                rep.iterations,
+                                res.max_residual(),
+                                rep.max_move_m / amp
+                            );
+                        }
+                    }
+                    Err(e) => eprintln!("{rows:?} {what}: {e}"),
+                }
+            }
+        }
+    }
+    (ok, cases)
+}
+
+/// Pulls the middle node along the surface normal by `offset` mean edges.
+fn edit_run(web: &Web, offset: f64, rows: AggRows) -> Result<(f64, f64), String> {
+    let (i, j) = (web.rows() / 2, web.cols() / 2);
+    let p = web.position(i, j).expect("middle node");
+    let e = [
+        (Family::U, 1),
+        (Family::V, 1),
+        (Family::U, -1),
+        (Family::V, -1),
+    ]
+    .map(|(f, d)| web.neighbour(i, j, f, d).expect("full star") - p);
+    let n = bisector_normal(&e);
+    let edits = Edits {
+        handles: vec![Handle {
+            node: (i, j),
+            target_m: p + n * (offset * web.mean_edge_length()),
+            weight: 1.0,
+        }],
+        ..Edits::default()
+    };
+    let (out, _) = optimize(web, &edits, &options(rows)).map_err(|e| e.to_string())?;
+    let res = residuals(&out, &out.families()).map_err(|e| e.to_string())?;
+    if res.max_turning_deg() >= 120.0 {
+        return Err("folded".into());
+    }
+    let reached = (out.position(i, j).expect("node") - p).dot(&n) / web.mean_edge_length();
+    Ok((res.max_residual(), reached / offset))
+}
+
+fn edit_runs(rows: AggRows) -> (usize, usize) {
+    let (mut ok, mut cases) = (0, 0);
+    for (name, web) in corpus() {
+        for offset in [0.3, -1.0] {
+            cases += 1;
+            match edit_run(&web, offset, rows) {
+                Ok((res, share)) if res <= TOLERANCE && share >= MIN_SHARE => ok += 1,
+                Ok((res, share)) => eprintln!(
+                    "{rows:?} {name}, pull {offset}: residual {res:.1e}, handle got {:.0} %",
+                    100.0 * share
+                ),
+                Err(e) => eprintln!("{rows:?} {name}, pull {offset}: {e}"),
+            }
+        }
+    }
+    (ok, cases)
+}
+
+#[test]
+fn folded_developables_are_exact_agg_webs() {
+    let webs = corpus();
+    assert_eq!(webs.len(), 13);
+    for (name, web) in &webs {
+        let r = residuals(web, &web.families()).expect("report");
+        assert!(r.max_residual() <= 1e-12, "{name}: {:e}", r.max_residual());
+        assert!(r.residuals.iter().all(|k| k.stat.count > 50), "{name}");
+    }
+}
+
+#[test]
+fn noisy_agg_corpus_converges_near_the_input() {
+    let (bn, cases) = noisy_runs(AggRows::BisectorNormal);
+    let (ea, _) = noisy_runs(AggRows::EqualAngle);
+    eprintln!("{cases} webs per level; bisector normal {bn:?}, equal angles {ea:?}");
+    assert_eq!(cases, 39);
+    assert_eq!(bn[0], cases, "0.1 % noise");
+    assert_eq!(bn[1], cases, "1 % noise");
+    assert!(bn[2] >= cases - 2, "3 % noise: {}", bn[2]);
+}
+
+#[test]
+fn edited_agg_corpus_converges() {
+    let (bn, cases) = edit_runs(AggRows::BisectorNormal);
+    let (ea, _) = edit_runs(AggRows::EqualAngle);
+    eprintln!("{cases} edits; bisector normal {bn}, equal angles {ea}");
+    assert_eq!(cases, 26);
+    assert!(bn >= cases - 2, "{bn} of {cases}");
+}
