@@ -207,7 +207,7 @@ mod tests {
 
     #[test]
     fn bad_input_is_refused_naming_what() {
-        let msg = |o: &DevelopableAggOptions| developable_agg(o).unwrap_err().to_string();
+        let msg = |o: &DevelopableAggOptions| developable_agg(o).expect_err("refused").to_string();
         let mut o = base();
         o.folds_deg.pop();
         assert!(msg(&o).contains("7 fold angles given"), "{}", msg(&o));
@@ -236,7 +236,10 @@ mod tests {
         assert!(z(0, 0).abs() < 1e-15 && z(1, 0).abs() < 1e-15 && z(0, 1).abs() < 1e-15);
         // Diagonal 2 is lifted by the +10° fold at diagonal 1; diagonal 3, past the −10° fold
         // at diagonal 2, lies at the same height: that strip is level again.
-        assert!(z(2, 0).abs() > 1e-3, "the sheet was lifted by the first fold");
+        assert!(
+            z(2, 0).abs() > 1e-3,
+            "the sheet was lifted by the first fold"
+        );
         for (i, j) in [(1, 1), (0, 2), (2, 1), (1, 2)] {
             assert!((z(i, j) - z(2, 0)).abs() < 1e-12, "({i}, {j})");
         }

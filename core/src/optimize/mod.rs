@@ -9,6 +9,7 @@
 
 mod boundary;
 mod edits;
+mod guard;
 mod normal;
 mod options;
 mod pick;
