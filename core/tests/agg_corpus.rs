@@ -12,9 +12,9 @@
 
 use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
 use lamella_core::developable::{DevelopableAggOptions, developable_agg};
-use lamella_core::optimize::{AggRows, Edits, Handle, OptimizeOptions, optimize};
+use lamella_core::optimize::{AggRows, Edits, Handle, OptimizeOptions, optimize, pick_families};
 use lamella_core::residual::{bisector_normal, residuals};
-use lamella_core::{Family, Web};
+use lamella_core::{Families, Family, Role, Vec3, Web, WebType};
 mod common;
 use common::with_noise;
 
@@ -222,4 +222,88 @@ fn edited_agg_corpus_converges() {
     eprintln!("{cases} edits; bisector normal {bn}, equal angles {ea}");
     assert_eq!(cases, 26);
     assert!(bn >= cases - 2, "{bn} of {cases}");
+}
+
+/// A web of the corpus with a smooth bump of `amp` mean edges along z, projected to an exact
+/// G-net (u and v geodesic): its diagonals are then no longer asymptotic.
+fn bumped_g_net(web: &Web, amp: f64) -> Result<Web, String> {
+    let (ci, cj) = (web.rows() as f64 / 2.0, web.cols() as f64 / 2.0);
+    let l = web.mean_edge_length();
+    let moved: Vec<Vec3> = web
+        .vertices()
+        .map(|(i, j, p)| {
+            let r2 =
+                ((i as f64 - ci).powi(2) + (j as f64 - cj).powi(2)) / (0.1 * (ci * ci + cj * cj));
+            p + Vec3::new(0.0, 0.0, amp * l * (-r2).exp())
+        })
+        .collect();
+    let g = Families::from_pairs(&[(Family::U, Role::G), (Family::V, Role::G)]);
+    let bumped = web
+        .with_vertex_positions(&moved)
+        .map_err(|e| e.to_string())?
+        .with_families(g);
+    let (gnet, _) = optimize(&bumped, &Edits::default(), &OptimizeOptions::near_input())
+        .map_err(|e| e.to_string())?;
+    let res = residuals(&gnet, &gnet.families()).map_err(|e| e.to_string())?;
+    if res.max_residual() > TOLERANCE {
+        return Err(format!(
+            "G-net projection reached {:.1e}",
+            res.max_residual()
+        ));
+    }
+    Ok(gnet)
+}
+
+/// The paper's "less safe" start (§3.3): a G-net whose diagonals are to become asymptotic.
+/// `optimize --type AGG` picks the families and projects; a success converges to 1e-10
+/// without a fold, no vertex moving more than one mean edge from the G-net.
+#[test]
+fn bumped_g_nets_optimize_to_agg() {
+    let (mut ok, mut cases, mut far_before, mut kept) = (0, 0, 0, 0);
+    for (name, web) in corpus() {
+        for amp in [0.3, 1.0] {
+            cases += 1;
+            let gnet = bumped_g_net(&web, amp).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let before = residuals(&gnet, &web.families())
+                .expect("report")
+                .max_residual();
+            if before > 1e-3 {
+                far_before += 1;
+            }
+            let opts = OptimizeOptions::near_input();
+            let outcome = pick_families(&gnet, WebType::Agg, &opts)
+                .map_err(|e| e.to_string())
+                .and_then(|c| {
+                    let w = gnet.clone().with_families(c.families);
+                    let (out, rep) =
+                        optimize(&w, &Edits::default(), &opts).map_err(|e| e.to_string())?;
+                    let res = residuals(&out, &out.families()).map_err(|e| e.to_string())?;
+                    Ok((c.families.describe(), res, rep.max_move_m / rep.mean_edge_m))
+                });
+            if let Ok((f, _, _)) = &outcome {
+                if f.contains("u=G v=G") {
+                    kept += 1;
+                }
+            }
+            match outcome {
+                Ok((_, res, moved))
+                    if res.max_residual() <= TOLERANCE
+                        && moved <= 1.0
+                        && res.max_turning_deg() < 120.0 =>
+                {
+                    ok += 1
+                }
+                Ok((f, res, moved)) => eprintln!(
+                    "{name}, bump {amp}: {f} reached {:.1e}, moved {moved:.2} mean edges",
+                    res.max_residual()
+                ),
+                Err(e) => eprintln!("{name}, bump {amp}: {e}"),
+            }
+        }
+    }
+    eprintln!("{ok} of {cases} bumped G-nets became AGG webs; {kept} kept u = G, v = G");
+    assert_eq!(cases, 26);
+    // The bumps did take the webs away from AGG (residual as AGG of the original families).
+    assert_eq!(far_before, cases);
+    assert!(ok >= 12, "{ok} of {cases}");
 }

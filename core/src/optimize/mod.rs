@@ -32,6 +32,10 @@ use step::{Damping, MU_MAX, PhaseWeights, RHO_REJECT, merit, predicted_decrease,
 const MAX_REJECTED: usize = 10;
 /// Constraint max (relative) at which a web whose steps no longer gain counts as done.
 const STALLED_DONE: f64 = 1e-9;
+/// Iterations without a new best after which the polishing of an overdetermined web stops,
+/// once its best is at most [`FLOOR_DONE`] (relative).
+const FLOOR_ITERATIONS: usize = 8;
+const FLOOR_DONE: f64 = 1e-10;
 /// Smallest damping of a polishing step on an overdetermined web: below it the factorization
 /// of a normal matrix with rigid-motion null directions is left to round-off.
 const MIN_POLISH_DAMPING: f64 = 1e-24;
@@ -139,6 +143,10 @@ pub fn optimize(
             opts.polish_epsilon
         }
     };
+    // The best free polishing iterate of an overdetermined web: (constraint max, variables,
+    // iteration). Near its least-squares floor the residual swings (2e-12, 1e-11, ... and
+    // 1e-9 at the last iteration of a bumped prism), so the best one is returned.
+    let mut polished = (f64::INFINITY, Vec::new(), 0usize);
     let mut damping = Damping { mu: opts.epsilon };
     let mut rhs0 = vec![0.0; n];
     let metric = problem.metric();
@@ -390,6 +398,13 @@ pub fn optimize(
         prev = last;
         last = problem.constraint_max();
         phase_it += 1;
+        if overdetermined && phase == 2 && released {
+            if last < polished.0 {
+                polished = (last, problem.x.clone(), it);
+            } else if it >= polished.2 + FLOOR_ITERATIONS && polished.0 <= FLOOR_DONE {
+                stop = true;
+            }
+        }
         history.push(IterationInfo {
             constraint_max: last,
             seconds: t0.elapsed().as_secs_f64(),
@@ -401,6 +416,9 @@ pub fn optimize(
         if stop {
             break;
         }
+    }
+    if polished.0 < last {
+        problem.x = polished.1;
     }
     let out = problem.web_from_x(web)?;
     let fin = residuals(&out, &families)?;

@@ -126,15 +126,20 @@ pub fn pick_families(
     // untried candidates last, by score.
     let key = |c: &Candidate| -> (u8, f64) {
         match &c.trial {
-            Some(t @ Trial::Ran { max_move_edges, .. }) if t.converged() => (0, *max_move_edges),
+            Some(t @ Trial::Ran { max_move_edges, .. })
+                if t.converged() && *max_move_edges <= TRIAL_AWAY_EDGES =>
+            {
+                (0, *max_move_edges)
+            }
             Some(Trial::Ran {
                 residual,
                 max_move_edges,
                 ..
             }) if *max_move_edges <= TRIAL_AWAY_EDGES => (1, *residual),
-            Some(Trial::Ran { residual, .. }) => (2, *residual),
-            Some(Trial::Failed(_)) => (3, c.score),
-            None => (4, c.score),
+            Some(t @ Trial::Ran { max_move_edges, .. }) if t.converged() => (2, *max_move_edges),
+            Some(Trial::Ran { residual, .. }) => (3, *residual),
+            Some(Trial::Failed(_)) => (4, c.score),
+            None => (5, c.score),
         }
     };
     cands.sort_by(|a, b| {
@@ -145,7 +150,7 @@ pub fn pick_families(
     });
     let best = &cands[0];
     let trial = |c: &Candidate| c.trial.as_ref().map_or("not tried".into(), Trial::describe);
-    if key(best).0 >= 2 {
+    if key(best).0 >= 3 {
         // No trial came near a web of the type: refuse rather than hand back a web that
         // wandered away or folded.
         let tried: Vec<String> = cands
