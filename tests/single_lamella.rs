@@ -1,5 +1,6 @@
 //! The single-lamella construction system (issue 15): standing A slats interlocked by half-lap
-//! slots, lying G slats on welded saddles. An AGG web (the cylinder generator's), an AAG web
+//! slots, lying G slats on welded saddles. AGG webs (the cylinder generator's, and a noisy cone
+//! that `lamella optimize` makes exact), an AAG web
 //! (the roof's) and an AGAG web (a saddle optimized by `lamella optimize`) become packages
 //! whose fasteners follow from their lamellas alone.
 
@@ -11,6 +12,7 @@ use common::outputs::{check_cut_files, check_documents, check_gltf, check_step};
 use common::saddles::audit;
 use common::{code, lamella, stderr};
 use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
+use lamella_core::developable::{DevelopableAggOptions, developable_agg};
 use lamella_core::webjson::to_json;
 
 const ROWS: usize = 8;
@@ -75,6 +77,18 @@ fn agag_web(dir: &Path) -> PathBuf {
     web
 }
 
+/// Saddles and G–G bolts an AGG web of `rows × cols` nodes gets, from its grid alone: the
+/// rulings are the lines i + j = k; those of fewer than three nodes make no lamella, so their
+/// nodes have two G slats and no A slat (a bolt through both); every other node a saddle.
+fn agg_counts(rows: usize, cols: usize) -> (usize, usize) {
+    let ruling_len = |k: usize| (0..rows).filter(|&i| k >= i && k - i < cols).count();
+    let bare: usize = (0..rows + cols - 1)
+        .filter(|&k| ruling_len(k) < 3)
+        .map(ruling_len)
+        .sum();
+    (rows * cols - bare, bare)
+}
+
 fn build(web: &Path, out: &Path, only: Option<&str>) {
     let mut args = vec![
         "build",
@@ -104,16 +118,10 @@ fn an_agg_web_gets_a_saddle_wherever_its_asymptotic_and_geodesic_slats_meet() {
     let out = dir.path().join("o");
     build(&web, &out, Some("json,csv"));
     let a = audit(&out);
-    // From the grid: the rulings are the lines i + j = k; those of fewer than three nodes
-    // (k = 0, 1 and their mirror images) make no lamella, so their 6 nodes have two G slats
-    // and no A slat: a bolt through both. Every other node carries a saddle.
-    let ruling_len = |k: usize| (0..ROWS).filter(|&i| k >= i && k - i < ROWS).count();
-    let bare: usize = (0..2 * ROWS - 1)
-        .filter(|&k| ruling_len(k) < 3)
-        .map(ruling_len)
-        .sum();
+    // k = 0, 1 and their mirror images: 6 nodes without an A slat.
+    let (saddles, bare) = agg_counts(ROWS, ROWS);
     assert_eq!(bare, 6);
-    assert_eq!(a.saddles, ROWS * ROWS - bare, "saddles");
+    assert_eq!(a.saddles, saddles, "saddles");
     assert_eq!(a.g_g_bolts, bare, "G–G bolts");
     assert!(a.holes > 0);
     // One A family: no half-lap slots, and every saddle is a plain one.
@@ -260,4 +268,60 @@ fn the_agg_package_passes_the_readers() {
     assert!(common::title::check_title_blocks(&out, "A", "not dated", "preliminary") > 3);
     check_gltf(&out, "W");
     check_step(&out);
+}
+
+/// An AGG web that is not a cylinder, as a user would bring one: a cone folded from a planar
+/// web of lines (12 × 9 nodes, 0.35 m steps), its vertices moved by up to 1 % of the mean
+/// edge as a 6-digit export would, then `lamella optimize` (near the input) and the
+/// single-lamella build. The optimized web is exact, stays within the noise, and every node
+/// gets the fastener its lamellas call for.
+#[test]
+#[ignore = "needs the validators (ezdxf, shapely) that scripts/test.sh installs"]
+fn a_noisy_agg_cone_is_optimized_and_built() {
+    let (rows, cols) = (12, 9);
+    let mut o =
+        DevelopableAggOptions::new(rows, cols, [0.35, 0.35], [0.35, -0.35], [0.06, 0.02], 1.0);
+    o.folds_deg = (0..o.fold_count()).map(|k| 3.0 + 0.25 * k as f64).collect();
+    let exact = developable_agg(&o).expect("cone");
+    let amp = 0.01 * exact.mean_edge_length();
+    let moved: Vec<lamella_core::Vec3> = exact
+        .vertices()
+        .map(|(i, j, p)| {
+            let s = |k: usize| (((i * 31 + j * 17 + k * 7) % 13) as f64 / 6.0 - 1.0) * amp / 1.8;
+            p + lamella_core::Vec3::new(s(0), s(1), s(2))
+        })
+        .collect();
+    let noisy = exact.with_vertex_positions(&moved).expect("noisy");
+    let dir = tempfile::tempdir().expect("tmp");
+    let src = dir.path().join("cone.json");
+    std::fs::write(&src, to_json(&noisy)).expect("write");
+    let web = dir.path().join("cone-opt.json");
+    let opt = lamella(&[
+        "optimize",
+        src.to_str().expect("utf8"),
+        "--max-residual",
+        "1e-10",
+        "--max-move",
+        "0.03",
+        "-o",
+        web.to_str().expect("utf8"),
+    ]);
+    assert_eq!(code(&opt), 0, "{}", stderr(&opt));
+    let back = lamella_core::webjson::from_json(&std::fs::read_to_string(&web).expect("read"))
+        .expect("web.json");
+    let worst = exact
+        .vertices()
+        .map(|(i, j, p)| (back.position(i, j).expect("vertex") - p).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= 2.0 * amp,
+        "moved {worst} m from the exact cone (noise {amp} m)"
+    );
+    let out = dir.path().join("o");
+    build(&web, &out, Some("json,csv,dxf"));
+    let a = audit(&out);
+    let (saddles, bare) = agg_counts(rows, cols);
+    assert_eq!(a.saddles, saddles, "saddles");
+    assert_eq!(a.g_g_bolts, bare, "G–G bolts");
+    check_cut_files(&out, 10.0);
 }
