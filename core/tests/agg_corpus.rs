@@ -6,7 +6,9 @@
 //!
 //! A noisy case succeeds when the residual report (its own measure, not the optimizer's rows)
 //! is at most 1e-10 of the mean edge and no vertex moved more than three times the noise
-//! amplitude. An edit succeeds when it converges to 1e-10 without a fold and the handle gets
+//! amplitude; its output is then also measured in the paper's own form (eqs. 9, 10, 12),
+//! computed here from the vertices. An edit succeeds when it converges to 1e-10 without a fold
+//! and the handle gets
 //! at least a quarter of its offset. Both ways of writing the G-net conditions are run; the counts
 //! of cases and of successes are asserted, so a corpus that silently shrinks fails too.
 
@@ -106,10 +108,49 @@ fn options(rows: AggRows) -> OptimizeOptions {
     o
 }
 
-/// Successes per noise level, and the number of cases per level.
-fn noisy_runs(rows: AggRows) -> ([usize; 3], usize) {
+/// The AGG conditions as the paper writes them, computed here from the vertices alone: equal
+/// opposite angles (eq. 9) of the u/v star, and the diagonal's edges orthogonal to the
+/// normal `g₁ + g₃` of the u polyline (eqs. 10, 12), relative to the mean edge. Stars whose u
+/// polyline turns by less than ~1° (`|g₁ + g₃| < 0.02`) are not judged: their bisector is too
+/// short to give a normal. Returns the largest value and the number of stars judged.
+fn paper_residual(web: &Web) -> (f64, usize) {
+    let l = web.mean_edge_length();
+    let (mut worst, mut judged) = (0.0f64, 0);
+    for (i, j, v) in web.vertices() {
+        let nb = |f: Family, d: i64| web.neighbour(i, j, f, d);
+        let (Some(a), Some(b), Some(c), Some(d)) = (
+            nb(Family::U, 1),
+            nb(Family::V, 1),
+            nb(Family::U, -1),
+            nb(Family::V, -1),
+        ) else {
+            continue;
+        };
+        let g = [a, b, c, d].map(|q| (q - v).normalize());
+        worst = worst
+            .max((g[0].dot(&g[1]) - g[2].dot(&g[3])).abs())
+            .max((g[1].dot(&g[2]) - g[3].dot(&g[0])).abs());
+        let bis = g[0] + g[2];
+        let (Some(p), Some(q)) = (nb(Family::Diag, 1), nb(Family::Diag, -1)) else {
+            continue;
+        };
+        if bis.norm() < 0.02 {
+            continue;
+        }
+        let n = bis.normalize();
+        worst = worst
+            .max((n.dot(&(p - v)) / l).abs())
+            .max((n.dot(&(q - v)) / l).abs());
+        judged += 1;
+    }
+    (worst, judged)
+}
+
+/// Successes per noise level, the number of cases per level, and the stars the paper's form
+/// judged on the successes.
+fn noisy_runs(rows: AggRows) -> ([usize; 3], usize, usize) {
     let mut ok = [0; 3];
-    let mut cases = 0;
+    let (mut cases, mut stars) = (0, 0);
     for (name, web) in corpus() {
         let exact = residuals(&web, &web.families()).expect("report");
         assert!(exact.max_residual() <= 1e-12, "{name} is exact");
@@ -124,11 +165,16 @@ fn noisy_runs(rows: AggRows) -> ([usize; 3], usize) {
                 match optimize(&noisy, &Edits::default(), &options(rows)) {
                     Ok((out, rep)) => {
                         let res = residuals(&out, &out.families()).expect("report");
+                        let (paper, judged) = paper_residual(&out);
                         let good = res.max_residual() <= TOLERANCE
                             && rep.max_move_m <= MOVE_FACTOR * amp
                             && res.max_turning_deg() < 120.0;
                         if good {
                             ok[k] += 1;
+                            // The paper's own form agrees: at most the report's bound over
+                            // the shortest bisector judged.
+                            assert!(paper <= TOLERANCE / 0.02, "{what}: eq. 9/12 {paper:e}");
+                            stars += judged;
                         } else {
                             eprintln!(
                                 "{rows:?} {what}: {} iterations, {:.1e}, moved {:.2} x noise",
@@ -143,7 +189,7 @@ fn noisy_runs(rows: AggRows) -> ([usize; 3], usize) {
             }
         }
     }
-    (ok, cases)
+    (ok, cases, stars)
 }
 
 /// Pulls the middle node along the surface normal by `offset` mean edges.
@@ -206,13 +252,15 @@ fn folded_developables_are_exact_agg_webs() {
 
 #[test]
 fn noisy_agg_corpus_converges_near_the_input() {
-    let (bn, cases) = noisy_runs(AggRows::BisectorNormal);
-    let (ea, _) = noisy_runs(AggRows::EqualAngle);
+    let (bn, cases, stars) = noisy_runs(AggRows::BisectorNormal);
+    let (ea, _, _) = noisy_runs(AggRows::EqualAngle);
     eprintln!("{cases} webs per level; bisector normal {bn:?}, equal angles {ea:?}");
     assert_eq!(cases, 39);
     assert_eq!(bn[0], cases, "0.1 % noise");
     assert_eq!(bn[1], cases, "1 % noise");
     assert!(bn[2] >= cases - 2, "3 % noise: {}", bn[2]);
+    // Of the 117 outputs, all but the flat 8 m cylinder's have stars the paper's form judges.
+    assert!(stars > 10_000, "{stars} stars judged in the paper's form");
 }
 
 #[test]
