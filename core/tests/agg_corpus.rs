@@ -8,9 +8,9 @@
 //! is at most 1e-10 of the mean edge and no vertex moved more than three times the noise
 //! amplitude; its output is then also measured in the paper's own form (eqs. 9, 10, 12),
 //! computed here from the vertices. An edit succeeds when it converges to 1e-10 without a fold
-//! and the handle gets
-//! at least a quarter of its offset. Both ways of writing the G-net conditions are run; the counts
-//! of cases and of successes are asserted, so a corpus that silently shrinks fails too.
+//! and the handle gets at least a quarter of its offset. Both ways of writing the G-net
+//! conditions are run; the counts of cases and of successes are asserted, so a corpus that
+//! silently shrinks fails too.
 
 use lamella_core::cylinder::{CylinderAggOptions, cylinder_agg};
 use lamella_core::developable::{DevelopableAggOptions, developable_agg};
