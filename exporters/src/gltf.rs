@@ -1,5 +1,6 @@
-//! glTF 2.0 binary (GLB) of the assembly: one mesh per part with shared vertices and normals,
-//! node names equal to the part IDs, one material per family (A blue, G red, hardware grey,
+//! glTF 2.0 binary (GLB) of the assembly: one mesh per part with shared vertices and normals
+//! (a part congruent to an earlier one is a node on the earlier mesh, moved by the node's
+//! matrix), node names equal to the part IDs, one material per family (A blue, G red, hardware grey,
 //! glass transparent), metres with Y up (the root node turns the Z-up model), and the part's
 //! schedule fields as `extras`. The hierarchy is project → family → part.
 //!
@@ -49,6 +50,7 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
     let mut meshes = Vec::new();
     let mut nodes = vec![json!({})]; // the root, filled below
     let mut root_children = Vec::new();
+    let mut shared = crate::instances::Library::default();
     let mut view = |bin: &mut Vec<u8>, bytes: &[u8], target: u32| -> usize {
         pad4(bin, 0);
         let offset = bin.len();
@@ -65,6 +67,15 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
         let mut children = Vec::new();
         for p in &g.parts {
             if p.positions.is_empty() || p.indices.is_empty() {
+                continue;
+            }
+            if let Some((mesh, motion)) = shared.find(p) {
+                let ni = nodes.len();
+                nodes.push(json!({
+                    "name": p.name, "mesh": mesh, "matrix": motion.column_major(),
+                    "extras": p.extras
+                }));
+                children.push(ni);
                 continue;
             }
             let mut pos = Vec::with_capacity(12 * p.positions.len());
@@ -99,6 +110,7 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
                 "name": p.name,
                 "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1}, "indices": a + 2, "material": fi}]
             }));
+            shared.add(p, meshes.len() - 1);
             let ni = nodes.len();
             nodes.push(json!({"name": p.name, "mesh": meshes.len() - 1, "extras": p.extras}));
             children.push(ni);

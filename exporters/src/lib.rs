@@ -30,6 +30,7 @@ pub use lamella_fabrication::font;
 pub mod glass;
 mod glass_pages;
 pub mod gltf;
+mod instances;
 mod joint_page;
 mod labels;
 pub mod pdf;

@@ -133,7 +133,8 @@ pub fn unthreaded_shank_mm(bolt: &Bolt) -> Option<f64> {
 }
 
 /// Dimensions of the metric nut and washer on a bolt (mm): ISO 4014 head height, ISO 4032 nut
-/// height, ISO 7089 washer thickness and outer diameter, coarse thread pitch.
+/// height, ISO 7089 washer thickness and outer diameter, coarse thread pitch, and the width
+/// across flats of the head and nut (ISO 4014 and 4032 share it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NutAndWasher {
     pub head_height_mm: f64,
@@ -141,18 +142,19 @@ pub struct NutAndWasher {
     pub washer_thickness_mm: f64,
     pub washer_outer_mm: f64,
     pub pitch_mm: f64,
+    pub across_flats_mm: f64,
 }
 
 /// [`NutAndWasher`] for thread diameter `d_mm` (M8–M24), `None` for other sizes.
 pub fn nut_and_washer(d_mm: f64) -> Option<NutAndWasher> {
-    // d, nut m, washer h, washer d2, pitch, head k.
-    const TABLE: [[f64; 6]; 6] = [
-        [8.0, 6.8, 1.6, 16.0, 1.25, 5.3],
-        [10.0, 8.4, 2.0, 20.0, 1.5, 6.4],
-        [12.0, 10.8, 2.5, 24.0, 1.75, 7.5],
-        [16.0, 14.8, 3.0, 30.0, 2.0, 10.0],
-        [20.0, 18.0, 3.0, 37.0, 2.5, 12.5],
-        [24.0, 21.5, 4.0, 44.0, 3.0, 15.0],
+    // d, nut m, washer h, washer d2, pitch, head k, across flats s.
+    const TABLE: [[f64; 7]; 6] = [
+        [8.0, 6.8, 1.6, 16.0, 1.25, 5.3, 13.0],
+        [10.0, 8.4, 2.0, 20.0, 1.5, 6.4, 16.0],
+        [12.0, 10.8, 2.5, 24.0, 1.75, 7.5, 18.0],
+        [16.0, 14.8, 3.0, 30.0, 2.0, 10.0, 24.0],
+        [20.0, 18.0, 3.0, 37.0, 2.5, 12.5, 30.0],
+        [24.0, 21.5, 4.0, 44.0, 3.0, 15.0, 36.0],
     ];
     TABLE
         .iter()
@@ -163,6 +165,7 @@ pub fn nut_and_washer(d_mm: f64) -> Option<NutAndWasher> {
             washer_thickness_mm: r[2],
             washer_outer_mm: r[3],
             pitch_mm: r[4],
+            across_flats_mm: r[6],
         })
 }
 

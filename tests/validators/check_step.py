@@ -171,6 +171,15 @@ def cylinders(shape):
         exp.Next()
 
 
+def shank(shape):
+    """A bolt's shank: the thinnest of its cylinders (head, washers and nut are wider)."""
+    cyls = list(cylinders(shape))
+    if not cyls:
+        return []
+    r = min(c[2] for c in cyls)
+    return [c for c in cyls if abs(c[2] - r) < 1e-6]
+
+
 for nm, shape, lab in placements():
     if shape.ShapeType() != TopAbs_SOLID:
         sys.exit(f"{nm}: a placed shape that is no solid ({shape.ShapeType()})")
@@ -187,11 +196,11 @@ for nm, shape, lab in placements():
         # A crush sleeve in a hollow mullion, named for the node bolt it carries.
         crush_sleeves[nm.split("-B-")[1][:-3]] = (nm, shape)
     elif nm and "-B-" in nm and "-SP" in nm.split("-B-")[1]:
-        spacer_bolts.extend(cylinders(shape))
+        spacer_bolts.extend(shank(shape))
     elif nm and "-B-" in nm and "-J" not in nm.split("-B-")[1]:
         node_bolts[nm.split("-B-")[1]] = shape
     elif nm and "-B-" in nm and "-J" in nm.split("-B-")[1]:
-        joint_bolts.extend(cylinders(shape))
+        joint_bolts.extend(shank(shape))
     if kinds.get(nm) == "spacer" and nm in cut_bored:
         spacer_bores.extend(cylinders(shape))
     elif kinds.get(nm) == "spacer":
@@ -254,7 +263,7 @@ for nm, vols in names.items():
         if rel > limit:
             sys.exit(f"{nm}: volume {v:.0f} mm3, nominal {nominal:.0f} mm3 ({100 * rel:.3f} %)")
 # Every spacer on a node axis has a bore whose axis is a node bolt's (or stud's) axis.
-bolt_axes = [c for sh in node_bolts.values() for c in cylinders(sh)]
+bolt_axes = [c for sh in node_bolts.values() for c in shank(sh)]
 spacers_on_bolts = 0
 if node_spacers:
     ap = np.array([b[0] for b in bolt_axes]) if bolt_axes else np.zeros((0, 3))
@@ -384,7 +393,7 @@ for r in csv.DictReader(open(os.path.join(sched, "hardware.csv"))):
     if r["item"] == "mullion crush sleeve":
         sleeve_bore_mm = float(r["designation"].split("Ø")[1].split()[0])
 mullions_checked, mullion_bores, worst_mullion, worst_shank = 0, 0, 0.0, 0.0
-node_axes = {n: list(cylinders(sh)) for n, sh in node_bolts.items()}
+node_axes = {n: shank(sh) for n, sh in node_bolts.items()}
 sleeve_axes = [c for _, sh in crush_sleeves.values() for c in cylinders(sh)]
 for nm, shape in mullions:
     sec = cut[nm]["section_mm"]
@@ -448,7 +457,8 @@ if mullions:
 # Clashes at every node joint: no two of the joint's plates, packers and sleeves, the
 # mullions resting on it and the beam strips ending there may share volume (touching faces
 # share none), nor, where the mullions are hollow and bored, the node bolt and its crush
-# sleeve with any of them; the joint bolts pass bores checked above and the beams are drawn
+# sleeve with any of them (the bolt with its head, washers and nut; its washer's bearing on
+# the sleeve is bounded); the joint bolts pass bores checked above and the beams are drawn
 # unsprung, so those do not take part. A mullion bears on its seat plate, which lies square to the hinge axis while
 # the mullion follows the web normal (up to ~1 degree apart): that one contact is bounded,
 # not refused. The long swept parts (mullions, beam strips) are first cut down to the
@@ -463,7 +473,7 @@ def box(shape):
 
 nj = manifest.get("node_joint") or {}
 clash_nodes = sorted(node_bolts) if nj else []
-checked_pairs, worst_clash, worst_seat = 0, 0.0, 0.0
+checked_pairs, worst_clash, worst_seat, worst_sleeve = 0, 0.0, 0.0, 0.0
 # The seat's sliver, as a mean wedge depth 2V/A over the 40 x 40 mm seat, at most 0.5 mm:
 # what the ~1 degree between seat and mullion gives over the seat's half-diagonal.
 SEAT_BEARING_MAX_MM3 = 0.5 * 40.0 * 40.0 / 2.0
@@ -501,6 +511,20 @@ for node in clash_nodes:
             BRepGProp.VolumeProperties_s(common.Shape(), props)
             v = props.Mass()
             checked_pairs += 1
+            sleeve = crush_sleeves.get(node, (None,))[0]
+            if {near[a][0], near[b][0]} == {f"node bolt at {node}", sleeve}:
+                # The head's washer bears on the crush sleeve's proud end, square to the bolt
+                # while the sleeve is square to the mullion: a wedge at the bolt's lean, which
+                # the build holds to 1:20 (plain washers). Over the sleeve's end ring of radii
+                # r_o, r_i that sinks at most 2 (1/20) (r_o^3 - r_i^3) / 3.
+                radii = [c[2] for c in cylinders(crush_sleeves[node][1])]
+                ro, ri = max(radii), min(radii)
+                bound = 2.0 * (1.0 / 20.0) * (ro ** 3 - ri ** 3) / 3.0
+                worst_sleeve = max(worst_sleeve, v)
+                if v > bound:
+                    sys.exit(f"at {node}: the node bolt's washer sinks {v:.1f} mm3 into its crush "
+                             f"sleeve (1:20 allows {bound:.1f})")
+                continue
             if "mullion" in pair and "-JNT-SEAT" in near[a][0] + near[b][0]:
                 # The mullion bears on its seat across the ~1 degree between the seat (square
                 # to the hinge axis) and the web normal: a sliver, bounded all the same.
@@ -513,7 +537,8 @@ for node in clash_nodes:
                 sys.exit(f"at {node}: {near[a][0]} and {near[b][0]} share {v:.1f} mm3")
 if clash_nodes:
     fit.update({"clash_nodes": len(clash_nodes), "clash_pairs_checked": checked_pairs,
-                "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat})
+                "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat,
+                "sleeve_bearing_mm3": worst_sleeve})
 report = {"solids": solids, "written_solids": len(judged), "placed_at": placed_at[0],
           "part_pieces": counts["parts"],
           "bolts": extra,

@@ -19,7 +19,10 @@ type Band = (Vec<usize>, Vec<usize>, Vec3);
 /// The B-rep of one solid under construction: welded points and the edges already written,
 /// each keyed by its vertex chain (a line between two vertices, a polyline along a band).
 struct Brep<'a> {
-    points: Vec<usize>,
+    /// Welded vertices (mm) and their points, written the first time a face or edge needs
+    /// one: a solid whose faces are all round (a bolt, a sleeve) needs none of its mesh's.
+    coords: Vec<Vec3>,
+    points: Vec<Option<usize>>,
     vps: Vec<Option<usize>>,
     edges: HashMap<Vec<usize>, usize>,
     circles: &'a [Circle],
@@ -30,9 +33,28 @@ struct Brep<'a> {
 }
 
 impl Brep<'_> {
+    /// The point of welded vertex `v`.
+    fn point(&mut self, o: &mut Out, v: usize) -> usize {
+        let c = self.coords[v];
+        *self.points[v].get_or_insert_with(|| {
+            o.add(&format!(
+                "CARTESIAN_POINT('',({},{},{}))",
+                num(c[0]),
+                num(c[1]),
+                num(c[2])
+            ))
+        })
+    }
+
     /// The vertex point of welded vertex `v`, written the first time an edge ends there.
     fn vertex(&mut self, o: &mut Out, v: usize) -> usize {
-        *self.vps[v].get_or_insert_with(|| o.add(&format!("VERTEX_POINT('',#{})", self.points[v])))
+        if let Some(vp) = self.vps[v] {
+            return vp;
+        }
+        let p = self.point(o, v);
+        let vp = o.add(&format!("VERTEX_POINT('',#{p})"));
+        self.vps[v] = Some(vp);
+        vp
     }
 
     /// An oriented edge along `chain`, writing the edge the first time it is met.
@@ -51,10 +73,10 @@ impl Brep<'_> {
                 // polyline edge of a band is on its chain: it takes no direction of its own
                 // (a LINE needs a point, a vector and a direction), and it passes through the
                 // written points exactly.
-                let cps: Vec<String> = key
-                    .iter()
-                    .map(|&v| format!("#{}", self.points[v]))
-                    .collect();
+                let mut cps: Vec<String> = Vec::with_capacity(key.len());
+                for &v in &key {
+                    cps.push(format!("#{}", self.point(o, v)));
+                }
                 let (mults, values) = uniform_knots(key.len());
                 let curve = o.add(&format!(
                     "B_SPLINE_CURVE_WITH_KNOTS('',1,({}),.POLYLINE_FORM.,.F.,.F.,({mults}),({values}),.UNSPECIFIED.)",
@@ -187,10 +209,8 @@ impl Brep<'_> {
         ));
         // The reference direction is optional (ISO 10303-42): a plane's parametrization
         // does not matter where its edges carry their own curves.
-        let ax = o.add(&format!(
-            "AXIS2_PLACEMENT_3D('',#{},#{nd},$)",
-            self.points[outer[0]]
-        ));
+        let origin = self.point(o, outer[0]);
+        let ax = o.add(&format!("AXIS2_PLACEMENT_3D('',#{origin},#{nd},$)"));
         let pl = o.add(&format!("PLANE('',#{ax})"));
         o.add(&format!(
             "ADVANCED_FACE('',({}),#{pl},.T.)",
@@ -202,9 +222,11 @@ impl Brep<'_> {
     /// `right`, so its normal is `∂u × ∂v`), bounded by the two row polylines and the end rungs.
     fn band_face(&mut self, o: &mut Out, left: &[usize], right: &[usize]) -> usize {
         let n = left.len();
-        let rows: Vec<String> = (0..n)
-            .map(|i| format!("(#{},#{})", self.points[left[i]], self.points[right[i]]))
-            .collect();
+        let mut rows: Vec<String> = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (self.point(o, left[i]), self.point(o, right[i]));
+            rows.push(format!("(#{a},#{b})"));
+        }
         let (mults, values) = uniform_knots(n);
         let srf = o.add(&format!(
             "B_SPLINE_SURFACE_WITH_KNOTS('',1,1,({}),.UNSPECIFIED.,.F.,.F.,.F.,({mults}),(2,2),({values}),(0.,1.),.UNSPECIFIED.)",
@@ -279,19 +301,9 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         });
         remap.push(k);
     }
-    let points: Vec<usize> = verts
-        .iter()
-        .map(|v| {
-            o.add(&format!(
-                "CARTESIAN_POINT('',({},{},{}))",
-                num(v[0]),
-                num(v[1]),
-                num(v[2])
-            ))
-        })
-        .collect();
+    let points: Vec<Option<usize>> = vec![None; verts.len()];
     // Vertex points only where edges end (a band's inner points are control points only).
-    let vps: Vec<Option<usize>> = vec![None; points.len()];
+    let vps: Vec<Option<usize>> = vec![None; verts.len()];
     let hint = |i: u32| {
         let n = mesh.normals[i as usize];
         Vec3::new(f64::from(n[0]), f64::from(n[1]), f64::from(n[2]))
@@ -332,6 +344,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         n
     };
     let mut b = Brep {
+        coords: verts.clone(),
         points,
         vps,
         edges: HashMap::new(),

@@ -17,9 +17,9 @@ use std::collections::HashMap;
 use std::fmt::Write;
 
 mod brep;
-mod instances;
 
 use crate::fmt_fixed;
+use crate::instances;
 use lamella_fabrication::assembly::{Finish, Group, MeshPart};
 
 use brep::solid;

@@ -81,18 +81,56 @@ fn end_circles(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPar
     [first, first + 1]
 }
 
-/// The B-rep of a round shank (a bolt) over its prism mesh: a cylinder between two circles
-/// and a disc at each end (metres).
-pub fn shank_faces(c: Vec3, axis: Vec3, radius: f64, length: f64, mesh: &mut MeshPart) {
-    let rims = end_circles(c, axis, radius, length, mesh);
-    mesh.faces.push(Face::Shaft { rims });
-    for (k, rim) in rims.into_iter().enumerate() {
-        mesh.faces.push(Face::Disc {
-            rim,
-            hole: None,
-            outward_along_axis: k == 1,
+/// A solid of revolution about `axis` from `start` (metres): coaxial cylinders one after the
+/// other, each `(radius, length)`, neighbours of different radius (a bolt with its head,
+/// washers and nut). The mesh has a 12-sided prism per cylinder; the B-rep a cylinder face per
+/// cylinder, a ring where the radius steps and a disc at each end.
+pub fn revolved(start: Vec3, axis: Vec3, segments: &[(f64, f64)], mesh: &mut MeshPart) {
+    let a = axis.normalize();
+    let mut along = 0.0;
+    let mut rims: Vec<[usize; 2]> = Vec::with_capacity(segments.len());
+    for &(r, len) in segments {
+        let c = start + a * (along + 0.5 * len);
+        prism(c, a, r, len, 12, mesh);
+        let ends = end_circles(c, a, r, len, mesh);
+        mesh.faces.push(Face::Shaft { rims: ends });
+        rims.push(ends);
+        along += len;
+    }
+    let (Some(first), Some(last)) = (rims.first().copied(), rims.last().copied()) else {
+        return;
+    };
+    mesh.faces.push(Face::Disc {
+        rim: first[0],
+        hole: None,
+        outward_along_axis: false,
+    });
+    for (k, w) in rims.windows(2).enumerate() {
+        let (r0, r1) = (segments[k].0, segments[k + 1].0);
+        debug_assert!(
+            (r0 - r1).abs() > 1e-9,
+            "neighbouring cylinders of one radius"
+        );
+        // The step's ring faces away from the larger cylinder.
+        mesh.faces.push(if r0 > r1 {
+            Face::Disc {
+                rim: w[0][1],
+                hole: Some(w[1][0]),
+                outward_along_axis: true,
+            }
+        } else {
+            Face::Disc {
+                rim: w[1][0],
+                hole: Some(w[0][1]),
+                outward_along_axis: false,
+            }
         });
     }
+    mesh.faces.push(Face::Disc {
+        rim: last[1],
+        hole: None,
+        outward_along_axis: true,
+    });
 }
 
 /// A tube (a sleeve on a bolt) of outer and inner radius and length centred at `c` along

@@ -140,6 +140,9 @@ pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
     };
     let l = &jr.layout;
     let mm = 1e-3;
+    // Each joint bolt clamps its web between the packers and the beam's two strips, centred
+    // on the web.
+    let grip = jr.grips_mm[1] * mm;
     let mut out = Vec::new();
     for j in &jr.joints {
         for (k, end) in j.ends.iter().enumerate() {
@@ -154,16 +157,18 @@ pub(super) fn joint_bolts(t: &Template, jr: &JointReport) -> Vec<MeshPart> {
                     k + 1,
                     ["L", "U"][h]
                 );
-                out.push(super::bolt_solid(&name, &spec.bolt, c, s));
+                let at = super::BoltAt::centred(c, s, grip, super::washer_m(&spec.bolt));
+                out.push(super::bolt_solid(&name, &spec.bolt, at));
             }
         }
     }
     out
 }
 
-/// Where the node bolt of joint `j` sits: its centre and axis, head on the washer over the
-/// mullion (or the top ear) so the shank runs down through the stack.
-pub(super) fn node_bolt_centre(t: &Template, jr: &JointReport, j: &NodeJoint) -> (Vec3, Vec3) {
+/// Where the node bolt of joint `j` sits: the underside of its head and the hinge axis (the
+/// head lies on the side the axis points to), on the washer over the mullion (or the top
+/// ear) so the shank runs down through the stack.
+pub(super) fn node_bolt_head(t: &Template, jr: &JointReport, j: &NodeJoint) -> (Vec3, Vec3) {
     let mm = 1e-3;
     let top = t
         .g_outer_faces_mm()
@@ -171,6 +176,5 @@ pub(super) fn node_bolt_centre(t: &Template, jr: &JointReport, j: &NodeJoint) ->
     let washer = crate::hardware::nut_and_washer(t.hardware.node_bolt.diameter_mm())
         .map_or(0.0, |f| f.washer_thickness_mm);
     let head_face = top + t.sleeve_proud_mm() + washer;
-    let c = j.position + j.axis * ((head_face - 0.5 * t.hardware.node_bolt.length_mm) * mm);
-    (c, j.axis)
+    (j.position + j.axis * (head_face * mm), j.axis)
 }

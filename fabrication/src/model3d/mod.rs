@@ -25,7 +25,7 @@ mod glass;
 mod joint;
 mod mullion;
 mod single;
-use crate::assembly::solids::{cuboid, perpendicular, prism, shank_faces};
+use crate::assembly::solids::{cuboid, perpendicular, revolved};
 
 /// A slat, its strip and its arc-length table `(t, s_m)`.
 type SlatView<'a, 'b> = (&'a Slat, &'a Strip, &'b [(f64, f64)]);
@@ -71,18 +71,97 @@ fn extras(p: &Part) -> serde_json::Value {
     })
 }
 
-/// A bolt's solid named `name`: a 12-sided prism of its shank (a true cylinder in STEP) of
-/// its length, centred at `c` along `axis` (metres).
-fn bolt_solid(name: &str, bolt: &crate::template::Bolt, c: Vec3, axis: Vec3) -> MeshPart {
+/// Where a bolt sits: the underside of its head (metres), the unit axis from the head into
+/// the parts it clamps, and their thickness (metres, washers excluded; `None` for a stud,
+/// drawn as its bare shank from `head`).
+#[derive(Debug, Clone, Copy)]
+struct BoltAt {
+    head: Vec3,
+    into: Vec3,
+    grip_m: Option<f64>,
+}
+
+impl BoltAt {
+    /// A bolt through a stack of `grip_m` centred at `c` along `axis`, its head on the side
+    /// `axis` points away from, each washer `washer_m` thick.
+    fn centred(c: Vec3, axis: Vec3, grip_m: f64, washer_m: f64) -> BoltAt {
+        let into = axis.normalize();
+        BoltAt {
+            head: c - into * (0.5 * grip_m + washer_m),
+            into,
+            grip_m: Some(grip_m),
+        }
+    }
+}
+
+/// A washer's thickness on `bolt` (metres; 0 for a thread size without a table entry).
+fn washer_m(bolt: &crate::template::Bolt) -> f64 {
+    crate::hardware::nut_and_washer(bolt.diameter_mm()).map_or(0.0, |f| f.washer_thickness_mm)
+        * 1e-3
+}
+
+/// A bolt's solid named `name`, as one solid of revolution: the head, a washer, the shank
+/// through the grip, a washer, the nut and the thread past it. Head and nut are drawn as
+/// cylinders of their width across corners (`s/cos 30°`, ISO 4014/4032), the envelope a
+/// clearance check needs; washers ISO 7089. A stud, or a thread size without a table entry,
+/// is its bare shank.
+fn bolt_solid(name: &str, bolt: &crate::template::Bolt, at: BoltAt) -> MeshPart {
     let mut m = mesh(
         name,
         Finish::Hardware,
         json!({"kind": "bolt", "designation": bolt.designation()}),
     );
-    let (r, len) = (0.5 * bolt.diameter_mm() * 1e-3, bolt.length_mm * 1e-3);
-    prism(c, axis, r, len, 12, &mut m);
-    shank_faces(c, axis, r, len, &mut m);
+    let mm = 1e-3;
+    let (r, len) = (0.5 * bolt.diameter_mm() * mm, bolt.length_mm * mm);
+    let dims = crate::hardware::nut_and_washer(bolt.diameter_mm());
+    match (at.grip_m, dims) {
+        (Some(grip), Some(f)) => {
+            let corners = 0.5 * f.across_flats_mm / 30f64.to_radians().cos() * mm;
+            let (washer, washer_r) = (f.washer_thickness_mm * mm, 0.5 * f.washer_outer_mm * mm);
+            let (head, nut) = (f.head_height_mm * mm, f.nut_height_mm * mm);
+            let mut segments = vec![
+                (corners, head),
+                (washer_r, washer),
+                (r, grip),
+                (washer_r, washer),
+                (corners, nut),
+            ];
+            let tip = len - (2.0 * washer + grip + nut);
+            if tip > 1e-6 {
+                segments.push((r, tip));
+            }
+            revolved(at.head - at.into * head, at.into, &segments, &mut m);
+        }
+        _ => revolved(at.head, at.into, &[(r, len)], &mut m),
+    }
     m
+}
+
+/// The step (metres) a node bolt's head is lifted in over its crush sleeve's high side.
+const LIFT_STEP_M: f64 = 1e-4;
+
+/// How far (metres, 0 if nowhere) the circles of `mesh` rise past the plane through `base`
+/// square to the unit vector `up`: a circle of radius r about an axis n reaches
+/// `r·√(1 − (n·up)²)` past its centre.
+fn rise_above(mesh: &MeshPart, base: Vec3, up: Vec3) -> f64 {
+    mesh.circles
+        .iter()
+        .map(|c| {
+            let along = (Vec3::from(c.centre) - base).dot(&up);
+            let tilt = Vec3::from(c.axis).dot(&up);
+            along + c.radius_m * (1.0 - tilt * tilt).max(0.0).sqrt()
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The grip (metres) the hardware schedule gives the bolts of `item`, when it gives one.
+fn grip_of(fab: &Fabrication, item: &str) -> Option<f64> {
+    fab.hardware
+        .iter()
+        .find(|h| h.item == item)
+        .and_then(|h| h.grip_mm)
+        .filter(|g| *g > 0.0)
+        .map(|g| g * 1e-3)
 }
 
 /// The assembly as mesh groups (A families, G, hardware, glass).
@@ -316,7 +395,11 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                         rest.unwrap_or(&p.id),
                         k + 1
                     );
-                    hw.push(bolt_solid(&name, b, c, f.across));
+                    let at = match grip_of(fab, "spacer bolt") {
+                        Some(g) => BoltAt::centred(c, f.across, g, washer_m(b)),
+                        None => BoltAt::centred(c, f.across, b.length_mm * 1e-3, 0.0),
+                    };
+                    hw.push(bolt_solid(&name, b, at));
                 }
             }
         }
@@ -344,12 +427,21 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             }
         }
     }
-    let bolt_mesh =
-        |p: &lamella_core::strips::LinePoint, bolt: &crate::template::Bolt, shift: f64| {
-            let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-            let c = p.position + p.normal.normalize() * shift;
-            bolt_solid(&name, bolt, c, p.normal)
+    // A bolt on a node axis: centred on its stack (`grip` metres) at `shift` along the web
+    // normal, head on the side against the normal; with no grip, its shank centred there.
+    let bolt_mesh = |p: &lamella_core::strips::LinePoint,
+                     bolt: &crate::template::Bolt,
+                     shift: f64,
+                     grip: Option<f64>| {
+        let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+        let n = p.normal.normalize();
+        let c = p.position + n * shift;
+        let at = match grip {
+            Some(g) => BoltAt::centred(c, n, g, washer_m(bolt)),
+            None => BoltAt::centred(c, n, bolt.length_mm * 1e-3, 0.0),
         };
+        bolt_solid(&name, bolt, at)
+    };
     // A node joint's bolt runs on the hinge axis with its head over the stack; elsewhere the
     // bolt is centred on the node along the web normal.
     let hinge: std::collections::BTreeMap<&str, &crate::fabricate::joint::NodeJoint> = fab
@@ -360,11 +452,30 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     for p in &nodes {
         match (fab.joint.as_ref(), hinge.get(p.id.as_str())) {
             (Some(jr), Some(j)) => {
-                let (c, axis) = joint::node_bolt_centre(t, jr, j);
+                let (head, axis) = joint::node_bolt_head(t, jr, j);
                 let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-                hw.push(bolt_solid(&name, &t.hardware.node_bolt, c, axis));
+                // A plain washer rests on the high side of the crush sleeve's end, which is
+                // square to the mullion while the bolt leans: the head is lifted by what the
+                // end rises above the washer's plane, rounded up to 0.1 mm (so that the node
+                // bolts come in a few shapes, each written once), and the nut stays on the
+                // lower ear: the bolt clamps that much more than the stack.
+                let sleeve = hw.iter().find(|m| m.name == format!("{name}-CS"));
+                let w = washer_m(&t.hardware.node_bolt);
+                let rise = sleeve.map_or(0.0, |m| rise_above(m, head - axis * w, axis));
+                let lift = (rise / LIFT_STEP_M).ceil() * LIFT_STEP_M;
+                let at = BoltAt {
+                    head: head + axis * lift,
+                    into: -axis,
+                    grip_m: Some(jr.grips_mm[0] * 1e-3 + lift),
+                };
+                hw.push(bolt_solid(&name, &t.hardware.node_bolt, at));
             }
-            _ => hw.push(bolt_mesh(p, &t.hardware.node_bolt, 0.0)),
+            _ => hw.push(bolt_mesh(
+                p,
+                &t.hardware.node_bolt,
+                0.0,
+                grip_of(fab, "node bolt"),
+            )),
         }
     }
     if let Some(mid_bolt) = &t.hardware.mid_bolt {
@@ -386,14 +497,27 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 .get(&t.lamellas.g.section)
                 .map_or(0.0, |s| s.thickness_mm)
             * 1e-3;
-        let half = 0.5 * mid_bolt.length_mm * 1e-3;
+        // The stack runs from the G slat's far face through the lamella: the grip of the
+        // schedule (the bolt's own length where it gives none).
+        let grip = grip_of(fab, "mid-grid bolt");
+        let stack = grip.unwrap_or(mid_bolt.length_mm * 1e-3);
+        let w = if grip.is_some() {
+            washer_m(mid_bolt)
+        } else {
+            0.0
+        };
         for p in &mids {
-            let shift = match level_of.get(p.id.as_str()) {
-                Some(&"B") => g_half - half,
-                Some(&"T") => half - g_half,
-                _ => 0.0,
+            let n = p.normal.normalize();
+            // Head up on a bottom-level lamella's G slat, down on a top-level one's.
+            let (shift, into) = match level_of.get(p.id.as_str()) {
+                Some(&"B") => (g_half - 0.5 * stack, -n),
+                Some(&"T") => (0.5 * stack - g_half, n),
+                _ => (0.0, n),
             };
-            hw.push(bolt_mesh(p, mid_bolt, shift));
+            let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
+            let mut at = BoltAt::centred(p.position + n * shift, into, stack, w);
+            at.grip_m = grip;
+            hw.push(bolt_solid(&name, mid_bolt, at));
         }
     }
     // Facade: the node joints and the joint bolts through the beam ends.

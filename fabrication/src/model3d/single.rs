@@ -13,7 +13,7 @@ use crate::fabricate::single::SingleReport;
 use crate::parts::{Part, PartKind};
 use crate::template::Template;
 
-use super::{Slats, bolt_solid, extras, mesh};
+use super::{BoltAt, Slats, bolt_solid, extras, mesh, washer_m};
 
 /// Whether `p` is an A slat piece this module models (with its slots).
 pub(super) fn is_single_a(fab: &Fabrication, p: &Part) -> bool {
@@ -118,12 +118,14 @@ pub(super) fn meshes(
         // The stud on the cap, up the node axis.
         let stud_len = sd.stud.length_mm * 1e-3;
         let name = format!("{}-B-{}-S", t.scenario.id_prefix, place.node);
-        hw.push(bolt_solid(
-            &name,
-            &sd.stud,
-            edge + up * (plate + 0.5 * stud_len),
-            up,
-        ));
+        // A stud welded to the cap: its bare shank from the cap up.
+        let at = BoltAt {
+            head: edge + up * plate,
+            into: up,
+            grip_m: None,
+        };
+        debug_assert!(stud_len > 0.0);
+        hw.push(bolt_solid(&name, &sd.stud, at));
         // Cross bolts through the flanges and the slat, head on the positive side.
         let lam = strip.spec.boundary_offsets_m();
         let below = sd.cross_bolt_below_edge_mm * 1e-3;
@@ -138,8 +140,15 @@ pub(super) fn meshes(
             let s = (place.s_mm + dx) * 1e-3;
             if let Some((hc, hf)) = hole_centre(strip, table, s, lambda, slat.offset_mm * 1e-3) {
                 let name = format!("{}-B-{}-X", t.scenario.id_prefix, place.node);
-                let centre = hc + hf.across * (0.5 * len - start);
-                hw.push(bolt_solid(&name, &sd.cross_bolt, centre, hf.across));
+                // Head on its washer outside the near flange; the grip is both flanges, the
+                // slat and the clearances between them.
+                let at = BoltAt {
+                    head: hc - hf.across * start,
+                    into: hf.across,
+                    grip_m: Some(2.0 * (start - washer)),
+                };
+                debug_assert!(len > 2.0 * start);
+                hw.push(bolt_solid(&name, &sd.cross_bolt, at));
             }
         }
         if let (Some(sp), true) = (spacer, r.spacers.contains(&place.node)) {
@@ -172,7 +181,9 @@ pub(super) fn meshes(
             let n = q.normal.normalize();
             let mid = (0.5 * a_w + sd.plate_thickness_mm + g_t) * 1e-3;
             let name = format!("{}-B-{}", t.scenario.id_prefix, node);
-            hw.push(bolt_solid(&name, &t.hardware.node_bolt, at + n * mid, n));
+            let bolt = &t.hardware.node_bolt;
+            let stack = BoltAt::centred(at + n * mid, n, 2.0 * g_t * 1e-3, washer_m(bolt));
+            hw.push(bolt_solid(&name, bolt, stack));
         }
     }
 }

@@ -138,8 +138,9 @@ fn slat_ends_run_parallel_to_their_crop_planes() {
 
 /// Every mid-grid bolt of the roof runs through the G slat and the whole height of the
 /// one A lamella it joins: along the node axis its shank covers the lamella's width range
-/// at that point (on the bottom or the top level) and both faces of the G slat (its head
-/// rests on one: 1 mm allowed for the A strip's axis against the G line's normal).
+/// at that point (on the bottom or the top level) and both faces of the G slat, and starts
+/// at one of them, under the head's washer (1 mm allowed for the A strip's axis against the
+/// G line's normal).
 #[test]
 fn mid_grid_bolts_run_through_their_lamella() {
     let t = crate::scenario::load_template("bamboo-roof").expect("template");
@@ -157,11 +158,15 @@ fn mid_grid_bolts_run_through_their_lamella() {
             .flat_map(|g| &g.parts)
             .find(|m| m.name == format!("R-B-{id}"))
             .expect("a bolt at every mid-grid point");
-        let centre = m
-            .positions
+        // The shank: the circles of the bolt's own radius (head, washers and nut are wider),
+        // from under the head washer to the tip.
+        let shank: Vec<Vec3> = m
+            .circles
             .iter()
-            .fold(Vec3::zeros(), |c, p| c + Vec3::from(*p))
-            / m.positions.len() as f64;
+            .filter(|c| (c.radius_m - 0.5 * bolt.diameter_mm() * 1e-3).abs() < 1e-9)
+            .map(|c| Vec3::from(c.centre))
+            .collect();
+        assert!(shank.len() >= 2, "bolt at {id} has no shank");
         // The A strip through the point, and where its lamella spans along the axis.
         let (strip, f) = set
             .slats
@@ -174,18 +179,30 @@ fn mid_grid_bolts_run_through_their_lamella() {
             .expect("an A lamella through the point");
         let frame = strip.side_frame(f.t).expect("frame");
         let axis = frame.width_dir;
-        let s = (centre - frame.point).dot(&axis);
-        let half = 0.5 * bolt.length_mm * 1e-3;
+        let along: Vec<f64> = shank.iter().map(|c| (c - frame.point).dot(&axis)).collect();
+        let lo = along.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = along.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let lam = strip.spec.boundary_offsets_m();
         for need in [lam[0], lam[1], g_half, -g_half] {
             assert!(
-                need >= s - half - 1e-3 && need <= s + half + 1e-3,
+                need >= lo - 1e-3 && need <= hi + 1e-3,
                 "bolt at {id} spans {:.1}..{:.1} mm, misses {:.1} mm",
-                (s - half) * 1e3,
-                (s + half) * 1e3,
+                lo * 1e3,
+                hi * 1e3,
                 need * 1e3
             );
         }
+        // Its head washer bears on the G slat's far face (within the 1 mm above).
+        let near_face = [lo, hi]
+            .map(|e| (e.abs() - g_half).abs())
+            .into_iter()
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            near_face < 1e-3,
+            "bolt at {id}: shank ends {:.1}, {:.1} mm",
+            lo * 1e3,
+            hi * 1e3
+        );
         checked += 1;
     }
     assert!(checked > 100, "{checked} mid-grid bolts");

@@ -1,8 +1,9 @@
-//! Congruent solids written once: a part whose solid is a rigid motion of an earlier part's
+//! Congruent parts written once: a part whose solid is a rigid motion of an earlier part's
 //! (the same mesh and faces, every vertex and circle moved by one rotation and translation)
-//! is written as a `MAPPED_ITEM` of the earlier solid's representation, placed by that
-//! motion. Joint plates, packers, sleeves, spacers and bolts repeat at every node; writing
-//! each once keeps the file small and lets CAD readers share the geometry.
+//! is written as the earlier one placed by that motion: in STEP a `MAPPED_ITEM` of its
+//! representation, in glTF a node on its mesh with the motion as the node's matrix. Joint
+//! plates, packers, sleeves, spacers and bolts repeat at every node; writing each once keeps
+//! the files small and lets readers share the geometry.
 
 use std::collections::HashMap;
 
@@ -15,12 +16,36 @@ const SAME_POINT_M: f64 = 1e-10;
 
 /// A rigid motion `x ↦ rotation · x + translation` (rotation as a matrix, metres).
 #[derive(Debug, Clone, Copy)]
-pub(super) struct Motion {
+pub(crate) struct Motion {
     pub rotation: nalgebra::Matrix3<f64>,
     pub translation_m: Vec3,
 }
 
 impl Motion {
+    /// The motion as a glTF node matrix: 4 × 4, column-major.
+    pub fn column_major(&self) -> [f64; 16] {
+        let r = &self.rotation;
+        let t = &self.translation_m;
+        [
+            r[(0, 0)],
+            r[(1, 0)],
+            r[(2, 0)],
+            0.0,
+            r[(0, 1)],
+            r[(1, 1)],
+            r[(2, 1)],
+            0.0,
+            r[(0, 2)],
+            r[(1, 2)],
+            r[(2, 2)],
+            0.0,
+            t.x,
+            t.y,
+            t.z,
+            1.0,
+        ]
+    }
+
     fn apply(&self, p: [f64; 3]) -> Vec3 {
         self.rotation * Vec3::from(p) + self.translation_m
     }
@@ -125,7 +150,7 @@ fn motion(proto: &MeshPart, span: [usize; 3], part: &MeshPart) -> Option<Motion>
 
 /// The solids written so far, found again by shape.
 #[derive(Default)]
-pub(super) struct Library<'a> {
+pub(crate) struct Library<'a> {
     buckets: HashMap<Key, Vec<usize>>,
     /// Per written solid: its mesh, the mesh's spanning vertices and the representation that
     /// holds the solid.
@@ -206,8 +231,8 @@ mod tests {
         m.circles.clear();
         m.name = name.into();
         m.extras = serde_json::json!({"kind": "bolt", "designation": "M8 \u{d7} 100 ISO 4014"});
-        lamella_fabrication::assembly::solids::prism(c, axis, 0.004, 0.1, 12, &mut m);
-        lamella_fabrication::assembly::solids::shank_faces(c, axis, 0.004, 0.1, &mut m);
+        let a = axis.normalize();
+        lamella_fabrication::assembly::solids::revolved(c - a * 0.05, a, &[(0.004, 0.1)], &mut m);
         m
     }
 
@@ -221,7 +246,7 @@ mod tests {
                 bolt("B-2", Vec3::new(0.0, 2.0, 1.0), Vec3::new(1.0, 1.0, 0.0)),
             ],
         }];
-        let text = super::super::step("p", &groups).expect("a finite model");
+        let text = crate::step::step("p", &groups).expect("a finite model");
         let count = |what: &str| text.matches(what).count();
         // Two solids written (the bolt once, the box), four placements (the group, 3 parts).
         assert_eq!(count("MANIFOLD_SOLID_BREP("), 2);
@@ -230,6 +255,30 @@ mod tests {
         assert!(text.contains("NEXT_ASSEMBLY_USAGE_OCCURRENCE('B-1:1'"));
         assert!(text.contains("NEXT_ASSEMBLY_USAGE_OCCURRENCE('B-2:3'"));
         assert!(text.is_ascii());
+        // The glTF the same way: two meshes, the second bolt a node on the first's mesh,
+        // moved by its matrix.
+        let glb = crate::gltf::glb("p", &groups).expect("glb");
+        let len = u32::from_le_bytes(glb[12..16].try_into().expect("4 bytes")) as usize;
+        let doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).expect("json");
+        assert_eq!(doc["meshes"].as_array().map(Vec::len), Some(2));
+        let b2 = doc["nodes"]
+            .as_array()
+            .expect("nodes")
+            .iter()
+            .find(|n| n["name"] == "B-2")
+            .expect("B-2");
+        assert_eq!(b2["mesh"], 0);
+        let m: Vec<f64> = b2["matrix"]
+            .as_array()
+            .expect("matrix")
+            .iter()
+            .map(|v| v.as_f64().expect("number"))
+            .collect();
+        // Column-major: the translation is B-1's centre moved onto B-2's.
+        let moved = Vec3::new(m[12], m[13], m[14])
+            + nalgebra::Matrix3::new(m[0], m[4], m[8], m[1], m[5], m[9], m[2], m[6], m[10])
+                * Vec3::new(1.0, 0.0, 0.0);
+        assert!((moved - Vec3::new(0.0, 2.0, 1.0)).norm() < 1e-9, "{moved}");
     }
 
     #[test]
