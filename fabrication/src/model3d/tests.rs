@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::assembly::Face;
+use lamella_core::Vec3;
 
 /// The G slat and strip a mullion piece (`<strip>-mNN`) is cut from, and the slat's arc
 /// length table.

@@ -3,6 +3,7 @@
 
 use super::tests::{mesh_volume, mullion_hole, mullion_line};
 use super::*;
+use lamella_core::Vec3;
 
 /// Every mullion piece of the facade is a tube: its triangles (the glTF mesh, undrilled)
 /// enclose the walls' area times the piece's length (60 × 50 × 4: 816 mm²), within 5e-4
