@@ -3,9 +3,9 @@
 //! guided-projection optimizer, and the strips (C3 strip curves, rulings, boundaries).
 //!
 //! The pipeline through this crate: a web is read ([`load::load_web`], [`webjson`], [`obj`]) or
-//! generated ([`rotational`], [`cylinder`]); [`residual::residuals`] measures it against its
-//! family roles; [`optimize`] projects it onto them; [`refine`] subdivides it; [`strips`]
-//! builds a strip along every lamella line. Slats, parts and files are made downstream, in
+//! generated ([`rotational`], [`cylinder`], [`developable`]); [`residual::residuals`] measures it
+//! against its family roles; [`optimize`] projects it onto them; [`refine`] subdivides it;
+//! [`strips`] builds a strip along every lamella line. Slats, parts and files are made downstream, in
 //! `lamella-fabrication` and `lamella-exporters`.
 //!
 //! Units: metres for every position and length; degrees only in user-facing options.
