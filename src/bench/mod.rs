@@ -154,6 +154,63 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
     nest::nest_table(repeat)
 }
 
+/// The published propagation web about four times as dense, written as web.json to the
+/// temporary directory: refined 2 × 2 (its A-net re-indexed onto u and v), then every refined
+/// line made a lamella, its outer ring trimmed (the refined corners fold when all lines must
+/// be AAG) and the whole web optimized to AAG near the refined one.
+fn dense_propagation(src: &std::path::Path) -> Result<PathBuf, CliError> {
+    use lamella_core::{Closure, Family};
+    let web = load_web(src, TypeRequest::Auto)?.web;
+    let refined = lamella_core::refine::subdivide(&web, false)?;
+    let mut keep: std::collections::BTreeMap<(usize, usize), Vec3> =
+        refined.vertices().map(|(i, j, p)| ((i, j), p)).collect();
+    let has = |k: &std::collections::BTreeMap<(usize, usize), Vec3>, i: i64, j: i64| {
+        i >= 0 && j >= 0 && k.contains_key(&(i as usize, j as usize))
+    };
+    keep = keep
+        .iter()
+        .filter(|((i, j), _)| {
+            let (i, j) = (*i as i64, *j as i64);
+            [(1, 0), (-1, 0), (0, 1), (0, -1)]
+                .iter()
+                .all(|(a, b)| has(&keep, i + a, j + b))
+        })
+        .map(|(k, p)| (*k, *p))
+        .collect();
+    loop {
+        let on_quad = |i: i64, j: i64| {
+            [(0, 0), (-1, 0), (0, -1), (-1, -1)].iter().any(|(dx, dy)| {
+                [(0, 0), (1, 0), (1, 1), (0, 1)]
+                    .iter()
+                    .all(|(ex, ey)| has(&keep, i + dx + ex, j + dy + ey))
+            })
+        };
+        let next: std::collections::BTreeMap<(usize, usize), Vec3> = keep
+            .iter()
+            .filter(|((i, j), _)| on_quad(*i as i64, *j as i64))
+            .map(|(k, p)| (*k, *p))
+            .collect();
+        if next.len() == keep.len() {
+            break;
+        }
+        keep = next;
+    }
+    let plain = Web::try_new(
+        refined.rows(),
+        refined.cols(),
+        Closure::None,
+        keep.into_iter().map(|((i, j), p)| (i, j, p)),
+    )?
+    .with_families(refined.families());
+    debug_assert!(plain.families().get(Family::U).is_some());
+    let (dense, _) = optimize(&plain, &Edits::default(), &OptimizeOptions::near_input())?;
+    let path =
+        std::env::temp_dir().join(format!("lamella-bench-{}-dense.json", std::process::id()));
+    std::fs::write(&path, lamella_core::webjson::to_json(&dense))
+        .map_err(|e| CliError::Input(format!("{}: {e}", path.display())))?;
+    Ok(path)
+}
+
 /// End-to-end builds (every output, in memory) of both scenarios and of the roof at about two
 /// and four times the node density (angle step divided by √2 and 2); the published
 /// propagation web (1512 vertices, from `dir`) with the single-lamella system, and the roof's
@@ -205,6 +262,7 @@ fn build_table(dir: &std::path::Path, repeat: usize) -> Result<(), CliError> {
         let t = lamella_fabrication::scenario::parse_template(&text, label)?;
         rows.push((label.into(), t, text));
     }
+    let mut dense_file = None;
     let web = dir.join("propagation-aag-42x36.obj");
     if web.is_file() {
         // As the real-web tests build it: scaled to a mean edge of 0.4 m and polished.
@@ -220,6 +278,20 @@ fn build_table(dir: &std::path::Path, repeat: usize) -> Result<(), CliError> {
             std::path::Path::new(""),
         )?;
         rows.push(("propagation-aag single-lamella".into(), t, text));
+        let dense = dense_propagation(&web)?;
+        dense_file = Some(dense.clone());
+        let text = format!(
+            "[project]\nname = \"propagation-dense\"\ntitle = \"Propagation AAG web, dense\"\n\
+             id_prefix = \"P\"\n\n[web]\nfile = {:?}\nunits = \"m\"\nscale = 7.0\n\n\
+             [system]\nname = \"single-lamella\"\n",
+            dense.display().to_string()
+        );
+        let t = lamella_fabrication::scenario::parse_project(
+            &text,
+            "propagation-dense",
+            std::path::Path::new(""),
+        )?;
+        rows.push(("propagation-aag dense".into(), t, text));
     }
     for (label, t, text) in rows {
         let mut best = f64::INFINITY;
@@ -241,6 +313,10 @@ fn build_table(dir: &std::path::Path, repeat: usize) -> Result<(), CliError> {
                 best * 1e3
             );
         }
+    }
+    if let Some(f) = dense_file {
+        // Only the bench reads it; a failure to remove a temporary file is not worth an error.
+        let _ = std::fs::remove_file(f);
     }
     Ok(())
 }
