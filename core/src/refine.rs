@@ -137,20 +137,12 @@ pub fn with_a_net_on_uv(web: &Web) -> Result<Web, WebError> {
     let (x0, y0) = moved
         .iter()
         .fold((i64::MAX, i64::MAX), |m, v| (m.0.min(v.0), m.1.min(v.1)));
-    let at: std::collections::HashSet<(i64, i64)> = moved.iter().map(|v| (v.0, v.1)).collect();
-    let on_quad = |x: i64, y: i64| {
-        [(0, 0), (-1, 0), (0, -1), (-1, -1)].iter().any(|(dx, dy)| {
-            let (qx, qy) = (x + dx, y + dy);
-            [(0, 0), (1, 0), (1, 1), (0, 1)]
-                .iter()
-                .all(|(ex, ey)| at.contains(&(qx + ex, qy + ey)))
-        })
-    };
-    let kept: Vec<(usize, usize, Vec3)> = moved
+    let shifted: Vec<(usize, usize, Vec3)> = moved
         .iter()
-        .filter(|v| on_quad(v.0, v.1))
         .map(|&(x, y, p)| ((x - x0) as usize, (y - y0) as usize, p))
         .collect();
+    let span = |k: fn(&(usize, usize, Vec3)) -> usize| shifted.iter().map(k).max().unwrap_or(0) + 1;
+    let kept = crate::web::keep_on_quads(span(|v| v.0), span(|v| v.1), shifted);
     let rows = kept.iter().map(|v| v.0).max().unwrap_or(0) + 1;
     let cols = kept.iter().map(|v| v.1).max().unwrap_or(0) + 1;
     Ok(Web::try_new(rows, cols, crate::web::Closure::None, kept)?

@@ -11,7 +11,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::WebError;
-use crate::web::{Closure, Crop, CropPlane, Families, Family, Role, Vec3, Web};
+use crate::web::{Closure, Crop, CropPlane, Families, Family, Role, Vec3, Web, keep_on_quads};
 
 /// A meridian profile `ρ(z)` (metres). Only the negatively curved part (`ρ'' > 0`) carries
 /// real asymptotic directions.
@@ -275,33 +275,6 @@ pub fn rotational_aag(opts: &RotationalOptions) -> Result<Web, WebError> {
         (Family::V, Role::A),
         (Family::Anti, Role::G),
     ])))
-}
-
-/// Drops nodes that the crop left without a complete quad (they carry no lamella crossing).
-fn keep_on_quads(
-    rows: usize,
-    cols: usize,
-    verts: Vec<(usize, usize, Vec3)>,
-) -> Vec<(usize, usize, Vec3)> {
-    let mut present = vec![false; rows * cols];
-    for &(i, j, _) in &verts {
-        present[i * cols + j] = true;
-    }
-    let has = |i: usize, j: usize| i < rows && j < cols && present[i * cols + j];
-    let on_quad = |i: usize, j: usize| {
-        [(0usize, 0usize), (1, 0), (0, 1), (1, 1)]
-            .into_iter()
-            .any(|(di, dj)| {
-                let (Some(a), Some(b)) = (i.checked_sub(di), j.checked_sub(dj)) else {
-                    return false;
-                };
-                has(a, b) && has(a + 1, b) && has(a, b + 1) && has(a + 1, b + 1)
-            })
-    };
-    verts
-        .into_iter()
-        .filter(|&(i, j, _)| on_quad(i, j))
-        .collect()
 }
 
 /// The planes of the generator's own ranges: two meridian half-planes and two level planes.

@@ -448,6 +448,35 @@ pub fn check_position(p: &Vec3, at: impl FnOnce() -> String) -> Result<(), WebEr
     Ok(())
 }
 
+/// The vertices of `verts` (on a `rows × cols` grid) that lie on a complete quad of the others:
+/// what a crop, a trim or a re-indexing leaves without one carries no lamella crossing, and
+/// [`Web::try_new`] refuses it. One pass suffices: a kept vertex's quad keeps its corners.
+pub fn keep_on_quads(
+    rows: usize,
+    cols: usize,
+    verts: Vec<(usize, usize, Vec3)>,
+) -> Vec<(usize, usize, Vec3)> {
+    let mut present = vec![false; rows * cols];
+    for &(i, j, _) in &verts {
+        present[i * cols + j] = true;
+    }
+    let has = |i: usize, j: usize| i < rows && j < cols && present[i * cols + j];
+    let on_quad = |i: usize, j: usize| {
+        [(0usize, 0usize), (1, 0), (0, 1), (1, 1)]
+            .into_iter()
+            .any(|(di, dj)| {
+                let (Some(a), Some(b)) = (i.checked_sub(di), j.checked_sub(dj)) else {
+                    return false;
+                };
+                has(a, b) && has(a + 1, b) && has(a, b + 1) && has(a + 1, b + 1)
+            })
+    };
+    verts
+        .into_iter()
+        .filter(|&(i, j, _)| on_quad(i, j))
+        .collect()
+}
+
 /// `Ok` when a web of `count` vertices is within [`MAX_WEB_VERTICES`]; `what` names it.
 pub fn check_vertex_count(what: &str, count: usize) -> Result<(), WebError> {
     if count <= MAX_WEB_VERTICES {

@@ -17,7 +17,7 @@ use std::path::PathBuf;
 use lamella_core::load::{TypeRequest, load_web};
 use lamella_core::optimize::{Edits, OptimizeOptions, OptimizeReport, optimize};
 use lamella_core::rotational::{Profile, RotationalOptions, rotational_aag};
-use lamella_core::{Crop, Vec3, Web};
+use lamella_core::{Crop, Family, Vec3, Web};
 
 use crate::error::CliError;
 
@@ -159,50 +159,23 @@ pub fn run(webs: Option<PathBuf>, repeat: usize) -> Result<(), CliError> {
 /// line made a lamella, its outer ring trimmed (the refined corners fold when all lines must
 /// be AAG) and the whole web optimized to AAG near the refined one.
 fn dense_propagation(src: &std::path::Path) -> Result<PathBuf, CliError> {
-    use lamella_core::{Closure, Family};
     let web = load_web(src, TypeRequest::Auto)?.web;
     let refined = lamella_core::refine::subdivide(&web, false)?;
-    let mut keep: std::collections::BTreeMap<(usize, usize), Vec3> =
-        refined.vertices().map(|(i, j, p)| ((i, j), p)).collect();
-    let has = |k: &std::collections::BTreeMap<(usize, usize), Vec3>, i: i64, j: i64| {
-        i >= 0 && j >= 0 && k.contains_key(&(i as usize, j as usize))
-    };
-    keep = keep
-        .iter()
-        .filter(|((i, j), _)| {
-            let (i, j) = (*i as i64, *j as i64);
-            [(1, 0), (-1, 0), (0, 1), (0, -1)]
-                .iter()
-                .all(|(a, b)| has(&keep, i + a, j + b))
-        })
-        .map(|(k, p)| (*k, *p))
-        .collect();
-    loop {
-        let on_quad = |i: i64, j: i64| {
-            [(0, 0), (-1, 0), (0, -1), (-1, -1)].iter().any(|(dx, dy)| {
-                [(0, 0), (1, 0), (1, 1), (0, 1)]
+    // The outer ring: every vertex short of a u- or v-neighbour.
+    let inner: Vec<(usize, usize, Vec3)> = refined
+        .vertices()
+        .filter(|&(i, j, _)| {
+            [Family::U, Family::V].iter().all(|&f| {
+                [1, -1]
                     .iter()
-                    .all(|(ex, ey)| has(&keep, i + dx + ex, j + dy + ey))
+                    .all(|&d| refined.neighbour(i, j, f, d).is_some())
             })
-        };
-        let next: std::collections::BTreeMap<(usize, usize), Vec3> = keep
-            .iter()
-            .filter(|((i, j), _)| on_quad(*i as i64, *j as i64))
-            .map(|(k, p)| (*k, *p))
-            .collect();
-        if next.len() == keep.len() {
-            break;
-        }
-        keep = next;
-    }
-    let plain = Web::try_new(
-        refined.rows(),
-        refined.cols(),
-        Closure::None,
-        keep.into_iter().map(|((i, j), p)| (i, j, p)),
-    )?
-    .with_families(refined.families());
-    debug_assert!(plain.families().get(Family::U).is_some());
+        })
+        .collect();
+    let (rows, cols) = (refined.rows(), refined.cols());
+    let kept = lamella_core::web::keep_on_quads(rows, cols, inner);
+    let plain = Web::try_new(rows, cols, lamella_core::Closure::None, kept)?
+        .with_families(refined.families());
     let (dense, _) = optimize(&plain, &Edits::default(), &OptimizeOptions::near_input())?;
     let path =
         std::env::temp_dir().join(format!("lamella-bench-{}-dense.json", std::process::id()));
@@ -265,31 +238,28 @@ fn build_table(dir: &std::path::Path, repeat: usize) -> Result<(), CliError> {
     let mut dense_file = None;
     let web = dir.join("propagation-aag-42x36.obj");
     if web.is_file() {
-        // As the real-web tests build it: scaled to a mean edge of 0.4 m and polished.
-        let text = format!(
-            "[project]\nname = \"propagation\"\ntitle = \"Propagation AAG web\"\n\
-             id_prefix = \"P\"\n\n[web]\nfile = {:?}\nunits = \"m\"\nscale = 7.0\n\
-             polish = true\n\n[system]\nname = \"single-lamella\"\n",
-            web.display().to_string()
-        );
-        let t = lamella_fabrication::scenario::parse_project(
-            &text,
-            "propagation",
-            std::path::Path::new(""),
-        )?;
+        // A project on `file` with the single-lamella system, scaled to a mean edge of 0.4 m.
+        let project = |name: &str, title: &str, file: &std::path::Path, polish: bool| {
+            let text = format!(
+                "[project]\nname = {name:?}\ntitle = {title:?}\nid_prefix = \"P\"\n\n\
+                 [web]\nfile = {:?}\nunits = \"m\"\nscale = 7.0\n{}\n\
+                 [system]\nname = \"single-lamella\"\n",
+                file.display().to_string(),
+                if polish { "polish = true\n" } else { "" }
+            );
+            lamella_fabrication::scenario::parse_project(&text, name, std::path::Path::new(""))
+                .map(|t| (t, text))
+        };
+        // As the real-web tests build it: polished.
+        let (t, text) = project("propagation", "Propagation AAG web", &web, true)?;
         rows.push(("propagation-aag single-lamella".into(), t, text));
         let dense = dense_propagation(&web)?;
         dense_file = Some(dense.clone());
-        let text = format!(
-            "[project]\nname = \"propagation-dense\"\ntitle = \"Propagation AAG web, dense\"\n\
-             id_prefix = \"P\"\n\n[web]\nfile = {:?}\nunits = \"m\"\nscale = 7.0\n\n\
-             [system]\nname = \"single-lamella\"\n",
-            dense.display().to_string()
-        );
-        let t = lamella_fabrication::scenario::parse_project(
-            &text,
+        let (t, text) = project(
             "propagation-dense",
-            std::path::Path::new(""),
+            "Propagation AAG web, dense",
+            &dense,
+            false,
         )?;
         rows.push(("propagation-aag dense".into(), t, text));
     }

@@ -333,7 +333,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
             } => round.push((*rim, hole.unwrap_or(*rim), *outward_along_axis, 1)),
         }
     }
-    let newell = |l: &[usize]| {
+    let newell = |verts: &[Vec3], l: &[usize]| {
         let mut n = Vec3::zeros();
         for k in 0..l.len() {
             let (a, b) = (verts[l[k]], verts[l[(k + 1) % l.len()]]);
@@ -344,7 +344,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         n
     };
     let mut b = Brep {
-        coords: verts.clone(),
+        coords: verts,
         points,
         vps,
         edges: HashMap::new(),
@@ -365,7 +365,7 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         if outer.len() < 3 || outer.first() == outer.last() {
             continue;
         }
-        let mut n = newell(&outer);
+        let mut n = newell(&b.coords, &outer);
         if !(n.norm() > 1e-9) {
             continue;
         }
@@ -389,7 +389,8 @@ pub(super) fn solid(o: &mut Out, mesh: &MeshPart) -> Option<usize> {
         if l.len() < 2 {
             continue;
         }
-        let n = (verts[l[1]] - verts[l[0]]).cross(&(verts[r[0]] - verts[l[0]]));
+        let v = &b.coords;
+        let n = (v[l[1]] - v[l[0]]).cross(&(v[r[0]] - v[l[0]]));
         faces.push(if n.dot(&hint) < 0.0 {
             b.band_face(o, &r, &l)
         } else {

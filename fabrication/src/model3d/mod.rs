@@ -409,11 +409,6 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         // schedule (the bolt's own length where it gives none).
         let grip = grip_of(fab, "mid-grid bolt");
         let stack = grip.unwrap_or(mid_bolt.length_mm * 1e-3);
-        let w = if grip.is_some() {
-            washer_m(mid_bolt)
-        } else {
-            0.0
-        };
         for p in &mids {
             let n = p.normal.normalize();
             // Head up on a bottom-level lamella's G slat, down on a top-level one's.
@@ -423,8 +418,11 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
                 _ => (0.0, n),
             };
             let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
-            let mut at = BoltAt::centred(p.position + n * shift, into, stack, w);
-            at.grip_m = grip;
+            let c = p.position + n * shift;
+            let at = match grip {
+                Some(g) => BoltAt::centred(c, into, g, washer_m(mid_bolt)),
+                None => BoltAt::shank(c, into, stack),
+            };
             hw.push(bolt_solid(&name, mid_bolt, at));
         }
     }
