@@ -328,13 +328,6 @@ pub fn unroll(
         } else {
             spec.id.clone()
         };
-        let length_mm = 1e3 * slat_arc_length(strip, d, t0, t1);
-        if !(length_mm > 0.0) || !length_mm.is_finite() {
-            return Err(FabricationError::Part {
-                part: id,
-                message: format!("slat length {length_mm} mm"),
-            });
-        }
         let mut features = Vec::new();
         let eps = 1e-9 * (t1 - t0).abs().max(1.0);
         // Points are in parameter order: accumulate the arc length from one to the next.
@@ -348,6 +341,15 @@ pub fn unroll(
                 node: node.clone(),
                 t: *t,
                 s_mm: 1e3 * s_m,
+            });
+        }
+        // The length continues the features' running sum: one integration along the slat,
+        // and the last feature's distance and the length agree to the last digit.
+        let length_mm = 1e3 * (s_m + slat_arc_length(strip, d, last_t, t1));
+        if !(length_mm > 0.0) || !length_mm.is_finite() {
+            return Err(FabricationError::Part {
+                part: id,
+                message: format!("slat length {length_mm} mm"),
             });
         }
         let end_cuts = [

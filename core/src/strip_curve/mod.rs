@@ -13,6 +13,8 @@
 // Numeric kernels here index several arrays in step; index loops read better than zips.
 #![allow(clippy::needless_range_loop)]
 
+mod kkt;
+
 use crate::bspline::{BSpline, gauss_legendre3_points};
 
 const FAIR_ORDER: usize = 3;
@@ -131,17 +133,6 @@ pub struct InBetween {
     pub span: usize,
     /// Position (metres).
     pub point: Vec3,
-}
-
-/// Coefficient row of `d · c⁽ᵏ⁾(u)` from a basis row of the k-th derivative.
-fn dir_row(first: usize, basis: &[f64], d: &Vec3) -> Vec<(usize, f64)> {
-    let mut out = Vec::with_capacity(3 * basis.len());
-    for (a, &c) in basis.iter().enumerate() {
-        for k in 0..3 {
-            out.push((3 * (first + a) + k, c * d[k]));
-        }
-    }
-    out
 }
 
 /// Fits the strip curve through `nodes` (metres) with unit web `normals` at them. `between`
@@ -263,90 +254,41 @@ pub fn fit_strip_curve(
             }
         }
     }
-    let nx = 3 * m;
-    let q_at = |i: usize, j: usize| -> f64 {
-        let (ci, cj) = (i / 3, j / 3);
-        if i % 3 != j % 3 {
-            return 0.0;
-        }
-        let (lo, hi) = if ci <= cj { (ci, cj) } else { (cj, ci) };
-        if hi - lo > p { 0.0 } else { q1[lo][hi - lo] }
+    let singular = || {
+        WebError::Generator(
+            "the strip-curve system is singular (degenerate nodes or normals)".into(),
+        )
     };
+    let rows = kkt::NodeRows {
+        m,
+        p,
+        q1: &q1,
+        rhs: &rhs,
+        pos: (0..=n_seg)
+            .map(|k| basis.basis_row_array(u[k], 0, k == n_seg))
+            .collect(),
+        second: (0..=n_seg)
+            .map(|k| basis.basis_row_array(u[k], 2, k == n_seg))
+            .collect(),
+        nodes,
+    };
+    // Below four nodes the fairness alone may leave a direction of one coordinate free (a
+    // quadratic through two or three nodes), which only the plane rows fix.
+    let reduced = (nodes.len() >= 4)
+        .then(|| kkt::Reduced::new(&rows))
+        .flatten();
     let mut result = None;
     let mut err = f64::INFINITY;
     for _pass in 0..opts.max_passes.max(1) {
-        // Constraint rows: interpolation (3 per node) and the plane condition per node.
-        let mut crow: Vec<(Vec<(usize, f64)>, f64)> = Vec::new();
-        for (k, &uk) in u.iter().enumerate() {
-            let left = k == n_seg;
-            let (f0, r0) = basis.basis_row_array(uk, 0, left);
-            let r0 = &r0[..=p];
-            for d in 0..3 {
-                crow.push((
-                    r0.iter()
-                        .enumerate()
-                        .map(|(a, &v)| (3 * (f0 + a) + d, v))
-                        .collect(),
-                    nodes[k][d],
-                ));
-            }
-            let (f2, r2) = basis.basis_row_array(uk, 2, left);
-            let r2 = &r2[..=p];
-            let target = plane_row_direction(&normals[k], &tangents[k], role);
-            crow.push((dir_row(f2, r2, &target), 0.0));
-        }
-        let nc = crow.len();
-        let size = nx + nc;
-        // The KKT system is banded once ordered by curve parameter: every multiplier sits
-        // next to the control points its row touches (see `crate::banded`).
-        let mut key: Vec<(f64, usize)> = (0..nx).map(|i| (i as f64, i)).collect();
-        for (c, (row, _)) in crow.iter().enumerate() {
-            let lo = row.iter().map(|&(i, _)| i).min().unwrap_or(0);
-            let hi = row.iter().map(|&(i, _)| i).max().unwrap_or(0);
-            key.push((0.5 * (lo + hi) as f64 + 0.25, nx + c));
-        }
-        key.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        let mut perm = vec![0usize; size];
-        for (pos, &(_, var)) in key.iter().enumerate() {
-            perm[var] = pos;
-        }
-        let coupled: usize = crow.iter().map(|(row, _)| 2 * row.len()).sum();
-        let mut entries: Vec<(usize, usize, f64)> = Vec::with_capacity(nx * (2 * p + 1) + coupled);
-        let mut rhs_p = vec![0.0; size];
-        // Control points interact only within one basis support, |a − b| ≤ p, and only in
-        // the same coordinate.
-        for i in 0..nx {
-            let (ci, d) = (i / 3, i % 3);
-            for cj in ci.saturating_sub(p)..(ci + p + 1).min(m) {
-                let j = 3 * cj + d;
-                let v = q_at(i, j) + if i == j { 1e-12 } else { 0.0 };
-                if v != 0.0 {
-                    entries.push((perm[i], perm[j], v));
-                }
-            }
-            rhs_p[perm[i]] = rhs[i];
-        }
-        for (c, (row, val)) in crow.iter().enumerate() {
-            let r = perm[nx + c];
-            // Zero coefficients (basis functions that vanish at a knot) would only widen the band.
-            for &(i, v) in row.iter().filter(|e| e.1 != 0.0) {
-                entries.push((r, perm[i], v));
-                entries.push((perm[i], r, v));
-            }
-            rhs_p[r] = *val;
-        }
-        let sol = crate::banded::solve_banded(size, &entries, &rhs_p).ok_or_else(|| {
-            WebError::Generator(
-                "the strip-curve system is singular (degenerate nodes or normals)".into(),
-            )
-        })?;
-        let ctrl: Vec<Vec3> = (0..m)
-            .map(|i| Vec3::new(sol[perm[3 * i]], sol[perm[3 * i + 1]], sol[perm[3 * i + 2]]))
+        let dirs: Vec<Vec3> = (0..=n_seg)
+            .map(|k| plane_row_direction(&normals[k], &tangents[k], role))
             .collect();
+        let ctrl = match reduced.as_ref().and_then(|r| r.solve(&rows, &dirs)) {
+            Some(ctrl) => ctrl,
+            None => kkt::solve_full(&rows, &dirs).ok_or_else(singular)?,
+        };
         if ctrl.iter().any(|c| !c.iter().all(|v| v.is_finite())) {
-            return Err(WebError::Generator(
-                "the strip-curve system is singular (degenerate nodes or normals)".into(),
-            ));
+            return Err(singular());
         }
         let spline = BSpline::try_new(p, knots.clone(), ctrl).map_err(WebError::Generator)?;
         err = u
