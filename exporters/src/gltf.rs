@@ -60,6 +60,19 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
         );
         views.len() - 1
     };
+    // Only the finishes some part wears: an unused material is an object a viewer lists for
+    // nothing (the validator reports it).
+    let used: Vec<Finish> = Finish::ALL
+        .iter()
+        .copied()
+        .filter(|f| {
+            groups.iter().any(|g| {
+                g.parts
+                    .iter()
+                    .any(|p| p.finish == *f && !p.positions.is_empty() && !p.indices.is_empty())
+            })
+        })
+        .collect();
     for g in groups {
         let gi = nodes.len();
         nodes.push(json!({"name": g.name, "children": []}));
@@ -105,7 +118,7 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
             accessors.push(json!({"bufferView": vp, "componentType": 5126, "count": p.positions.len(), "type": "VEC3", "min": lo, "max": hi}));
             accessors.push(json!({"bufferView": vn, "componentType": 5126, "count": p.normals.len(), "type": "VEC3"}));
             accessors.push(json!({"bufferView": vi, "componentType": 5125, "count": p.indices.len(), "type": "SCALAR"}));
-            let fi = Finish::ALL.iter().position(|f| *f == p.finish).unwrap_or(2);
+            let fi = used.iter().position(|f| *f == p.finish).unwrap_or(0);
             meshes.push(json!({
                 "name": p.name,
                 "primitives": [{"attributes": {"POSITION": a, "NORMAL": a + 1}, "indices": a + 2, "material": fi}]
@@ -120,7 +133,7 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
     // Z up (web) to Y up (glTF): −90° about x.
     let h = std::f64::consts::FRAC_1_SQRT_2;
     nodes[0] = json!({"name": project, "rotation": [-h, 0.0, 0.0, h], "children": root_children});
-    let materials: Vec<Value> = Finish::ALL.iter().map(|f| material(*f)).collect();
+    let materials: Vec<Value> = used.iter().map(|f| material(*f)).collect();
     // Drop empty groups' children arrays: glTF wants non-empty arrays.
     for n in &mut nodes {
         if n.get("children")
@@ -133,7 +146,7 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
         }
     }
     pad4(&mut bin, 0);
-    let doc = json!({
+    let mut doc = json!({
         "asset": {"version": "2.0", "generator": concat!("lamella ", env!("CARGO_PKG_VERSION"))},
         "scene": 0,
         "scenes": [{"name": project, "nodes": [0]}],
@@ -144,6 +157,12 @@ pub fn glb(project: &str, groups: &[Group]) -> Result<Vec<u8>, crate::ExportErro
         "bufferViews": views,
         "buffers": [{"byteLength": bin.len()}],
     });
+    // glTF wants every array it holds non-empty: an assembly without parts has no materials.
+    if used.is_empty() {
+        if let Some(o) = doc.as_object_mut() {
+            o.remove("materials");
+        }
+    }
     let mut js = serde_json::to_vec(&doc).unwrap_or_default();
     pad4(&mut js, b' ');
     let total = 12 + 8 + js.len() + 8 + bin.len();

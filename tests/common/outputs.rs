@@ -161,8 +161,9 @@ pub fn check_cut_files(out: &Path, margin_mm: f64) {
     assert!(n("labels_5mm_clear") > n("labels_small_parts"), "{r}");
 }
 
-/// The Khronos validator on `model/assembly.glb`: no errors, no warnings, and every mesh node
-/// named by a part ID of the schedules (or a bolt `<prefix>-B-<node>`); every slat is there.
+/// The Khronos validator on `model/assembly.glb`: no errors, no warnings, no unused objects,
+/// and every mesh node named by a part ID of the schedules (or a bolt `<prefix>-B-<node>`);
+/// every slat is there.
 pub fn check_gltf(out: &Path, prefix: &str) {
     let nm = validator_node_modules();
     let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validators/validate_gltf.js");
@@ -176,6 +177,9 @@ pub fn check_gltf(out: &Path, prefix: &str) {
     let r: serde_json::Value = serde_json::from_slice(&o.stdout).expect("report");
     assert_eq!(r["errors"], 0, "glTF errors: {}", r["messages"]);
     assert_eq!(r["warnings"], 0, "glTF warnings: {}", r["messages"]);
+    // An unused object (a material no part wears) is only an info to the validator, but a
+    // viewer lists it as if the model had such parts.
+    assert_eq!(r["unused"], serde_json::json!([]), "unused glTF objects");
     let mut ids: std::collections::BTreeSet<String> = Default::default();
     for f in [
         "parts.csv",

@@ -12,6 +12,7 @@ validator.validateBytes(bytes).then((report) => {
     errors: report.issues.numErrors,
     warnings: report.issues.numWarnings,
     messages: report.issues.messages.slice(0, 5),
+    unused: report.issues.messages.filter((m) => m.code === 'UNUSED_OBJECT').map((m) => m.pointer),
     mesh_nodes: names,
   }));
 }).catch((e) => { console.error(String(e)); process.exit(1); });
