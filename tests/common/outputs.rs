@@ -258,6 +258,18 @@ pub fn check_step(out: &Path) -> serde_json::Value {
             "{r}"
         );
     }
+    // Every coupling block judged against the shank of at least the bolt of its own joint.
+    let block_pieces: u64 = csv(out, "blocks_spacers.csv")
+        .iter()
+        .filter(|r| r["kind"] == "block")
+        .map(|r| r["quantity"].parse::<u64>().expect("quantity"))
+        .sum();
+    if block_pieces > 0 {
+        assert!(
+            r["block_shank_pairs"].as_u64().unwrap_or(0) >= block_pieces,
+            "{block_pieces} blocks, not all judged against a bolt: {r}"
+        );
+    }
     // Every plate and tube a bolt passes (joint plates, packers, sleeves) is bored in 3D as
     // its flat part or cut-list entry is, each bore on a bolt.
     let bored_pieces: u64 = ["parts.csv", "cutlist.csv"]

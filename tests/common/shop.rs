@@ -124,11 +124,12 @@ fn mark_lines(path: &Path) -> Vec<f64> {
         .collect()
 }
 
-/// Every block of `blocks.csv` on both twins of its lamella, placed from `slats.json`: it
-/// runs `gap_mm / 2` to `gap_mm / 2 + length` from its joint; on each slat, blocks either
+/// Every block of `blocks.csv` on both twins of its lamella, placed from `slats.json` and the
+/// schedule's own ends (printed to 0.1 mm): it starts at least `gap_mm / 2` from its joint
+/// (more where the bolt leans) and is as long as its block type; on each slat, blocks either
 /// side of one bolt keep the gap and all others at least `clearance_mm`; both ends of every
-/// block are mark lines in the slat's part DXF (0.01 mm). The block counts per length equal
-/// `blocks_spacers.csv`. Returns the block ends found among the marks.
+/// block are mark lines in the slat's part DXF (within the printing's 0.05 mm). The block
+/// counts per length equal `blocks_spacers.csv`. Returns the block ends found among the marks.
 pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
     let slats = slat_features(out);
     let rows = csv(out, "blocks.csv");
@@ -145,9 +146,28 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
         *per_type.entry(r["block"].clone()).or_default() += 1;
         let len = lengths[&r["block"]];
         let side = if r["side"] == "start" { -1.0 } else { 1.0 };
+        let (from, to): (f64, f64) = (
+            r["from_mm"].parse().expect("from"),
+            r["to_mm"].parse().expect("to"),
+        );
+        assert!(
+            (to - from - len).abs() <= 0.1 + 1e-9,
+            "{} at {}: {from}..{to} mm for a {len} mm block",
+            r["slat"],
+            r["joint"]
+        );
+        // The near end, from the joint along the first twin (positive).
+        let s_first = slats[r["slat"].as_str()][r["joint"].as_str()];
+        let near = if side > 0.0 { from - s_first } else { s_first - to };
+        assert!(
+            near >= 0.5 * gap_mm - 0.05 - 1e-9,
+            "{} at {}: a block {near:.2} mm from the bolt axis, inside the {gap_mm} mm gap",
+            r["slat"],
+            r["joint"]
+        );
         for slat in [&r["slat"], &r["twin"]] {
             let s = slats[slat.as_str()][r["joint"].as_str()];
-            let a = s + side * 0.5 * gap_mm;
+            let a = s + side * near;
             let b = a + side * len;
             spans
                 .entry(slat.clone())
@@ -205,7 +225,7 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
                 clearance_mm
             };
             assert!(
-                w[1].0 - w[0].1 >= need - 1e-6,
+                w[1].0 - w[0].1 >= need - 0.1 - 1e-6,
                 "{slat}: blocks at {} and {} are {:.2} mm apart, need {need}",
                 w[0].2,
                 w[1].2,
@@ -224,7 +244,7 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
                     .entry(id.clone())
                     .or_insert_with(|| mark_lines(&out.join("parts").join(format!("{id}.dxf"))));
                 assert!(
-                    marks.iter().any(|x| (x - (datum + s)).abs() < 0.01),
+                    marks.iter().any(|x| (x - (datum + s)).abs() <= 0.05 + 1e-6),
                     "{id}: no mark at {:.2} mm for the block at {joint}",
                     datum + s
                 );

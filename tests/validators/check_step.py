@@ -137,6 +137,8 @@ beam_holes, joint_bolts = [], []
 # Spacer bolts and the bores of the bar spacers they pass (cut-list spacers with a hole).
 spacer_bolts, spacer_bores = [], []
 node_spacers = []
+# Coupling blocks between the twins of a double lamella (the roof's).
+blocks = []
 cut_bored = {r["id"] for r in csv.DictReader(open(os.path.join(sched, "cutlist.csv")))
              if r["kind"] == "spacer" and r["holes_at_mm"].strip()}
 # Plates and tubes a bolt passes: in 3D each is bored where its flat part (or its cut-list
@@ -201,6 +203,8 @@ for nm, shape, lab in placements():
         node_bolts[nm.split("-B-")[1]] = shape
     elif nm and "-B-" in nm and "-J" in nm.split("-B-")[1]:
         joint_bolts.extend(shank(shape))
+    if kinds.get(nm) == "block":
+        blocks.append((nm, shape))
     if kinds.get(nm) == "spacer" and nm in cut_bored:
         spacer_bores.extend(cylinders(shape))
     elif kinds.get(nm) == "spacer":
@@ -539,6 +543,43 @@ if clash_nodes:
     fit.update({"clash_nodes": len(clash_nodes), "clash_pairs_checked": checked_pairs,
                 "worst_shared_mm3": worst_clash, "seat_bearing_mm3": worst_seat,
                 "sleeve_bearing_mm3": worst_sleeve})
+# Blocks against the shanks of the bolts in their twin gap: a block's end is cut square to
+# the slat at half the gap from the joint (a tight fit: the gap locates the bolt), and set
+# back where the bolt leans along the slat. The shank (a cylinder of its radius on the bolt's
+# axis) may touch a block's end but not cut into it: at most a sliver 0.05 mm deep over the
+# block's height, (4/3) sqrt(2 r) d^1.5 h.
+block_pairs, worst_block_shank = 0, 0.0
+if blocks and node_bolts:
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeCylinder
+    from OCP.gp import gp_Ax2, gp_Dir
+    SLIVER_MM = 0.05
+    block_rows = {r["id"]: r for r in csv.DictReader(open(os.path.join(sched,
+                                                                       "blocks_spacers.csv")))}
+    shanks = []
+    for node, sh in sorted(node_bolts.items()):
+        axes = shank(sh)
+        if not axes:
+            continue
+        (px, py, pz), (dx, dy, dz), r = axes[0]
+        start = gp_Pnt(px - 500.0 * dx, py - 500.0 * dy, pz - 500.0 * dz)
+        cyl = BRepPrimAPI_MakeCylinder(gp_Ax2(start, gp_Dir(dx, dy, dz)), r, 1000.0).Shape()
+        shanks.append((node, r, cyl, box(sh)))
+    for nm, sh in blocks:
+        bb = box(sh)
+        height = float(block_rows[nm]["width_mm"])
+        for node, r, cyl, sb in shanks:
+            if bb.IsOut(sb):
+                continue
+            props = GProp_GProps()
+            BRepGProp.VolumeProperties_s(BRepAlgoAPI_Common(sh, cyl).Shape(), props)
+            v = props.Mass()
+            block_pairs += 1
+            worst_block_shank = max(worst_block_shank, v)
+            bound = 4.0 / 3.0 * math.sqrt(2.0 * r) * SLIVER_MM ** 1.5 * max(height, 1.0)
+            if v > bound:
+                sys.exit(f"{nm} cuts {v:.1f} mm3 into the shank of the bolt at {node} "
+                         f"(a {SLIVER_MM} mm sliver over its height is {bound:.1f} mm3)")
+    fit.update({"block_shank_pairs": block_pairs, "worst_block_shank_mm3": worst_block_shank})
 report = {"solids": solids, "written_solids": len(judged), "placed_at": placed_at[0],
           "part_pieces": counts["parts"],
           "bolts": extra,

@@ -6,8 +6,16 @@
 //! space, keeping `block_clearance_mm` apart, cut down to a multiple of [`BLOCK_STEP_MM`];
 //! where even that leaves less than [`MIN_BLOCK_MM`] each, one filler block runs from bolt to
 //! bolt (whole millimetres). Lengths are cut down, so every block fits its mark on both twins.
+//!
+//! A block's end is cut square to the slat, while the bolt runs along the web normal at the
+//! joint. Where that normal leans along the slat (the discrete normal is not square to the
+//! curve, most at the web's corners), the shank comes nearer to one block's end across the
+//! slat's width; that block starts further from the joint by the lean's reach (see
+//! [`bolt_setbacks_mm`]), so no block end cuts into a shank.
 
 use std::collections::BTreeMap;
+
+use lamella_core::strips::Strip;
 
 use crate::slats::{Feature, Slat};
 use crate::template::ALamellas;
@@ -39,6 +47,49 @@ pub struct BlockPlace {
     pub part: String,
     /// Where it lies along the first twin (mm from the slat datum), start < end.
     pub s_mm: [f64; 2],
+    /// From the joint's bolt axis to the block's near end along the slat (mm): half the twin
+    /// gap, plus what a leaning bolt takes (see [`bolt_setbacks_mm`]).
+    pub near_mm: f64,
+}
+
+/// How much further than half the twin gap the blocks either side of each joint must start
+/// (mm; towards the slat's start, towards its end), for joints on `strip`. The bolt runs
+/// through the joint's web vertex `P` along its normal `n`; the slat's joint lies at the
+/// curve point `C` (the vertex itself at a node, the fitted curve's nearest place at a
+/// mid-grid point, which the curve only follows). At width offset λ the axis lies
+/// `(P − C)·t + (λ − (P − C)·w) (n·t)/(n·w)` along the tangent `t` from the joint (`w` the
+/// strip's width direction): the block on each side starts the largest such reach towards it
+/// over the strip's width further out. A joint whose point or frame is not found gets none.
+pub fn bolt_setbacks_mm(strip: &Strip, joints: &[&Feature]) -> Vec<[f64; 2]> {
+    let lam = strip.spec.boundary_offsets_m();
+    let point_of = |id: &str| {
+        let line = &strip.line;
+        line.nodes
+            .iter()
+            .chain(line.between.iter().flatten())
+            .find(|p| p.id == id)
+    };
+    joints
+        .iter()
+        .map(|f| {
+            let (Some(p), Some(fr)) = (point_of(&f.node), strip.side_frame(f.t)) else {
+                return [0.0, 0.0];
+            };
+            let n = p.normal.normalize();
+            let up = n.dot(&fr.width_dir);
+            if !(up.abs() > 1e-6) {
+                return [0.0, 0.0];
+            }
+            let off = p.position - fr.point;
+            let shift = |l: f64| off.dot(&fr.t) + (l - off.dot(&fr.width_dir)) * n.dot(&fr.t) / up;
+            let reach = |side: f64| {
+                lam.iter()
+                    .map(|&l| side * shift(l) * 1e3)
+                    .fold(0.0f64, f64::max)
+            };
+            [reach(-1.0), reach(1.0)]
+        })
+        .collect()
 }
 
 /// The block part ID for blocks of `length_mm`.
@@ -50,11 +101,13 @@ pub fn block_id(prefix: &str, length_mm: f64) -> String {
 /// joint features in slat order. The space between two joints is the smaller of the two
 /// twins' (their node spacings differ by the geodesic curvature), so the blocks fit both.
 /// Joints too close for any block between them are pushed to `too_close` (the caller warns).
+/// `setbacks` holds each joint's [`bolt_setbacks_mm`] (none when shorter than `joints`).
 pub fn plan(
     prefix: &str,
     slat: &Slat,
     twin: Option<&Slat>,
     joints: &[&Feature],
+    setbacks: &[[f64; 2]],
     a: &ALamellas,
     too_close: &mut Vec<String>,
 ) -> Vec<BlockPlace> {
@@ -78,8 +131,14 @@ pub fn plan(
     let l = a.block_length_mm;
     let c = a.block_clearance_mm;
     let mut out = Vec::new();
-    let mut push = |f: &Feature, to: Option<&Feature>, side: i8, len: f64| {
-        let s0 = f.s_mm + f64::from(side) * 0.5 * g;
+    let near = |k: usize, side: i8| {
+        let extra = setbacks.get(k).map_or(0.0, |b| b[usize::from(side > 0)]);
+        0.5 * g + extra
+    };
+    let mut push = |k: usize, to: Option<&Feature>, side: i8, len: f64| {
+        let f = joints[k];
+        let near_mm = near(k, side);
+        let s0 = f.s_mm + f64::from(side) * near_mm;
         let s1 = s0 + f64::from(side) * len;
         out.push(BlockPlace {
             slat: slat.id.clone(),
@@ -90,36 +149,35 @@ pub fn plan(
             length_mm: len,
             part: block_id(prefix, len),
             s_mm: [s0.min(s1), s0.max(s1)],
+            near_mm,
         });
     };
-    let Some(first) = joints.first() else {
+    if joints.is_empty() {
         return out;
-    };
-    push(first, None, -1, l);
-    for w in joints.windows(2) {
-        let (f0, f1) = (w[0], w[1]);
-        let free = spacing(f0, f1) - g;
+    }
+    push(0, None, -1, l);
+    for k in 0..joints.len() - 1 {
+        let (f0, f1) = (joints[k], joints[k + 1]);
+        let free = spacing(f0, f1) - near(k, 1) - near(k + 1, -1);
         if free >= 2.0 * l + c {
-            push(f0, None, 1, l);
-            push(f1, None, -1, l);
+            push(k, None, 1, l);
+            push(k + 1, None, -1, l);
             continue;
         }
         let half = ((free - c) / 2.0 / BLOCK_STEP_MM).floor() * BLOCK_STEP_MM;
         if half >= MIN_BLOCK_MM {
-            push(f0, None, 1, half);
-            push(f1, None, -1, half);
+            push(k, None, 1, half);
+            push(k + 1, None, -1, half);
             continue;
         }
         let filler = (free - c).floor();
         if filler >= 1.0 {
-            push(f0, Some(f1), 1, filler);
+            push(k, Some(f1), 1, filler);
         } else {
             too_close.push(format!("{} {}–{}", slat.id, f0.node, f1.node));
         }
     }
-    if let Some(last) = joints.last() {
-        push(last, None, 1, l);
-    }
+    push(joints.len() - 1, None, 1, l);
     debug_assert!(check(&out, g, c).is_ok(), "{:?}", check(&out, g, c));
     out
 }
@@ -147,9 +205,10 @@ pub fn check(blocks: &[BlockPlace], gap_mm: f64, clearance_mm: f64) -> Result<()
     Ok(())
 }
 
-/// Block lengths by (strip, level, joint node, side), from the plans of the first twins, so
-/// that both twins of a lamella are marked for the same blocks.
-pub type Marks = BTreeMap<(String, String, String, i8), f64>;
+/// Block places by (strip, level, joint node, side) as (distance of the near end from the
+/// joint, length) in mm, from the plans of the first twins, so that both twins of a lamella
+/// are marked for the same blocks.
+pub type Marks = BTreeMap<(String, String, String, i8), (f64, f64)>;
 
 /// The [`Marks`] of `blocks` (whose first twins are looked up in `slats`).
 pub fn marks(blocks: &[BlockPlace], slats: &[Slat]) -> Marks {
@@ -160,7 +219,7 @@ pub fn marks(blocks: &[BlockPlace], slats: &[Slat]) -> Marks {
             let s = by_id.get(b.slat.as_str())?;
             Some((
                 (s.strip.clone(), s.level.clone(), b.node.clone(), b.side),
-                b.length_mm,
+                (b.near_mm, b.length_mm),
             ))
         })
         .collect()

@@ -241,7 +241,21 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             let twin = twins
                 .get(&(slat.strip.as_str(), slat.level.as_str()))
                 .copied();
-            blocks.extend(blocks::plan(prefix, slat, twin, &js, a, &mut too_close));
+            let setbacks = set
+                .strips
+                .iter()
+                .find(|st| st.id == slat.strip)
+                .map(|st| blocks::bolt_setbacks_mm(st, &js))
+                .unwrap_or_default();
+            blocks.extend(blocks::plan(
+                prefix,
+                slat,
+                twin,
+                &js,
+                &setbacks,
+                a,
+                &mut too_close,
+            ));
         }
         if let Some(first) = too_close.first() {
             warnings.push(format!(
@@ -338,7 +352,6 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         for mut p in slat_pieces(slat, &mat, grain(&mat), overhang, &cuts) {
             let [s0, s1] = p.span_s_mm.unwrap_or_default();
             let y = 0.5 * slat.width_mm;
-            let half_gap = 0.5 * a.twin_gap_mm;
             for f in slat.features.iter().filter(|f| f.s_mm >= s0 && f.s_mm < s1) {
                 let x = p.datum_x_mm + f.s_mm;
                 // An edge lamella is bolted at every node it passes.
@@ -347,14 +360,14 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
                     continue;
                 }
                 if is_a {
-                    // The bolt gap's edges and the far end of each block from this joint.
+                    // The near and the far end of each block at this joint.
                     for side in [-1i8, 1] {
                         let key = (slat.strip.clone(), slat.level.clone(), f.node.clone(), side);
-                        let Some(len) = block_marks.get(&key) else {
+                        let Some(&(near, len)) = block_marks.get(&key) else {
                             continue;
                         };
                         let sd = f64::from(side);
-                        for dx in [sd * half_gap, sd * (half_gap + len)] {
+                        for dx in [sd * near, sd * (near + len)] {
                             p.marks.push(Mark::Line {
                                 a: [x + dx, 0.0],
                                 b: [x + dx, slat.width_mm],
