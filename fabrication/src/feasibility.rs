@@ -31,6 +31,10 @@ use crate::pipeline::{COMPACT_RATIO, StripSet};
 use crate::slats::Slat;
 use crate::template::{MaterialKind, Template};
 
+/// Curvatures and twist rates (1/m) below this are the central differences' rounding, not the
+/// slat's shape: a new maximum moves the reported place only by more than this.
+const NOISE_PER_M: f64 = 1e-6;
+
 /// Samples along a slat: enough to see a node span's curvature several times over.
 const SAMPLES_PER_SPAN: usize = 24;
 
@@ -195,13 +199,20 @@ fn measure(
         let dw = (w_b - w_a) / ds;
         let (kw, ks, tw) = (dtan.dot(&a).abs(), dtan.dot(&w).abs(), dw.dot(&a).abs());
         let at_mm = s_m * 1e3;
+        // A place is reported only for a maximum above the differences' rounding: on a slat
+        // without twist every sample is noise, and the noise's largest would move between
+        // builds that differ in the last digits.
         if kw > out.weak_curvature_per_m {
+            if kw > out.weak_curvature_per_m + NOISE_PER_M {
+                out.weak_at_mm = at_mm;
+            }
             out.weak_curvature_per_m = kw;
-            out.weak_at_mm = at_mm;
         }
         if tw > out.twist_per_m {
+            if tw > out.twist_per_m + NOISE_PER_M {
+                out.twist_at_mm = at_mm;
+            }
             out.twist_per_m = tw;
-            out.twist_at_mm = at_mm;
         }
         out.in_plane_curvature_per_m = out.in_plane_curvature_per_m.max(ks);
         let bending = e_mpa * 0.5 * h * kw;
