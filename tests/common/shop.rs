@@ -158,7 +158,11 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
         );
         // The near end, from the joint along the first twin (positive).
         let s_first = slats[r["slat"].as_str()][r["joint"].as_str()];
-        let near = if side > 0.0 { from - s_first } else { s_first - to };
+        let near = if side > 0.0 {
+            from - s_first
+        } else {
+            s_first - to
+        };
         assert!(
             near >= 0.5 * gap_mm - 0.05 - 1e-9,
             "{} at {}: a block {near:.2} mm from the bolt axis, inside the {gap_mm} mm gap",
