@@ -126,11 +126,6 @@ impl BandedLu {
         })
     }
 
-    /// The order of the matrix.
-    pub fn order(&self) -> usize {
-        self.n
-    }
-
     /// Solves for `cols` right-hand sides at once, stored row by row (`x[i * cols + c]` is
     /// entry i of column c) and overwritten with the solutions. Each column sees exactly the
     /// operations of [`BandedLu::solve_in_place`]; side by side they overlap instead of
@@ -146,6 +141,11 @@ impl BandedLu {
             if piv != k {
                 let (head, tail) = x.split_at_mut(piv * cols);
                 head[k * cols..(k + 1) * cols].swap_with_slice(&mut tail[..cols]);
+            }
+            // A zero row leaves every row below as it is (sparse right-hand sides start
+            // with many).
+            if x[k * cols..(k + 1) * cols].iter().all(|v| *v == 0.0) {
+                continue;
             }
             for &(r, f) in &self.mult[self.mult_start[k]..self.mult_start[k + 1]] {
                 let (head, tail) = x.split_at_mut(r * cols);
@@ -173,31 +173,11 @@ impl BandedLu {
         }
     }
 
-    /// Overwrites `b` (of the matrix's order) with the solution of `A x = b`: the same
+    /// Overwrites `x` (of the matrix's order) with the solution of `A x = b`: the same
     /// operations, in the same order, as eliminating `b` along with the matrix.
     pub fn solve_in_place(&self, x: &mut [f64]) {
         assert_eq!(x.len(), self.n, "right-hand side of the wrong length");
-        let at = |i: usize, j: usize| i * self.width + (j + self.kl - i);
-        for k in 0..self.n {
-            x.swap(k, self.pivot[k]);
-            let xk = x[k];
-            // A zero leaves every row as it is (sparse right-hand sides start with many).
-            if xk == 0.0 {
-                continue;
-            }
-            for &(r, f) in &self.mult[self.mult_start[k]..self.mult_start[k + 1]] {
-                x[r] -= f * xk;
-            }
-        }
-        for k in (0..self.n).rev() {
-            let row = &self.a[at(k, k + 1)..at(k, self.row_end[k]) + 1];
-            // In column order, as the elimination would subtract them.
-            let s = row
-                .iter()
-                .zip(&x[k + 1..])
-                .fold(x[k], |s, (a, xj)| s - a * xj);
-            x[k] = s / self.a[at(k, k)];
-        }
+        self.solve_many_in_place(x, 1);
     }
 }
 
