@@ -92,10 +92,9 @@ pub fn size_bolts(
         let over: Vec<(&String, &f64)> = off.iter().filter(|(_, d)| **d > room).collect();
         if let Some((id, d)) = over.iter().copied().max_by(|a, b| a.1.total_cmp(b.1)) {
             warnings.push(format!(
-                "{} mid-grid bolts stand further off the web's point, where the lying slat \
-                 is drilled, than the hole's clearance round the bolt ({:.2} mm; up to {:.2} \
-                 mm at {id}): the A lamella, whose gap the bolt runs in, passes that far from \
-                 the web's mid-grid vertex, and those holes are off their bolts",
+                "{} mid-grid bolts stand further off their hole in the lying slat than its \
+                 clearance round the bolt ({:.2} mm; up to {:.2} mm at {id}): the slat runs \
+                 too nearly along the A lamella there for its hole to follow the lamella's gap",
                 over.len(),
                 room * 1e3,
                 d * 1e3
@@ -123,10 +122,26 @@ pub fn bolt_axes<'s>(
     bolt_points(set, mids)
         .into_iter()
         .map(|(id, (p, mid))| match mid {
-            true => (id, in_lamella_plane(set, p)),
+            true => {
+                let mut at = p.clone();
+                if let Some(h) = lying_hole(set, id) {
+                    at.position = h;
+                }
+                (id, in_lamella_plane(set, &at))
+            }
             false => (id, p.clone()),
         })
         .collect()
+}
+
+/// Where the lying slat through mid-grid point `id` is drilled for its bolt: its centre
+/// curve at the feature (which the strip set puts on the A lamella's mid-plane).
+fn lying_hole(set: &StripSet, id: &str) -> Option<lamella_core::Vec3> {
+    set.slats.iter().filter(|s| !s.role.is_a()).find_map(|s| {
+        let f = s.features.iter().find(|f| f.node == id)?;
+        let strip = set.strips.iter().find(|x| x.id == s.strip)?;
+        Some(strip.side_frame(f.t)?.point)
+    })
 }
 
 /// The web's point of every node and mid-grid bolt (see [`bolt_axes`]), and whether it is a
@@ -154,16 +169,14 @@ fn bolt_points<'s>(
     out
 }
 
-/// How far each mid-grid bolt sits from the web's point, where the lying slat's hole is
-/// drilled (metres): the bolt runs on the A lamella's mid-plane (see [`in_lamella_plane`]).
+/// How far each mid-grid bolt sits from its hole in the lying slat (metres): the bolt runs on
+/// the A lamella's mid-plane (see [`in_lamella_plane`]), and the hole is drilled where the
+/// slat crosses it, unless the slat runs along that plane there.
 pub fn hole_offsets(set: &StripSet, mids: &BTreeSet<String>) -> BTreeMap<String, f64> {
-    bolt_points(set, mids)
+    bolt_axes(set, mids)
         .into_iter()
-        .filter(|(_, (_, mid))| *mid)
-        .map(|(id, (p, _))| {
-            let moved = in_lamella_plane(set, p);
-            (id.to_string(), (moved.position - p.position).norm())
-        })
+        .filter(|(id, _)| mids.contains(*id))
+        .filter_map(|(id, p)| Some((id.to_string(), (p.position - lying_hole(set, id)?).norm())))
         .collect()
 }
 

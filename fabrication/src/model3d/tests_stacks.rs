@@ -298,14 +298,44 @@ fn bolts_run_in_the_gap_between_the_twins() {
     );
     eprintln!("{judged} bolts: deepest {:.3} mm ({at})", worst * 1e3);
     assert!(worst < 1.2e-4, "a shank {:.3} mm deep: {at}", worst * 1e3);
-    // The mid-grid bolts sit on their lamellas' mid-planes, off the web's points where the
-    // lying slats are drilled by less than the Ø9 holes' clearance round an M8.
-    let off = crate::fabricate::stacks::hole_offsets(&set, &fab.mid_points);
-    assert_eq!(off.len(), fab.mid_count as usize, "mid-grid bolts");
-    let most = off.values().copied().fold(0.0, f64::max);
-    eprintln!(
-        "mid-grid bolts up to {:.3} mm off the web's points",
-        most * 1e3
-    );
-    assert!(most < 0.5e-3, "{most}");
+    // The G slats are drilled where their mid-grid bolts run: the bores of their solids (Ø9)
+    // are centred on the axis of the nearest bolt as the model places it. (The edge
+    // lamellas' holes are wider, for bolts that lean through them.)
+    let bores: Vec<Vec3> = parts
+        .iter()
+        .filter(|m| m.name.starts_with("R-G-"))
+        .flat_map(|m| &m.circles)
+        .filter(|c| (c.radius_m - 4.5e-3).abs() < 1e-9)
+        .map(|c| Vec3::from(c.centre))
+        .collect();
+    let (mut holed, mut most) = (0, 0.0_f64);
+    for id in &fab.mid_points {
+        let bolt = parts
+            .iter()
+            .find(|m| m.name == format!("R-B-{id}"))
+            .unwrap_or_else(|| panic!("no bolt at {id}"));
+        let c = bolt.circles[0];
+        let (o, d) = (Vec3::from(c.centre), Vec3::from(c.axis));
+        let off = |q: &Vec3| (q - o - d * (q - o).dot(&d)).norm();
+        // A bore's two rims: its centre halfway, on the slat's mid-surface (the bore runs
+        // square to the slat, the bolt along the A lamella's section line, a degree or two
+        // apart).
+        let rims: Vec<&Vec3> = bores.iter().filter(|q| off(q) < 5e-3).collect();
+        if !rims.is_empty() {
+            assert_eq!(rims.len(), 2, "one bore at {id}");
+            holed += 1;
+            most = most.max(off(&((rims[0] + rims[1]) / 2.0)));
+        }
+    }
+    let on_g: std::collections::BTreeSet<&str> = set
+        .slats
+        .iter()
+        .filter(|s| s.role.role == lamella_core::Role::G && !s.role.edge)
+        .flat_map(|s| s.features.iter().map(|f| f.node.as_str()))
+        .filter(|n| fab.mid_points.contains(*n))
+        .collect();
+    assert_eq!(holed, on_g.len(), "mid-grid bolts with a bore");
+    assert!(holed > 150, "{holed} mid-grid bolts through G slats");
+    eprintln!("mid-grid bolts up to {:.4} mm off their bores", most * 1e3);
+    assert!(most < 0.01e-3, "a bore {:.3} mm off its bolt", most * 1e3);
 }

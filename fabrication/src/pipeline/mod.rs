@@ -9,6 +9,7 @@
 
 mod boundary;
 mod edges;
+mod mids;
 
 use lamella_core::strips::extend;
 pub use lamella_core::strips::extend::Surround;
@@ -520,6 +521,7 @@ pub fn strips_and_slats(
     if strips.is_empty() {
         return Err(FabricationError::NoLamellaLines);
     }
+    mids::onto_a_lamellas(&strips, &mut slats);
     Ok(StripSet {
         web: web.clone(),
         strips,
