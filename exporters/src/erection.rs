@@ -13,6 +13,7 @@ use lamella_fabrication::erection::{Erection, LamellaPath};
 
 const NODE_HEADER: [&str; 5] = ["id", "x_mm", "y_mm", "z_mm", "lamellas"];
 const STAGE_HEADER: [&str; 6] = ["stage", "action", "order", "lamella", "family", "level"];
+const JIG_HEADER: [&str; 5] = ["lamella", "point", "s_mm", "x_mm", "y_mm"];
 
 /// `schedules/nodes.csv`: one row per node, lamellas separated by spaces.
 pub fn nodes_csv(e: &Erection) -> Vec<u8> {
@@ -68,6 +69,49 @@ pub fn erection_csv(e: &Erection) -> Vec<u8> {
         }
     }
     table(&STAGE_HEADER, &rows).into_bytes()
+}
+
+/// `schedules/jigs.csv`: the set-out of each double A lamella's laminating jig, a row per
+/// joint (and per end that is no joint), in the jig's plane: x along the chord from the
+/// lamella's start to its end, y square to it.
+pub fn jigs_csv(e: &Erection) -> Vec<u8> {
+    let rows: Vec<Vec<String>> = e
+        .jigs
+        .iter()
+        .map(|j| {
+            vec![
+                j.lamella.clone(),
+                j.point.clone(),
+                fmt_fixed(j.s_mm, 1),
+                fmt_fixed(j.x_mm, 1),
+                fmt_fixed(j.y_mm, 1),
+            ]
+        })
+        .collect();
+    table(&JIG_HEADER, &rows).into_bytes()
+}
+
+/// The erection files: `nodes.csv`, `erection.csv` and, for double lamellas, `jigs.csv`.
+pub fn erection_files(e: &Erection) -> Vec<(String, Vec<u8>)> {
+    let mut out = vec![
+        ("schedules/nodes.csv".to_string(), nodes_csv(e)),
+        ("schedules/erection.csv".to_string(), erection_csv(e)),
+    ];
+    if !e.jigs.is_empty() {
+        out.push(("schedules/jigs.csv".to_string(), jigs_csv(e)));
+    }
+    out
+}
+
+/// The `jigs` table of `schedules.json` (empty without double lamellas).
+pub fn jigs_json(e: &Erection) -> Value {
+    e.jigs
+        .iter()
+        .map(|j| {
+            json!({"lamella": j.lamella, "point": j.point, "s_mm": j.s_mm, "x_mm": j.x_mm,
+                   "y_mm": j.y_mm})
+        })
+        .collect()
 }
 
 /// The `nodes` and `erection` tables of `schedules.json`.

@@ -486,6 +486,9 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
     let (nodes, stages) = crate::erection::erection_json(&fab.erection);
     doc["nodes"] = nodes;
     doc["erection"] = stages;
+    if !fab.erection.jigs.is_empty() {
+        doc["jigs"] = crate::erection::jigs_json(&fab.erection);
+    }
     let mut json_text = serde_json::to_string_pretty(&doc).unwrap_or_default();
     json_text.push('\n');
     let mut out: Vec<(String, Vec<u8>)> = vec![
@@ -497,15 +500,8 @@ pub fn schedules(t: &Template, fab: &Fabrication, sheets: &[Sheet]) -> Vec<(Stri
         ("schedules/materials.csv".into(), mat_csv.into_bytes()),
         ("schedules/masses.csv".into(), masses_csv.into_bytes()),
         ("schedules/schedules.json".into(), json_text.into_bytes()),
-        (
-            "schedules/nodes.csv".into(),
-            crate::erection::nodes_csv(&fab.erection),
-        ),
-        (
-            "schedules/erection.csv".into(),
-            crate::erection::erection_csv(&fab.erection),
-        ),
     ];
+    out.extend(crate::erection::erection_files(&fab.erection));
     if !t.specification.is_empty() {
         out.push((
             "schedules/specification.csv".into(),

@@ -50,6 +50,8 @@ pub struct Erection {
     /// Every lamella, in strip order.
     pub lamellas: Vec<LamellaPath>,
     pub stages: Vec<Stage>,
+    /// The set-out of the jigs the double A lamellas are glued in (none without twins).
+    pub jigs: Vec<crate::jigs::JigPoint>,
 }
 
 /// The nodes of `set`: every point of a strip's line (its nodes and its mid-grid points) that
@@ -143,7 +145,8 @@ pub fn lamellas(set: &StripSet) -> Vec<LamellaPath> {
 }
 
 /// The assembly stages for what `fab` is built of.
-pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
+/// `glued` is [`glued_ratio`].
+pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> Vec<Stage> {
     let of = |f: &str| -> Vec<String> {
         paths
             .iter()
@@ -273,11 +276,17 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
         }
         return out;
     } else {
-        if !fab.blocks.is_empty() {
+        if let Some(ratio) = glued.filter(|_| !fab.blocks.is_empty()) {
             out.push(stage(
-                "Couple the twin slats of every A lamella with their blocks (blocks.csv), \
-                 flat on the ground"
-                    .into(),
+                format!(
+                    "Laminate every A lamella in a jig set out to its curve (jigs.csv): stand \
+                     its twins on edge along the curve, the first twin (-B1, -T1) on the -y \
+                     side, and glue and screw the blocks at their marks (blocks.csv). The \
+                     glued pair keeps the curve and each twin only its own bending stress \
+                     (slat_stresses.csv); glued straight and bent on site, the pair's outer \
+                     faces would take {:.1} times that",
+                    ratio
+                ),
                 both_a,
             ));
         }
@@ -316,12 +325,27 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath]) -> Vec<Stage> {
     out
 }
 
+/// How much more a double lamella's twins would be stressed at their outer faces if glued
+/// straight and bent as one section than each bent alone: the pair's depth over a slat's
+/// thickness, from the first A twin's offset (its centre from the gap's); `None` without
+/// twins.
+fn glued_ratio(set: &StripSet) -> Option<f64> {
+    set.slats
+        .iter()
+        .find(|s| s.role.is_a() && s.role.twin.is_some())
+        .map(|s| (2.0 * s.offset_mm.abs() + s.thickness_mm) / s.thickness_mm)
+}
+
 /// The whole erection data of a package.
 pub fn plan(fab: &Fabrication, set: &StripSet) -> Erection {
     let lamellas = lamellas(set);
     Erection {
         nodes: nodes(set),
-        stages: stages(fab, &lamellas),
+        stages: stages(fab, &lamellas, glued_ratio(set)),
+        jigs: match fab.blocks.is_empty() {
+            true => Vec::new(),
+            false => crate::jigs::jig_points(set),
+        },
         lamellas,
     }
 }

@@ -42,6 +42,7 @@ pub mod feasibility;
 pub mod fixings;
 pub mod font;
 pub mod hardware;
+pub mod jigs;
 pub mod model3d;
 pub mod nest;
 pub mod panels;

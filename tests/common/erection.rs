@@ -90,6 +90,17 @@ pub fn check_erection(out: &Path) -> usize {
         .filter(|l| !l.is_empty())
         .collect();
     assert_eq!(staged, strips, "erection.csv lamellas");
+    // Double lamellas (those with blocks) are glued in jigs, and only they have any.
+    let blocks = csv(out, "blocks_spacers.csv")
+        .iter()
+        .any(|r| r["kind"] == "block");
+    match blocks {
+        true => assert!(check_jigs(out) > 0, "no jig point compared"),
+        false => assert!(
+            !out.join("schedules/jigs.csv").exists(),
+            "jigs without twins"
+        ),
+    }
     // The key plan and each elevation name every lamella.
     let pages = super::outputs::pdf_pages(&out.join("book.pdf"), true);
     let page = |title: &str| {
@@ -105,4 +116,109 @@ pub fn check_erection(out: &Path) -> usize {
         assert!(missing.is_empty(), "{title} lacks {missing:?}");
     }
     rows.len()
+}
+
+/// Reads `jigs.csv` against `slats.json` and `slat_stresses.csv`: one set-out per double A
+/// lamella, a point at each joint of its first twin (the slat with the negative offset, on
+/// the jig's −y side), starting at the origin and ending on the x axis; between two points
+/// the chord is no longer than the arc the twins' reference runs, and no shorter than a
+/// curve of the slats' largest weak-axis curvature allows. Returns the points compared.
+pub fn check_jigs(out: &Path) -> usize {
+    let header = std::fs::read_to_string(out.join("schedules/jigs.csv")).expect("jigs.csv");
+    assert_eq!(
+        header.lines().next(),
+        Some("lamella,point,s_mm,x_mm,y_mm"),
+        "jigs.csv header"
+    );
+    let slats: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("slats.json")).expect("slats.json"))
+            .expect("slats.json");
+    let slats = slats["slats"].as_array().expect("slats");
+    let kappa: BTreeMap<String, f64> = csv(out, "slat_stresses.csv")
+        .into_iter()
+        .map(|r| {
+            let k = r["weak_curvature_1_per_m"]
+                .parse::<f64>()
+                .expect("curvature");
+            (r["slat"].clone(), k)
+        })
+        .collect();
+    let mut by_lamella: BTreeMap<String, Vec<(String, [f64; 3])>> = BTreeMap::new();
+    for r in csv(out, "jigs.csv") {
+        let v = ["s_mm", "x_mm", "y_mm"].map(|k| r[k].parse::<f64>().expect("number"));
+        by_lamella
+            .entry(r["lamella"].clone())
+            .or_default()
+            .push((r["point"].clone(), v));
+    }
+    let doubled: BTreeSet<String> = slats
+        .iter()
+        .filter(|s| s["id"].as_str().is_some_and(|id| id.contains("-A")))
+        .filter(|s| s["offset_mm"].as_f64().is_some_and(|d| d != 0.0))
+        .map(|s| s["strip"].as_str().expect("strip").to_string())
+        .collect();
+    assert_eq!(
+        by_lamella.keys().cloned().collect::<BTreeSet<_>>(),
+        doubled,
+        "one jig per double A lamella"
+    );
+    let mut compared = 0;
+    for (lamella, points) in &by_lamella {
+        let twins: Vec<&serde_json::Value> = slats
+            .iter()
+            .filter(|s| s["strip"].as_str() == Some(lamella.as_str()))
+            .collect();
+        let first = twins
+            .iter()
+            .find(|s| s["offset_mm"].as_f64().is_some_and(|d| d < 0.0))
+            .unwrap_or_else(|| panic!("{lamella}: no first twin"));
+        let joints: Vec<&str> = first["features"]
+            .as_array()
+            .expect("features")
+            .iter()
+            .map(|f| f["node"].as_str().expect("node"))
+            .collect();
+        let named: Vec<&str> = points
+            .iter()
+            .map(|(p, _)| p.as_str())
+            .filter(|p| *p != "start" && *p != "end")
+            .collect();
+        assert_eq!(named, joints, "{lamella}: jig points");
+        let k_max = twins
+            .iter()
+            .filter_map(|s| kappa.get(s["id"].as_str()?))
+            .fold(0.0_f64, |a, &b| a.max(b));
+        assert!(
+            k_max > 0.0,
+            "{lamella}: no weak-axis curvature in slat_stresses.csv"
+        );
+        let (first_p, last_p) = (points[0].1, points[points.len() - 1].1);
+        assert!(
+            first_p.iter().all(|v| v.abs() < 0.051),
+            "{lamella} starts at {first_p:?}"
+        );
+        assert!(
+            last_p[2].abs() < 0.051,
+            "{lamella} ends off the x axis: {last_p:?}"
+        );
+        for w in points.windows(2) {
+            let (a, b) = (w[0].1, w[1].1);
+            let arc = b[0] - a[0];
+            let chord = (b[1] - a[1]).hypot(b[2] - a[2]);
+            // Rounding to 0.1 mm: each coordinate within 0.05 mm.
+            assert!(
+                chord <= arc + 0.15,
+                "{lamella} {}: chord {chord} > arc {arc}",
+                w[1].0
+            );
+            let short = (arc * 1e-3).powi(3) * k_max * k_max / 24.0 * 1e3;
+            assert!(
+                arc - chord <= short * 1.05 + 0.15,
+                "{lamella} {}: chord {chord} mm, arc {arc} mm: more curved than {k_max} 1/m",
+                w[1].0
+            );
+            compared += 1;
+        }
+    }
+    compared
 }
