@@ -1,5 +1,6 @@
 //! `schedules/bolts.csv`: which bolt each node and mid-grid point of a double-lamella system
-//! takes, by the name the 3D models give it, with the stack it clamps (millimetres).
+//! takes, by the name the 3D models give it, with the stack it clamps (millimetres) and what
+//! that stack is, from under the head to the nut, by part ID.
 
 use serde_json::{Value, json};
 
@@ -7,7 +8,7 @@ use crate::csv::table;
 use crate::fmt_fixed;
 use lamella_fabrication::fabricate::stacks::BoltRow;
 
-const HEADER: [&str; 7] = [
+const HEADER: [&str; 10] = [
     "bolt",
     "point",
     "kind",
@@ -15,7 +16,13 @@ const HEADER: [&str; 7] = [
     "length_mm",
     "grip_mm",
     "gap_mm",
+    "head_on",
+    "clamps",
+    "washers",
 ];
+
+/// Between the layers of `clamps`, head side first.
+const LAYER_SEP: &str = " / ";
 
 fn cells(r: &BoltRow) -> Vec<String> {
     vec![
@@ -26,6 +33,9 @@ fn cells(r: &BoltRow) -> Vec<String> {
         fmt_fixed(r.length_mm, 1),
         fmt_fixed(r.grip_mm, 1),
         fmt_fixed(r.gap_mm, 1),
+        r.head_on().to_string(),
+        r.clamps.join(LAYER_SEP),
+        r.washers.to_string(),
     ]
 }
 
@@ -42,7 +52,8 @@ pub fn bolts_json(rows: &[BoltRow]) -> Value {
             json!({
                 "bolt": r.bolt, "point": r.point, "kind": r.kind,
                 "designation": r.designation, "length_mm": r.length_mm,
-                "grip_mm": r.grip_mm, "gap_mm": r.gap_mm,
+                "grip_mm": r.grip_mm, "gap_mm": r.gap_mm, "head_on": r.head_on(),
+                "clamps": r.clamps, "washers": r.washers,
             })
         })
         .collect()

@@ -514,7 +514,24 @@ pub fn pdf_pages(pdf: &Path, layout: bool) -> Vec<String> {
 /// washers (1.6 mm) and an ISO 4032 nut (6.8 mm). Returns the rows judged.
 pub fn check_bolt_schedule(out: &Path) -> usize {
     let rows = csv(out, "bolts.csv");
+    // Each part's depth along a bolt: a standing A slat's width, else its thickness.
+    let depth: BTreeMap<String, f64> = csv(out, "parts.csv")
+        .iter()
+        .map(|p| {
+            let key = match p["family"].starts_with('A') && p["kind"] == "slat" {
+                true => "width_mm",
+                false => "thickness_mm",
+            };
+            (p["id"].clone(), p[key].parse::<f64>().expect("size"))
+        })
+        .collect();
+    let spacers: u32 = csv(out, "blocks_spacers.csv")
+        .iter()
+        .filter(|r| r["kind"] == "spacer")
+        .map(|r| r["quantity"].parse::<u32>().expect("quantity"))
+        .sum();
     let mut per: BTreeMap<(String, String), u32> = BTreeMap::new();
+    let mut spaced = 0;
     for r in &rows {
         let item = match r["kind"].as_str() {
             "node" => "node bolt",
@@ -541,7 +558,51 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             "{}: too short for its stack",
             r["bolt"]
         );
+        // What it clamps, head first: known parts, the head on the first layer, and every
+        // shear plane (between two layers) on the plain shank, under the head's washer.
+        let layers: Vec<Vec<&str>> = r["clamps"]
+            .split(" / ")
+            .map(|l| l.split('+').collect())
+            .collect();
+        assert!(layers.len() >= 2, "{}: clamps {}", r["bolt"], r["clamps"]);
+        assert_eq!(r["head_on"], r["clamps"].split(" / ").next().unwrap_or(""));
+        assert_eq!(r["washers"], "2", "{}", r["bolt"]);
+        let mut plane = 1.6;
+        for layer in &layers[..layers.len() - 1] {
+            let d = layer
+                .iter()
+                .map(|id| {
+                    *depth
+                        .get(*id)
+                        .unwrap_or_else(|| panic!("{}: no part {id}", r["bolt"]))
+                })
+                .fold(0.0, f64::max);
+            plane += d;
+            assert!(
+                plane <= l - b,
+                "{}: a shear plane {plane} mm under the head, on the thread (from {} mm)",
+                r["bolt"],
+                l - b
+            );
+        }
+        if r["kind"] == "mid-grid" {
+            assert!(
+                depth.get(r["head_on"].as_str()).is_some_and(|&d| d < 20.0),
+                "{}: the head bears on {}, not the lying slat",
+                r["bolt"],
+                r["head_on"]
+            );
+        }
+        spaced += layers
+            .iter()
+            .flatten()
+            .filter(|p| p.ends_with("-SPC"))
+            .count() as u32;
     }
+    assert_eq!(
+        spaced, spacers,
+        "level spacers in bolts.csv against blocks_spacers.csv"
+    );
     let ordered: BTreeMap<(String, String), u32> = csv(out, "hardware.csv")
         .iter()
         .filter(|r| r["item"] == "node bolt" || r["item"] == "mid-grid bolt")

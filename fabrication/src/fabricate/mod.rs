@@ -24,6 +24,7 @@ use crate::template::Template;
 
 mod beams;
 pub mod blocks;
+mod bolt_rows;
 mod bolts;
 pub mod joint;
 mod mullions;
@@ -566,7 +567,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
-    let bolts = stacks::bolt_rows(t, prefix, &sized.stacks, &sized.lengths, &mids);
+    let bolts = bolt_rows::schedule(t, set, &parts, &sized, (&nodes, &mids, &edge_nodes));
     Ok(Fabrication {
         parts,
         hardware,

@@ -248,6 +248,15 @@ impl Stack {
     }
 }
 
+/// One thing a bolt passes: the slat (its ID and the feature's distance along it, mm), or the
+/// level spacer (`None`), and the stretch of the bolt's axis it fills (metres along the unit
+/// web normal from the bolt's point).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pass {
+    pub slat: Option<(String, f64)>,
+    pub along_m: [f64; 2],
+}
+
 /// The stacks of the bolts at `nodes` and `mids` (point IDs), from every slat with a feature
 /// at the point: a standing slat's two edges (its strip's width offsets), a lying slat's two
 /// faces (its offset ± half its section's thickness), and at a node the level spacer centred
@@ -258,19 +267,44 @@ pub fn bolt_stacks(
     nodes: &BTreeSet<String>,
     mids: &BTreeSet<String>,
 ) -> BTreeMap<String, Stack> {
+    bolt_passes(t, set, nodes, mids)
+        .into_iter()
+        .map(|(id, mut p)| {
+            p.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
+            let (mut reach, mut gap) = (p[0].along_m[1], 0.0f64);
+            for q in &p[1..] {
+                gap = gap.max(q.along_m[0] - reach);
+                reach = reach.max(q.along_m[1]);
+            }
+            let stack = Stack {
+                from_m: p[0].along_m[0],
+                to_m: reach,
+                gap_m: gap,
+            };
+            (id, stack)
+        })
+        .collect()
+}
+
+/// What each bolt of [`bolt_stacks`] passes, unsorted (points without a stack left out).
+pub fn bolt_passes(
+    t: &Template,
+    set: &StripSet,
+    nodes: &BTreeSet<String>,
+    mids: &BTreeSet<String>,
+) -> BTreeMap<String, Vec<Pass>> {
     let strips: BTreeMap<&str, &lamella_core::strips::Strip> =
         set.strips.iter().map(|s| (s.id.as_str(), s)).collect();
     let axis = bolt_axes(set, mids);
     let thickness = |section: &str| t.sections.get(section).map_or(0.0, |s| s.thickness_mm);
-    // What each bolt passes, as intervals along its axis (metres).
-    let mut passes: BTreeMap<String, Vec<[f64; 2]>> = BTreeMap::new();
+    let mut passes: BTreeMap<String, Vec<Pass>> = BTreeMap::new();
     let spacer = t.lamellas.a.level_spacer_section.as_deref().map(thickness);
     for id in nodes {
         if let Some(s) = spacer.filter(|&s| s > 0.0) {
-            passes
-                .entry(id.clone())
-                .or_default()
-                .push([-0.5e-3 * s, 0.5e-3 * s]);
+            passes.entry(id.clone()).or_default().push(Pass {
+                slat: None,
+                along_m: [-0.5e-3 * s, 0.5e-3 * s],
+            });
         }
     }
     let mut bad: BTreeSet<String> = Default::default();
@@ -307,31 +341,33 @@ pub fn bolt_stacks(
                 continue;
             }
             let [u0, u1] = levels.map(|l| (l - off.dot(&dir)) / up);
-            passes
-                .entry(f.node.clone())
-                .or_default()
-                .push([u0.min(u1), u0.max(u1)]);
+            passes.entry(f.node.clone()).or_default().push(Pass {
+                slat: Some((slat.id.clone(), f.s_mm)),
+                along_m: [u0.min(u1), u0.max(u1)],
+            });
         }
     }
+    passes.retain(|id, p| {
+        !bad.contains(id)
+            && axis.contains_key(id.as_str())
+            && !p.is_empty()
+            && (nodes.contains(id) || mids.contains(id))
+    });
     passes
-        .into_iter()
-        .filter(|(id, p)| !bad.contains(id) && axis.contains_key(id.as_str()) && !p.is_empty())
-        .filter(|(id, _)| nodes.contains(id) || mids.contains(id))
-        .map(|(id, mut p)| {
-            p.sort_by(|a, b| a[0].total_cmp(&b[0]));
-            let (mut reach, mut gap) = (p[0][1], 0.0f64);
-            for q in &p[1..] {
-                gap = gap.max(q[0] - reach);
-                reach = reach.max(q[1]);
-            }
-            let stack = Stack {
-                from_m: p[0][0],
-                to_m: reach,
-                gap_m: gap,
-            };
-            (id, stack)
-        })
-        .collect()
+}
+
+/// Whether the bolt at point `id` has its head on the +normal side of its stack: a mid-grid
+/// bolt's head bears on its lying slat (so its shear plane, between that slat and the A
+/// lamella, lies on the plain shank), which is above a bottom-level lamella and below a
+/// top-level one; a node bolt's head is below.
+pub fn head_up(set: &StripSet, id: &str, mids: &BTreeSet<String>) -> bool {
+    mids.contains(id)
+        && set
+            .slats
+            .iter()
+            .filter(|s| s.role.is_a())
+            .find(|s| s.features.iter().any(|f| f.node == id))
+            .is_some_and(|s| s.level == "B")
 }
 
 /// The bolt sites among `sites` whose stack `bolt` (the system's, under template key `key`)
@@ -438,54 +474,4 @@ pub fn warnings(
     out
 }
 
-/// One node or mid-grid bolt of a double-lamella system, for the schedule that says which
-/// point takes which bolt (`schedules/bolts.csv`): its 3D model name, its point, its kind,
-/// the bolt it takes (the system's, or one of its own length) and the stack it clamps.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BoltRow {
-    /// The bolt's name in the 3D models (`R-B-N000-004`).
-    pub bolt: String,
-    pub point: String,
-    /// `node` or `mid-grid`.
-    pub kind: &'static str,
-    pub designation: String,
-    pub length_mm: f64,
-    /// The stack along the bolt's axis, rounded up to 0.1 mm.
-    pub grip_mm: f64,
-    /// The widest gap between two slats along the bolt (mm; 0 where they bear).
-    pub gap_mm: f64,
-}
-
-/// The bolts of `stacks` (by point), each with the system's bolt of its kind (`node`, or
-/// `mid` at `mids`) or the length `lengths` gives it; `prefix` is the project's ID prefix.
-pub fn bolt_rows(
-    t: &Template,
-    prefix: &str,
-    stacks: &BTreeMap<String, Stack>,
-    lengths: &BTreeMap<String, f64>,
-    mids: &BTreeSet<String>,
-) -> Vec<BoltRow> {
-    stacks
-        .iter()
-        .filter_map(|(id, st)| {
-            let mid = mids.contains(id);
-            let system = match mid {
-                true => t.hardware.mid_bolt.as_ref()?,
-                false => &t.hardware.node_bolt,
-            };
-            let bolt = crate::template::Bolt {
-                length_mm: lengths.get(id).copied().unwrap_or(system.length_mm),
-                ..system.clone()
-            };
-            Some(BoltRow {
-                bolt: format!("{prefix}-B-{id}"),
-                point: id.clone(),
-                kind: if mid { "mid-grid" } else { "node" },
-                designation: bolt.designation(),
-                length_mm: bolt.length_mm,
-                grip_mm: st.grip_mm(),
-                gap_mm: (st.gap_m * 1e4).round() / 10.0,
-            })
-        })
-        .collect()
-}
+pub use super::bolt_rows::BoltRow;

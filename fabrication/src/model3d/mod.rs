@@ -421,7 +421,11 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             let name = format!("{}-B-{}", t.scenario.id_prefix, p.id);
             let c = p.position + n * shift;
             let at = match (fab.bolt_stacks.get(&p.id), grip) {
-                (Some(st), _) => on_stack(p, st, into.dot(&n) < 0.0, washer_m(mid_bolt)),
+                (Some(st), _) => {
+                    let up = crate::fabricate::stacks::head_up(set, &p.id, &fab.mid_points);
+                    debug_assert_eq!(up, into.dot(&n) < 0.0, "head side at {}", p.id);
+                    on_stack(p, st, up, washer_m(mid_bolt))
+                }
                 (None, Some(g)) => BoltAt::centred(c, into, g, washer_m(mid_bolt)),
                 (None, None) => BoltAt::shank(c, into, stack),
             };
