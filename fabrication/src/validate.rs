@@ -77,8 +77,8 @@ fn xy(v: &Vertex) -> [f64; 2] {
 
 impl Part {
     /// Checks that the part can be cut as drawn: a closed, simple, counter-clockwise outline of
-    /// finite points; holes of positive diameter inside it and clear of each other; engraved
-    /// text anchored on the part.
+    /// finite points; holes of positive diameter inside it and clear of each other; marked
+    /// lines and engraved text on the part.
     pub fn validate(&self) -> Result<(), Defect> {
         let o = &self.outline;
         if o.len() < 3 {
@@ -149,6 +149,22 @@ impl Part {
             }
         }
         for m in &self.marks {
+            // A marked line runs on the part (edge to edge at most): off it, it cannot be
+            // engraved, and a block marked there would overhang the slat's end.
+            if let Mark::Line { a, b } = m {
+                let on = |p: &[f64; 2]| {
+                    point_in_polygon(o, p[0], p[1]) || distance_to_outline(o, p[0], p[1]) < SLACK_MM
+                };
+                if !(on(a) && on(b)) {
+                    return Err(part_defect(
+                        self,
+                        format!(
+                            "marked line ({:.2}, {:.2})–({:.2}, {:.2}) runs off the part",
+                            a[0], a[1], b[0], b[1]
+                        ),
+                    ));
+                }
+            }
             if let Mark::Text {
                 at,
                 height_mm,
@@ -327,6 +343,17 @@ mod tests {
                 plate(rectangle(100.0, 50.0), vec![(20.0, 25.0, 0.0)]),
                 "real circle",
             ),
+            (
+                {
+                    let mut p = plate(rectangle(100.0, 50.0), vec![]);
+                    p.marks.push(Mark::Line {
+                        a: [90.0, 0.0],
+                        b: [110.0, 50.0],
+                    });
+                    p
+                },
+                "runs off",
+            ),
         ];
         let mut judged = 0;
         for (p, fragment) in cases {
@@ -334,7 +361,7 @@ mod tests {
             assert!(e.contains(fragment) && e.contains("T-1"), "{fragment}: {e}");
             judged += 1;
         }
-        assert_eq!(judged, 5);
+        assert_eq!(judged, 6);
     }
 
     #[test]

@@ -32,7 +32,9 @@ pub use mullions::BarBend;
 mod pieces;
 pub mod single;
 pub mod stacks;
-use pieces::{block_part, cut_plan, end_overhang, label, slat_pieces, splice_part};
+use pieces::{
+    block_end_overhang, block_part, cut_plan, end_overhang, label, slat_pieces, splice_part,
+};
 
 /// How far a beam strip stops short of its node on each side, where the joint plates sit (mm).
 pub const JOINT_CLEARANCE_MM: f64 = 120.0;
@@ -326,7 +328,10 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         } else {
             hole_d
         };
-        let overhang = end_overhang(slat, overhang, (!is_a).then_some(g_hole_d));
+        let overhang = match is_a && !blocks.is_empty() {
+            true => block_end_overhang(slat, overhang),
+            false => end_overhang(slat, overhang, (!is_a).then_some(g_hole_d)),
+        };
         let cuts = cut_plan(t, set, slat, &mat, overhang, &mut warnings)?;
         splice_count += cuts.len() as u32;
         // Ends that run on past a side plane between modules (their end node lies on it).

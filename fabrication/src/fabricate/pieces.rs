@@ -201,6 +201,19 @@ pub(super) fn end_overhang(slat: &Slat, base: f64, end_hole_mm: Option<f64>) -> 
     ]
 }
 
+/// [`end_overhang`] of a double A slat whose end blocks run `base` mm past its end joints:
+/// a slanted end cut comes nearer a block, which spans the slat's width, by half the width
+/// times the cut's tangent at one edge, so that end reaches that much further.
+pub(super) fn block_end_overhang(slat: &Slat, base: f64) -> [f64; 2] {
+    let mut out = end_overhang(slat, base, None);
+    for (k, o) in out.iter_mut().enumerate() {
+        if *o > 0.0 {
+            *o += 0.5 * slat.width_mm * slat.end_cuts[k].angle_deg.to_radians().tan().abs();
+        }
+    }
+    out
+}
+
 /// Where `slat`, with `overhang` (mm) beyond its first and last feature, is cut into pieces
 /// that fit the longest `mat` board (splice positions from its datum, empty when it fits),
 /// with a warning for every end planned on a plane that was too steep to cut along.
