@@ -239,7 +239,7 @@ fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
         .iter()
         .filter_map(|m| match m {
             Mark::Line { a, .. } => Some(a[0]),
-            Mark::Text { .. } | Mark::Note { .. } => None,
+            Mark::Text { .. } | Mark::Note { .. } | Mark::Joint { .. } => None,
         })
         .collect();
     pg.pen(BLUE, 0.1);
@@ -247,11 +247,14 @@ fn slat_drawing(pg: &mut Page, part: &Part, top: f64) {
         let p = tr(*x, 0.0);
         pg.line([p[0], y0], [p[0], y0 + h]);
     }
-    // Block marks come in fours per joint (block, gap, gap, block): the joint is the middle.
-    let mut ordinates: Vec<f64> = lines
-        .chunks(4)
-        .filter(|c| c.len() == 4)
-        .map(|c| 0.5 * (c[1] + c[2]))
+    // The joints (a bolt between twins, no hole) and the holes are dimensioned.
+    let mut ordinates: Vec<f64> = part
+        .marks
+        .iter()
+        .filter_map(|m| match m {
+            Mark::Joint { x_mm, .. } => Some(*x_mm),
+            _ => None,
+        })
         .collect();
     pg.pen(BLACK, 0.1);
     for hole in &part.holes {

@@ -23,6 +23,9 @@ use crate::ExportError;
 use crate::fmt_fixed;
 use crate::font::text_polylines;
 
+/// Text height of a joint's ID on the `INFO` layer (mm).
+const JOINT_NOTE_MM: f64 = 3.0;
+
 /// The registered application name of the outlines' extended data.
 pub const XDATA_APP: &str = "LAMELLA";
 
@@ -249,6 +252,15 @@ impl Writer {
                     // in angle, not in its letters.
                     let a = if flip { -angle_deg } else { *angle_deg };
                     self.info_at(text, x, y, *height_mm, a);
+                }
+                Mark::Joint { x_mm, id } => {
+                    // Its ID across the part, centred on the joint, up from the lower edge;
+                    // the part's turn on the sheet turns the text with it.
+                    let h = JOINT_NOTE_MM;
+                    let (x, y) = place(x_mm + 0.35 * h, h);
+                    let up = place(x_mm + 0.35 * h, h + 1.0);
+                    let a = (up.1 - y).atan2(up.0 - x).to_degrees();
+                    self.info_at(id, x, y, h, a);
                 }
             }
         }

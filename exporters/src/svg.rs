@@ -85,7 +85,7 @@ pub fn sheet_svg(
                     text,
                 } => text_polylines(text, at[0], at[1], *height_mm),
                 // Notes are for the shop's reading, not the machine: not in the cut view.
-                Mark::Note { .. } => Vec::new(),
+                Mark::Note { .. } | Mark::Joint { .. } => Vec::new(),
             };
             for st in strokes {
                 let pts: Vec<String> = st

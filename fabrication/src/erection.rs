@@ -284,7 +284,9 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                      side, and glue and screw the blocks at their marks (blocks.csv). The \
                      glued pair keeps the curve and each twin only its own bending stress \
                      (slat_stresses.csv); glued straight and bent on site, the pair's outer \
-                     faces would take {:.1} times that",
+                     faces would take {:.1} times that. The pair still twists on site, as \
+                     stiff as gluing makes it: the engineer checks the blocks' glue lines in \
+                     shear for that twist (slat_stresses.csv: twist_rad_per_m)",
                     ratio
                 ),
                 both_a,

@@ -31,6 +31,11 @@ pub struct JigPoint {
     pub y_mm: f64,
 }
 
+/// Longest stretch of a jig without a set-out point (metres): between joints further apart,
+/// stations (`point` = `station`) carry the curve, whose sagitta over 150 mm stays a few
+/// millimetres at the roofs' curvatures.
+const STATION_M: f64 = 0.15;
+
 /// Samples per metre of lamella along which the development is integrated: steps of 2 mm,
 /// so that chord and arc differ by far less than a micrometre at the roofs' curvatures.
 const SAMPLES_PER_M: f64 = 500.0;
@@ -101,7 +106,10 @@ pub fn develop(set: &StripSet, strip: usize, (t0, t1): (f64, f64), marks: &[f64]
 }
 
 /// The jig set-out of every double A lamella in `set`: one point at each end and at each
-/// joint of its first twin, turned so that the end lies on the x axis.
+/// joint of its first twin, stations between joints further apart than [`STATION_M`],
+/// turned so that the end lies on the x axis. The plane is seen from the slats' upper edges
+/// (the side the web normal points to, as built): x, y and that side make a right-handed
+/// frame, the slat plane's normal (its offset side) along +y.
 pub fn jig_points(set: &StripSet) -> Vec<JigPoint> {
     let index: BTreeMap<&str, usize> = set
         .strips
@@ -149,9 +157,19 @@ pub fn jig_points(set: &StripSet) -> Vec<JigPoint> {
         if !at_end(slat.t_start) {
             out.push(point("start", dev[0]));
         }
-        for f in &slat.features {
-            if let Some(d) = nearest(f.t) {
-                out.push(point(&f.node, d));
+        for (k, f) in slat.features.iter().enumerate() {
+            let Some(d) = nearest(f.t) else {
+                continue;
+            };
+            out.push(point(&f.node, d));
+            let Some(next) = slat.features.get(k + 1).and_then(|g| nearest(g.t)) else {
+                continue;
+            };
+            let n = ((next.s_m - d.s_m) / STATION_M).ceil().max(1.0) as usize;
+            for j in 1..n {
+                let s = d.s_m + (next.s_m - d.s_m) * j as f64 / n as f64;
+                let at = dev.partition_point(|x| x.s_m < s).min(dev.len() - 1);
+                out.push(point("station", dev[at]));
             }
         }
         if !at_end(slat.t_end) {

@@ -94,6 +94,13 @@ pub enum Mark {
         angle_deg: f64,
         text: String,
     },
+    /// Where a joint lies along the part (mm in the part frame): the bolt between a double
+    /// lamella's twins there, which no hole shows. Named on the `INFO` layer across the part
+    /// and dimensioned on the drawings; neither cut nor engraved.
+    Joint {
+        x_mm: f64,
+        id: String,
+    },
 }
 
 /// Which way a part may be turned when nested.

@@ -165,6 +165,15 @@ impl Part {
                     ));
                 }
             }
+            if let Mark::Joint { x_mm, id } = m {
+                let b = self.bbox();
+                if !(*x_mm >= b[0] && *x_mm <= b[2]) {
+                    return Err(part_defect(
+                        self,
+                        format!("joint {id} at x {x_mm:.2} mm lies off the part"),
+                    ));
+                }
+            }
             if let Mark::Text {
                 at,
                 height_mm,

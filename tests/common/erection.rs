@@ -181,7 +181,7 @@ pub fn check_jigs(out: &Path) -> usize {
         let named: Vec<&str> = points
             .iter()
             .map(|(p, _)| p.as_str())
-            .filter(|p| *p != "start" && *p != "end")
+            .filter(|p| !["start", "end", "station"].contains(p))
             .collect();
         assert_eq!(named, joints, "{lamella}: jig points");
         let k_max = twins
@@ -201,19 +201,26 @@ pub fn check_jigs(out: &Path) -> usize {
             last_p[2].abs() < 0.051,
             "{lamella} ends off the x axis: {last_p:?}"
         );
+        // Stations keep the set-out within 150 mm (a little more to the nearest 2 mm sample).
         for w in points.windows(2) {
+            assert!(
+                w[1].1[0] - w[0].1[0] < 152.0,
+                "{lamella}: {} mm without a point",
+                w[1].1[0] - w[0].1[0]
+            );
             let (a, b) = (w[0].1, w[1].1);
             let arc = b[0] - a[0];
             let chord = (b[1] - a[1]).hypot(b[2] - a[2]);
-            // Rounding to 0.1 mm: each coordinate within 0.05 mm.
+            // Rounding to 0.1 mm: the two distances within 0.1 mm, the two points within
+            // 0.071 mm each.
             assert!(
-                chord <= arc + 0.15,
+                chord <= arc + 0.25,
                 "{lamella} {}: chord {chord} > arc {arc}",
                 w[1].0
             );
             let short = (arc * 1e-3).powi(3) * k_max * k_max / 24.0 * 1e3;
             assert!(
-                arc - chord <= short * 1.05 + 0.15,
+                arc - chord <= short * 1.05 + 0.25,
                 "{lamella} {}: chord {chord} mm, arc {arc} mm: more curved than {k_max} 1/m",
                 w[1].0
             );

@@ -290,6 +290,12 @@ pub fn check_step(out: &Path) -> serde_json::Value {
             "{block_pieces} blocks, not all judged against a bolt: {r}"
         );
     }
+    // Every placed block's volume against its cuboid (within the slats' limit).
+    assert_eq!(
+        r["blocks_volume_checked"].as_u64(),
+        Some(block_pieces),
+        "blocks judged by volume: {r}"
+    );
     // Every plate and tube a bolt passes (joint plates, packers, sleeves) is bored in 3D as
     // its flat part or cut-list entry is, each bore on a bolt.
     let bored_pieces: u64 = ["parts.csv", "cutlist.csv"]
@@ -531,7 +537,18 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
         .map(|r| r["quantity"].parse::<u32>().expect("quantity"))
         .sum();
     let mut per: BTreeMap<(String, String), u32> = BTreeMap::new();
-    let mut spaced = 0;
+    let (mut spaced, mut heads_off) = (0, Vec::new());
+    // A mid-grid bolt's head bears on its lying slat, but where the build warns that lying
+    // slats pass into their A lamella's depth (a rough web's curves missing each other).
+    let warned: usize = std::fs::read_to_string(out.join("warnings.txt"))
+        .expect("warnings.txt")
+        .lines()
+        .find_map(|l| {
+            let (n, rest) = l.split_once(' ')?;
+            rest.starts_with("mid-grid joints where the lying slat passes into")
+                .then(|| n.parse().ok())?
+        })
+        .unwrap_or(0);
     for r in &rows {
         let item = match r["kind"].as_str() {
             "node" => "node bolt",
@@ -567,6 +584,12 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
         assert!(layers.len() >= 2, "{}: clamps {}", r["bolt"], r["clamps"]);
         assert_eq!(r["head_on"], r["clamps"].split(" / ").next().unwrap_or(""));
         assert_eq!(r["washers"], "2", "{}", r["bolt"]);
+        if r["kind"] == "mid-grid" && !depth.get(r["head_on"].as_str()).is_some_and(|&d| d < 20.0) {
+            // A warned clash: the lying slat within the A lamella's depth; no shear plane
+            // between them to place.
+            heads_off.push(r["bolt"].clone());
+            continue;
+        }
         let mut plane = 1.6;
         for layer in &layers[..layers.len() - 1] {
             let d = layer
@@ -585,14 +608,6 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
                 l - b
             );
         }
-        if r["kind"] == "mid-grid" {
-            assert!(
-                depth.get(r["head_on"].as_str()).is_some_and(|&d| d < 20.0),
-                "{}: the head bears on {}, not the lying slat",
-                r["bolt"],
-                r["head_on"]
-            );
-        }
         spaced += layers
             .iter()
             .flatten()
@@ -602,6 +617,11 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
     assert_eq!(
         spaced, spacers,
         "level spacers in bolts.csv against blocks_spacers.csv"
+    );
+    assert!(
+        heads_off.len() <= warned,
+        "{} mid-grid heads off their lying slat, {warned} clashes warned: {heads_off:?}",
+        heads_off.len()
     );
     let ordered: BTreeMap<(String, String), u32> = csv(out, "hardware.csv")
         .iter()

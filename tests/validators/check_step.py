@@ -246,12 +246,13 @@ if any("-B-" not in (n or "") for n in others):
     sys.exit(f"unnamed or unknown solids: {[n for n in others if '-B-' not in (n or '')][:5]}")
 if coloured != solids:
     sys.exit(f"only {coloured} of {solids} solids have a colour")
-# Slat volumes: length x width x thickness (their blanks are L x w parallelograms) minus the
-# holes drilled through the thickness.
-worst, checked, holed, slotted_checked = 0.0, 0, 0, 0
+# Slat and block volumes: length x width x thickness (their blanks are L x w parallelograms)
+# minus the holes drilled through the thickness.
+worst, checked, holed, slotted_checked, blocks_checked = 0.0, 0, 0, 0, 0
 for nm, vols in names.items():
     p = parts.get(nm)
-    if p is None or p["kind"] not in ("slat", "beam strip"):
+    # Blocks too: each is cut as a cuboid and laid that long on its gap's centre.
+    if p is None or p["kind"] not in ("slat", "beam strip", "block"):
         continue
     t = float(p["thickness_mm"])
     nominal = float(p["length_mm"]) * float(p["width_mm"]) * t - hole_area.get(nm, 0.0) * t
@@ -264,6 +265,7 @@ for nm, vols in names.items():
         worst = max(worst, rel)
         checked += 1
         holed += int(p["hole_count"]) > 0
+        blocks_checked += p["kind"] == "block"
         if rel > limit:
             sys.exit(f"{nm}: volume {v:.0f} mm3, nominal {nominal:.0f} mm3 ({100 * rel:.3f} %)")
 # Every spacer on a node axis has a bore whose axis is a node bolt's (or stud's) axis.
@@ -598,6 +600,7 @@ report = {"solids": solids, "written_solids": len(judged), "placed_at": placed_a
           "bolts": extra,
           "ids": len(names), "coloured": coloured,
           "slats_checked": checked, "with_holes": holed, "worst_slat_volume_rel": worst,
+          "blocks_volume_checked": blocks_checked,
           "slotted_slats_checked": slotted_checked, "node_spacers_on_bolts": spacers_on_bolts,
           "bored_plates_checked": bored_parts, "plate_bores_on_bolts": bores_on_bolts,
           **fit}

@@ -29,6 +29,10 @@ pub struct BoltRow {
     pub clamps: Vec<String>,
     /// Washers on the bolt: one under the head, one under the nut.
     pub washers: u32,
+    /// Whether the head is at the stack's +normal end: a mid-grid bolt's head bears on its
+    /// lying slat, whichever side of the A lamella that lies (so the shear plane between
+    /// them is on the plain shank); a node bolt's is below.
+    pub head_up: bool,
 }
 
 impl BoltRow {
@@ -48,8 +52,8 @@ pub(crate) struct Naming<'a> {
     pub part_of: &'a dyn Fn(&str, f64) -> Option<String>,
     /// The level spacer's part at a node (none where an edge lamella takes its place).
     pub spacer: &'a dyn Fn(&str) -> Option<String>,
-    /// Whether a point's bolt has its head at the +normal end of its stack.
-    pub head_up: &'a dyn Fn(&str) -> bool,
+    /// Whether a slat (by ID) stands (an A slat).
+    pub standing: &'a dyn Fn(&str) -> bool,
 }
 
 /// The bolts of `stacks` (by point), each with the system's bolt of its kind (`node`, or
@@ -77,6 +81,7 @@ pub(crate) fn bolt_rows(
             let mut layers: Vec<(f64, Vec<String>)> = Vec::new();
             let mut own: Vec<&Pass> = passes.get(id).map(|p| p.iter().collect())?;
             own.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
+            let head_up = mid && lying_above(&own, names.standing);
             for p in own {
                 let name = match &p.slat {
                     Some((slat, s_mm)) => {
@@ -93,7 +98,7 @@ pub(crate) fn bolt_rows(
                     _ => layers.push((mid_m, vec![name])),
                 }
             }
-            if (names.head_up)(id) {
+            if head_up {
                 layers.reverse();
             }
             Some(BoltRow {
@@ -106,26 +111,86 @@ pub(crate) fn bolt_rows(
                 gap_mm: (st.gap_m * 1e4).round() / 10.0,
                 clamps: layers.into_iter().map(|(_, n)| n.join("+")).collect(),
                 washers: t.hardware.washers_per_bolt,
+                head_up,
             })
         })
         .collect()
 }
 
+/// How deep (metres) a lying slat and a standing one at the same bolt share its axis: the
+/// lying slat should rest on the standing lamella's edge, not pass through its depth.
+fn overlap_m(passes: &[Pass], standing: &dyn Fn(&str) -> bool) -> f64 {
+    let of = |up: bool| -> Vec<[f64; 2]> {
+        passes
+            .iter()
+            .filter(|p| p.slat.as_ref().is_some_and(|(id, _)| standing(id) == up))
+            .map(|p| p.along_m)
+            .collect()
+    };
+    let (lying, stand) = (of(false), of(true));
+    let mut most = 0.0_f64;
+    for l in &lying {
+        for a in &stand {
+            most = most.max(l[1].min(a[1]) - l[0].max(a[0]));
+        }
+    }
+    most
+}
+
+/// Lying and standing slats sharing more than this of a bolt's axis clash (metres): beyond
+/// what the slats' flex takes up as the bolt is tightened.
+const CLASH_M: f64 = 1e-3;
+
+/// Whether the lying slats' middle along the bolt lies above (+normal) the standing ones'.
+fn lying_above(passes: &[&Pass], standing: &dyn Fn(&str) -> bool) -> bool {
+    let mean = |up: bool| {
+        let v: Vec<f64> = passes
+            .iter()
+            .filter_map(|p| p.slat.as_ref().map(|(id, _)| (id, p)))
+            .filter(|(id, _)| standing(id) == up)
+            .map(|(_, p)| 0.5 * (p.along_m[0] + p.along_m[1]))
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    matches!((mean(false), mean(true)), (Some(l), Some(a)) if l > a)
+}
+
 /// The bolt schedule of a build: [`bolt_rows`] for the stacks `sized` holds, naming each
 /// layer by the part of `parts` it is cut as, and the level spacer at every node of `nodes`
 /// but the edge nodes (where an edge lamella takes its place).
+/// A mid-grid joint whose lying slat passes into its A lamella's depth along the bolt (the
+/// two curves miss each other there) is warned about in `warnings`.
 pub(crate) fn schedule(
     t: &Template,
     set: &StripSet,
     parts: &[Part],
     sized: &super::stacks::Sized,
     (nodes, mids, edge_nodes): (&BTreeSet<String>, &BTreeSet<String>, &BTreeSet<String>),
+    warnings: &mut Vec<String>,
 ) -> Vec<BoltRow> {
     let prefix = &t.scenario.id_prefix;
     let passes = match sized.stacks.is_empty() {
         true => Default::default(),
         false => super::stacks::bolt_passes(t, set, nodes, mids),
     };
+    let standing = |id: &str| set.slats.iter().any(|s| s.id == id && s.role.is_a());
+    let clashes: Vec<(&String, f64)> = passes
+        .iter()
+        .filter(|(id, _)| mids.contains(*id))
+        .map(|(id, p)| (id, overlap_m(p, &standing)))
+        .filter(|(_, d)| *d > CLASH_M)
+        .collect();
+    if let Some((id, d)) = clashes.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)) {
+        warnings.push(format!(
+            "{} mid-grid joints where the lying slat passes into its A lamella's depth along \
+             the bolt (up to {:.1} mm at {id}: the web's curves miss each other there): the \
+             slats clash, and the slat needs a notch or the web another polish; where it \
+             lies wholly within that depth, the bolt's head bears on the A lamella \
+             (bolts.csv: head_on)",
+            clashes.len(),
+            d * 1e3
+        ));
+    }
     let part_of = |slat: &str, s_mm: f64| {
         parts
             .iter()
@@ -145,7 +210,7 @@ pub(crate) fn schedule(
         &Naming {
             part_of: &part_of,
             spacer: &spacer,
-            head_up: &|id: &str| super::stacks::head_up(set, id, mids),
+            standing: &standing,
         },
     )
 }

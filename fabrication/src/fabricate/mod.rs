@@ -31,6 +31,7 @@ mod mullions;
 pub use mullions::BarBend;
 mod pieces;
 pub mod single;
+pub mod spacers;
 pub mod stacks;
 use pieces::{
     block_end_overhang, block_part, cut_plan, end_overhang, label, slat_pieces, splice_part,
@@ -71,6 +72,9 @@ pub struct Fabrication {
     pub bolt_lengths: std::collections::BTreeMap<String, f64>,
     /// Which bolt each node and mid-grid point takes (`schedules/bolts.csv`).
     pub bolts: Vec<stacks::BoltRow>,
+    /// The direction each level spacer's sides run in, by node (unit, square to the node
+    /// axis, along the nearest lying slat: see [`spacers`]).
+    pub spacer_along: std::collections::BTreeMap<String, [f64; 3]>,
     /// What the construction system does by design that a reader should know (not warnings:
     /// nothing to act on).
     pub notes: Vec<String>,
@@ -351,6 +355,10 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
                     continue;
                 }
                 if is_a {
+                    p.marks.push(Mark::Joint {
+                        x_mm: x,
+                        id: f.node.clone(),
+                    });
                     // The near and the far end of each block at this joint.
                     for side in [-1i8, 1] {
                         let key = (slat.strip.clone(), slat.level.clone(), f.node.clone(), side);
@@ -426,26 +434,12 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             parts.push(p);
         }
     }
+    let mut spacer_along = Default::default();
     if let Some(ss) = &a.level_spacer_section {
-        let ss = sec(ss)?;
-        let mut p = block_part(
-            format!("{prefix}-SPC"),
-            PartKind::Spacer,
-            &ss.material,
-            ss.thickness_mm,
-            ss.width_mm,
-            ss.width_mm,
-            node_count - edge_nodes.len() as u32,
-            grain(&ss.material),
-        );
-        p.holes.push(Hole {
-            id: format!("{}-H01", p.id),
-            x_mm: 0.5 * ss.width_mm,
-            y_mm: 0.5 * ss.width_mm,
-            diameter_mm: hole_d,
-            feature: "node".into(),
-        });
-        label(&mut p, label_h);
+        let (p, along, w) =
+            spacers::part(t, set, sec(ss)?, (&nodes, &edge_nodes), (hole_d, label_h));
+        spacer_along = along;
+        warnings.extend(w);
         parts.push(p);
     }
     if splice_count > 0 {
@@ -572,7 +566,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
-    let bolts = bolt_rows::schedule(t, set, &parts, &sized, (&nodes, &mids, &edge_nodes));
+    let sites = (&nodes, &mids, &edge_nodes);
+    let bolts = bolt_rows::schedule(t, set, &parts, &sized, sites, &mut warnings);
     Ok(Fabrication {
         parts,
         hardware,
@@ -588,6 +583,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         bolt_stacks: sized.stacks,
         bolt_lengths: sized.lengths,
         bolts,
+        spacer_along,
         notes,
         erection: Default::default(),
         bends,

@@ -79,7 +79,7 @@ pub(super) fn label(part: &mut Part, height: f64) {
                     let w = crate::font::text_width(text, *height_mm);
                     at[0] + w < x0 || at[0] > x1 || at[1] + height_mm < y0 || at[1] > y1
                 }
-                Mark::Note { .. } => true,
+                Mark::Note { .. } | Mark::Joint { .. } => true,
             })
     };
     for c in [LABEL_CLEARANCE_MM, SMALL_PART_CLEARANCE_MM] {

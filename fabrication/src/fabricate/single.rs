@@ -414,6 +414,7 @@ pub(super) fn fabricate(
         bolt_stacks: Default::default(),
         bolt_lengths: Default::default(),
         bolts: Vec::new(),
+        spacer_along: Default::default(),
         notes: Vec::new(),
         erection: Default::default(),
         bends: Default::default(),

@@ -356,20 +356,6 @@ pub fn bolt_passes(
     passes
 }
 
-/// Whether the bolt at point `id` has its head on the +normal side of its stack: a mid-grid
-/// bolt's head bears on its lying slat (so its shear plane, between that slat and the A
-/// lamella, lies on the plain shank), which is above a bottom-level lamella and below a
-/// top-level one; a node bolt's head is below.
-pub fn head_up(set: &StripSet, id: &str, mids: &BTreeSet<String>) -> bool {
-    mids.contains(id)
-        && set
-            .slats
-            .iter()
-            .filter(|s| s.role.is_a())
-            .find(|s| s.features.iter().any(|f| f.node == id))
-            .is_some_and(|s| s.level == "B")
-}
-
 /// The bolt sites among `sites` whose stack `bolt` (the system's, under template key `key`)
 /// does not clamp, too long or too short, each with the shortest preferred length that does
 /// (mm). `Err` (the system bolt's own error) when no length clamps a stack.

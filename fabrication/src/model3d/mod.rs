@@ -83,6 +83,36 @@ fn extras(p: &Part) -> serde_json::Value {
     })
 }
 
+/// Where a block cut `length_mm` long lies along the first twin (metres, the sweep's
+/// coordinate): the plan places it along that twin, whose line runs beside the gap's
+/// centre, longer or shorter than it where the lamella bends; the block is laid that long on
+/// the centre (the reference line at offset 0). Its end at its joint stays where the plan
+/// sets it off the bolt; a filler between two joints keeps its middle. Beyond the slat's
+/// ends the sweep runs straight, and both lines are as long.
+fn cut_length_on_centre(
+    strip: &Strip,
+    table: &ArcTable,
+    b: &crate::fabricate::blocks::BlockPlace,
+    length_mm: f64,
+) -> [f64; 2] {
+    let s = [b.s_mm[0] * 1e-3, b.s_mm[1] * 1e-3];
+    let ((ta, out_a), (tb, out_b)) = (table.t_at(s[0]), table.t_at(s[1]));
+    let inside = (s[1] - s[0]) - out_b.max(0.0) + out_a.min(0.0);
+    let centre = crate::slats::slat_arc_length(strip, 0.0, ta, tb) + (s[1] - s[0] - inside);
+    if !(inside > 0.0 && centre > 0.0) {
+        return s;
+    }
+    let along = (s[1] - s[0]) * length_mm * 1e-3 / centre;
+    match (b.to_node.is_some(), b.side > 0) {
+        (true, _) => {
+            let mid = 0.5 * (s[0] + s[1]);
+            [mid - 0.5 * along, mid + 0.5 * along]
+        }
+        (false, true) => [s[0], s[0] + along],
+        (false, false) => [s[1] - along, s[1]],
+    }
+}
+
 /// The assembly as mesh groups (A families, G, hardware, glass).
 pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     let mut a_parts = Vec::new();
@@ -203,11 +233,12 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         let lam = strip.spec.boundary_offsets_m();
         let mut m = mesh(&block.id, Finish::Hardware, extras(block));
         m.extras["at"] = json!(format!("{}/{}", b.node, b.slat));
+        let s_m = cut_length_on_centre(strip, table, b, b.length_mm);
         sweep(
             strip,
             table,
             &Stretch::plain(
-                [b.s_mm[0] * 1e-3, b.s_mm[1] * 1e-3],
+                s_m,
                 [lam[0].min(lam[1]), lam[0].max(lam[1])],
                 0.0,
                 a.twin_gap_mm * 1e-3,
@@ -410,6 +441,12 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
         // schedule (the bolt's own length where it gives none).
         let grip = grip_of(fab, "mid-grid bolt");
         let stack = grip.unwrap_or(mid_bolt.length_mm * 1e-3);
+        // The schedule's head side: on the lying slat, wherever it lies.
+        let heads: std::collections::BTreeMap<&str, bool> = fab
+            .bolts
+            .iter()
+            .map(|r| (r.point.as_str(), r.head_up))
+            .collect();
         for p in &mids {
             let n = p.normal.normalize();
             // Head up on a bottom-level lamella's G slat, down on a top-level one's.
@@ -422,9 +459,8 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             let c = p.position + n * shift;
             let at = match (fab.bolt_stacks.get(&p.id), grip) {
                 (Some(st), _) => {
-                    let up = crate::fabricate::stacks::head_up(set, &p.id, &fab.mid_points);
-                    debug_assert_eq!(up, into.dot(&n) < 0.0, "head side at {}", p.id);
-                    on_stack(p, st, up, washer_m(mid_bolt))
+                    let up = heads.get(p.id.as_str()).copied();
+                    on_stack(p, st, up.unwrap_or(into.dot(&n) < 0.0), washer_m(mid_bolt))
                 }
                 (None, Some(g)) => BoltAt::centred(c, into, g, washer_m(mid_bolt)),
                 (None, None) => BoltAt::shank(c, into, stack),
@@ -452,7 +488,14 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
             let mut m = mesh(&spacer.id, Finish::Hardware, extras(spacer));
             m.extras["at"] = json!(p.id);
             let n = p.normal.normalize();
-            let u = perpendicular(n);
+            // Its sides along the lying slat passing nearest (see `fabricate::spacers`).
+            let u = fab.spacer_along.get(&p.id).map_or_else(
+                || perpendicular(n),
+                |a| {
+                    (lamella_core::Vec3::from(*a) - n * n.dot(&lamella_core::Vec3::from(*a)))
+                        .normalize()
+                },
+            );
             let half = 0.5 * spacer.width_mm * 1e-3;
             cuboid(
                 p.position,

@@ -4,6 +4,16 @@ use super::*;
 use crate::assembly::Face;
 use lamella_core::Vec3;
 
+/// The bounding box of a mesh's positions (lowest, highest corner).
+fn bounds(m: &MeshPart) -> [Vec3; 2] {
+    let mut b = [Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)];
+    for q in &m.positions {
+        b[0] = b[0].inf(&Vec3::from(*q));
+        b[1] = b[1].sup(&Vec3::from(*q));
+    }
+    b
+}
+
 /// Where the line `o + d·u` crosses triangle `(a, b, c)`: its `u`, if it does.
 fn crossing(o: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f64> {
     let (e1, e2) = (b - a, c - a);
@@ -228,14 +238,7 @@ fn bolts_run_in_the_gap_between_the_twins() {
     let twins: Vec<(&MeshPart, [Vec3; 2])> = parts
         .iter()
         .filter(|m| slat_ids.contains(m.name.as_str()))
-        .map(|m| {
-            let mut b = [Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)];
-            for q in &m.positions {
-                b[0] = b[0].inf(&Vec3::from(*q));
-                b[1] = b[1].sup(&Vec3::from(*q));
-            }
-            (*m, b)
-        })
+        .map(|m| (*m, bounds(m)))
         .collect();
     let r = 4e-3;
     let (mut judged, mut worst, mut at) = (0, f64::NEG_INFINITY, String::new());
@@ -338,4 +341,65 @@ fn bolts_run_in_the_gap_between_the_twins() {
     assert!(holed > 150, "{holed} mid-grid bolts through G slats");
     eprintln!("mid-grid bolts up to {:.4} mm off their bores", most * 1e3);
     assert!(most < 0.01e-3, "a bore {:.3} mm off its bolt", most * 1e3);
+}
+
+/// No level spacer reaches into a lying slat: no corner of any spacer's solid lies inside a G
+/// or edge slat's closed mesh (ray parity along a skew direction). The review found G slat
+/// edges up to 8.9 mm into the 80 mm spacers, which were turned any way about the bolt.
+#[test]
+fn level_spacers_clear_the_lying_slats() {
+    let (t, set, fab) = super::tests::built("bamboo-roof");
+    let groups = assembly(&t, &set, &fab);
+    let parts: Vec<&MeshPart> = groups.iter().flat_map(|g| &g.parts).collect();
+    let lying: Vec<(&MeshPart, [Vec3; 2])> = parts
+        .iter()
+        .filter(|m| m.name.starts_with("R-G-") || m.name.starts_with("R-E-"))
+        .map(|m| (*m, bounds(m)))
+        .collect();
+    let ray = Vec3::new(0.5773, 0.6132, 0.5392).normalize();
+    let (mut spacers, mut inside) = (0, Vec::new());
+    for sp in parts.iter().filter(|m| m.name == "R-SPC") {
+        spacers += 1;
+        // The spacer's points brought onto its mid-plane (the lying slats share its layer,
+        // their faces on its faces), a hair towards its middle.
+        let pts: Vec<Vec3> = sp.positions.iter().map(|q| Vec3::from(*q)).collect();
+        let c = pts.iter().sum::<Vec3>() / pts.len() as f64;
+        let at = sp.extras["at"].as_str().expect("node");
+        let n = set
+            .strips
+            .iter()
+            .flat_map(|s| &s.line.nodes)
+            .find(|p| p.id == at)
+            .expect("node point")
+            .normal
+            .normalize();
+        let probes: Vec<Vec3> = pts
+            .iter()
+            .map(|q| c + ((q - c) - n * (q - c).dot(&n)) * 0.999)
+            .collect();
+        for q in probes {
+            for (m, b) in &lying {
+                if (0..3).any(|k| q[k] < b[0][k] - 1e-3 || q[k] > b[1][k] + 1e-3) {
+                    continue;
+                }
+                let p = |i: u32| Vec3::from(m.positions[i as usize]);
+                let hits = m
+                    .indices
+                    .chunks(3)
+                    .filter_map(|c| crossing(q, ray, [p(c[0]), p(c[1]), p(c[2])]))
+                    .filter(|&u| u > 0.0)
+                    .count();
+                if hits % 2 == 1 {
+                    inside.push(format!("{} into {}", sp.extras["at"], m.name));
+                }
+            }
+        }
+    }
+    assert_eq!(spacers, 92, "spacers judged");
+    inside.dedup();
+    assert!(
+        inside.is_empty(),
+        "{} spacer corners in lying slats: {inside:?}",
+        inside.len()
+    );
 }
