@@ -154,7 +154,10 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
     assert_eq!(hardware_count(&out, "mid-grid bolt"), mids);
     assert_eq!(hardware_count(&out, "nut"), nodes + mids);
     assert_eq!(hardware_count(&out, "washer"), 2 * (nodes + mids));
-    assert_eq!(check_bolt_schedule(&out), (nodes + mids) as usize);
+    assert_eq!(
+        common::bolts::check_bolt_schedule(&out),
+        (nodes + mids) as usize
+    );
     assert_eq!(
         part_quantity(&out, "blocks_spacers.csv", |r| r["kind"] == "spacer"),
         nodes - base,

@@ -171,7 +171,7 @@ fn the_published_a_net_optimized_to_aag_builds_and_passes_the_readers() {
         m["counts"]["mid_grid_connections"].as_u64()
     );
     // Which point takes which of those bolts: every one listed, each clamping its stack.
-    let listed = common::outputs::check_bolt_schedule(&out) as u64;
+    let listed = common::bolts::check_bolt_schedule(&out) as u64;
     assert_eq!(listed, count("node bolt") + count("mid-grid bolt"));
     check_cut_files(&out, 10.0);
     check_documents(&out);

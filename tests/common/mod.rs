@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod bolts;
 pub mod erection;
 pub mod outputs;
 pub mod saddles;

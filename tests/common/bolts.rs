@@ -1,0 +1,131 @@
+//! `schedules/bolts.csv` read back against `hardware.csv`, `parts.csv`, `blocks_spacers.csv`
+//! and ISO 4014 thread lengths.
+
+#![allow(dead_code)]
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use super::outputs::csv;
+
+/// `schedules/bolts.csv` against `hardware.csv` and ISO 4014: one row per node and mid-grid
+/// bolt, as many of each designation as the hardware line orders, and every bolt clamps its
+/// stack: its thread (ISO 4014 thread length b for M8: 22 mm up to 125 mm, 28 mm to 200 mm)
+/// begins inside the stack plus one washer, and it reaches through the stack, two ISO 7089
+/// washers (1.6 mm) and an ISO 4032 nut (6.8 mm). Returns the rows judged.
+pub fn check_bolt_schedule(out: &Path) -> usize {
+    let rows = csv(out, "bolts.csv");
+    // Each part's depth along a bolt: a standing A slat's width, else its thickness.
+    let depth: BTreeMap<String, f64> = csv(out, "parts.csv")
+        .iter()
+        .map(|p| {
+            let key = match p["family"].starts_with('A') && p["kind"] == "slat" {
+                true => "width_mm",
+                false => "thickness_mm",
+            };
+            (p["id"].clone(), p[key].parse::<f64>().expect("size"))
+        })
+        .collect();
+    let spacers: u32 = csv(out, "blocks_spacers.csv")
+        .iter()
+        .filter(|r| r["kind"] == "spacer")
+        .map(|r| r["quantity"].parse::<u32>().expect("quantity"))
+        .sum();
+    let mut per: BTreeMap<(String, String), u32> = BTreeMap::new();
+    let (mut spaced, mut heads_off) = (0, Vec::new());
+    // A mid-grid bolt's head bears on its lying slat, but where the build warns that lying
+    // slats pass into their A lamella's depth (a rough web's curves missing each other).
+    let warned: usize = std::fs::read_to_string(out.join("warnings.txt"))
+        .expect("warnings.txt")
+        .lines()
+        .find_map(|l| {
+            let (n, rest) = l.split_once(' ')?;
+            rest.starts_with("mid-grid joints where the lying slat passes into")
+                .then(|| n.parse().ok())?
+        })
+        .unwrap_or(0);
+    for r in &rows {
+        let item = match r["kind"].as_str() {
+            "node" => "node bolt",
+            "mid-grid" => "mid-grid bolt",
+            k => panic!("{}: kind {k}", r["bolt"]),
+        };
+        *per.entry((item.to_string(), r["designation"].clone()))
+            .or_default() += 1;
+        let num = |k: &str| r[k].parse::<f64>().expect(k);
+        let (l, grip) = (num("length_mm"), num("grip_mm"));
+        assert!(
+            r["designation"].contains(" - M8 x "),
+            "{}",
+            r["designation"]
+        );
+        let b = if l <= 125.0 { 22.0 } else { 28.0 };
+        assert!(
+            l - b <= grip + 1.6,
+            "{}: plain shank past the stack",
+            r["bolt"]
+        );
+        assert!(
+            l >= grip + 2.0 * 1.6 + 6.8,
+            "{}: too short for its stack",
+            r["bolt"]
+        );
+        // What it clamps, head first: known parts, the head on the first layer, and every
+        // shear plane (between two layers) on the plain shank, under the head's washer.
+        let layers: Vec<Vec<&str>> = r["clamps"]
+            .split(" / ")
+            .map(|l| l.split('+').collect())
+            .collect();
+        assert!(layers.len() >= 2, "{}: clamps {}", r["bolt"], r["clamps"]);
+        assert_eq!(r["head_on"], r["clamps"].split(" / ").next().unwrap_or(""));
+        assert_eq!(r["washers"], "2", "{}", r["bolt"]);
+        if r["kind"] == "mid-grid" && !depth.get(r["head_on"].as_str()).is_some_and(|&d| d < 20.0) {
+            // A warned clash: the lying slat within the A lamella's depth; no shear plane
+            // between them to place.
+            heads_off.push(r["bolt"].clone());
+            continue;
+        }
+        let mut plane = 1.6;
+        for layer in &layers[..layers.len() - 1] {
+            let d = layer
+                .iter()
+                .map(|id| {
+                    *depth
+                        .get(*id)
+                        .unwrap_or_else(|| panic!("{}: no part {id}", r["bolt"]))
+                })
+                .fold(0.0, f64::max);
+            plane += d;
+            assert!(
+                plane <= l - b,
+                "{}: a shear plane {plane} mm under the head, on the thread (from {} mm)",
+                r["bolt"],
+                l - b
+            );
+        }
+        spaced += layers
+            .iter()
+            .flatten()
+            .filter(|p| p.ends_with("-SPC"))
+            .count() as u32;
+    }
+    assert_eq!(
+        spaced, spacers,
+        "level spacers in bolts.csv against blocks_spacers.csv"
+    );
+    assert!(
+        heads_off.len() <= warned,
+        "{} mid-grid heads off their lying slat, {warned} clashes warned: {heads_off:?}",
+        heads_off.len()
+    );
+    let ordered: BTreeMap<(String, String), u32> = csv(out, "hardware.csv")
+        .iter()
+        .filter(|r| r["item"] == "node bolt" || r["item"] == "mid-grid bolt")
+        .map(|r| {
+            let count = r["count"].parse().expect("count");
+            ((r["item"].clone(), r["designation"].clone()), count)
+        })
+        .collect();
+    assert_eq!(per, ordered, "bolts.csv against hardware.csv");
+    rows.len()
+}
