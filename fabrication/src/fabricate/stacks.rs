@@ -204,9 +204,10 @@ pub fn in_lamella_plane(
         return out;
     };
     let n = p.normal.normalize();
-    // The web's mid-grid vertex lies off the A spline (which interpolates the nodes) by a
-    // fraction of a millimetre: the bolt sits in the twins' gap, so on the lamella's plane;
-    // the lying slat's clearance hole takes the difference.
+    // The bolt sits in the twins' gap, so on the lamella's plane. Its point is the lying
+    // slat's hole, which `pipeline::mids` put on that plane; where the hole could not move
+    // (the slat runs along the lamella there), it is the web's vertex, off the A spline by
+    // up to a few millimetres, and the hole's clearance takes the difference.
     out.position = p.position - fr.across * (p.position - fr.point).dot(&fr.across);
     let line = match model {
         lamella_core::strips::StripModel::Developable => fr.ruling.normalize(),
