@@ -128,7 +128,8 @@ fn mark_lines(path: &Path) -> Vec<f64> {
 /// schedule's own ends (printed to 0.1 mm): it starts at least `gap_mm / 2` from its joint
 /// (more where the bolt leans) and is as long as its block type; on each slat, blocks either
 /// side of one bolt keep the gap and all others at least `clearance_mm`; both ends of every
-/// block are mark lines in the slat's part DXF (within the printing's 0.05 mm). The block
+/// block are mark lines in the slat's part DXF (within the printing's 0.05 mm), and the
+/// schedule's second-twin columns give the places of that twin's marks. The block
 /// counts per length equal `blocks_spacers.csv`. Returns the block ends found among the marks.
 pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
     let slats = slat_features(out);
@@ -140,6 +141,7 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
         .map(|r| (r["id"].clone(), r["length_mm"].parse().expect("length")))
         .collect();
     let mut per_type: BTreeMap<String, u32> = BTreeMap::new();
+    let mut twins_checked = 0usize;
     // (start, end, joint) of every block along each slat.
     let mut spans: BTreeMap<String, Vec<(f64, f64, String)>> = BTreeMap::new();
     for r in &rows {
@@ -173,12 +175,34 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
             let s = slats[slat.as_str()][r["joint"].as_str()];
             let a = s + side * near;
             let b = a + side * len;
+            if slat == &r["twin"] {
+                // The schedule's second-twin figures are the same place on that twin.
+                let (tf, tt): (f64, f64) = (
+                    r["twin_from_mm"].parse().expect("twin_from_mm"),
+                    r["twin_to_mm"].parse().expect("twin_to_mm"),
+                );
+                assert!(
+                    (tf - a.min(b)).abs() <= 0.1 + 1e-9 && (tt - a.max(b)).abs() <= 0.1 + 1e-9,
+                    "{} at {}: blocks.csv puts it at {tf}..{tt} mm on {slat}, its marks are at \
+                     {:.2}..{:.2}",
+                    r["slat"],
+                    r["joint"],
+                    a.min(b),
+                    a.max(b)
+                );
+                twins_checked += 1;
+            }
             spans
                 .entry(slat.clone())
                 .or_default()
                 .push((a.min(b), a.max(b), r["joint"].clone()));
         }
     }
+    assert_eq!(
+        twins_checked,
+        rows.len(),
+        "every block's second-twin place checked"
+    );
     for r in csv(out, "blocks_spacers.csv")
         .iter()
         .filter(|r| r["kind"] == "block")

@@ -48,6 +48,11 @@ pub struct BlockPlace {
     pub part: String,
     /// Where it lies along the first twin (mm from the slat datum), start < end.
     pub s_mm: [f64; 2],
+    /// Where it lies along the second twin (mm from that slat's datum), start < end: the
+    /// same distance from the same joint, but the twins' joints sit at other arc lengths
+    /// (their node spacings differ by the geodesic curvature). None without a twin or where
+    /// the twin lacks the joint.
+    pub twin_s_mm: Option<[f64; 2]>,
     /// From the joint's bolt axis to the block's near end along the slat (mm): half the twin
     /// gap, plus what a leaning bolt takes (see [`bolt_setbacks_mm`]).
     pub near_mm: f64,
@@ -173,8 +178,11 @@ pub fn plan(
     let mut push = |k: usize, to: Option<&Feature>, side: i8, len: f64| {
         let f = joints[k];
         let near_mm = near(k, side);
-        let s0 = f.s_mm + f64::from(side) * near_mm;
-        let s1 = s0 + f64::from(side) * len;
+        let along = |at: f64| {
+            let s0 = at + f64::from(side) * near_mm;
+            let s1 = s0 + f64::from(side) * len;
+            [s0.min(s1), s0.max(s1)]
+        };
         out.push(BlockPlace {
             slat: slat.id.clone(),
             twin: twin.clone(),
@@ -183,7 +191,8 @@ pub fn plan(
             side,
             length_mm: len,
             part: block_id(prefix, len),
-            s_mm: [s0.min(s1), s0.max(s1)],
+            s_mm: along(f.s_mm),
+            twin_s_mm: on_twin.get(f.node.as_str()).map(|&at| along(at)),
             near_mm,
         });
     };
