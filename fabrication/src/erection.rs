@@ -281,7 +281,11 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                 format!(
                     "Laminate every A lamella in a jig set out to its curve (jigs.csv): stand \
                      its twins on edge along the curve, the first twin (-B1, -T1) on the -y \
-                     side, and glue and screw the blocks at their marks (blocks.csv). The \
+                     side, and glue and screw the blocks at their marks (blocks.csv). Each \
+                     twin is engraved on the face that lay up on the sheet: the first twin's \
+                     outer face (its marks show where to screw, its ID stays readable), the \
+                     second twin's inner face (its marks show where to glue; its ID is inside \
+                     the lamella once glued, which reads by the first twin's). The \
                      glued pair keeps the curve and each twin only its own bending stress \
                      (slat_stresses.csv); glued straight and bent on site, the pair's outer \
                      faces would take {:.1} times that. The pair still twists on site, as \
