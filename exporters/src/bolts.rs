@@ -8,7 +8,7 @@ use crate::csv::table;
 use crate::fmt_fixed;
 use lamella_fabrication::fabricate::stacks::BoltRow;
 
-const HEADER: [&str; 10] = [
+const HEADER: [&str; 13] = [
     "bolt",
     "point",
     "kind",
@@ -19,6 +19,9 @@ const HEADER: [&str; 10] = [
     "head_on",
     "clamps",
     "washers",
+    "head_tilt_deg",
+    "nut_tilt_deg",
+    "taper_washers",
 ];
 
 /// Between the layers of `clamps`, head side first.
@@ -36,7 +39,20 @@ fn cells(r: &BoltRow) -> Vec<String> {
         r.head_on().to_string(),
         r.clamps.join(LAYER_SEP),
         r.washers.to_string(),
+        fmt_fixed(r.tilt_deg[0], 1),
+        fmt_fixed(r.tilt_deg[1], 1),
+        tapers(r),
     ]
+}
+
+/// The taper washers of a bolt, `head: …` and `nut: …` joined by `; `, empty for none.
+fn tapers(r: &BoltRow) -> String {
+    ["head", "nut"]
+        .iter()
+        .zip(&r.tapers)
+        .filter_map(|(end, w)| Some(format!("{end}: {}", w.as_ref()?)))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// One row per bolt, sorted by point.
@@ -54,6 +70,8 @@ pub fn bolts_json(rows: &[BoltRow]) -> Value {
                 "designation": r.designation, "length_mm": r.length_mm,
                 "grip_mm": r.grip_mm, "gap_mm": r.gap_mm, "head_on": r.head_on(),
                 "clamps": r.clamps, "washers": r.washers,
+                "head_tilt_deg": r.tilt_deg[0], "nut_tilt_deg": r.tilt_deg[1],
+                "taper_washers": {"head": r.tapers[0], "nut": r.tapers[1]},
             })
         })
         .collect()

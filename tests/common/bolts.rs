@@ -127,5 +127,37 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
         })
         .collect();
     assert_eq!(per, ordered, "bolts.csv against hardware.csv");
+    // A face more than 3° off square to its bolt bears on a taper washer, and hardware.csv
+    // orders as many of each as bolts.csv places.
+    let mut tapers: BTreeMap<String, u32> = BTreeMap::new();
+    for r in &rows {
+        let named: Vec<(&str, &str)> = r["taper_washers"]
+            .split("; ")
+            .filter(|e| !e.is_empty())
+            .map(|e| e.split_once(": ").expect("end: washer"))
+            .collect();
+        for end in ["head", "nut"] {
+            let tilt: f64 = r[&format!("{end}_tilt_deg")].parse().expect("tilt");
+            let washer = named.iter().find(|(e, _)| *e == end);
+            // (A tilt printed as 3.0 may be either side of the limit.)
+            assert!(
+                washer.is_some() == (tilt > 3.0) || (tilt - 3.0).abs() < 0.051,
+                "{}: its {end} face {tilt}° off square, taper washer {washer:?}",
+                r["bolt"]
+            );
+            if let Some((_, w)) = washer {
+                *tapers.entry(w.to_string()).or_default() += 1;
+            }
+        }
+    }
+    let ordered: BTreeMap<String, u32> = csv(out, "hardware.csv")
+        .iter()
+        .filter(|r| r["item"] == "taper washer")
+        .map(|r| (r["designation"].clone(), r["count"].parse().expect("count")))
+        .collect();
+    assert_eq!(
+        tapers, ordered,
+        "taper washers in bolts.csv against hardware.csv"
+    );
     rows.len()
 }

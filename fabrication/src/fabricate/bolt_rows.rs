@@ -33,6 +33,11 @@ pub struct BoltRow {
     /// lying slat, whichever side of the A lamella that lies (so the shear plane between
     /// them is on the plain shank); a node bolt's is below.
     pub head_up: bool,
+    /// How far the faces under the head's and under the nut's washer lie off square to the
+    /// bolt (degrees), the worst of the parts of that layer.
+    pub tilt_deg: [f64; 2],
+    /// The taper washer each of those faces needs (see [`taper_washer`]), head side first.
+    pub tapers: [Option<String>; 2],
 }
 
 impl BoltRow {
@@ -78,7 +83,7 @@ pub(crate) fn bolt_rows(
                 length_mm: lengths.get(id).copied().unwrap_or(system.length_mm),
                 ..system.clone()
             };
-            let mut layers: Vec<(f64, Vec<String>)> = Vec::new();
+            let mut layers: Vec<(f64, Vec<String>, f64)> = Vec::new();
             let mut own: Vec<&Pass> = passes.get(id).map(|p| p.iter().collect())?;
             own.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
             let head_up = mid && lying_above(&own, names.standing);
@@ -94,13 +99,20 @@ pub(crate) fn bolt_rows(
                 };
                 let mid_m = 0.5 * (p.along_m[0] + p.along_m[1]);
                 match layers.last_mut() {
-                    Some((m, names)) if (mid_m - *m).abs() < SAME_LAYER_M => names.push(name),
-                    _ => layers.push((mid_m, vec![name])),
+                    Some((m, names, tilt)) if (mid_m - *m).abs() < SAME_LAYER_M => {
+                        names.push(name);
+                        *tilt = tilt.max(p.tilt_deg);
+                    }
+                    _ => layers.push((mid_m, vec![name], p.tilt_deg)),
                 }
             }
             if head_up {
                 layers.reverse();
             }
+            let tilt_deg = [
+                layers.first().map_or(0.0, |l| l.2),
+                layers.last().map_or(0.0, |l| l.2),
+            ];
             Some(BoltRow {
                 bolt: format!("{prefix}-B-{id}"),
                 point: id.clone(),
@@ -109,9 +121,11 @@ pub(crate) fn bolt_rows(
                 length_mm: bolt.length_mm,
                 grip_mm: st.grip_mm(),
                 gap_mm: (st.gap_m * 1e4).round() / 10.0,
-                clamps: layers.into_iter().map(|(_, n)| n.join("+")).collect(),
+                clamps: layers.into_iter().map(|(_, n, _)| n.join("+")).collect(),
                 washers: t.hardware.washers_per_bolt,
                 head_up,
+                tilt_deg,
+                tapers: tilt_deg.map(|a| taper_washer(a, &bolt.thread)),
             })
         })
         .collect()
@@ -213,4 +227,95 @@ pub(crate) fn schedule(
             standing: &standing,
         },
     )
+}
+
+/// How far a bearing face may lie off square to its bolt before a taper washer is needed
+/// (degrees): the usual limit of steelwork specifications, taken for timber too, since a
+/// flat washer on a sloping face bears on one edge and bends the bolt as it is tightened.
+pub const SQUARE_DEG: f64 = 3.0;
+
+/// Standard square taper washers: (designation, slope in percent).
+const TAPERS: [(&str, f64); 2] = [("DIN 434", 8.0), ("DIN 435", 14.0)];
+
+/// The taper washer that squares a face `tilt_deg` off square to a bolt of `thread`: none up
+/// to [`SQUARE_DEG`]; the standard one whose slope leaves the face within that of square;
+/// else a wedge washer cut to the angle (whole degrees). It lies between the part and the
+/// plain washer, its thick end where the face falls away from the head or nut.
+pub fn taper_washer(tilt_deg: f64, thread: &str) -> Option<String> {
+    if !(tilt_deg > SQUARE_DEG) {
+        return None;
+    }
+    let best = TAPERS
+        .iter()
+        .map(|&(name, pct)| {
+            (
+                name,
+                pct,
+                (tilt_deg - (pct * 1e-2).atan().to_degrees()).abs(),
+            )
+        })
+        .filter(|c| c.2 <= SQUARE_DEG)
+        .min_by(|a, b| a.2.total_cmp(&b.2));
+    Some(match best {
+        Some((name, pct, _)) => format!("Taper washer {name} for {thread} ({pct:.0} %)"),
+        None => format!("Wedge washer for {thread}, cut to {:.0}°", tilt_deg.round()),
+    })
+}
+
+/// The hardware lines of the taper washers `rows` call for, one per designation with its
+/// count and `spare_percent` spares, in designation order.
+pub(crate) fn taper_lines(
+    rows: &[BoltRow],
+    spare_percent: f64,
+) -> Result<Vec<crate::hardware::HardwareLine>, crate::FabricationError> {
+    let mut count: BTreeMap<&str, u32> = BTreeMap::new();
+    for d in rows.iter().flat_map(|r| r.tapers.iter().flatten()) {
+        *count.entry(d.as_str()).or_default() += 1;
+    }
+    count
+        .into_iter()
+        .map(|(d, n)| {
+            Ok(crate::hardware::HardwareLine {
+                item: "taper washer".into(),
+                designation: d.to_string(),
+                count: n,
+                spare: crate::hardware::spare(n, spare_percent)?,
+                length_mm: None,
+                grip_mm: None,
+                shear: None,
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::taper_washer;
+
+    /// Each face ends within the square limit of its bolt: a standard taper where its slope
+    /// is near enough, a cut wedge beyond.
+    #[test]
+    fn taper_washers_square_the_face() {
+        assert_eq!(taper_washer(2.9, "M8"), None);
+        let std = |a: f64| taper_washer(a, "M8").expect("a washer");
+        assert!(std(4.0).contains("DIN 434"), "{}", std(4.0));
+        assert!(std(6.0).contains("DIN 434"), "{}", std(6.0));
+        assert!(std(9.0).contains("DIN 435"), "{}", std(9.0));
+        assert_eq!(std(15.6), "Wedge washer for M8, cut to 16°");
+        // Every angle up to 30° is left within the limit by what is chosen.
+        for k in 31..300 {
+            let a = f64::from(k) * 0.1;
+            let w = std(a);
+            let left = if let Some(pct) = [("DIN 434", 8.0), ("DIN 435", 14.0)]
+                .iter()
+                .find(|(n, _)| w.contains(n))
+                .map(|c| c.1)
+            {
+                (a - f64::atan(pct * 1e-2).to_degrees()).abs()
+            } else {
+                (a - a.round()).abs()
+            };
+            assert!(left <= 3.0, "{a}°: {w}");
+        }
+    }
 }

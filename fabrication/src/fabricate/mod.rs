@@ -24,7 +24,7 @@ use crate::template::Template;
 
 mod beams;
 pub mod blocks;
-mod bolt_rows;
+pub mod bolt_rows;
 mod bolts;
 pub mod joint;
 mod mullions;
@@ -324,7 +324,8 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             if d > hole_d {
                 warnings.push(format!(
                     "edge lamella {}: its bolts run along the A lamellas' node axes, up to \
-                     {tilt:.1}° off square to the band, so its holes are Ø{d}",
+                     {tilt:.1}° off square to the band, so its holes are Ø{d} and a head or \
+                     nut on it bears on a taper washer (bolts.csv: taper_washers)",
                     slat.id
                 ));
             }
@@ -568,6 +569,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     let sites = (&nodes, &mids, &edge_nodes);
     let bolts = bolt_rows::schedule(t, set, &parts, &sized, sites, &mut warnings);
+    hardware.extend(bolt_rows::taper_lines(&bolts, t.hardware.spare_percent)?);
     Ok(Fabrication {
         parts,
         hardware,

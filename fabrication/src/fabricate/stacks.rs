@@ -256,6 +256,9 @@ impl Stack {
 pub struct Pass {
     pub slat: Option<(String, f64)>,
     pub along_m: [f64; 2],
+    /// How far the faces a washer would bear on lie off square to the bolt (degrees): a
+    /// lying slat's faces, a standing slat's edges; 0 for the level spacer.
+    pub tilt_deg: f64,
 }
 
 /// The stacks of the bolts at `nodes` and `mids` (point IDs), from every slat with a feature
@@ -305,6 +308,7 @@ pub fn bolt_passes(
             passes.entry(id.clone()).or_default().push(Pass {
                 slat: None,
                 along_m: [-0.5e-3 * s, 0.5e-3 * s],
+                tilt_deg: 0.0,
             });
         }
     }
@@ -345,6 +349,7 @@ pub fn bolt_passes(
             passes.entry(f.node.clone()).or_default().push(Pass {
                 slat: Some((slat.id.clone(), f.s_mm)),
                 along_m: [u0.min(u1), u0.max(u1)],
+                tilt_deg: up.abs().min(1.0).acos().to_degrees(),
             });
         }
     }

@@ -403,3 +403,67 @@ fn level_spacers_clear_the_lying_slats() {
         inside.len()
     );
 }
+
+/// Where a bolt's head or nut bears on a lying slat, the schedule's tilt of that face
+/// (`BoltRow::tilt_deg`, from the strips' frames) is the angle between the bolt's axis and
+/// the axis of the slat's bore as the swept solid has it (square to the slat), within 0.2°;
+/// and every face more than 3° off square has its taper washer. The review found the edge
+/// lamellas' mid-grid bolts 9.5–16° off square with nothing under their heads.
+#[test]
+fn bolts_on_sloping_faces_get_taper_washers() {
+    let (t, set, fab) = super::tests::built("bamboo-roof");
+    let groups = assembly(&t, &set, &fab);
+    let parts: Vec<&MeshPart> = groups.iter().flat_map(|g| &g.parts).collect();
+    let (mut judged, mut tapered, mut steepest) = (0, 0, 0.0_f64);
+    for row in &fab.bolts {
+        let bolt = parts
+            .iter()
+            .find(|m| m.name == row.bolt)
+            .unwrap_or_else(|| panic!("no {}", row.bolt));
+        let c = bolt.circles[0];
+        let (o, d) = (Vec3::from(c.centre), Vec3::from(c.axis));
+        for (end, layer) in [(0, row.clamps.first()), (1, row.clamps.last())] {
+            let Some(layer) = layer else { continue };
+            let Some(slat) = parts.iter().find(|m| {
+                &m.name == layer && (m.name.starts_with("R-G-") || m.name.starts_with("R-E-"))
+            }) else {
+                continue;
+            };
+            let off = |q: Vec3| (q - o - d * (q - o).dot(&d)).norm();
+            let bore = slat
+                .circles
+                .iter()
+                .filter(|b| off(Vec3::from(b.centre)) < 8e-3)
+                .min_by(|a, b| off(Vec3::from(a.centre)).total_cmp(&off(Vec3::from(b.centre))))
+                .unwrap_or_else(|| panic!("{}: no bore in {layer}", row.bolt));
+            let angle = Vec3::from(bore.axis)
+                .dot(&d)
+                .abs()
+                .min(1.0)
+                .acos()
+                .to_degrees();
+            assert!(
+                (angle - row.tilt_deg[end]).abs() < 0.2,
+                "{} on {layer}: {angle:.2}° in the model, {:.2}° in the schedule",
+                row.bolt,
+                row.tilt_deg[end]
+            );
+            assert_eq!(
+                row.tapers[end].is_some(),
+                angle > crate::fabricate::bolt_rows::SQUARE_DEG,
+                "{} on {layer} at {angle:.1}°: {:?}",
+                row.bolt,
+                row.tapers[end]
+            );
+            tapered += usize::from(row.tapers[end].is_some());
+            steepest = steepest.max(angle);
+            judged += 1;
+        }
+    }
+    eprintln!("{judged} bolt ends on lying slats, {tapered} tapered, steepest {steepest:.1}°");
+    assert!(judged > 150, "{judged} bolt ends judged");
+    assert!(
+        tapered >= 10 && steepest > 9.0,
+        "{tapered} tapered, {steepest}°"
+    );
+}
