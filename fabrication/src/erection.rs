@@ -342,6 +342,21 @@ fn glued_ratio(set: &StripSet) -> Option<f64> {
         .map(|s| (2.0 * s.offset_mm.abs() + s.thickness_mm) / s.thickness_mm)
 }
 
+/// Where each slat's blank begins and ends (mm from the slat datum, by slat ID), over all
+/// the pieces it is cut in.
+fn blank_ends(fab: &Fabrication) -> std::collections::BTreeMap<String, [f64; 2]> {
+    let mut out: std::collections::BTreeMap<String, [f64; 2]> = Default::default();
+    for p in fab.parts.iter().filter(|p| p.span_s_mm.is_some()) {
+        let b = p.bbox();
+        let e = out
+            .entry(p.source.clone())
+            .or_insert([f64::INFINITY, f64::NEG_INFINITY]);
+        e[0] = e[0].min(b[0] - p.datum_x_mm);
+        e[1] = e[1].max(b[2] - p.datum_x_mm);
+    }
+    out
+}
+
 /// The whole erection data of a package.
 pub fn plan(fab: &Fabrication, set: &StripSet) -> Erection {
     let lamellas = lamellas(set);
@@ -350,7 +365,7 @@ pub fn plan(fab: &Fabrication, set: &StripSet) -> Erection {
         stages: stages(fab, &lamellas, glued_ratio(set)),
         jigs: match fab.blocks.is_empty() {
             true => Vec::new(),
-            false => crate::jigs::jig_points(set),
+            false => crate::jigs::jig_points(set, &blank_ends(fab)),
         },
         lamellas,
     }

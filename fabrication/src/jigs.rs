@@ -109,8 +109,12 @@ pub fn develop(set: &StripSet, strip: usize, (t0, t1): (f64, f64), marks: &[f64]
 /// joint of its first twin, stations between joints further apart than [`STATION_M`],
 /// turned so that the end lies on the x axis. The plane is seen from the slats' upper edges
 /// (the side the web normal points to, as built): x, y and that side make a right-handed
-/// frame, the slat plane's normal (its offset side) along +y.
-pub fn jig_points(set: &StripSet) -> Vec<JigPoint> {
+/// frame, the slat plane's normal (its offset side) along +y. Where the first twin's blank
+/// (`blanks`: its ends in mm from the slat datum, by slat ID) runs on past its strip's end
+/// (an A slat reaches past its end joint far enough for the end block), a `blank_start` or
+/// `blank_end` point carries the set-out on along the end's tangent: past its last block
+/// the slat is free and stays straight.
+pub fn jig_points(set: &StripSet, blanks: &BTreeMap<String, [f64; 2]>) -> Vec<JigPoint> {
     let index: BTreeMap<&str, usize> = set
         .strips
         .iter()
@@ -154,6 +158,33 @@ pub fn jig_points(set: &StripSet) -> Vec<JigPoint> {
                 .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
         };
         let at_end = |t: f64| slat.features.iter().any(|f| f.t == t);
+        // How far the blank runs on past each end of the development (m), measured from
+        // the nearest joint, where the twin's and the reference line's lengths agree.
+        let past = |k: usize| -> f64 {
+            let (Some(b), Some(f)) = (
+                blanks.get(&slat.id),
+                match k {
+                    0 => slat.features.first(),
+                    _ => slat.features.last(),
+                },
+            ) else {
+                return 0.0;
+            };
+            let Some(d) = nearest(f.t) else { return 0.0 };
+            match k {
+                0 => (f.s_mm - b[0]) * 1e-3 - (d.s_m - dev[0].s_m),
+                _ => (b[1] - f.s_mm) * 1e-3 - (dev[dev.len() - 1].s_m - d.s_m),
+            }
+        };
+        let run_on = |d: Sample, by: f64| Sample {
+            s_m: d.s_m + by,
+            xy: [d.xy[0] + by * d.theta.cos(), d.xy[1] + by * d.theta.sin()],
+            ..d
+        };
+        let before = past(0);
+        if before > BLANK_MIN_M {
+            out.push(point("blank_start", run_on(dev[0], -before)));
+        }
         if !at_end(slat.t_start) {
             out.push(point("start", dev[0]));
         }
@@ -175,9 +206,16 @@ pub fn jig_points(set: &StripSet) -> Vec<JigPoint> {
         if !at_end(slat.t_end) {
             out.push(point("end", dev[dev.len() - 1]));
         }
+        let after = past(1);
+        if after > BLANK_MIN_M {
+            out.push(point("blank_end", run_on(dev[dev.len() - 1], after)));
+        }
     }
     out
 }
+
+/// A blank reaching less than this past its strip's end (metres) needs no set-out point.
+const BLANK_MIN_M: f64 = 0.5e-3;
 
 #[cfg(test)]
 mod tests {

@@ -162,7 +162,8 @@ pub fn check_jigs(out: &Path) -> usize {
         doubled,
         "one jig per double A lamella"
     );
-    let mut compared = 0;
+    let blanks = blank_ends(out);
+    let (mut compared, mut blanks_checked) = (0, 0);
     for (lamella, points) in &by_lamella {
         let twins: Vec<&serde_json::Value> = slats
             .iter()
@@ -181,7 +182,7 @@ pub fn check_jigs(out: &Path) -> usize {
         let named: Vec<&str> = points
             .iter()
             .map(|(p, _)| p.as_str())
-            .filter(|p| !["start", "end", "station"].contains(p))
+            .filter(|p| !["start", "end", "station", "blank_start", "blank_end"].contains(p))
             .collect();
         assert_eq!(named, joints, "{lamella}: jig points");
         let k_max = twins
@@ -192,7 +193,12 @@ pub fn check_jigs(out: &Path) -> usize {
             k_max > 0.0,
             "{lamella}: no weak-axis curvature in slat_stresses.csv"
         );
-        let (first_p, last_p) = (points[0].1, points[points.len() - 1].1);
+        blanks_checked += check_blank_points(lamella, points, first, &blanks, k_max);
+        let curve: Vec<&(String, [f64; 3])> = points
+            .iter()
+            .filter(|(p, _)| !p.starts_with("blank_"))
+            .collect();
+        let (first_p, last_p) = (curve[0].1, curve[curve.len() - 1].1);
         assert!(
             first_p.iter().all(|v| v.abs() < 0.051),
             "{lamella} starts at {first_p:?}"
@@ -227,5 +233,133 @@ pub fn check_jigs(out: &Path) -> usize {
             compared += 1;
         }
     }
+    assert!(blanks_checked > 0, "no blank end past a jig's curve");
     compared
+}
+
+/// Each slat's blank ends (mm from its datum, by slat ID), from `part_geometry`'s datums
+/// and `parts.csv`'s blank lengths over all its pieces.
+fn blank_ends(out: &Path) -> BTreeMap<String, [f64; 2]> {
+    let geometry: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(out.join("schedules/schedules.json")).expect("schedules.json"),
+    )
+    .expect("json");
+    let blank: BTreeMap<String, f64> = csv(out, "parts.csv")
+        .iter()
+        .map(|r| {
+            (
+                r["id"].clone(),
+                r["blank_length_mm"].parse().expect("blank"),
+            )
+        })
+        .collect();
+    let mut ends: BTreeMap<String, [f64; 2]> = BTreeMap::new();
+    for g in geometry["part_geometry"].as_array().expect("geometry") {
+        if g["kind"] != "slat" {
+            continue;
+        }
+        let datum = g["datum_x_mm"].as_f64().expect("datum");
+        let e = ends
+            .entry(g["source"].as_str().expect("source").to_string())
+            .or_insert([f64::INFINITY, f64::NEG_INFINITY]);
+        e[0] = e[0].min(-datum);
+        e[1] = e[1].max(blank[g["id"].as_str().expect("id")] - datum);
+    }
+    ends
+}
+
+/// A jig whose first twin's blank runs on more than a millimetre past its curve's first or
+/// last point carries the set-out on to the blank's end, straight along the curve's end
+/// tangent: a `blank_start`/`blank_end` point as far along as the blank reaches past the
+/// nearest joint (within the 0.1 mm printing), on the line through the last two points.
+/// Returns the blank points checked.
+fn check_blank_points(
+    lamella: &str,
+    points: &[(String, [f64; 3])],
+    first: &serde_json::Value,
+    blanks: &BTreeMap<String, [f64; 2]>,
+    k_max: f64,
+) -> usize {
+    let id = first["id"].as_str().expect("id");
+    let b = blanks[id];
+    let features = first["features"].as_array().expect("features");
+    let s_of = |f: &serde_json::Value| f["s_mm"].as_f64().expect("s_mm");
+    let row = |node: &str| {
+        points
+            .iter()
+            .position(|(p, _)| p == node)
+            .unwrap_or_else(|| panic!("{lamella}: no {node}"))
+    };
+    let (f0, f1) = (&features[0], &features[features.len() - 1]);
+    let node = |f: &serde_json::Value| f["node"].as_str().expect("node").to_string();
+    let ends = [
+        (
+            "blank_start",
+            points[row(&node(f0))].1[0] - (s_of(f0) - b[0]),
+            0,
+        ),
+        (
+            "blank_end",
+            points[row(&node(f1))].1[0] + (b[1] - s_of(f1)),
+            points.len() - 1,
+        ),
+    ];
+    let mut checked = 0;
+    for (name, want, k) in ends {
+        let curve_end = points
+            .iter()
+            .filter(|(p, _)| !p.starts_with("blank_"))
+            .map(|(_, v)| v[0])
+            .fold(
+                if k == 0 {
+                    f64::INFINITY
+                } else {
+                    f64::NEG_INFINITY
+                },
+                |a, v| {
+                    if k == 0 { a.min(v) } else { a.max(v) }
+                },
+            );
+        let past = if k == 0 {
+            curve_end - want
+        } else {
+            want - curve_end
+        };
+        let at = points.iter().position(|(p, _)| p == name);
+        if past < 1.0 {
+            assert!(
+                at.is_none() || past > 0.4,
+                "{lamella}: {name} where the blank ends on the curve"
+            );
+            continue;
+        }
+        let at =
+            at.unwrap_or_else(|| panic!("{lamella}: the blank runs {past:.1} mm past the jig"));
+        assert_eq!(at, k, "{lamella}: {name} is not the jig's end row");
+        let p = points[at].1;
+        assert!(
+            (p[0] - want).abs() < 0.15,
+            "{lamella}: {name} at {} mm, the blank ends at {want:.2}",
+            p[0]
+        );
+        // On the tangent: straight on from the two curve points beside it.
+        let (q, r) = match k {
+            0 => (points[1].1, points[2].1),
+            _ => (points[at - 1].1, points[at - 2].1),
+        };
+        let (u, v) = ([q[1] - r[1], q[2] - r[2]], [p[1] - q[1], p[2] - q[2]]);
+        let cross = (u[0] * v[1] - u[1] * v[0]) / u[0].hypot(u[1]);
+        // The chord q–r turns from the end tangent by up to half the curve's turn over it.
+        let off = k_max * 1e-3 * u[0].hypot(u[1]) / 2.0 * v[0].hypot(v[1]);
+        assert!(
+            cross.abs() < off * 1.05 + 0.3,
+            "{lamella}: {name} {cross:.2} mm off the end tangent"
+        );
+        assert!(
+            ((p[0] - q[0]).abs() - v[0].hypot(v[1])).abs() < 0.25,
+            "{lamella}: {name} not straight on"
+        );
+        checked += 1;
+    }
+    checked
 }
