@@ -26,6 +26,26 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             (p["id"].clone(), p[key].parse::<f64>().expect("size"))
         })
         .collect();
+    // Packers by ID (`W-PK-03: packer 40 x 40 x 3 mm, …`): thickness and count ordered.
+    let mut packers: BTreeMap<String, (f64, u32)> = BTreeMap::new();
+    for h in csv(out, "hardware.csv")
+        .iter()
+        .filter(|h| h["item"] == "packer")
+    {
+        let (id, what) = h["designation"].split_once(": ").expect("ID: packer");
+        let thick: f64 = what
+            .split(" x ")
+            .nth(2)
+            .and_then(|t| t.split(' ').next())
+            .and_then(|t| t.parse().ok())
+            .unwrap_or_else(|| panic!("packer thickness in {}", h["designation"]));
+        packers.insert(id.to_string(), (thick, h["count"].parse().expect("count")));
+    }
+    let depth: BTreeMap<String, f64> = depth
+        .into_iter()
+        .chain(packers.iter().map(|(id, (t, _))| (id.clone(), *t)))
+        .collect();
+    let mut packed: BTreeMap<String, u32> = BTreeMap::new();
     let spacers: u32 = csv(out, "blocks_spacers.csv")
         .iter()
         .filter(|r| r["kind"] == "spacer")
@@ -77,6 +97,25 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             .map(|l| l.split('+').collect())
             .collect();
         assert!(layers.len() >= 2, "{}: clamps {}", r["bolt"], r["clamps"]);
+        // A gap the nut would not close (1 mm or more) holds packers of its whole
+        // millimetres; a smaller one none.
+        let gap = num("gap_mm");
+        let mut filled = 0.0;
+        for id in layers
+            .iter()
+            .flatten()
+            .filter(|id| packers.contains_key(**id))
+        {
+            filled += packers[*id].0;
+            *packed.entry(id.to_string()).or_default() += 1;
+        }
+        let edge = (gap - gap.round()).abs() < 0.051;
+        assert!(
+            filled == gap.floor()
+                || edge && (filled - gap.round()).abs() <= 1.0 && filled <= gap.round(),
+            "{}: a {gap} mm gap holds {filled} mm of packers",
+            r["bolt"]
+        );
         assert_eq!(r["head_on"], r["clamps"].split(" / ").next().unwrap_or(""));
         assert_eq!(r["washers"], "2", "{}", r["bolt"]);
         if r["kind"] == "mid-grid" && !depth.get(r["head_on"].as_str()).is_some_and(|&d| d < 20.0) {
@@ -127,6 +166,14 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
         })
         .collect();
     assert_eq!(per, ordered, "bolts.csv against hardware.csv");
+    let ordered_packers: BTreeMap<String, u32> = packers
+        .iter()
+        .map(|(id, (_, n))| (id.clone(), *n))
+        .collect();
+    assert_eq!(
+        packed, ordered_packers,
+        "packers in bolts.csv against hardware.csv"
+    );
     // A face more than 3° off square to its bolt bears on a taper washer, and hardware.csv
     // orders as many of each as bolts.csv places.
     let mut tapers: BTreeMap<String, u32> = BTreeMap::new();

@@ -38,6 +38,9 @@ pub struct BoltRow {
     pub tilt_deg: [f64; 2],
     /// The taper washer each of those faces needs (see [`taper_washer`]), head side first.
     pub tapers: [Option<String>; 2],
+    /// The packers (by ID, see [`packer_id`]) in the gaps the bolt spans between two layers
+    /// (also among `clamps`, where they lie).
+    pub packers: Vec<String>,
 }
 
 impl BoltRow {
@@ -83,7 +86,8 @@ pub(crate) fn bolt_rows(
                 length_mm: lengths.get(id).copied().unwrap_or(system.length_mm),
                 ..system.clone()
             };
-            let mut layers: Vec<(f64, Vec<String>, f64)> = Vec::new();
+            // Each layer: its middle and extent along the axis, its parts, its worst tilt.
+            let mut layers: Vec<(f64, Vec<String>, f64, [f64; 2])> = Vec::new();
             let mut own: Vec<&Pass> = passes.get(id).map(|p| p.iter().collect())?;
             own.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
             let head_up = mid && lying_above(&own, names.standing);
@@ -99,13 +103,31 @@ pub(crate) fn bolt_rows(
                 };
                 let mid_m = 0.5 * (p.along_m[0] + p.along_m[1]);
                 match layers.last_mut() {
-                    Some((m, names, tilt)) if (mid_m - *m).abs() < SAME_LAYER_M => {
+                    Some((m, names, tilt, ext)) if (mid_m - *m).abs() < SAME_LAYER_M => {
                         names.push(name);
                         *tilt = tilt.max(p.tilt_deg);
+                        *ext = [ext[0].min(p.along_m[0]), ext[1].max(p.along_m[1])];
                     }
-                    _ => layers.push((mid_m, vec![name], p.tilt_deg)),
+                    _ => layers.push((mid_m, vec![name], p.tilt_deg, p.along_m)),
                 }
             }
+            // A gap the nut would not close gets a packer in it (its name as a layer).
+            let mut packed = Vec::with_capacity(layers.len() + 1);
+            let mut packers = Vec::new();
+            for l in layers {
+                let thick = packed
+                    .last()
+                    .map_or(0.0, |prev: &(f64, Vec<String>, f64, [f64; 2])| {
+                        packer_mm(l.3[0] - prev.3[1])
+                    });
+                if thick > 0.0 {
+                    let pk = packer_id(prefix, thick);
+                    packers.push(pk.clone());
+                    packed.push((l.3[0], vec![pk], 0.0, l.3));
+                }
+                packed.push(l);
+            }
+            let mut layers = packed;
             if head_up {
                 layers.reverse();
             }
@@ -121,7 +143,8 @@ pub(crate) fn bolt_rows(
                 length_mm: bolt.length_mm,
                 grip_mm: st.grip_mm(),
                 gap_mm: (st.gap_m * 1e4).round() / 10.0,
-                clamps: layers.into_iter().map(|(_, n, _)| n.join("+")).collect(),
+                clamps: layers.into_iter().map(|(_, n, _, _)| n.join("+")).collect(),
+                packers,
                 washers: t.hardware.washers_per_bolt,
                 head_up,
                 tilt_deg,
@@ -227,6 +250,60 @@ pub(crate) fn schedule(
             standing: &standing,
         },
     )
+}
+
+/// The packer for a gap of `gap_m` between two layers along a bolt (mm, whole millimetres
+/// rounded down, so that it never forces the layers apart; what is left under 1 mm closes
+/// as the nut is tightened, the slats flexing that much between joints): 0 for a gap
+/// needing none.
+pub fn packer_mm(gap_m: f64) -> f64 {
+    (gap_m * 1e3 + 1e-6).floor().max(0.0)
+}
+
+/// The packer part ID of thickness `mm`: `{prefix}-PK-{mm:02}`.
+pub fn packer_id(prefix: &str, mm: f64) -> String {
+    format!("{prefix}-PK-{:02}", mm.round() as u32)
+}
+
+/// Side of a square packer (mm): two and a half washer diameters, to 5 mm, so that the
+/// washer's load spreads over the slats on either side.
+fn packer_side_mm(washer_outer_mm: f64) -> f64 {
+    (2.5 * washer_outer_mm / 5.0).ceil() * 5.0
+}
+
+/// The hardware lines of the packers `rows` place, one per thickness (`Packer … mm` with its
+/// ID, its side and the bolt hole `hole_mm`), thinnest first.
+pub(crate) fn packer_lines(
+    rows: &[BoltRow],
+    bolt_d_mm: f64,
+    hole_mm: f64,
+    spare_percent: f64,
+) -> Result<Vec<crate::hardware::HardwareLine>, crate::FabricationError> {
+    let side = crate::hardware::nut_and_washer(bolt_d_mm)
+        .map_or(40.0, |w| packer_side_mm(w.washer_outer_mm));
+    let mut count: BTreeMap<&str, u32> = BTreeMap::new();
+    for id in rows.iter().flat_map(|r| &r.packers) {
+        *count.entry(id.as_str()).or_default() += 1;
+    }
+    count
+        .into_iter()
+        .map(|(id, n)| {
+            let mm = id.rsplit('-').next().unwrap_or("0");
+            Ok(crate::hardware::HardwareLine {
+                item: "packer".into(),
+                designation: format!(
+                    "{id}: packer {side:.0} x {side:.0} x {} mm, hole {hole_mm} mm, \
+                     hardwood or HDPE",
+                    mm.trim_start_matches('0')
+                ),
+                count: n,
+                spare: crate::hardware::spare(n, spare_percent)?,
+                length_mm: None,
+                grip_mm: None,
+                shear: None,
+            })
+        })
+        .collect()
 }
 
 /// How far a bearing face may lie off square to its bolt before a taper washer is needed

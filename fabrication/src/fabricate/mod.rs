@@ -97,41 +97,6 @@ pub struct JointReport {
     pub joints: Vec<joint::NodeJoint>,
 }
 
-/// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the mid-grid bolts
-/// through edge slat `slat` where they cross it off square (A lamella ends `a_ends`), and the
-/// largest tilt (degrees).
-/// The bolt at an A lamella's end follows that lamella's node axis (the web normal), while a
-/// straight band along a plane curve has the curve's principal normal as its face normal: a
-/// bolt of diameter d tilted by θ through a board of thickness h needs d / cos θ + h · tan θ,
-/// plus the clearance of a square hole.
-fn edge_hole_mm(
-    set: &StripSet,
-    slat: &crate::slats::Slat,
-    a_ends: &std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint>,
-    hole_d: f64,
-    t: &Template,
-) -> (f64, f64) {
-    let Some(strip) = set.strips.iter().find(|s| s.id == slat.strip) else {
-        return (hole_d, 0.0);
-    };
-    let bolt_d = t
-        .hardware
-        .mid_bolt
-        .as_ref()
-        .unwrap_or(&t.hardware.node_bolt)
-        .diameter_mm();
-    let mut tilt: f64 = 0.0;
-    for f in &slat.features {
-        if let (Some(a), Some(frame)) = (a_ends.get(f.node.as_str()), strip.side_frame(f.t)) {
-            let c = a.normal.normalize().dot(&frame.across).abs().min(1.0);
-            tilt = tilt.max(c.acos());
-        }
-    }
-    let need = bolt_d / tilt.cos() + slat.thickness_mm * tilt.tan() + (hole_d - bolt_d);
-    let d = ((need - 1e-9) * 2.0).ceil() / 2.0;
-    (d.max(hole_d), tilt.to_degrees())
-}
-
 /// The parts and hardware of `set` as the template describes them.
 pub fn fabricate(t: &Template, set: &StripSet) -> Result<Fabrication, FabricationError> {
     let mut fab = match &t.saddle {
@@ -320,7 +285,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             continue;
         }
         let g_hole_d = if is_edge {
-            let (d, tilt) = edge_hole_mm(set, slat, &a_ends, hole_d, t);
+            let (d, tilt) = pieces::edge_hole_mm(set, slat, &a_ends, hole_d, t);
             if d > hole_d {
                 warnings.push(format!(
                     "edge lamella {}: its bolts run along the A lamellas' node axes, up to \
@@ -570,6 +535,13 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     let sites = (&nodes, &mids, &edge_nodes);
     let bolts = bolt_rows::schedule(t, set, &parts, &sized, sites, &mut warnings);
     hardware.extend(bolt_rows::taper_lines(&bolts, t.hardware.spare_percent)?);
+    let mid_d = t
+        .hardware
+        .mid_bolt
+        .as_ref()
+        .unwrap_or(&t.hardware.node_bolt);
+    let pk = (mid_d.diameter_mm(), hole_d, t.hardware.spare_percent);
+    hardware.extend(bolt_rows::packer_lines(&bolts, pk.0, pk.1, pk.2)?);
     Ok(Fabrication {
         parts,
         hardware,

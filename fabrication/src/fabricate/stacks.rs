@@ -456,8 +456,8 @@ pub fn warnings(
         if let Some((id, gap)) = open.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1)) {
             out.push(format!(
                 "{} {what} bolts clamp slats that stand apart along the bolt (up to {:.1} mm \
-                 at {id}, where the strip curve misses the web's point): each gap needs a \
-                 packer, which the schedules do not list",
+                 at {id}, where the strip curve misses the web's point): each gap takes a \
+                 packer of its whole millimetres (bolts.csv: clamps; hardware.csv: packer)",
                 open.len(),
                 gap * 1e3
             ));
