@@ -72,7 +72,7 @@ pub fn bolt_setbacks_mm(
     strip: &Strip,
     slat: &Slat,
     joints: &[&Feature],
-    axes: &BTreeMap<&str, lamella_core::strips::LinePoint>,
+    axes: &super::stacks::Axes,
     half_gap_mm: f64,
 ) -> Vec<[f64; 2]> {
     let lam = strip.spec.boundary_offsets_m();

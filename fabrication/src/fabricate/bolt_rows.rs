@@ -199,7 +199,7 @@ fn lying_above(passes: &[&Pass], standing: &dyn Fn(&str) -> bool) -> bool {
 /// two curves miss each other there) is warned about in `warnings`.
 pub(crate) fn schedule(
     t: &Template,
-    set: &StripSet,
+    (set, axes): (&StripSet, &super::stacks::Axes),
     parts: &[Part],
     sized: &super::stacks::Sized,
     (nodes, mids, edge_nodes): (&BTreeSet<String>, &BTreeSet<String>, &BTreeSet<String>),
@@ -208,7 +208,7 @@ pub(crate) fn schedule(
     let prefix = &t.scenario.id_prefix;
     let passes = match sized.stacks.is_empty() {
         true => Default::default(),
-        false => super::stacks::bolt_passes(t, set, nodes, mids),
+        false => super::stacks::bolt_passes(t, set, axes, nodes, mids),
     };
     let standing = |id: &str| set.slats.iter().any(|s| s.id == id && s.role.is_a());
     let clashes: Vec<(&String, f64)> = passes

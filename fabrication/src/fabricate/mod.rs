@@ -67,6 +67,9 @@ pub struct Fabrication {
     /// What each node and mid-grid bolt of a double-lamella system clamps along its own
     /// axis, by point ID (empty for the other systems).
     pub bolt_stacks: std::collections::BTreeMap<String, stacks::Stack>,
+    /// Every node and mid-grid bolt's point and axis (see [`stacks::bolt_axes`]), as the
+    /// stacks, the blocks and the 3D model use them.
+    pub bolt_axes: stacks::Axes,
     /// The node and mid-grid bolts longer than the system's (mm, by point ID): where a stack
     /// needs more than its bolt clamps.
     pub bolt_lengths: std::collections::BTreeMap<String, f64>,
@@ -202,11 +205,11 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         }
         None => (None, Default::default()),
     };
+    let bolt_axes = stacks::bolt_axes(set, &mids);
     // The coupling blocks of every double lamella, planned on its first twin.
     let mut blocks = Vec::new();
     if a.double && a.block_section.is_some() && !a.segment_at_nodes {
         let mut too_close = Vec::new();
-        let axes = stacks::bolt_axes(set, &mids);
         let twins: std::collections::BTreeMap<(&str, &str), &crate::slats::Slat> = set
             .slats
             .iter()
@@ -227,7 +230,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
                 .strips
                 .iter()
                 .find(|st| st.id == slat.strip)
-                .map(|st| blocks::bolt_setbacks_mm(st, slat, &js, &axes, 0.5 * a.twin_gap_mm))
+                .map(|st| blocks::bolt_setbacks_mm(st, slat, &js, &bolt_axes, 0.5 * a.twin_gap_mm))
                 .unwrap_or_default();
             blocks.extend(blocks::plan(
                 prefix,
@@ -449,7 +452,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     let mut grips = [0.0, 0.0, 0.0];
     let mut sized = stacks::Sized::default();
     if !a.levels.contains(&crate::template::Level::Centred) {
-        sized = stacks::level_bolts(t, set, (&nodes, &mids), mid_count)?;
+        sized = stacks::level_bolts(t, (set, &bolt_axes), (&nodes, &mids), mid_count)?;
         grips = [sized.grips_mm[0], sized.grips_mm[1], 0.0];
         warnings.extend(sized.warnings.iter().cloned());
     }
@@ -533,7 +536,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     }
     parts.sort_by(|a, b| a.id.cmp(&b.id));
     let sites = (&nodes, &mids, &edge_nodes);
-    let bolts = bolt_rows::schedule(t, set, &parts, &sized, sites, &mut warnings);
+    let bolts = bolt_rows::schedule(t, (set, &bolt_axes), &parts, &sized, sites, &mut warnings);
     hardware.extend(bolt_rows::taper_lines(&bolts, t.hardware.spare_percent)?);
     let mid_d = t
         .hardware
@@ -555,6 +558,7 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
         single: None,
         blocks,
         bolt_stacks: sized.stacks,
+        bolt_axes,
         bolt_lengths: sized.lengths,
         bolts,
         spacer_along,

@@ -412,6 +412,7 @@ pub(super) fn fabricate(
         single: Some(report),
         blocks: Vec::new(),
         bolt_stacks: Default::default(),
+        bolt_axes: Default::default(),
         bolt_lengths: Default::default(),
         bolts: Vec::new(),
         spacer_along: Default::default(),

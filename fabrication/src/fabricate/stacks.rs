@@ -34,7 +34,7 @@ pub struct Sized {
 /// of double lamellas are sized to their stacks (see [`size_bolts`]).
 pub fn level_bolts(
     t: &Template,
-    set: &StripSet,
+    (set, axes): (&StripSet, &Axes),
     (nodes, mids): (&BTreeSet<String>, &BTreeSet<String>),
     mid_count: u32,
 ) -> Result<Sized, crate::FabricationError> {
@@ -47,7 +47,7 @@ pub fn level_bolts(
         thickness(&t.lamellas.g.section) + width,
     ];
     let sized = match a.double && !a.segment_at_nodes {
-        true => size_bolts(t, set, (nodes, mids), nominal)?,
+        true => size_bolts(t, (set, axes), (nodes, mids), nominal)?,
         false => Sized {
             grips_mm: nominal,
             ..Default::default()
@@ -69,12 +69,12 @@ pub fn level_bolts(
 /// of the sections (node, mid-grid). `Err` where no length clamps a stack.
 pub fn size_bolts(
     t: &Template,
-    set: &StripSet,
+    (set, axes): (&StripSet, &Axes),
     (nodes, mids): (&BTreeSet<String>, &BTreeSet<String>),
     nominal_mm: [f64; 2],
 ) -> Result<Sized, crate::FabricationError> {
     let w = t.hardware.washers_per_bolt;
-    let stacks = bolt_stacks(t, set, nodes, mids);
+    let stacks = bolt_stacks(t, set, axes, nodes, mids);
     let key = "hardware.node_bolt.length_mm";
     let mut lengths = resized_bolts(key, &t.hardware.node_bolt, &stacks, nodes, w)?;
     if let Some(b) = &t.hardware.mid_bolt {
@@ -88,7 +88,7 @@ pub fn size_bolts(
     let mut warnings = warnings(t, &stacks, &lengths, nodes, mids);
     if let Some(b) = &t.hardware.mid_bolt {
         let room = 0.5e-3 * (t.hardware.hole_diameter_mm - b.diameter_mm());
-        let off = hole_offsets(set, mids);
+        let off = hole_offsets(set, axes, mids);
         let over: Vec<(&String, &f64)> = off.iter().filter(|(_, d)| **d > room).collect();
         if let Some((id, d)) = over.iter().copied().max_by(|a, b| a.1.total_cmp(b.1)) {
             warnings.push(format!(
@@ -115,10 +115,7 @@ pub fn size_bolts(
 /// web normal at a node, which lies in the planes of both A lamellas there; a mid-grid bolt
 /// is moved onto the mid-plane of the A lamella it passes and runs along that lamella's
 /// section line (see [`in_lamella_plane`]), so that it stays in the gap between its twins.
-pub fn bolt_axes<'s>(
-    set: &'s StripSet,
-    mids: &BTreeSet<String>,
-) -> BTreeMap<&'s str, lamella_core::strips::LinePoint> {
+pub fn bolt_axes(set: &StripSet, mids: &BTreeSet<String>) -> Axes {
     bolt_points(set, mids)
         .into_iter()
         .map(|(id, (p, mid))| match mid {
@@ -127,12 +124,16 @@ pub fn bolt_axes<'s>(
                 if let Some(h) = lying_hole(set, id) {
                     at.position = h;
                 }
-                (id, in_lamella_plane(set, &at))
+                (id.to_string(), in_lamella_plane(set, &at))
             }
-            false => (id, p.clone()),
+            false => (id.to_string(), p.clone()),
         })
         .collect()
 }
+
+/// Every bolt's point and axis by point ID, as [`bolt_axes`] finds them: computed once per
+/// build (`Fabrication::bolt_axes`) and handed to whatever measures along the bolts.
+pub type Axes = BTreeMap<String, lamella_core::strips::LinePoint>;
 
 /// Where the lying slat through mid-grid point `id` is drilled for its bolt: its centre
 /// curve at the feature (which the strip set puts on the A lamella's mid-plane).
@@ -172,11 +173,10 @@ fn bolt_points<'s>(
 /// How far each mid-grid bolt sits from its hole in the lying slat (metres): the bolt runs on
 /// the A lamella's mid-plane (see [`in_lamella_plane`]), and the hole is drilled where the
 /// slat crosses it, unless the slat runs along that plane there.
-pub fn hole_offsets(set: &StripSet, mids: &BTreeSet<String>) -> BTreeMap<String, f64> {
-    bolt_axes(set, mids)
-        .into_iter()
+pub fn hole_offsets(set: &StripSet, axes: &Axes, mids: &BTreeSet<String>) -> BTreeMap<String, f64> {
+    axes.iter()
         .filter(|(id, _)| mids.contains(*id))
-        .filter_map(|(id, p)| Some((id.to_string(), (p.position - lying_hole(set, id)?).norm())))
+        .filter_map(|(id, p)| Some((id.clone(), (p.position - lying_hole(set, id)?).norm())))
         .collect()
 }
 
@@ -268,10 +268,11 @@ pub struct Pass {
 pub fn bolt_stacks(
     t: &Template,
     set: &StripSet,
+    axes: &Axes,
     nodes: &BTreeSet<String>,
     mids: &BTreeSet<String>,
 ) -> BTreeMap<String, Stack> {
-    bolt_passes(t, set, nodes, mids)
+    bolt_passes(t, set, axes, nodes, mids)
         .into_iter()
         .map(|(id, mut p)| {
             p.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
@@ -294,12 +295,12 @@ pub fn bolt_stacks(
 pub fn bolt_passes(
     t: &Template,
     set: &StripSet,
+    axis: &Axes,
     nodes: &BTreeSet<String>,
     mids: &BTreeSet<String>,
 ) -> BTreeMap<String, Vec<Pass>> {
     let strips: BTreeMap<&str, &lamella_core::strips::Strip> =
         set.strips.iter().map(|s| (s.id.as_str(), s)).collect();
-    let axis = bolt_axes(set, mids);
     let thickness = |section: &str| t.sections.get(section).map_or(0.0, |s| s.thickness_mm);
     let mut passes: BTreeMap<String, Vec<Pass>> = BTreeMap::new();
     let spacer = t.lamellas.a.level_spacer_section.as_deref().map(thickness);

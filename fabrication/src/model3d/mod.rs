@@ -356,7 +356,7 @@ pub fn assembly(t: &Template, set: &StripSet, fab: &Fabrication) -> Vec<Group> {
     }
     // Points on the node axes: A–A nodes, and the mid-grid connections (A-edge midpoints a G
     // lamella is bolted to), each once, on the axes the stacks were measured along.
-    let axes = crate::fabricate::stacks::bolt_axes(set, &fab.mid_points);
+    let axes = &fab.bolt_axes;
     let (mids, nodes): (Vec<_>, Vec<_>) =
         axes.values().partition(|p| fab.mid_points.contains(&p.id));
     // A bolt on a node axis: centred on its stack (`grip` metres) at `shift` along the web
