@@ -152,8 +152,7 @@ pub fn tube(c: Vec3, axis: Vec3, outer_m: f64, inner_m: f64, length: f64, mesh: 
 }
 
 /// A box centred at `c` with unit axes `ax` and half sizes `half` (metres), drilled along the
-/// third axis through its centre when `hole_radius` is positive (the hole is in the B-rep
-/// faces; the glTF mesh stays whole).
+/// third axis through its centre when `hole_radius` is positive.
 pub fn cuboid(c: Vec3, ax: [Vec3; 3], half: [f64; 3], hole_radius: f64, mesh: &mut MeshPart) {
     let holes: &[[f64; 2]] = if hole_radius > 0.0 {
         &[[0.0, 0.0]]
@@ -193,6 +192,8 @@ pub fn drilled_box(
             });
         }
         mesh.faces.push(Face::Bore { rims: pair });
+        let (c0, c1) = (mesh.circles[pair[0]], mesh.circles[pair[1]]);
+        super::sweep::bore_wall(mesh, [&c0, &c1]);
     }
     // Each face: its corners (i, j, k bits), outward normal and the rim it carries.
     type BoxFace = ([(usize, usize, usize); 4], Vec3, Vec<usize>);
@@ -236,7 +237,13 @@ pub fn drilled_box(
             mesh.normals.push([n.x as f32, n.y as f32, n.z as f32]);
         }
         let q = [base, base + 1, base + 2, base + 3];
-        push_quad(mesh, q);
+        if on_face.is_empty() {
+            push_quad(mesh, q);
+        } else {
+            let drilled: Vec<Circle> = on_face.iter().map(|&r| mesh.circles[r]).collect();
+            let at = |(i, j, k)| corner(i, j, k);
+            super::sweep::holed_quad(mesh, corners.map(at), n, &drilled);
+        }
         mesh.faces.push(Face::Polygon {
             outer: q.to_vec(),
             holes: on_face,

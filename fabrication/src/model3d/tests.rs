@@ -67,6 +67,24 @@ pub(super) fn mesh_volume(m: &MeshPart) -> f64 {
         .sum()
 }
 
+/// What the drilled mesh `m` lacks of its undrilled solid (m³): each bore of its B-rep, a
+/// polygon of `RIM_SEGMENTS` sides of the bore's radius, as deep as its rims are apart.
+pub(super) fn drilled_volume(m: &MeshPart) -> f64 {
+    let n = crate::assembly::sweep::RIM_SEGMENTS as f64;
+    m.faces
+        .iter()
+        .filter_map(|f| match f {
+            crate::assembly::Face::Bore { rims } => {
+                let (a, b) = (m.circles[rims[0]], m.circles[rims[1]]);
+                let depth = (Vec3::from(b.centre) - Vec3::from(a.centre)).norm();
+                let r = a.radius_m;
+                Some(0.5 * n * r * r * (std::f64::consts::TAU / n).sin() * depth)
+            }
+            _ => None,
+        })
+        .sum()
+}
+
 /// The ends of the slats cut along a crop plane run parallel to it in 3D: the line across
 /// the end face at mid-thickness keeps one distance to the plane (the end node's own
 /// distance, within the 0.6 m reach of the end-cut rule, plus the slat's overhang beyond
@@ -217,9 +235,11 @@ fn mid_grid_bolts_run_through_their_lamella() {
     assert!(checked > 100, "{checked} mid-grid bolts");
 }
 
-/// Every slat and beam strip mesh (the glTF mesh carries no holes) encloses its flat
-/// blank's length × width × thickness within 0.1 %: the sweep neither folds near holes
-/// nor loses volume on warped facets.
+/// Every slat and beam strip mesh encloses its flat blank's length × width × thickness less
+/// its holes (each drawn as a polygon of `RIM_SEGMENTS` sides through the thickness) within
+/// 0.1 %: the glTF mesh is drilled as the flat part is, and the sweep neither folds near
+/// holes nor loses volume on warped facets. (Undrilled, the roof's G slats were 0.2–0.3 %
+/// over.)
 #[test]
 fn slat_meshes_hold_the_blank_volume() {
     for name in ["bamboo-roof", "steel-glass-facade"] {
@@ -236,7 +256,10 @@ fn slat_meshes_hold_the_blank_volume() {
             if !matches!(p.kind, PartKind::Slat | PartKind::BeamStrip) {
                 continue;
             }
-            let blank = p.length_mm * p.width_mm * p.thickness_mm * 1e-9;
+            let n = crate::assembly::sweep::RIM_SEGMENTS as f64;
+            let polygon = |d: f64| 0.5 * n * (0.5 * d).powi(2) * (std::f64::consts::TAU / n).sin();
+            let drilled: f64 = p.holes.iter().map(|h| polygon(h.diameter_mm)).sum();
+            let blank = (p.length_mm * p.width_mm - drilled) * p.thickness_mm * 1e-9;
             let rel = mesh_volume(m) / blank - 1.0;
             assert!(rel.abs() < 1e-3, "{name} {}: volume off by {rel:+.5}", p.id);
             checked += 1;

@@ -1,7 +1,7 @@
 //! The hollow mullions in 3D against their section and their node holes, measured on the
 //! model's own triangles and circles.
 
-use super::tests::{mesh_volume, mullion_hole, mullion_line};
+use super::tests::{drilled_volume, mesh_volume, mullion_hole, mullion_line};
 use super::*;
 use lamella_core::Vec3;
 
@@ -38,7 +38,7 @@ fn hollow_mullions_are_tubes_drilled_wall_by_wall() {
     let (mut pieces, mut holes, mut worst_vol) = (0, 0, 0.0f64);
     for p in fab.parts.iter().filter(|p| p.kind == PartKind::Mullion) {
         let m = meshes[p.id.as_str()];
-        let nominal = area_mm2 * p.length_mm * 1e-9;
+        let nominal = area_mm2 * p.length_mm * 1e-9 - drilled_volume(m);
         let rel = (mesh_volume(m) - nominal).abs() / nominal;
         worst_vol = worst_vol.max(rel);
         assert!(rel < 5e-4, "{}: volume off by {rel:e}", p.id);

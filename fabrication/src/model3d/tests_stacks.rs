@@ -29,6 +29,15 @@ fn crossing(o: Vec3, d: Vec3, [a, b, c]: [Vec3; 3]) -> Option<f64> {
     (v >= 0.0 && w >= 0.0 && v + w <= 1.0).then(|| e2.dot(&q) / det)
 }
 
+/// Where the line `o + d·u` crosses the plane of triangle `v`, if the triangle faces along
+/// the line (within 60°).
+fn plane_crossing(o: Vec3, d: Vec3, v: [Vec3; 3]) -> Option<f64> {
+    let nrm = (v[1] - v[0]).cross(&(v[2] - v[0]));
+    let nrm = nrm / nrm.norm().max(1e-30);
+    let c = nrm.dot(&d);
+    (c.abs() > 0.5).then(|| nrm.dot(&(v[0] - o)) / c)
+}
+
 /// Every node and mid-grid bolt's stack (`Fabrication::bolt_stacks`, from the strips' frames)
 /// is where its axis leaves the slats of the swept model: lines parallel to the axis through
 /// the A twins' mid-planes, and the axis through the lying slats, cross the outermost faces
@@ -75,8 +84,9 @@ fn bolt_stacks_meet_the_swept_slats() {
         let n = p.normal.normalize();
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         // The standing A twins along lines through their mid-planes; the lying slats (G, the
-        // edge lamella) on the axis itself (the glTF mesh is not drilled), since their faces
-        // tilt off the axis away from it.
+        // edge lamella) on the axis itself, since their faces tilt off the axis away from it:
+        // there the mesh is drilled, so the axis meets the planes of the face triangles round
+        // the hole (those facing along the axis, not the bore's wall).
         let lines = acrosses
             .iter()
             .flat_map(|a| [(a * -offset, true), (a * offset, true)])
@@ -96,7 +106,15 @@ fn bolt_stacks_meet_the_swept_slats() {
                     if (v[0] - o).norm() > reach {
                         continue;
                     }
-                    if let Some(u) = crossing(o, n, v).filter(|u| u.abs() < reach) {
+                    // A face triangle round the hole reaches its rim (the edge lamellas'
+                    // Ø12 holes at most, so within 12 mm of the axis).
+                    let off = |q: &Vec3| ((q - o) - n * (q - o).dot(&n)).norm();
+                    let hit = match standing {
+                        true => crossing(o, n, v),
+                        false if v.iter().any(|q| off(q) < 0.012) => plane_crossing(o, n, v),
+                        false => None,
+                    };
+                    if let Some(u) = hit.filter(|u| u.abs() < reach) {
                         lo = lo.min(u);
                         hi = hi.max(u);
                     }

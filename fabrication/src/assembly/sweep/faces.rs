@@ -81,9 +81,10 @@ pub(super) fn faces(
                 });
             }
             for pair in 0..levels.len() / 2 {
-                mesh.faces.push(Face::Bore {
-                    rims: [rims[hi] + 2 * pair, rims[hi] + 2 * pair + 1],
-                });
+                let r = [rims[hi] + 2 * pair, rims[hi] + 2 * pair + 1];
+                mesh.faces.push(Face::Bore { rims: r });
+                let (c0, c1) = (mesh.circles[r[0]], mesh.circles[r[1]]);
+                super::holed::bore_wall(mesh, [&c0, &c1]);
             }
         }
     }
@@ -188,7 +189,20 @@ fn long_faces(
             } else {
                 [b, c, e, a]
             };
-            push_quad(mesh, quad);
+            let drilled: Vec<Circle> = match (sec.hole_start, side) {
+                (Some(pi), 0 | 2) => piece_holes[pi]
+                    .iter()
+                    .map(|&hi| mesh.circles[rims[hi] + ring.rim_offsets[side / 2]])
+                    .collect(),
+                _ => Vec::new(),
+            };
+            if drilled.is_empty() {
+                push_quad(mesh, quad);
+            } else {
+                let p = |i: u32| Vec3::from(mesh.positions[i as usize]);
+                let nrm = Vec3::from(mesh.normals[a as usize].map(f64::from));
+                super::holed::holed_quad(mesh, [p(a), p(b), p(c), p(e)], nrm, &drilled);
+            }
             let Some(pi) = sec.hole_start else {
                 continue;
             };

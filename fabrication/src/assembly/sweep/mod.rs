@@ -11,8 +11,11 @@
 //! faces whole; the polygon faces (for STEP) carry the holes.
 
 mod faces;
+mod holed;
 mod table;
 
+pub use holed::RIM_SEGMENTS;
+pub(crate) use holed::{bore_wall, holed_quad};
 pub use table::{ArcTable, arc_table};
 
 use super::MeshPart;
