@@ -147,6 +147,9 @@ pub fn lamellas(set: &StripSet) -> Vec<LamellaPath> {
 /// The assembly stages for what `fab` is built of.
 /// `glued` is [`glued_ratio`].
 pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> Vec<Stage> {
+    // Lamellas glued curved in their jigs can neither lie flat nor turn as a scissor grid:
+    // they are set in place on shoring.
+    let curved = glued.is_some() && !fab.blocks.is_empty();
     let of = |f: &str| -> Vec<String> {
         paths
             .iter()
@@ -296,27 +299,55 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                 both_a,
             ));
         }
-        out.push(stage(
-            format!(
-                "Lay out family A1 flat on the {} level, side by side",
-                level("A1")
-            ),
-            of("A1"),
-        ));
-        out.push(stage(
-            format!(
-                "Lay family A2 across it on the {} level, set a level spacer at every node \
-                 and thread the node bolts loosely: the grid turns as a scissor mechanism",
-                level("A2")
-            ),
-            of("A2"),
-        ));
-        out.push(stage(
-            "Push the grid up into its shape, set it on its supports and bolt the edge \
-             lamellas to the A lamella ends"
-                .into(),
-            of("E"),
-        ));
+        match curved {
+            true => {
+                out.push(stage(
+                    format!(
+                        "Set up shoring under the nodes at their places (nodes.csv), then set \
+                         family A1 on it on the {} level, each lamella as glued, its nodes on \
+                         their supports",
+                        level("A1")
+                    ),
+                    of("A1"),
+                ));
+                out.push(stage(
+                    format!(
+                        "Set family A2 across it on the {} level, a level spacer at every \
+                         node, and thread the node bolts loosely",
+                        level("A2")
+                    ),
+                    of("A2"),
+                ));
+                out.push(stage(
+                    "Bolt the edge lamellas to the A lamella ends".into(),
+                    of("E"),
+                ));
+            }
+            false => {
+                out.push(stage(
+                    format!(
+                        "Lay out family A1 flat on the {} level, side by side",
+                        level("A1")
+                    ),
+                    of("A1"),
+                ));
+                out.push(stage(
+                    format!(
+                        "Lay family A2 across it on the {} level, set a level spacer at every \
+                         node and thread the node bolts loosely: the grid turns as a scissor \
+                         mechanism",
+                        level("A2")
+                    ),
+                    of("A2"),
+                ));
+                out.push(stage(
+                    "Push the grid up into its shape, set it on its supports and bolt the \
+                     edge lamellas to the A lamella ends"
+                        .into(),
+                    of("E"),
+                ));
+            }
+        }
         out.push(stage(
             "Thread the G lamellas between the levels and bolt them at their mid-grid \
              points; this braces the grid"
@@ -328,6 +359,9 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
         "Check every node against nodes.csv, then tighten every bolt".into(),
         Vec::new(),
     ));
+    if curved {
+        out.push(stage("Strike the shoring".into(), Vec::new()));
+    }
     out
 }
 

@@ -26,7 +26,7 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             (p["id"].clone(), p[key].parse::<f64>().expect("size"))
         })
         .collect();
-    // Packers by ID (`W-PK-03: packer 40 x 40 x 3 mm, …`): thickness and count ordered.
+    // Packers by ID (`W-PK-3.0: packer 40 x 40 x 3.0 mm, …`): thickness and count ordered.
     let mut packers: BTreeMap<String, (f64, u32)> = BTreeMap::new();
     for h in csv(out, "hardware.csv")
         .iter()
@@ -80,14 +80,29 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             r["designation"]
         );
         let b = if l <= 125.0 { 22.0 } else { 28.0 };
+        // Taper washers add their thickness at the bolt (`… (4.5 mm at the bolt)`).
+        let taper_at: Vec<(bool, f64)> = r["taper_washers"]
+            .split("; ")
+            .filter(|w| !w.is_empty())
+            .map(|w| {
+                let (head, _) = w.rsplit_once(" mm at the bolt").expect("… mm at the bolt");
+                let t = head.rsplit([' ', '(']).next().expect("thickness");
+                let t = t
+                    .parse::<f64>()
+                    .unwrap_or_else(|_| panic!("thickness in {w}"));
+                (w.starts_with("head: "), t)
+            })
+            .collect();
+        let tapers: f64 = taper_at.iter().map(|(_, t)| t).sum();
+        let under_head: f64 = taper_at.iter().filter(|(h, _)| *h).map(|(_, t)| t).sum();
         assert!(
-            l - b <= grip + 1.6,
+            l - b <= grip + tapers + 1.6,
             "{}: plain shank past the stack",
             r["bolt"]
         );
         assert!(
-            l >= grip + 2.0 * 1.6 + 6.8,
-            "{}: too short for its stack",
+            l >= grip + tapers + 2.0 * 1.6 + 6.8,
+            "{}: too short for its stack and {tapers} mm of taper washers",
             r["bolt"]
         );
         // What it clamps, head first: known parts, the head on the first layer, and every
@@ -109,10 +124,17 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             filled += packers[*id].0;
             *packed.entry(id.to_string()).or_default() += 1;
         }
-        let edge = (gap - gap.round()).abs() < 0.051;
+        // Packers in 0.5 mm steps, rounded down; none under 1 mm. (A gap printed within
+        // 0.05 mm of a step may be either side of it.)
+        let step = |g: f64| {
+            let f = (g / 0.5).floor() * 0.5;
+            if f >= 1.0 { f } else { 0.0 }
+        };
+        let fits = [gap - 0.05, gap, gap + 0.05]
+            .iter()
+            .any(|&g| step(g) == filled);
         assert!(
-            filled == gap.floor()
-                || edge && (filled - gap.round()).abs() <= 1.0 && filled <= gap.round(),
+            fits && (gap - filled < 0.55 || filled == 0.0 && gap < 1.05),
             "{}: a {gap} mm gap holds {filled} mm of packers",
             r["bolt"]
         );
@@ -124,7 +146,8 @@ pub fn check_bolt_schedule(out: &Path) -> usize {
             heads_off.push(r["bolt"].clone());
             continue;
         }
-        let mut plane = 1.6;
+        // Under the head: its washer, and its taper washer where the face slopes.
+        let mut plane = 1.6 + under_head;
         for layer in &layers[..layers.len() - 1] {
             let d = layer
                 .iter()

@@ -39,8 +39,9 @@ pub struct BoltRow {
     /// The taper washer each of those faces needs (see [`taper_washer`]), head side first.
     pub tapers: [Option<String>; 2],
     /// The packers (by ID, see [`packer_id`]) in the gaps the bolt spans between two layers
-    /// (also among `clamps`, where they lie).
-    pub packers: Vec<String>,
+    /// (also among `clamps`, where they lie), each with how far the bolt leans off square
+    /// through it (degrees).
+    pub packers: Vec<(String, f64)>,
 }
 
 impl BoltRow {
@@ -122,7 +123,9 @@ pub(crate) fn bolt_rows(
                     });
                 if thick > 0.0 {
                     let pk = packer_id(prefix, thick);
-                    packers.push(pk.clone());
+                    // The bolt leans through it as far as off either face it lies between.
+                    let lean = packed.last().map_or(0.0, |prev| prev.2).max(l.2);
+                    packers.push((pk.clone(), lean));
                     packed.push((l.3[0], vec![pk], 0.0, l.3));
                 }
                 packed.push(l);
@@ -131,10 +134,8 @@ pub(crate) fn bolt_rows(
             if head_up {
                 layers.reverse();
             }
-            let tilt_deg = [
-                layers.first().map_or(0.0, |l| l.2),
-                layers.last().map_or(0.0, |l| l.2),
-            ];
+            let ends = end_tilts(passes.get(id).map_or(&[][..], |p| p.as_slice()));
+            let tilt_deg = if head_up { [ends[1], ends[0]] } else { ends };
             Some(BoltRow {
                 bolt: format!("{prefix}-B-{id}"),
                 point: id.clone(),
@@ -148,7 +149,7 @@ pub(crate) fn bolt_rows(
                 washers: t.hardware.washers_per_bolt,
                 head_up,
                 tilt_deg,
-                tapers: tilt_deg.map(|a| taper_washer(a, &bolt.thread)),
+                tapers: tilt_deg.map(|a| taper_washer(a, &bolt.thread, bolt.diameter_mm())),
             })
         })
         .collect()
@@ -252,17 +253,29 @@ pub(crate) fn schedule(
     )
 }
 
-/// The packer for a gap of `gap_m` between two layers along a bolt (mm, whole millimetres
-/// rounded down, so that it never forces the layers apart; what is left under 1 mm closes
-/// as the nut is tightened, the slats flexing that much between joints): 0 for a gap
-/// needing none.
+/// The packer for a gap of `gap_m` between two layers along a bolt (mm, in
+/// [`PACKER_STEP_MM`] steps rounded down, so that it never forces the layers apart; what is
+/// left, under a step, closes as the nut is tightened, the slats flexing that much between
+/// joints): 0 for a gap under 1 mm, which needs none.
 pub fn packer_mm(gap_m: f64) -> f64 {
-    (gap_m * 1e3 + 1e-6).floor().max(0.0)
+    let mm = ((gap_m * 1e3 + 1e-6) / PACKER_STEP_MM).floor() * PACKER_STEP_MM;
+    if mm >= 1.0 { mm } else { 0.0 }
 }
 
-/// The packer part ID of thickness `mm`: `{prefix}-PK-{mm:02}`.
+/// Packers come in steps of this thickness (mm), as shims do.
+pub const PACKER_STEP_MM: f64 = 0.5;
+
+/// The packer part ID of thickness `mm`: `{prefix}-PK-{mm:.1}`.
 pub fn packer_id(prefix: &str, mm: f64) -> String {
-    format!("{prefix}-PK-{:02}", mm.round() as u32)
+    format!("{prefix}-PK-{mm:.1}")
+}
+
+/// The hole (mm, to 0.5 mm, at least `hole_mm`) a bolt of diameter `d_mm` leaning `lean_deg`
+/// off square needs through a packer `thick_mm` thick, with a square hole's clearance.
+fn leaning_hole_mm(d_mm: f64, hole_mm: f64, thick_mm: f64, lean_deg: f64) -> f64 {
+    let a = lean_deg.to_radians();
+    let need = d_mm / a.cos() + thick_mm * a.tan() + (hole_mm - d_mm);
+    (((need - 1e-9) * 2.0).ceil() / 2.0).max(hole_mm)
 }
 
 /// Side of a square packer (mm): two and a half washer diameters, to 5 mm, so that the
@@ -272,7 +285,8 @@ fn packer_side_mm(washer_outer_mm: f64) -> f64 {
 }
 
 /// The hardware lines of the packers `rows` place, one per thickness (`Packer … mm` with its
-/// ID, its side and the bolt hole `hole_mm`), thinnest first.
+/// ID, its side and one hole for all of them: the bolt hole `hole_mm`, wider where a bolt
+/// leans through a thick packer), in ID order.
 pub(crate) fn packer_lines(
     rows: &[BoltRow],
     bolt_d_mm: f64,
@@ -282,8 +296,15 @@ pub(crate) fn packer_lines(
     let side = crate::hardware::nut_and_washer(bolt_d_mm)
         .map_or(40.0, |w| packer_side_mm(w.washer_outer_mm));
     let mut count: BTreeMap<&str, u32> = BTreeMap::new();
-    for id in rows.iter().flat_map(|r| &r.packers) {
+    let mut hole = hole_mm;
+    for (id, lean) in rows.iter().flat_map(|r| &r.packers) {
         *count.entry(id.as_str()).or_default() += 1;
+        let thick: f64 = id
+            .rsplit('-')
+            .next()
+            .and_then(|t| t.parse().ok())
+            .unwrap_or(0.0);
+        hole = hole.max(leaning_hole_mm(bolt_d_mm, hole_mm, thick, *lean));
     }
     count
         .into_iter()
@@ -292,9 +313,8 @@ pub(crate) fn packer_lines(
             Ok(crate::hardware::HardwareLine {
                 item: "packer".into(),
                 designation: format!(
-                    "{id}: packer {side:.0} x {side:.0} x {} mm, hole {hole_mm} mm, \
-                     hardwood or HDPE",
-                    mm.trim_start_matches('0')
+                    "{id}: packer {side:.0} x {side:.0} x {mm} mm, hole {hole} mm, \
+                     hardwood or HDPE"
                 ),
                 count: n,
                 spare: crate::hardware::spare(n, spare_percent)?,
@@ -314,30 +334,95 @@ pub const SQUARE_DEG: f64 = 3.0;
 /// Standard square taper washers: (designation, slope in percent).
 const TAPERS: [(&str, f64); 2] = [("DIN 434", 8.0), ("DIN 435", 14.0)];
 
-/// The taper washer that squares a face `tilt_deg` off square to a bolt of `thread`: none up
-/// to [`SQUARE_DEG`]; the standard one whose slope leaves the face within that of square;
-/// else a wedge washer cut to the angle (whole degrees). It lies between the part and the
-/// plain washer, its thick end where the face falls away from the head or nut.
-pub fn taper_washer(tilt_deg: f64, thread: &str) -> Option<String> {
+/// The slope (degrees) of the washer that squares a face `tilt_deg` off square: none up to
+/// [`SQUARE_DEG`]; a standard slope of [`TAPERS`] that leaves the face within that of
+/// square (its index), else the angle to the whole degree (a cut wedge).
+fn taper_slope(tilt_deg: f64) -> Option<(Option<usize>, f64)> {
     if !(tilt_deg > SQUARE_DEG) {
         return None;
     }
-    let best = TAPERS
-        .iter()
-        .map(|&(name, pct)| {
-            (
-                name,
-                pct,
-                (tilt_deg - (pct * 1e-2).atan().to_degrees()).abs(),
-            )
-        })
-        .filter(|c| c.2 <= SQUARE_DEG)
-        .min_by(|a, b| a.2.total_cmp(&b.2));
+    let slope = |pct: f64| (pct * 1e-2).atan().to_degrees();
+    let best = (0..TAPERS.len())
+        .map(|k| (k, (tilt_deg - slope(TAPERS[k].1)).abs()))
+        .filter(|c| c.1 <= SQUARE_DEG)
+        .min_by(|a, b| a.1.total_cmp(&b.1));
     Some(match best {
-        Some((name, pct, _)) => format!("Taper washer {name} for {thread} ({pct:.0} %)"),
-        None => format!("Wedge washer for {thread}, cut to {:.0}°", tilt_deg.round()),
+        Some((k, _)) => (Some(k), slope(TAPERS[k].1)),
+        None => (None, tilt_deg.round()),
     })
 }
+
+/// A taper washer's side (mm) for a bolt of diameter `d_mm`: 22 mm for M8, as DIN 434/435.
+fn taper_side_mm(d_mm: f64) -> f64 {
+    2.75 * d_mm
+}
+
+/// A taper washer's thickness at its thin edge (mm) for a bolt of diameter `d_mm`.
+fn taper_thin_mm(d_mm: f64) -> f64 {
+    0.375 * d_mm
+}
+
+/// How thick the taper washer a face `tilt_deg` off square takes is at the bolt (mm): its
+/// thin edge and half its side up its slope; 0 where the face needs none. The bolt must be
+/// that much longer.
+pub fn taper_thickness_mm(tilt_deg: f64, d_mm: f64) -> f64 {
+    taper_slope(tilt_deg).map_or(0.0, |(_, a)| {
+        taper_thin_mm(d_mm) + 0.5 * taper_side_mm(d_mm) * a.to_radians().tan()
+    })
+}
+
+/// The taper washer that squares a face `tilt_deg` off square to a bolt of `thread`
+/// (diameter `d_mm`): the standard one of [`taper_slope`], else a steel wedge washer cut to
+/// the angle, with its size, hole and thickness at the bolt. It lies between the part and
+/// the plain washer, its thick end where the face falls away from the head or nut.
+pub fn taper_washer(tilt_deg: f64, thread: &str, d_mm: f64) -> Option<String> {
+    let (std, angle) = taper_slope(tilt_deg)?;
+    let at_bolt = taper_thickness_mm(tilt_deg, d_mm);
+    Some(match std {
+        Some(k) => format!(
+            "Taper washer {} for {thread} ({:.0} %, {at_bolt:.1} mm at the bolt)",
+            TAPERS[k].0, TAPERS[k].1
+        ),
+        None => format!(
+            "Wedge washer for {thread}, steel {side:.0} x {side:.0} mm, hole {hole:.0} mm, \
+             {thin:.0} mm at its thin edge, cut to {angle:.0}° ({at_bolt:.1} mm at the bolt)",
+            side = taper_side_mm(d_mm),
+            hole = d_mm + 1.0,
+            thin = taper_thin_mm(d_mm),
+        ),
+    })
+}
+
+/// How far the faces at either end of a bolt's stack (`passes`, along its axis) lie off
+/// square to it (degrees; the lower end first): the worst of the slats reaching furthest
+/// that way, within half a millimetre (a lying slat inside a standing lamella's depth is not
+/// the face the head or nut bears on).
+pub(crate) fn end_tilts(passes: &[Pass]) -> [f64; 2] {
+    let slats: Vec<&Pass> = passes.iter().filter(|p| p.slat.is_some()).collect();
+    let lo = slats
+        .iter()
+        .map(|p| p.along_m[0])
+        .fold(f64::INFINITY, f64::min);
+    let hi = slats
+        .iter()
+        .map(|p| p.along_m[1])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let worst = |at: &dyn Fn(&Pass) -> bool| {
+        slats
+            .iter()
+            .filter(|p| at(p))
+            .map(|p| p.tilt_deg)
+            .fold(0.0, f64::max)
+    };
+    [
+        worst(&|p| p.along_m[0] <= lo + END_FACE_M),
+        worst(&|p| p.along_m[1] >= hi - END_FACE_M),
+    ]
+}
+
+/// Slats whose ends along a bolt lie this close to the stack's end (metres) present the
+/// face its washer bears on.
+const END_FACE_M: f64 = 0.5e-3;
 
 /// The hardware lines of the taper washers `rows` call for, one per designation with its
 /// count and `spare_percent` spares, in designation order.
@@ -373,12 +458,15 @@ mod tests {
     /// is near enough, a cut wedge beyond.
     #[test]
     fn taper_washers_square_the_face() {
-        assert_eq!(taper_washer(2.9, "M8"), None);
-        let std = |a: f64| taper_washer(a, "M8").expect("a washer");
+        assert_eq!(taper_washer(2.9, "M8", 8.0), None);
+        let std = |a: f64| taper_washer(a, "M8", 8.0).expect("a washer");
         assert!(std(4.0).contains("DIN 434"), "{}", std(4.0));
         assert!(std(6.0).contains("DIN 434"), "{}", std(6.0));
         assert!(std(9.0).contains("DIN 435"), "{}", std(9.0));
-        assert_eq!(std(15.6), "Wedge washer for M8, cut to 16°");
+        assert!(std(15.6).contains("cut to 16°"), "{}", std(15.6));
+        // A DIN 435 (14 %) washer for M8 is 4.5 mm thick at the bolt: 3 mm at its thin edge
+        // and 11 mm up its slope.
+        assert!((super::taper_thickness_mm(8.0, 8.0) - (3.0 + 11.0 * 0.14)).abs() < 1e-9);
         // Every angle up to 30° is left within the limit by what is chosen.
         for k in 31..300 {
             let a = f64::from(k) * 0.1;

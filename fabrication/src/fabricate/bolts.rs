@@ -98,7 +98,7 @@ pub(super) fn bolt_lines(
             0.0,
         ));
         e.1 += 1;
-        e.2 = e.2.max(longer.stacks.get(id).map_or(0.0, Stack::grip_mm));
+        e.2 = e.2.max(longer.stacks.get(id).map_or(0.0, Stack::clamp_mm));
     }
     let fewer = |mid: bool, total: u32| {
         let k = long

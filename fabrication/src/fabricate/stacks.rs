@@ -229,12 +229,14 @@ pub const MAX_LEAN_DEG: f64 = 5.0;
 
 /// A bolt's stack along its axis: from `from_m` to `to_m` (metres along the unit web normal
 /// from the bolt's point), the outermost faces of the slats it passes, and the widest gap
-/// along the axis between two of them (metres; 0 where they bear on each other).
+/// along the axis between two of them (metres; 0 where they bear on each other), and what
+/// the taper washers its sloping end faces take add to it at the bolt (mm).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stack {
     pub from_m: f64,
     pub to_m: f64,
     pub gap_m: f64,
+    pub tapers_mm: f64,
 }
 
 impl Stack {
@@ -246,6 +248,12 @@ impl Stack {
     /// The stack's length in mm, rounded up to the 0.1 mm the schedules give.
     pub fn grip_mm(&self) -> f64 {
         (self.grip_m() * 1e4 - 1e-6).ceil() / 10.0
+    }
+
+    /// What the bolt clamps besides its plain washers (mm): the stack and the taper washers
+    /// on its sloping end faces.
+    pub fn clamp_mm(&self) -> f64 {
+        self.grip_mm() + self.tapers_mm
     }
 }
 
@@ -281,10 +289,24 @@ pub fn bolt_stacks(
                 gap = gap.max(q.along_m[0] - reach);
                 reach = reach.max(q.along_m[1]);
             }
+            let d = match mids.contains(&id) {
+                true => t
+                    .hardware
+                    .mid_bolt
+                    .as_ref()
+                    .unwrap_or(&t.hardware.node_bolt),
+                false => &t.hardware.node_bolt,
+            }
+            .diameter_mm();
+            let tapers_mm = super::bolt_rows::end_tilts(&p)
+                .iter()
+                .map(|&a| super::bolt_rows::taper_thickness_mm(a, d))
+                .sum();
             let stack = Stack {
                 from_m: p[0].along_m[0],
                 to_m: reach,
                 gap_m: gap,
+                tapers_mm,
             };
             (id, stack)
         })
@@ -375,7 +397,7 @@ pub fn resized_bolts(
 ) -> Result<BTreeMap<String, f64>, crate::BoltError> {
     let mut out = BTreeMap::new();
     for (id, st) in sites.iter().filter_map(|id| Some((id, stacks.get(id)?))) {
-        let grip = st.grip_mm();
+        let grip = st.clamp_mm();
         if let Err(e) = crate::hardware::check_bolt_length(key, bolt, grip, washers) {
             let l = crate::hardware::shortest_fitting_mm(bolt, grip, washers).ok_or(e)?;
             out.insert(id.clone(), l);
@@ -384,7 +406,8 @@ pub fn resized_bolts(
     Ok(out)
 }
 
-/// The longest of `stacks` at `points` that `skip` leaves out (mm, rounded up to 0.1 mm),
+/// The longest of `stacks` at `points` that `skip` leaves out, its taper washers included
+/// (mm, rounded up to 0.1 mm),
 /// `None` when none is known.
 pub fn longest_mm<'a>(
     stacks: &BTreeMap<String, Stack>,
@@ -395,7 +418,7 @@ pub fn longest_mm<'a>(
         .into_iter()
         .filter(|p| !skip.contains_key(*p))
         .filter_map(|p| stacks.get(p))
-        .map(Stack::grip_mm)
+        .map(Stack::clamp_mm)
         .reduce(f64::max)
 }
 
@@ -428,7 +451,7 @@ pub fn warnings(
             .collect();
         let grips: Vec<(&String, f64)> = long
             .iter()
-            .filter_map(|(id, _)| Some((*id, stacks.get(*id)?.grip_mm())))
+            .filter_map(|(id, _)| Some((*id, stacks.get(*id)?.clamp_mm())))
             .collect();
         let most = grips.iter().copied().max_by(|a, b| a.1.total_cmp(&b.1));
         let least = grips.iter().copied().min_by(|a, b| a.1.total_cmp(&b.1));
@@ -436,8 +459,8 @@ pub fn warnings(
             let lengths: BTreeSet<u64> = long.iter().map(|(_, l)| *l as u64).collect();
             out.push(format!(
                 "{} {what} bolts clamp stacks the {} x {} does not ({lo:.1} mm at {lo_id} to \
-                 {hi:.1} mm at {hi_id} along the bolt, where its slats lean, overlap or stand \
-                 apart): they are {} x {} mm (hardware.csv)",
+                 {hi:.1} mm at {hi_id} along the bolt, taper washers included, where its slats \
+                 lean, overlap or stand apart, or its faces slope): they are {} x {} mm (hardware.csv)",
                 long.len(),
                 bolt.thread,
                 bolt.length_mm,
