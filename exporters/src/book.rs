@@ -97,11 +97,15 @@ pub(crate) fn wrap_lines(lines: &[String], width: usize) -> Vec<String> {
     out
 }
 
+/// Characters of a schedule's line across the page (2.6 mm monospaced text, 0.6 of its height
+/// a character, over the 390 mm between the margins, with room to spare).
+const TABLE_CHARS: usize = 240;
+
 fn csv_lines(csv: &[u8]) -> Vec<String> {
     let text = String::from_utf8_lossy(csv);
     let rows: Vec<Vec<String>> = text.lines().map(crate::csv::record).collect();
     let cols = rows.iter().map(|r| r.len()).max().unwrap_or(0);
-    let widths: Vec<usize> = (0..cols)
+    let mut widths: Vec<usize> = (0..cols)
         .map(|c| {
             rows.iter()
                 .map(|r| r.get(c).map_or(0, |s| s.chars().count()))
@@ -110,15 +114,67 @@ fn csv_lines(csv: &[u8]) -> Vec<String> {
                 .min(40)
         })
         .collect();
-    rows.iter()
-        .map(|r| {
-            r.iter()
+    // Narrow the widest columns until the table fits the page's width.
+    let total = |w: &[usize]| w.iter().sum::<usize>() + 2 * w.len().saturating_sub(1);
+    while total(&widths) > TABLE_CHARS {
+        let Some(k) = (0..cols)
+            .filter(|&k| widths[k] > 10)
+            .max_by_key(|&k| widths[k])
+        else {
+            break;
+        };
+        widths[k] -= 1;
+    }
+    // A cell wider than its column runs on in the lines below, never cut off: a bolt's
+    // designation or the layers it clamps must be read whole.
+    let mut out = Vec::new();
+    for r in &rows {
+        let cells: Vec<Vec<String>> = r.iter().zip(&widths).map(|(s, &w)| wrap(s, w)).collect();
+        let n = cells.iter().map(Vec::len).max().unwrap_or(1);
+        for k in 0..n {
+            let line = cells
+                .iter()
                 .zip(&widths)
-                .map(|(s, &w)| format!("{:<w$}", s.chars().take(w).collect::<String>()))
+                .map(|(c, &w)| format!("{:<w$}", c.get(k).map_or("", String::as_str)))
                 .collect::<Vec<_>>()
-                .join("  ")
-        })
-        .collect()
+                .join("  ");
+            out.push(line.trim_end().to_string());
+        }
+    }
+    out
+}
+
+/// `s` in lines of at most `w` characters, broken at spaces where it can be.
+fn wrap(s: &str, w: usize) -> Vec<String> {
+    let w = w.max(1);
+    let mut lines: Vec<String> = Vec::new();
+    let mut cur = String::new();
+    for word in s.split(' ') {
+        let mut word: Vec<char> = word.chars().collect();
+        loop {
+            let have = cur.chars().count();
+            let gap = usize::from(have > 0);
+            if have + gap + word.len() <= w {
+                if gap == 1 {
+                    cur.push(' ');
+                }
+                cur.extend(word.iter());
+                break;
+            }
+            if have > 0 {
+                lines.push(std::mem::take(&mut cur));
+                continue;
+            }
+            // A word longer than the column: cut it.
+            let rest = word.split_off(w);
+            lines.push(word.into_iter().collect());
+            word = rest;
+        }
+    }
+    if !cur.is_empty() || lines.is_empty() {
+        lines.push(cur);
+    }
+    lines
 }
 
 fn sheet_page(pg: &mut Page, sheet: &Sheet, parts: &[Part]) -> Result<(), crate::ExportError> {
