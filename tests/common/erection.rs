@@ -240,32 +240,17 @@ pub fn check_jigs(out: &Path) -> usize {
 /// Each slat's blank ends (mm from its datum, by slat ID), from `part_geometry`'s datums
 /// and `parts.csv`'s blank lengths over all its pieces.
 fn blank_ends(out: &Path) -> BTreeMap<String, [f64; 2]> {
-    let geometry: serde_json::Value = serde_json::from_slice(
-        &std::fs::read(out.join("schedules/schedules.json")).expect("schedules.json"),
-    )
-    .expect("json");
-    let blank: BTreeMap<String, f64> = csv(out, "parts.csv")
-        .iter()
-        .map(|r| {
-            (
-                r["id"].clone(),
-                r["blank_length_mm"].parse().expect("blank"),
-            )
+    super::shop::slat_pieces(out)
+        .into_iter()
+        .map(|(slat, pieces)| {
+            let lo = pieces.iter().map(|p| -p.1).fold(f64::INFINITY, f64::min);
+            let hi = pieces
+                .iter()
+                .map(|p| p.2 - p.1)
+                .fold(f64::NEG_INFINITY, f64::max);
+            (slat, [lo, hi])
         })
-        .collect();
-    let mut ends: BTreeMap<String, [f64; 2]> = BTreeMap::new();
-    for g in geometry["part_geometry"].as_array().expect("geometry") {
-        if g["kind"] != "slat" {
-            continue;
-        }
-        let datum = g["datum_x_mm"].as_f64().expect("datum");
-        let e = ends
-            .entry(g["source"].as_str().expect("source").to_string())
-            .or_insert([f64::INFINITY, f64::NEG_INFINITY]);
-        e[0] = e[0].min(-datum);
-        e[1] = e[1].max(blank[g["id"].as_str().expect("id")] - datum);
-    }
-    ends
+        .collect()
 }
 
 /// A jig whose first twin's blank runs on more than a millimetre past its curve's first or

@@ -124,6 +124,39 @@ fn mark_lines(path: &Path) -> Vec<f64> {
         .collect()
 }
 
+/// The part pieces of each slat (a spliced slat has several), by slat ID: each piece's ID,
+/// the x of the slat datum on it (`part_geometry`) and its blank length (`parts.csv`), mm.
+pub fn slat_pieces(out: &Path) -> BTreeMap<String, Vec<(String, f64, f64)>> {
+    let geometry: serde_json::Value = serde_json::from_slice(
+        &std::fs::read(out.join("schedules/schedules.json")).expect("schedules.json"),
+    )
+    .expect("json");
+    let blank: BTreeMap<String, f64> = csv(out, "parts.csv")
+        .iter()
+        .map(|r| {
+            (
+                r["id"].clone(),
+                r["blank_length_mm"].parse().expect("blank"),
+            )
+        })
+        .collect();
+    let mut pieces: BTreeMap<String, Vec<(String, f64, f64)>> = BTreeMap::new();
+    for g in geometry["part_geometry"].as_array().expect("geometry") {
+        if g["kind"] == "slat" {
+            let len = blank[g["id"].as_str().expect("id")];
+            pieces
+                .entry(g["source"].as_str().expect("source").to_string())
+                .or_default()
+                .push((
+                    g["id"].as_str().expect("id").to_string(),
+                    g["datum_x_mm"].as_f64().expect("datum"),
+                    len,
+                ));
+        }
+    }
+    pieces
+}
+
 /// Every block of `blocks.csv` on both twins of its lamella, placed from `slats.json` and the
 /// schedule's own ends (printed to 0.1 mm): it starts at least `gap_mm / 2` from its joint
 /// (more where the bolt leans) and is as long as its block type; on each slat, blocks either
@@ -214,34 +247,7 @@ pub fn blocks_fit_marks(out: &Path, gap_mm: f64, clearance_mm: f64) -> usize {
             r["id"]
         );
     }
-    // Part pieces of each slat (a spliced slat has several) with their datum.
-    let geometry: serde_json::Value = serde_json::from_slice(
-        &std::fs::read(out.join("schedules/schedules.json")).expect("schedules.json"),
-    )
-    .expect("json");
-    let blank: BTreeMap<String, f64> = csv(out, "parts.csv")
-        .iter()
-        .map(|r| {
-            (
-                r["id"].clone(),
-                r["blank_length_mm"].parse().expect("blank"),
-            )
-        })
-        .collect();
-    let mut pieces: BTreeMap<String, Vec<(String, f64, f64)>> = BTreeMap::new();
-    for g in geometry["part_geometry"].as_array().expect("geometry") {
-        if g["kind"] == "slat" {
-            let len = blank[g["id"].as_str().expect("id")];
-            pieces
-                .entry(g["source"].as_str().expect("source").to_string())
-                .or_default()
-                .push((
-                    g["id"].as_str().expect("id").to_string(),
-                    g["datum_x_mm"].as_f64().expect("datum"),
-                    len,
-                ));
-        }
-    }
+    let pieces = slat_pieces(out);
     let mut found = 0;
     let mut marks_of: BTreeMap<String, Vec<f64>> = BTreeMap::new();
     for (slat, list) in &mut spans {

@@ -310,20 +310,36 @@ pub(crate) fn packer_lines(
         .into_iter()
         .map(|(id, n)| {
             let mm = id.rsplit('-').next().unwrap_or("0");
-            Ok(crate::hardware::HardwareLine {
-                item: "packer".into(),
-                designation: format!(
+            counted(
+                "packer",
+                format!(
                     "{id}: packer {side:.0} x {side:.0} x {mm} mm, hole {hole} mm, \
                      hardwood or HDPE"
                 ),
-                count: n,
-                spare: crate::hardware::spare(n, spare_percent)?,
-                length_mm: None,
-                grip_mm: None,
-                shear: None,
-            })
+                n,
+                spare_percent,
+            )
         })
         .collect()
+}
+
+/// A hardware line of `n` pieces of `item` without length or grip, with `spare_percent`
+/// spares.
+fn counted(
+    item: &str,
+    designation: String,
+    n: u32,
+    spare_percent: f64,
+) -> Result<crate::hardware::HardwareLine, crate::FabricationError> {
+    Ok(crate::hardware::HardwareLine {
+        item: item.into(),
+        designation,
+        count: n,
+        spare: crate::hardware::spare(n, spare_percent)?,
+        length_mm: None,
+        grip_mm: None,
+        shear: None,
+    })
 }
 
 /// How far a bearing face may lie off square to its bolt before a taper washer is needed
@@ -436,17 +452,7 @@ pub(crate) fn taper_lines(
     }
     count
         .into_iter()
-        .map(|(d, n)| {
-            Ok(crate::hardware::HardwareLine {
-                item: "taper washer".into(),
-                designation: d.to_string(),
-                count: n,
-                spare: crate::hardware::spare(n, spare_percent)?,
-                length_mm: None,
-                grip_mm: None,
-                shear: None,
-            })
-        })
+        .map(|(d, n)| counted("taper washer", d.to_string(), n, spare_percent))
         .collect()
 }
 
