@@ -34,7 +34,7 @@ pub struct BoltRow {
     /// them is on the plain shank); a node bolt's is below.
     pub head_up: bool,
     /// How far the faces under the head's and under the nut's washer lie off square to the
-    /// bolt (degrees), the worst of the parts of that layer.
+    /// bolt (degrees): the worst of the slats reaching furthest that way (see [`end_tilts`]).
     pub tilt_deg: [f64; 2],
     /// The taper washer each of those faces needs (see [`taper_washer`]), head side first.
     pub tapers: [Option<String>; 2],
@@ -271,8 +271,9 @@ pub fn packer_id(prefix: &str, mm: f64) -> String {
 }
 
 /// The hole (mm, to 0.5 mm, at least `hole_mm`) a bolt of diameter `d_mm` leaning `lean_deg`
-/// off square needs through a packer `thick_mm` thick, with a square hole's clearance.
-fn leaning_hole_mm(d_mm: f64, hole_mm: f64, thick_mm: f64, lean_deg: f64) -> f64 {
+/// off square needs through a part `thick_mm` thick (a packer, an edge lamella), with a
+/// square hole's clearance: d / cos θ + h · tan θ.
+pub(super) fn leaning_hole_mm(d_mm: f64, hole_mm: f64, thick_mm: f64, lean_deg: f64) -> f64 {
     let a = lean_deg.to_radians();
     let need = d_mm / a.cos() + thick_mm * a.tan() + (hole_mm - d_mm);
     (((need - 1e-9) * 2.0).ceil() / 2.0).max(hole_mm)

@@ -475,7 +475,7 @@ pub(super) fn edge_hole_mm(
             tilt = tilt.max(c.acos());
         }
     }
-    let need = bolt_d / tilt.cos() + slat.thickness_mm * tilt.tan() + (hole_d - bolt_d);
-    let d = ((need - 1e-9) * 2.0).ceil() / 2.0;
-    (d.max(hole_d), tilt.to_degrees())
+    let deg = tilt.to_degrees();
+    let d = super::bolt_rows::leaning_hole_mm(bolt_d, hole_d, slat.thickness_mm, deg);
+    (d, deg)
 }
