@@ -8,7 +8,7 @@
 use crate::web::Vec3;
 
 /// A clamped B-spline curve (positions in metres).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct BSpline {
     degree: usize,
     knots: Vec<f64>,
@@ -16,8 +16,20 @@ pub struct BSpline {
     /// Per knot span `s` (indexed by the span's knot index; empty spans left zero): the
     /// span's polynomial as Taylor coefficients `c⁽ʲ⁾(m) / j!` about the span's middle `m`.
     /// Evaluating a piece by Horner costs a fraction of the de Boor basis recursion, and the
-    /// strips evaluate their curves a few hundred thousand times.
-    pieces: Vec<Piece>,
+    /// strips evaluate their curves a few hundred thousand times. Made on the first
+    /// evaluation: many curves (a fit's trial passes, boundaries written as control points)
+    /// are evaluated a few times or never.
+    pieces: std::sync::OnceLock<Vec<Piece>>,
+    /// Whether evaluations build and use `pieces` (curves up to degree 5 made by
+    /// [`Self::try_new`]).
+    fast: bool,
+}
+
+/// Curves are equal when their degree, knots and control points are: the pieces follow.
+impl PartialEq for BSpline {
+    fn eq(&self, other: &Self) -> bool {
+        self.degree == other.degree && self.knots == other.knots && self.ctrl == other.ctrl
+    }
 }
 
 /// One polynomial piece of a curve: its expansion point and Taylor coefficients.
@@ -46,9 +58,7 @@ impl BSpline {
     /// `knots.len() == ctrl.len() + degree + 1`.
     pub fn try_new(degree: usize, knots: Vec<f64>, ctrl: Vec<Vec3>) -> Result<Self, String> {
         let mut curve = BSpline::try_basis(degree, knots, ctrl)?;
-        if degree <= 5 {
-            curve.pieces = curve.taylor_pieces();
-        }
+        curve.fast = degree <= 5;
         Ok(curve)
     }
 
@@ -80,8 +90,16 @@ impl BSpline {
             degree,
             knots,
             ctrl,
-            pieces: Vec::new(),
+            pieces: std::sync::OnceLock::new(),
+            fast: false,
         })
+    }
+
+    /// The same curve evaluated by its polynomial pieces (as made by [`Self::try_new`]):
+    /// for a curve built with [`Self::try_basis`] that turns out to be kept.
+    pub(crate) fn into_fast(mut self) -> Self {
+        self.fast = self.degree <= 5;
+        self
     }
 
     /// The Taylor coefficients of every non-empty span about its middle (see `pieces`).
@@ -258,10 +276,10 @@ impl BSpline {
     /// [`Self::derivs`] in knot span `s` (from [`Self::span`]), for loops that sample one
     /// span many times.
     pub(crate) fn derivs_in(&self, s: usize, u: f64) -> [Vec3; 4] {
-        if self.pieces.is_empty() {
+        if !self.fast {
             return self.derivs_de_boor(s, u);
         }
-        let Piece { mid, coef } = &self.pieces[s];
+        let Piece { mid, coef } = &self.pieces.get_or_init(|| self.taylor_pieces())[s];
         let h = u - mid;
         // Horner's scheme carrying the first three derivatives along (synthetic division):
         // after the loop d[k] holds c⁽ᵏ⁾(u) / k!.

@@ -290,7 +290,8 @@ pub fn fit_strip_curve(
         if ctrl.iter().any(|c| !c.iter().all(|v| v.is_finite())) {
             return Err(singular());
         }
-        let spline = BSpline::try_new(p, knots.clone(), ctrl).map_err(WebError::Generator)?;
+        // A trial pass is evaluated at its nodes only: the basis recursion, no pieces.
+        let spline = BSpline::try_basis(p, knots.clone(), ctrl).map_err(WebError::Generator)?;
         err = u
             .iter()
             .zip(&normals)
@@ -307,7 +308,9 @@ pub fn fit_strip_curve(
             break;
         }
     }
-    let spline = result.ok_or_else(|| WebError::Generator("no pass ran".into()))?;
+    let spline = result
+        .ok_or_else(|| WebError::Generator("no pass ran".into()))?
+        .into_fast();
     Ok(StripCurve {
         spline,
         node_params: u,
@@ -360,14 +363,14 @@ pub(crate) fn frame_from(d: &[Vec3; 4]) -> Option<Frame> {
     if speed <= 0.0 || cn <= 1e-14 * speed.powi(2) {
         return None;
     }
-    let t = d[1] / speed;
-    let b = c / cn;
+    let t = d[1] * speed.recip();
+    let b = c * cn.recip();
     Some(Frame {
         point: d[0],
         t,
         n: b.cross(&t),
         b,
-        kappa: cn / speed.powi(3),
+        kappa: cn / (speed * speed * speed),
         tau: c.dot(&d[3]) / (cn * cn),
         speed,
     })

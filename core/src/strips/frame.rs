@@ -117,7 +117,9 @@ pub(super) fn twisted_width_dir(
 ) -> Vec3 {
     // At a span start the web normal is the right limit, as in the frame sampling; knot
     // span ends are inside node span `k` or at its end, where both spans give that node's.
-    let n = web_normal_in_span(curve, line, k, t.max(span_start)).normalize();
+    // The blend of unit node normals needs no normalizing: only its part across the
+    // tangent is used, and that is normalized.
+    let n = web_normal_in_span(curve, line, k, t.max(span_start));
     let np = (n - f.t * n.dot(&f.t)).normalize();
     match line.role {
         Role::A => np,
