@@ -217,8 +217,10 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
         );
     }
     // The top edge lamellas: each the band over the roof's section by one far side of the
-    // square (x = 4 m or y = 4 m), its rulings square to that plane, so its curve lies in the
-    // plane and its boundaries 40 mm either side of it.
+    // square (x = 4 m or y = 4 m), its curve in that plane, laid on the web: its width square
+    // to the web normals, which lean 9.5–16° out of the plane, so its boundaries lie 40 mm
+    // from the curve but nearer the plane by that roll (a band square to the plane has them
+    // at 40 mm from it everywhere).
     for id in ["R-E-002", "R-E-003"] {
         let e = strips["strips"]
             .as_array()
@@ -239,15 +241,22 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
                 "{id}: centre curve leaves its plan edge"
             );
         }
+        let mut nearest = f64::INFINITY;
         for b in e["boundaries"].as_array().expect("boundaries") {
             for cp in b["control_points"].as_array().expect("points") {
                 let off = (coord(cp, axis) - 4.0).abs();
                 assert!(
-                    (off - 0.04).abs() < 1e-5,
+                    off > 0.04 * 17f64.to_radians().cos() && off < 0.04 + 1e-5,
                     "{id}: boundary {off} m off the plane"
                 );
+                nearest = nearest.min(off);
             }
         }
+        let roll = (nearest / 0.04).min(1.0).acos().to_degrees();
+        assert!(
+            roll > 9.0,
+            "{id}: rolled only {roll:.1}° off square to its plane"
+        );
         // It runs the whole side: from the side plane between modules to the square's corner,
         // where it meets the other band in a mitre.
         let other = 1 - axis;
@@ -304,7 +313,14 @@ fn bamboo_roof_build_counts_match_the_topology_and_repeat_byte_for_byte() {
         warnings.lines().count() as u64,
         m["counts"]["warnings"].as_u64().expect("count").max(1)
     );
-    assert!(warnings.contains("edge lamella R-E-002-C"), "{warnings}");
+    // The base ring stands square to its plane, off the node axes (widened holes, and a
+    // warning saying why); the top bands lie square to their bolts and need neither.
+    assert!(
+        warnings.contains("edge lamella R-E-001-C: its bolts run")
+            && warnings.contains("edge lamella R-E-001 stands square to its boundary plane"),
+        "{warnings}"
+    );
+    assert!(!warnings.contains("edge lamella R-E-002"), "{warnings}");
     // The designed twist of the standing A slats is a note, not a warning; a G strip's is a
     // warning.
     let notes = std::fs::read_to_string(out.join("notes.txt")).expect("notes.txt");

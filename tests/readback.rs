@@ -151,9 +151,9 @@ fn roof_blocks_fit_their_marks_and_every_bolt_clamps() {
         4 * blocks,
         "block ends found among the marks"
     );
-    // Node bolts, mid-grid bolts, and the longer mid-grid bolts through the edge lamellas'
-    // taper washers.
-    assert_eq!(common::shop::bolts_clamp(&out, 2.0), 3);
+    // Node bolts and mid-grid bolts (the edge bands lie square to theirs: no taper
+    // washers, no longer bolts for them).
+    assert_eq!(common::shop::bolts_clamp(&out, 2.0), 2);
     // Every sheet lists its parts, as parts.csv says.
     let sheets = std::fs::read_dir(out.join("sheets"))
         .expect("sheets")

@@ -44,6 +44,7 @@ fn a_240_degree_base_arc_is_taken_in_order_with_inward_normals() {
             index: 0,
             between: vec![None; nodes.len() - 1],
             nodes,
+            face_normals: Vec::new(),
         });
     }
     let e = edge_line(

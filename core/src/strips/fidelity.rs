@@ -61,10 +61,15 @@ pub fn node_span(curve: &StripCurve, t: f64) -> usize {
 /// [`web_normal_at`] for a `t` already known to lie in node span `k`, not yet of unit length:
 /// the sampling loops know their span (the search was a tenth of the strips' time), and a
 /// frame's sign needs no unit normal.
+/// A line with face normals (an edge band laid on the web) blends those: the slat's face is
+/// square to them, and its frame and in-plane measures follow the face.
 pub(crate) fn web_normal_in_span(curve: &StripCurve, line: &LamellaLine, k: usize, t: f64) -> Vec3 {
     let u = &curve.node_params;
     let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
-    line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w
+    match line.face_normals.get(k..k + 2) {
+        Some([a, b]) if line.face_normals.len() == line.nodes.len() => a * (1.0 - w) + b * w,
+        _ => line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w,
+    }
 }
 
 /// The signed in-plane curvature (1/m) at `t` (right limit at a knot); 0 where the curve

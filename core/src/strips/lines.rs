@@ -71,6 +71,12 @@ pub struct LamellaLine {
     pub nodes: Vec<LinePoint>,
     /// In-between points: `between[k]` lies between nodes k and k + 1, if present.
     pub between: Vec<Option<LinePoint>>,
+    /// Where the slat's face is not square to the nodes' `normal`, the unit normal it is
+    /// square to at each node (one per node): an edge band whose curve follows a boundary
+    /// plane (the nodes' normals are that curve's principal normals) but which lies on the
+    /// web, its face square to the web normals and so to the bolts through it. Empty for
+    /// every other line.
+    pub face_normals: Vec<Vec3>,
 }
 
 impl LamellaLine {
@@ -284,6 +290,7 @@ pub fn lamella_lines(web: &Web) -> Vec<LamellaLine> {
                 index,
                 nodes,
                 between,
+                face_normals: Vec::new(),
             });
             index += 1;
         }
@@ -373,6 +380,7 @@ pub fn edge_line<'a>(
             }
         })
         .collect();
+    let mut face_normals: Vec<Vec3> = nodes.iter().map(|p| p.normal.normalize()).collect();
     for (p, c) in nodes.iter_mut().zip(&bend) {
         p.normal = *c;
         // A web node stays a node; an A lamella's end is a crossing on the edge lamella.
@@ -385,6 +393,7 @@ pub fn edge_line<'a>(
     let t0 = nodes[1].position - nodes[0].position;
     if nodes[0].normal.cross(&t0).dot(&n) > 0.0 {
         nodes.reverse();
+        face_normals.reverse();
     }
     Some(LamellaLine {
         family,
@@ -392,5 +401,6 @@ pub fn edge_line<'a>(
         index,
         between: vec![None; nodes.len() - 1],
         nodes,
+        face_normals,
     })
 }

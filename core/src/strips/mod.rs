@@ -367,7 +367,10 @@ pub fn build_strip(
         }
     }
     let fold = ruling_fold(&frames, &offsets);
-    let model = if max_angle > opts.max_ruling_deg || fold.is_some() {
+    // A band laid on the web (face normals given) turns about its curve with them: its
+    // width runs square to them, which is the twisted model's.
+    let laid = line.face_normals.len() == line.nodes.len();
+    let model = if laid || max_angle > opts.max_ruling_deg || fold.is_some() {
         StripModel::Twisted
     } else {
         StripModel::Developable
@@ -406,6 +409,7 @@ pub fn build_strip(
         .flatten();
     let mut warnings: Vec<StripWarning> = [warp.finish(), flat].into_iter().flatten().collect();
     let twisted_why = match fold {
+        _ if laid => None,
         Some(t) if max_angle <= opts.max_ruling_deg => Some(format!(
             "the developable's rulings cross within the strip's width near node {} (its edge \
              of regression enters the slat)",

@@ -273,9 +273,14 @@ pub fn packer_id(prefix: &str, mm: f64) -> String {
 /// The hole (mm, to 0.5 mm, at least `hole_mm`) a bolt of diameter `d_mm` leaning `lean_deg`
 /// off square needs through a part `thick_mm` thick (a packer, an edge lamella), with a
 /// square hole's clearance: d / cos θ + h · tan θ.
+/// A lean that takes no more than a tenth of the square hole's clearance keeps that hole.
 pub(super) fn leaning_hole_mm(d_mm: f64, hole_mm: f64, thick_mm: f64, lean_deg: f64) -> f64 {
     let a = lean_deg.to_radians();
-    let need = d_mm / a.cos() + thick_mm * a.tan() + (hole_mm - d_mm);
+    let clearance = hole_mm - d_mm;
+    let need = d_mm / a.cos() + thick_mm * a.tan() + clearance;
+    if need <= hole_mm + 0.1 * clearance {
+        return hole_mm;
+    }
     (((need - 1e-9) * 2.0).ceil() / 2.0).max(hole_mm)
 }
 

@@ -162,7 +162,6 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
     // The A points a G slat is bolted to.
     let g_targets = if t.lamellas.g.shifted { &mids } else { &nodes };
     let joint = |f: &crate::slats::Feature| f.kind == FeatureKind::Node || mids.contains(&f.node);
-    let a_ends = set.a_lamella_ends();
     let mut spacer_count = 0u32;
     let mut joint_bolts = 0u32;
     // The node joints first: the beams' joint holes are placed to meet them.
@@ -288,12 +287,11 @@ fn lamellas_and_beams(t: &Template, set: &StripSet) -> Result<Fabrication, Fabri
             continue;
         }
         let g_hole_d = if is_edge {
-            let (d, tilt) = pieces::edge_hole_mm(set, slat, &a_ends, hole_d, t);
+            let (d, tilt) = pieces::edge_hole_mm(set, slat, &bolt_axes, hole_d, t);
             if d > hole_d {
                 warnings.push(format!(
                     "edge lamella {}: its bolts run along the A lamellas' node axes, up to \
-                     {tilt:.1}° off square to the band, so its holes are Ø{d} and a head or \
-                     nut on it bears on a taper washer (bolts.csv: taper_washers)",
+                     {tilt:.1}° off square to the band, so its holes are Ø{d}",
                     slat.id
                 ));
             }

@@ -445,17 +445,17 @@ pub(super) fn splice_part(
     p
 }
 
-/// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the mid-grid bolts
-/// through edge slat `slat` where they cross it off square (A lamella ends `a_ends`), and the
-/// largest tilt (degrees).
-/// The bolt at an A lamella's end follows that lamella's node axis (the web normal), while a
-/// straight band along a plane curve has the curve's principal normal as its face normal: a
-/// bolt of diameter d tilted by θ through a board of thickness h needs d / cos θ + h · tan θ,
+/// Hole diameter (mm, rounded up to 0.5 mm, at least `hole_d`) that lets the bolts through
+/// edge slat `slat` where they cross it off square (their `axes`), and the largest tilt
+/// (degrees).
+/// A bolt follows its A lamella's node axis (the web normal), while a band standing square
+/// to its boundary plane has the plane curve's principal normal as its face normal: a bolt
+/// of diameter d tilted by θ through a board of thickness h needs d / cos θ + h · tan θ,
 /// plus the clearance of a square hole.
 pub(super) fn edge_hole_mm(
     set: &StripSet,
     slat: &crate::slats::Slat,
-    a_ends: &std::collections::BTreeMap<&str, &lamella_core::strips::LinePoint>,
+    axes: &super::stacks::Axes,
     hole_d: f64,
     t: &Template,
 ) -> (f64, f64) {
@@ -470,7 +470,7 @@ pub(super) fn edge_hole_mm(
         .diameter_mm();
     let mut tilt: f64 = 0.0;
     for f in &slat.features {
-        if let (Some(a), Some(frame)) = (a_ends.get(f.node.as_str()), strip.side_frame(f.t)) {
+        if let (Some(a), Some(frame)) = (axes.get(&f.node), strip.side_frame(f.t)) {
             let c = a.normal.normalize().dot(&frame.across).abs().min(1.0);
             tilt = tilt.max(c.acos());
         }

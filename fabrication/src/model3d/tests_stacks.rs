@@ -425,10 +425,13 @@ fn level_spacers_clear_the_lying_slats() {
 /// Where a bolt's head or nut bears on a lying slat, the schedule's tilt of that face
 /// (`BoltRow::tilt_deg`, from the strips' frames) is the angle between the bolt's axis and
 /// the axis of the slat's bore as the swept solid has it (square to the slat), within 0.2°;
-/// and every face more than 3° off square has its taper washer. The review found the edge
-/// lamellas' mid-grid bolts 9.5–16° off square with nothing under their heads.
+/// and a face has a taper washer exactly where it is more than 3° off square. The top edge
+/// bands lie on the web, square to the bolts (they stood square to their plan-edge planes,
+/// 9.5–16° off the bolts and rolled into the A edges under them); the bottom ring, which
+/// laid on the web would bow past the strips' bound, stands square to its plane, and a
+/// warning says so.
 #[test]
-fn bolts_on_sloping_faces_get_taper_washers() {
+fn bolt_end_tilts_match_the_model_and_top_edge_bands_lie_square() {
     let (t, set, fab) = super::tests::built("bamboo-roof");
     let groups = assembly(&t, &set, &fab);
     let parts: Vec<&MeshPart> = groups.iter().flat_map(|g| &g.parts).collect();
@@ -481,7 +484,19 @@ fn bolts_on_sloping_faces_get_taper_washers() {
     eprintln!("{judged} bolt ends on lying slats, {tapered} tapered, steepest {steepest:.1}°");
     assert!(judged > 150, "{judged} bolt ends judged");
     assert!(
-        tapered >= 10 && steepest > 9.0,
+        tapered == 0 && steepest < crate::fabricate::bolt_rows::SQUARE_DEG,
         "{tapered} tapered, {steepest}°"
     );
+    let model = |id: &str| set.strips.iter().find(|s| s.id == id).map(|s| s.model);
+    use lamella_core::strips::StripModel::{Developable, Twisted};
+    assert_eq!(model("R-E-001"), Some(Developable));
+    assert_eq!(
+        (model("R-E-002"), model("R-E-003")),
+        (Some(Twisted), Some(Twisted))
+    );
+    let note = fab
+        .warnings
+        .iter()
+        .filter(|w| w.contains("R-E-001 stands square"));
+    assert_eq!(note.count(), 1, "{:?}", fab.warnings);
 }

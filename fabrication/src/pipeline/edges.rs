@@ -13,10 +13,13 @@ use std::collections::BTreeMap;
 
 use crate::slats::crop_planes;
 use lamella_core::strip_curve::StripCurveOptions;
-use lamella_core::strips::{FeatureKind, LamellaLine, LinePoint, edge_line};
+use lamella_core::strips::{
+    FeatureKind, LamellaLine, LinePoint, Strip, StripOptions, StripSpec, build_strip, edge_line,
+};
 use lamella_core::{CropPlane, Role, Vec3, Web};
 
 use super::{EDGE_PLANES, ON_PLANE_M, Surround};
+use crate::FabricationError;
 use crate::template::Template;
 use lamella_core::strips::extend::{a_curve, plane_crossing, signed};
 
@@ -292,4 +295,46 @@ fn point(position: Vec3, id: String) -> LinePoint {
         feature: None,
         asymptotic_dirs: Vec::new(),
     }
+}
+
+/// The strip of `line`: an edge band (a line with face normals) lies on the web, square to
+/// its node axes, unless it would then bow in its own plane between nodes beyond the strips'
+/// bound (a flat band will not follow that): it then stands square to its boundary plane,
+/// and the note returned says so, with how far the A edges it bears on lie off its face.
+pub(super) fn edge_band(
+    id: &str,
+    line: &LamellaLine,
+    spec: &StripSpec,
+    opts: &StripOptions,
+) -> Result<(Strip, Option<String>), FabricationError> {
+    let laid = build_strip(id, line, spec, opts)?;
+    let bow = laid.fidelity.in_plane_bow_m;
+    if line.face_normals.is_empty() || bow <= opts.max_in_plane_bow_m {
+        return Ok((laid, None));
+    }
+    let square = LamellaLine {
+        face_normals: Vec::new(),
+        ..line.clone()
+    };
+    let strip = build_strip(id, &square, spec, opts)?;
+    // The roll of the band's face against the web normal at its nodes.
+    let roll = |k: usize| -> Option<f64> {
+        let f = strip.side_frame(*strip.curve.node_params.get(k)?)?;
+        let c = line.face_normals.get(k)?.dot(&f.across).abs().min(1.0);
+        Some(c.acos().to_degrees())
+    };
+    let rolls: Vec<f64> = (0..line.nodes.len()).filter_map(roll).collect();
+    let (lo, hi) = rolls
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(a, b), &r| (a.min(r), b.max(r)));
+    let note = format!(
+        "edge lamella {id} stands square to its boundary plane, its faces {lo:.1}–{hi:.1}° off \
+         square to the node axes and to the A edges it bears on: laid on the web it would bow \
+         {:.1} mm in its own plane between nodes {} and {} (limit {:.1} mm)",
+        bow * 1e3,
+        laid.fidelity.bow_span.0,
+        laid.fidelity.bow_span.1,
+        opts.max_in_plane_bow_m * 1e3
+    );
+    Ok((strip, Some(note)))
 }

@@ -16,9 +16,7 @@ pub use lamella_core::strips::extend::Surround;
 
 use crate::slats::{Slat, SlatRole, SlatSpec, crop_planes, unroll};
 use lamella_core::optimize::{Edits, OptimizeOptions, PlaneGlide, optimize};
-use lamella_core::strips::{
-    LamellaLine, Placement, Strip, StripOptions, StripSpec, build_strip, lamella_lines,
-};
+use lamella_core::strips::{LamellaLine, Placement, Strip, StripOptions, StripSpec, lamella_lines};
 use lamella_core::{CropPlane, Family, Role, Vec3, VertexTag, Web};
 
 use crate::FabricationError;
@@ -417,6 +415,9 @@ fn lift_lying_lines(t: &Template, web: &Web, lines: &mut [(LamellaLine, String)]
     }
 }
 
+/// A line's strip, its slats and a note on how an edge band was laid.
+type Built = (Strip, Vec<Slat>, Option<String>);
+
 /// Boundary planes an edge lamella may run along, in the order they are taken.
 pub const EDGE_PLANES: [&str; 2] = ["bottom", "top"];
 
@@ -482,41 +483,42 @@ pub fn strips_and_slats(
     if let Some(t) = t {
         lift_lying_lines(t, web, &mut lines);
     }
-    let build =
-        |(line, id): &(LamellaLine, String)| -> Result<(Strip, Vec<Slat>), FabricationError> {
-            let id = id.clone();
-            let rank = web
-                .families()
-                .with_role(line.role)
-                .iter()
-                .position(|f| *f == line.family)
-                .unwrap_or(0);
-            let (spec, slat_specs) = specs(line, rank, edge_ids.contains(&id), t, &id)?;
-            // A compact bar (a 60 x 50 mm mullion) bends about either axis alike: a bow in
-            // "the slat's plane" is ordinary bending there, not one a flat slat refuses, so
-            // it is measured (strips.json) but not warned about.
-            let compact = slat_specs
-                .first()
-                .is_some_and(|s| s.width_mm < COMPACT_RATIO * s.thickness_mm);
-            let mut strip_opts = *opts;
-            if compact {
-                strip_opts.max_in_plane_bow_m = f64::INFINITY;
-            }
-            let strip = build_strip(&id, line, &spec, &strip_opts)?;
-            let mut slats = Vec::new();
-            // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
-            let ends = end_planes.get(&id).unwrap_or(&planes);
-            for s in &slat_specs {
-                slats.extend(unroll(&strip, s, ends, reach)?);
-            }
-            Ok((strip, slats))
-        };
+    let build = |(line, id): &(LamellaLine, String)| -> Result<Built, FabricationError> {
+        let id = id.clone();
+        let rank = web
+            .families()
+            .with_role(line.role)
+            .iter()
+            .position(|f| *f == line.family)
+            .unwrap_or(0);
+        let (spec, slat_specs) = specs(line, rank, edge_ids.contains(&id), t, &id)?;
+        // A compact bar (a 60 x 50 mm mullion) bends about either axis alike: a bow in
+        // "the slat's plane" is ordinary bending there, not one a flat slat refuses, so
+        // it is measured (strips.json) but not warned about.
+        let compact = slat_specs
+            .first()
+            .is_some_and(|s| s.width_mm < COMPACT_RATIO * s.thickness_mm);
+        let mut strip_opts = *opts;
+        if compact {
+            strip_opts.max_in_plane_bow_m = f64::INFINITY;
+        }
+        let (strip, note) = edges::edge_band(&id, line, &spec, &strip_opts)?;
+        let mut slats = Vec::new();
+        // An edge lamella that runs on to its neighbouring boundaries ends on those planes.
+        let ends = end_planes.get(&id).unwrap_or(&planes);
+        for s in &slat_specs {
+            slats.extend(unroll(&strip, s, ends, reach)?);
+        }
+        Ok((strip, slats, note))
+    };
     let mut strips = Vec::new();
     let mut slats = Vec::new();
+    let mut notes = notes;
     for r in parallel_map(&lines, build) {
-        let (strip, s) = r?;
+        let (strip, s, note) = r?;
         strips.push(strip);
         slats.extend(s);
+        notes.extend(note);
     }
     if strips.is_empty() {
         return Err(FabricationError::NoLamellaLines);
