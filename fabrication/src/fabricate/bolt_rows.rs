@@ -38,10 +38,36 @@ pub struct BoltRow {
     pub tilt_deg: [f64; 2],
     /// The taper washer each of those faces needs (see [`taper_washer`]), head side first.
     pub tapers: [Option<String>; 2],
-    /// The packers (by ID, see [`packer_id`]) in the gaps the bolt spans between two layers
-    /// (also among `clamps`, where they lie), each with how far the bolt leans off square
-    /// through it (degrees).
-    pub packers: Vec<(String, f64)>,
+    /// The packers in the gaps the bolt spans between two layers (also among `clamps`, by
+    /// ID, where they lie).
+    pub packers: Vec<Packer>,
+}
+
+/// A packer in a gap along a bolt.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Packer {
+    /// See [`packer_id`].
+    pub id: String,
+    /// Its thickness at the bolt (mm, see [`packer_mm`]).
+    pub thick_mm: f64,
+    /// The angle its faces make (whole degrees), where the faces either side of the gap
+    /// lie more than [`SQUARE_DEG`] apart: a tapered packer, its slope across the gap's.
+    pub taper_deg: Option<f64>,
+    /// How far the bolt leans off square through it (degrees).
+    pub lean_deg: f64,
+}
+
+/// One layer of what a bolt clamps: the parts side by side at one stretch of its axis (the
+/// twins either side of it, or one part).
+struct Layer {
+    /// The middle and extent of the stretch (metres along the axis).
+    mid_m: f64,
+    along_m: [f64; 2],
+    names: Vec<String>,
+    /// The worst tilt of its faces off square to the bolt (degrees).
+    tilt_deg: f64,
+    /// The unit normal of its first part's faces.
+    face: lamella_core::Vec3,
 }
 
 impl BoltRow {
@@ -87,8 +113,7 @@ pub(crate) fn bolt_rows(
                 length_mm: lengths.get(id).copied().unwrap_or(system.length_mm),
                 ..system.clone()
             };
-            // Each layer: its middle and extent along the axis, its parts, its worst tilt.
-            let mut layers: Vec<(f64, Vec<String>, f64, [f64; 2])> = Vec::new();
+            let mut layers: Vec<Layer> = Vec::new();
             let mut own: Vec<&Pass> = passes.get(id).map(|p| p.iter().collect())?;
             own.sort_by(|a, b| a.along_m[0].total_cmp(&b.along_m[0]));
             let head_up = mid && lying_above(&own, names.standing);
@@ -104,29 +129,50 @@ pub(crate) fn bolt_rows(
                 };
                 let mid_m = 0.5 * (p.along_m[0] + p.along_m[1]);
                 match layers.last_mut() {
-                    Some((m, names, tilt, ext)) if (mid_m - *m).abs() < SAME_LAYER_M => {
-                        names.push(name);
-                        *tilt = tilt.max(p.tilt_deg);
-                        *ext = [ext[0].min(p.along_m[0]), ext[1].max(p.along_m[1])];
+                    Some(l) if (mid_m - l.mid_m).abs() < SAME_LAYER_M => {
+                        l.names.push(name);
+                        l.tilt_deg = l.tilt_deg.max(p.tilt_deg);
+                        l.along_m = [
+                            l.along_m[0].min(p.along_m[0]),
+                            l.along_m[1].max(p.along_m[1]),
+                        ];
                     }
-                    _ => layers.push((mid_m, vec![name], p.tilt_deg, p.along_m)),
+                    _ => layers.push(Layer {
+                        mid_m,
+                        names: vec![name],
+                        tilt_deg: p.tilt_deg,
+                        along_m: p.along_m,
+                        face: p.face,
+                    }),
                 }
             }
             // A gap the nut would not close gets a packer in it (its name as a layer).
-            let mut packed = Vec::with_capacity(layers.len() + 1);
+            let mut packed: Vec<Layer> = Vec::with_capacity(layers.len() + 1);
             let mut packers = Vec::new();
             for l in layers {
-                let thick = packed
-                    .last()
-                    .map_or(0.0, |prev: &(f64, Vec<String>, f64, [f64; 2])| {
-                        packer_mm(l.3[0] - prev.3[1])
-                    });
-                if thick > 0.0 {
-                    let pk = packer_id(prefix, thick);
-                    // The bolt leans through it as far as off either face it lies between.
-                    let lean = packed.last().map_or(0.0, |prev| prev.2).max(l.2);
-                    packers.push((pk.clone(), lean));
-                    packed.push((l.3[0], vec![pk], 0.0, l.3));
+                if let Some(prev) = packed.last() {
+                    let thick_mm = packer_mm(l.along_m[0] - prev.along_m[1]);
+                    if thick_mm > 0.0 {
+                        // The bolt leans through it as far as off either face it lies
+                        // between; faces more than square apart make it a tapered one.
+                        let lean_deg = prev.tilt_deg.max(l.tilt_deg);
+                        let wedge = prev.face.dot(&l.face).abs().min(1.0).acos().to_degrees();
+                        let taper_deg = (wedge > SQUARE_DEG).then(|| wedge.round());
+                        let pk = Packer {
+                            id: packer_id(prefix, thick_mm, taper_deg),
+                            thick_mm,
+                            taper_deg,
+                            lean_deg,
+                        };
+                        packed.push(Layer {
+                            mid_m: l.along_m[0],
+                            names: vec![pk.id.clone()],
+                            tilt_deg: 0.0,
+                            along_m: l.along_m,
+                            face: l.face,
+                        });
+                        packers.push(pk);
+                    }
                 }
                 packed.push(l);
             }
@@ -144,7 +190,7 @@ pub(crate) fn bolt_rows(
                 length_mm: bolt.length_mm,
                 grip_mm: st.grip_mm(),
                 gap_mm: (st.gap_m * 1e4).round() / 10.0,
-                clamps: layers.into_iter().map(|(_, n, _, _)| n.join("+")).collect(),
+                clamps: layers.into_iter().map(|l| l.names.join("+")).collect(),
                 packers,
                 washers: t.hardware.washers_per_bolt,
                 head_up,
@@ -265,9 +311,13 @@ pub fn packer_mm(gap_m: f64) -> f64 {
 /// Packers come in steps of this thickness (mm), as shims do.
 pub const PACKER_STEP_MM: f64 = 0.5;
 
-/// The packer part ID of thickness `mm`: `{prefix}-PK-{mm:.1}`.
-pub fn packer_id(prefix: &str, mm: f64) -> String {
-    format!("{prefix}-PK-{mm:.1}")
+/// The packer part ID of thickness `mm` at the bolt: `{prefix}-PK-{mm:.1}`, or for a tapered
+/// one `{prefix}-PK-{mm:.1}-T{deg}`.
+pub fn packer_id(prefix: &str, mm: f64, taper_deg: Option<f64>) -> String {
+    match taper_deg {
+        Some(d) => format!("{prefix}-PK-{mm:.1}-T{d:.0}"),
+        None => format!("{prefix}-PK-{mm:.1}"),
+    }
 }
 
 /// The hole (mm, to 0.5 mm, at least `hole_mm`) a bolt of diameter `d_mm` leaning `lean_deg`
@@ -301,27 +351,34 @@ pub(crate) fn packer_lines(
 ) -> Result<Vec<crate::hardware::HardwareLine>, crate::FabricationError> {
     let side = crate::hardware::nut_and_washer(bolt_d_mm)
         .map_or(40.0, |w| packer_side_mm(w.washer_outer_mm));
-    let mut count: BTreeMap<&str, u32> = BTreeMap::new();
+    let mut count: BTreeMap<&str, (u32, &Packer)> = BTreeMap::new();
     let mut hole = hole_mm;
-    for (id, lean) in rows.iter().flat_map(|r| &r.packers) {
-        *count.entry(id.as_str()).or_default() += 1;
-        let thick: f64 = id
-            .rsplit('-')
-            .next()
-            .and_then(|t| t.parse().ok())
-            .unwrap_or(0.0);
-        hole = hole.max(leaning_hole_mm(bolt_d_mm, hole_mm, thick, *lean));
+    for pk in rows.iter().flat_map(|r| &r.packers) {
+        count.entry(pk.id.as_str()).or_insert((0, pk)).0 += 1;
+        let thickest = pk.thick_mm
+            + pk.taper_deg
+                .map_or(0.0, |d| 0.5 * side * d.to_radians().tan());
+        hole = hole.max(leaning_hole_mm(bolt_d_mm, hole_mm, thickest, pk.lean_deg));
     }
     count
         .into_iter()
-        .map(|(id, n)| {
-            let mm = id.rsplit('-').next().unwrap_or("0");
+        .map(|(id, (n, pk))| {
+            let mm = pk.thick_mm;
+            let what = match pk.taper_deg {
+                None => format!("packer {side:.0} x {side:.0} x {mm:.1} mm"),
+                Some(d) => {
+                    let rise = 0.5 * side * d.to_radians().tan();
+                    format!(
+                        "tapered packer {side:.0} x {side:.0} x {mm:.1} mm at the bolt, faces \
+                         {d:.0}° apart ({:.1} to {:.1} mm across)",
+                        (mm - rise).max(0.0),
+                        mm + rise
+                    )
+                }
+            };
             counted(
                 "packer",
-                format!(
-                    "{id}: packer {side:.0} x {side:.0} x {mm} mm, hole {hole} mm, \
-                     hardwood or HDPE"
-                ),
+                format!("{id}: {what}, hole {hole} mm, hardwood or HDPE"),
                 n,
                 spare_percent,
             )
@@ -463,36 +520,5 @@ pub(crate) fn taper_lines(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::taper_washer;
-
-    /// Each face ends within the square limit of its bolt: a standard taper where its slope
-    /// is near enough, a cut wedge beyond.
-    #[test]
-    fn taper_washers_square_the_face() {
-        assert_eq!(taper_washer(2.9, "M8", 8.0), None);
-        let std = |a: f64| taper_washer(a, "M8", 8.0).expect("a washer");
-        assert!(std(4.0).contains("DIN 434"), "{}", std(4.0));
-        assert!(std(6.0).contains("DIN 434"), "{}", std(6.0));
-        assert!(std(9.0).contains("DIN 435"), "{}", std(9.0));
-        assert!(std(15.6).contains("cut to 16°"), "{}", std(15.6));
-        // A DIN 435 (14 %) washer for M8 is 4.5 mm thick at the bolt: 3 mm at its thin edge
-        // and 11 mm up its slope.
-        assert!((super::taper_thickness_mm(8.0, 8.0) - (3.0 + 11.0 * 0.14)).abs() < 1e-9);
-        // Every angle up to 30° is left within the limit by what is chosen.
-        for k in 31..300 {
-            let a = f64::from(k) * 0.1;
-            let w = std(a);
-            let left = if let Some(pct) = [("DIN 434", 8.0), ("DIN 435", 14.0)]
-                .iter()
-                .find(|(n, _)| w.contains(n))
-                .map(|c| c.1)
-            {
-                (a - f64::atan(pct * 1e-2).to_degrees()).abs()
-            } else {
-                (a - a.round()).abs()
-            };
-            assert!(left <= 3.0, "{a}°: {w}");
-        }
-    }
-}
+#[path = "bolt_rows_tests.rs"]
+mod tests;

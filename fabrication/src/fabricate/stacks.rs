@@ -267,6 +267,9 @@ pub struct Pass {
     /// How far the faces a washer would bear on lie off square to the bolt (degrees): a
     /// lying slat's faces, a standing slat's edges; 0 for the level spacer.
     pub tilt_deg: f64,
+    /// The unit normal of those faces, pointing along the bolt (the bolt's axis for the
+    /// level spacer): two layers' normals give the wedge of the gap between them.
+    pub face: lamella_core::Vec3,
 }
 
 /// The stacks of the bolts at `nodes` and `mids` (point IDs), from every slat with a feature
@@ -332,6 +335,9 @@ pub fn bolt_passes(
                 slat: None,
                 along_m: [-0.5e-3 * s, 0.5e-3 * s],
                 tilt_deg: 0.0,
+                face: axis
+                    .get(id.as_str())
+                    .map_or(lamella_core::Vec3::z(), |p| p.normal.normalize()),
             });
         }
     }
@@ -373,6 +379,7 @@ pub fn bolt_passes(
                 slat: Some((slat.id.clone(), f.s_mm)),
                 along_m: [u0.min(u1), u0.max(u1)],
                 tilt_deg: up.abs().min(1.0).acos().to_degrees(),
+                face: dir * up.signum(),
             });
         }
     }
