@@ -184,3 +184,49 @@ fn roof_bolts_state_their_shear_planes() {
     ];
     assert_eq!(common::shop::shear_planes_stated(&out, &stacks), 2);
 }
+
+/// The roof's edge lamellas as the schedules give them: the base ring passes the nodes in the
+/// level spacers' place, so it goes in with family A2 (the stage that sets the spacers); the
+/// top bands, bolted to the A lamella ends, after. The top bands lie on the web, so their
+/// stress row carries the twist and the edgewise curvature of that (a band square to its
+/// plan-edge plane has neither).
+#[test]
+fn roof_edge_lamellas_go_in_where_they_sit_and_state_their_twist() {
+    let out = shared_build("bamboo-roof");
+    let stages = csv(&out, "erection.csv");
+    let stage_of = |id: &str| -> Vec<String> {
+        let mut s: Vec<String> = (stages.iter().filter(|r| r["lamella"] == id))
+            .map(|r| r["stage"].clone())
+            .collect();
+        s.dedup();
+        s
+    };
+    // An A lamella is laminated first, then set: its last stage is the one it is set in.
+    let a2 = stage_of("R-A2-001");
+    let a2_set = a2.last().expect("A2 set").clone();
+    assert_eq!(stage_of("R-E-001"), std::slice::from_ref(&a2_set));
+    let a2_stage: u32 = a2_set.parse().expect("stage");
+    for band in ["R-E-002", "R-E-003"] {
+        let s = stage_of(band);
+        assert_eq!(s.len(), 1, "{band}");
+        assert!(
+            s[0].parse::<u32>().expect("stage") > a2_stage,
+            "{band} in {s:?}"
+        );
+    }
+    let stresses = csv(&out, "slat_stresses.csv");
+    let row = |id: &str| {
+        stresses
+            .iter()
+            .find(|r| r["slat"] == id)
+            .unwrap_or_else(|| panic!("no {id}"))
+    };
+    let num = |r: &BTreeMap<String, String>, k: &str| -> f64 { r[k].parse().expect(k) };
+    for band in ["R-E-002-C", "R-E-003-C"] {
+        let r = row(band);
+        assert!(num(r, "twist_rad_per_m") > 0.1, "{band}: {r:?}");
+        let k = num(r, "in_plane_curvature_1_per_m");
+        assert!(k > 0.01 && k < 0.03, "{band}: {r:?}");
+    }
+    assert_eq!(num(row("R-E-001-C"), "in_plane_curvature_1_per_m"), 0.0);
+}

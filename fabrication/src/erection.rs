@@ -299,6 +299,28 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                 both_a,
             ));
         }
+        // Edge lamellas through nodes sit between the levels in the spacers' place: they go
+        // in with A2; the others are bolted to the A lamella ends afterwards.
+        let (at_nodes, at_ends): (Vec<String>, Vec<String>) = of("E").into_iter().partition(|e| {
+            let piece = format!("{e}-");
+            fab.bolts.iter().any(|b| {
+                b.kind == "node"
+                    && b.clamps
+                        .iter()
+                        .any(|c| c.split('+').any(|p| p.starts_with(&piece)))
+            })
+        });
+        let in_spacers = match at_nodes.is_empty() {
+            true => String::new(),
+            false => format!(
+                " ({} in the spacers' place at the nodes it passes)",
+                at_nodes.join(", ")
+            ),
+        };
+        let a2 = |mut a2: Vec<String>| {
+            a2.extend(at_nodes.iter().cloned());
+            a2
+        };
         match curved {
             true => {
                 out.push(stage(
@@ -313,15 +335,19 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                 out.push(stage(
                     format!(
                         "Set family A2 across it on the {} level, a level spacer at every \
-                         node, and thread the node bolts loosely",
+                         node{in_spacers}, and thread the node bolts loosely",
                         level("A2")
                     ),
-                    of("A2"),
+                    a2(of("A2")),
                 ));
-                out.push(stage(
-                    "Bolt the edge lamellas to the A lamella ends".into(),
-                    of("E"),
-                ));
+                if !at_ends.is_empty() {
+                    out.push(stage(
+                        "Bolt the edge lamellas to the A lamella ends, splice plates glued \
+                         and screwed over their butts"
+                            .into(),
+                        at_ends,
+                    ));
+                }
             }
             false => {
                 out.push(stage(
@@ -334,17 +360,17 @@ pub fn stages(fab: &Fabrication, paths: &[LamellaPath], glued: Option<f64>) -> V
                 out.push(stage(
                     format!(
                         "Lay family A2 across it on the {} level, set a level spacer at every \
-                         node and thread the node bolts loosely: the grid turns as a scissor \
-                         mechanism",
+                         node{in_spacers} and thread the node bolts loosely: the grid turns as \
+                         a scissor mechanism",
                         level("A2")
                     ),
-                    of("A2"),
+                    a2(of("A2")),
                 ));
                 out.push(stage(
                     "Push the grid up into its shape, set it on its supports and bolt the \
                      edge lamellas to the A lamella ends"
                         .into(),
-                    of("E"),
+                    at_ends,
                 ));
             }
         }
