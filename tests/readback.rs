@@ -230,3 +230,115 @@ fn roof_edge_lamellas_go_in_where_they_sit_and_state_their_twist() {
     }
     assert_eq!(num(row("R-E-001-C"), "in_plane_curvature_1_per_m"), 0.0);
 }
+
+/// Every block and splice plate of the roof has its screws and glue on the hardware schedule:
+/// counted here from parts.csv (quantities × the system's 4 and 8 screws; 250 g/m² on both
+/// faces of a block and one of a splice plate, each the length × width of its part row) and
+/// compared with hardware.csv, spares included.
+#[test]
+fn roof_fillers_have_their_screws_and_glue() {
+    let out = shared_build("bamboo-roof");
+    let parts = csv(&out, "parts.csv");
+    let hardware = csv(&out, "hardware.csv");
+    let qty = |kind: &str| -> u32 {
+        parts
+            .iter()
+            .filter(|r| r["kind"] == kind)
+            .map(|r| r["quantity"].parse::<u32>().expect("quantity"))
+            .sum()
+    };
+    let (blocks, plates) = (qty("block"), qty("splice plate"));
+    assert!(
+        blocks > 500 && plates > 0,
+        "{blocks} blocks, {plates} splice plates"
+    );
+    let face_m2: f64 = parts
+        .iter()
+        .filter(|r| r["kind"] == "block" || r["kind"] == "splice plate")
+        .map(|r| {
+            let f = |k: &str| r[k].parse::<f64>().expect("number");
+            // Both faces of a block, the lapping face of a splice plate.
+            let faces = if r["kind"] == "block" { 2.0 } else { 1.0 };
+            faces * f("length_mm") * f("width_mm") * 1e-6 * f("quantity")
+        })
+        .sum();
+    let line = |item: &str| {
+        hardware
+            .iter()
+            .find(|r| r["item"] == item)
+            .unwrap_or_else(|| panic!("hardware.csv has no {item}"))
+    };
+    let spare = |n: u32| (n * 5).div_ceil(100);
+    // A block screw goes through an 8 mm slat and the 8 mm block into the far 8 mm slat, 2 mm
+    // short of its outer face (16 < l <= 22 mm); a splice screw through the 8 mm plate at
+    // least half into the 8 mm slat it laps, 2 mm short of its far face (12 <= l <= 14 mm).
+    for (item, n, (lo, hi), size) in [
+        ("block screw", 4 * blocks, (16.001, 22.0), "4 x 20"),
+        ("splice screw", 8 * plates, (12.0, 14.0), "4 x 14"),
+    ] {
+        let r = line(item);
+        assert_eq!(r["count"], n.to_string(), "{item}");
+        assert_eq!(r["total"], (n + spare(n)).to_string(), "{item} total");
+        let l: f64 = r["length_mm"].parse().expect("length");
+        assert!(l >= lo && l <= hi, "{item}: {l} mm");
+        assert!(
+            r["designation"].contains(size),
+            "{item}: {}",
+            r["designation"]
+        );
+    }
+    // The part rows give lengths to 0.1 mm (0.1 % of a 50 mm block): the grams agree to 0.2 %.
+    let glue: f64 = line("glue (g)")["count"].parse().expect("grams");
+    let want = face_m2 * 250.0;
+    assert!(
+        (glue - want).abs() <= 1.0 + 2e-3 * want,
+        "{glue} g for {face_m2} m²"
+    );
+}
+
+/// masses.csv adds up parts.csv: per material, Σ quantity and Σ quantity × the piece mass
+/// (parts.csv's three decimals, so within a gram a piece), and a total row of both.
+#[test]
+fn roof_masses_add_up_the_parts() {
+    let out = shared_build("bamboo-roof");
+    let mut want: std::collections::BTreeMap<String, (u64, f64)> = Default::default();
+    for r in csv(&out, "parts.csv") {
+        let q: u64 = r["quantity"].parse().expect("quantity");
+        let kg: f64 = r["mass_kg"].parse().expect("mass");
+        let e = want.entry(r["material"].clone()).or_default();
+        e.0 += q;
+        e.1 += q as f64 * kg;
+    }
+    let rows = csv(&out, "masses.csv");
+    assert_eq!(
+        rows.len(),
+        want.len() + 1,
+        "one row per material and the total"
+    );
+    let (mut pieces, mut total) = (0, 0.0);
+    for (m, (q, kg)) in &want {
+        let r = rows
+            .iter()
+            .find(|r| &r["material"] == m)
+            .expect("material row");
+        assert_eq!(r["pieces"], q.to_string(), "{m}");
+        let got: f64 = r["mass_kg"].parse().expect("mass");
+        assert!(
+            (got - kg).abs() <= 0.05 + 5e-4 * *q as f64,
+            "{m}: {got} vs {kg}"
+        );
+        pieces += q;
+        total += kg;
+    }
+    let t = rows.last().expect("total");
+    assert_eq!(
+        (t["material"].as_str(), t["pieces"].clone()),
+        ("total cut parts", pieces.to_string())
+    );
+    let got: f64 = t["mass_kg"].parse().expect("mass");
+    assert!(
+        (got - total).abs() <= 0.05 + 5e-4 * pieces as f64,
+        "{got} vs {total}"
+    );
+    assert!(total > 100.0, "a roof of {total} kg");
+}
