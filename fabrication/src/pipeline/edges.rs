@@ -329,8 +329,11 @@ pub(super) fn edge_band(
         .fold((f64::INFINITY, 0.0_f64), |(a, b), &r| (a.min(r), b.max(r)));
     let note = format!(
         "edge lamella {id} stands square to its boundary plane, its faces {lo:.1}–{hi:.1}° off \
-         square to the node axes and to the A edges it bears on: laid on the web it would bow \
-         {:.1} mm in its own plane between nodes {} and {} (limit {:.1} mm)",
+         square to the node axes and to the A edges it bears on: the A edges meet it along a \
+         line, and tightened it twists that far at each node to bear flat (the bolt lengths \
+         assume it does) unless wedge packers are fitted (then each bolt's grip grows by their \
+         thickness); laid on the web it would bow {:.1} mm in its own plane between nodes {} \
+         and {} (limit {:.1} mm)",
         bow * 1e3,
         laid.fidelity.bow_span.0,
         laid.fidelity.bow_span.1,
