@@ -102,11 +102,10 @@ fn node_axis(strip: &Strip, t: f64) -> Vec3 {
     };
     // A band laid on the web turns with its face normals, not its curve's plane normals.
     let line = &strip.line;
-    let normal = |i: usize| match line.face_normals.len() == line.nodes.len() {
-        true => line.face_normals[i].normalize(),
-        false => line.nodes[i].normal.normalize(),
-    };
-    let (a, b) = (normal(k), normal(k + 1));
+    let (a, b) = (
+        line.face_normal(k).normalize(),
+        line.face_normal(k + 1).normalize(),
+    );
     let angle = a.dot(&b).clamp(-1.0, 1.0).acos();
     if angle < 1e-9 {
         return (a * (1.0 - w) + b * w).normalize();

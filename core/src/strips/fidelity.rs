@@ -66,10 +66,7 @@ pub fn node_span(curve: &StripCurve, t: f64) -> usize {
 pub(crate) fn web_normal_in_span(curve: &StripCurve, line: &LamellaLine, k: usize, t: f64) -> Vec3 {
     let u = &curve.node_params;
     let w = ((t - u[k]) / (u[k + 1] - u[k])).clamp(0.0, 1.0);
-    match line.face_normals.get(k..k + 2) {
-        Some([a, b]) if line.face_normals.len() == line.nodes.len() => a * (1.0 - w) + b * w,
-        _ => line.nodes[k].normal * (1.0 - w) + line.nodes[k + 1].normal * w,
-    }
+    line.face_normal(k) * (1.0 - w) + line.face_normal(k + 1) * w
 }
 
 /// The signed in-plane curvature (1/m) at `t` (right limit at a knot); 0 where the curve

@@ -80,6 +80,20 @@ pub struct LamellaLine {
 }
 
 impl LamellaLine {
+    /// Whether the line is an edge band laid on the web: a face normal at every node.
+    pub fn laid(&self) -> bool {
+        self.face_normals.len() == self.nodes.len()
+    }
+
+    /// The normal the slat's face is square to at node `k`: its face normal on a laid
+    /// band, else the node's normal.
+    pub fn face_normal(&self, k: usize) -> Vec3 {
+        match self.laid() {
+            true => self.face_normals[k],
+            false => self.nodes[k].normal,
+        }
+    }
+
     /// The in-between points in the form the curve fit takes.
     pub fn in_between(&self) -> Vec<InBetween> {
         self.between

@@ -369,7 +369,7 @@ pub fn build_strip(
     let fold = ruling_fold(&frames, &offsets);
     // A band laid on the web (face normals given) turns about its curve with them: its
     // width runs square to them, which is the twisted model's.
-    let laid = line.face_normals.len() == line.nodes.len();
+    let laid = line.laid();
     let model = if laid || max_angle > opts.max_ruling_deg || fold.is_some() {
         StripModel::Twisted
     } else {

@@ -309,7 +309,7 @@ pub(super) fn edge_band(
 ) -> Result<(Strip, Option<String>), FabricationError> {
     let laid = build_strip(id, line, spec, opts)?;
     let bow = laid.fidelity.in_plane_bow_m;
-    if line.face_normals.is_empty() || bow <= opts.max_in_plane_bow_m {
+    if !line.laid() || bow <= opts.max_in_plane_bow_m {
         return Ok((laid, None));
     }
     let square = LamellaLine {
